@@ -1,0 +1,124 @@
+cmake_minimum_required(VERSION 3.25)
+project(ofnav VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Safe, fast navigation among moving obstacles: Improved A* + (Neural-)OFMPC")
+
+# Like fmt: tests, tools and install rules default on only when ofnav is the top-level project.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" OFNAV_IS_TOP_LEVEL)
+option(OFNAV_BUILD_TESTS "Build the GoogleTest suite" ${OFNAV_IS_TOP_LEVEL})
+option(OFNAV_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${OFNAV_IS_TOP_LEVEL})
+option(OFNAV_BUILD_APPS "Build the adapters (io, plot) and the ofnav CLI" ON)
+option(OFNAV_INSTALL "Generate install rules" ${OFNAV_IS_TOP_LEVEL})
+option(OFNAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(OFNAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# ---------------------------------------------------------------------------
+# ofnav::core — framework-free: std + Eigen only.
+# ---------------------------------------------------------------------------
+add_library(ofnav_core
+  src/random/rng.cpp
+  src/map/occupancy_grid.cpp
+  src/map/distance_field.cpp
+  src/map/map_generators.cpp
+  src/planning/planning_map.cpp
+  src/planning/safety_distance_matrix.cpp
+  src/planning/grid_astar.cpp
+  src/planning/key_turning_nodes.cpp
+  src/planning/path_utils.cpp
+  src/planning/path_metrics.cpp
+  src/planning/planner_factory.cpp
+)
+add_library(ofnav::core ALIAS ofnav_core)
+set_target_properties(ofnav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ofnav_core)
+target_include_directories(ofnav_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ofnav_core PUBLIC Eigen3::Eigen)
+target_compile_features(ofnav_core PUBLIC cxx_std_20)
+target_compile_options(ofnav_core PRIVATE -Wall -Wextra -Wpedantic)
+
+if(OFNAV_BUILD_APPS)
+  find_package(PkgConfig REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(fmt REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+  # ofnav::io — file formats (ROS map_server YAML + PGM/PNG, Moving AI .map/.scen).
+  add_library(ofnav_io
+    src/io/format_error.cpp
+    src/io/pgm.cpp
+    src/io/ros_map.cpp
+    src/io/moving_ai.cpp
+    src/io/atomic_file.cpp
+    src/io/map_loader.cpp
+  )
+  add_library(ofnav::io ALIAS ofnav_io)
+  target_link_libraries(ofnav_io PUBLIC ofnav_core PRIVATE yaml-cpp fmt::fmt PkgConfig::STB)
+  target_compile_options(ofnav_io PRIVATE -Wall -Wextra)
+
+  # ofnav::plot — cairo figures.
+  add_library(ofnav_plot
+    src/plot/path_figure.cpp
+  )
+  add_library(ofnav::plot ALIAS ofnav_plot)
+  target_link_libraries(ofnav_plot PUBLIC ofnav_core PRIVATE ofnav_io PkgConfig::CAIRO fmt::fmt)
+  target_compile_options(ofnav_plot PRIVATE -Wall -Wextra)
+
+  # The CLI.
+  add_executable(ofnav
+    apps/ofnav/main.cpp
+    apps/ofnav/cli_common.cpp
+    apps/ofnav/command_map.cpp
+    apps/ofnav/command_plan.cpp
+  )
+  target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  target_compile_options(ofnav PRIVATE -Wall -Wextra)
+  set_target_properties(ofnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
+
+if(OFNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(OFNAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(OFNAV_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS ofnav_core EXPORT ofnavTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ofnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          FILES_MATCHING PATTERN "*.hpp"
+          PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE)
+  install(EXPORT ofnavTargets NAMESPACE ofnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
+  configure_package_config_file(cmake/ofnavConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/ofnavConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/ofnavConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/ofnavConfig.cmake ${PROJECT_BINARY_DIR}/ofnavConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
+  if(OFNAV_BUILD_APPS)
+    install(TARGETS ofnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endif()

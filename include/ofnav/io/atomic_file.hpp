@@ -1,0 +1,40 @@
+// All-or-nothing output: files are written next to their destination under a temporary name
+// and renamed into place only when every file of the group was written. A failure (or an
+// exception before commit()) removes the temporaries, so no half-written output is left behind.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ofnav::io {
+
+class AtomicOutputGroup {
+ public:
+  AtomicOutputGroup() = default;
+  AtomicOutputGroup(const AtomicOutputGroup&) = delete;
+  AtomicOutputGroup& operator=(const AtomicOutputGroup&) = delete;
+  /// Removes the temporaries of an uncommitted group.
+  ~AtomicOutputGroup();
+
+  /// Reserves `destination` and returns the temporary path to write it to. Throws
+  /// std::runtime_error naming the file when its folder does not exist.
+  std::filesystem::path add(const std::filesystem::path& destination);
+  /// Writes `content` to the temporary of `destination` (add() is called for you).
+  void write(const std::filesystem::path& destination, const std::string& content);
+  /// Renames every temporary into place. Throws std::runtime_error on failure.
+  void commit();
+
+ private:
+  struct Entry {
+    std::filesystem::path temporary;
+    std::filesystem::path destination;
+  };
+  std::vector<Entry> entries_;
+  bool committed_ = false;
+};
+
+/// Convenience: one file, all or nothing.
+void writeFileAtomically(const std::filesystem::path& destination, const std::string& content);
+
+}  // namespace ofnav::io

@@ -1,0 +1,40 @@
+// Key-turning-node extraction of Zhai et al. (2024), paper §III-2.
+//
+// 1. The area method: drop every node whose triangle with its two neighbours has zero area
+//    (collinear nodes), computed exactly on integer cell coordinates.
+// 2. For each remaining turning node P_k, test the straight segment P_{k-1} -> P_{k+1} against
+//    obstacles inflated by robot_radius + margin. If the segment is free P_k is redundant and is
+//    removed; otherwise it is a key turning node and stays.
+// 3. Repeat step 2 until a full pass removes nothing.
+#pragma once
+
+#include <vector>
+
+#include "ofnav/geometry/types.hpp"
+
+namespace ofnav {
+
+class PlanningMap;
+
+struct KeyTurningNodeOptions {
+  /// Robot radius r_r [m] (paper §VIII: 0.12 m).
+  double robot_radius_m = 0.12;
+  /// Extra clearance required of shortcut segments [m]. It also covers the sampled check's
+  /// worst-case dip between samples (sample_step / 2).
+  double margin_m = 0.05;
+  /// Sample spacing of the segment check [m]; 0 uses resolution / 4.
+  double sample_step_m = 0.0;
+
+  void validate() const;
+};
+
+/// Step 1 alone: indices of the cells that are not collinear with their neighbours (the first
+/// and last are always kept).
+std::vector<std::size_t> removeCollinear(const std::vector<Cell>& cells);
+
+/// Steps 2-3 on a polyline of world points (endpoints always kept). Every segment of the
+/// result that replaced a removed node is free for the inflated robot.
+std::vector<Vec2> extractKeyTurningNodes(const std::vector<Vec2>& points, const PlanningMap& map,
+                                         const KeyTurningNodeOptions& options);
+
+}  // namespace ofnav

@@ -1,0 +1,72 @@
+// The one global-planner interface: a request in, a typed result out.
+//
+// Every planner (astar, sdm-astar, improved-astar, and later theta-star, rrt-star) implements
+// GlobalPlanner::plan(). Failures are a PlanStatus, never a bool; statistics travel with the path.
+#pragma once
+
+#include <cstddef>
+#include <string_view>
+#include <vector>
+
+#include "ofnav/geometry/types.hpp"
+
+namespace ofnav {
+
+enum class PlanStatus {
+  Success,
+  InvalidRequest,    ///< NaN/inf coordinates or invalid limits
+  StartOutOfBounds,
+  GoalOutOfBounds,
+  StartOccupied,     ///< start cell blocked, or closer to an obstacle than the inflation radius
+  GoalOccupied,
+  NoPath,            ///< the search space was exhausted
+  IterationLimit,    ///< PlanLimits::max_expansions was reached
+  TimeLimit,         ///< PlanLimits::max_time_s was reached
+};
+
+std::string_view toString(PlanStatus status);
+
+/// Bounds on one plan() call. Every planner honours both.
+struct PlanLimits {
+  std::size_t max_expansions = 50'000'000;  ///< node expansions (A*) or iterations (sampling)
+  double max_time_s = 10.0;                 ///< wall-clock budget [s]
+};
+
+struct PlanRequest {
+  Vec2 start{0.0, 0.0};  ///< world [m]
+  Vec2 goal{0.0, 0.0};   ///< world [m]
+  PlanLimits limits{};
+};
+
+struct PlanStats {
+  std::size_t expansions = 0;  ///< nodes taken off the open list and expanded
+  std::size_t generated = 0;   ///< successors pushed onto the open list
+  double time_s = 0.0;         ///< wall-clock time of plan() [s]
+  double search_cost = 0.0;    ///< cost of the returned path under the search's own cost [m]
+};
+
+/// A planned path. waypoints[0] == request.start and waypoints.back() == request.goal.
+struct Path {
+  std::vector<Vec2> waypoints;  ///< the planner's vertices (key waypoints for improved-astar) [m]
+  std::vector<Vec2> dense;      ///< waypoints resampled at PlannerOptions::dense_spacing_m [m]
+  std::vector<Cell> cells;      ///< the raw grid path for grid planners (empty for others)
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::NoPath;
+  Path path;
+  PlanStats stats;
+  bool ok() const { return status == PlanStatus::Success; }
+};
+
+class GlobalPlanner {
+ public:
+  virtual ~GlobalPlanner() = default;
+  /// The planner's name as the CLI spells it ("astar", "improved-astar", ...).
+  virtual std::string_view name() const = 0;
+  /// Plans from request.start to request.goal. Not thread-safe: planners own reusable search
+  /// buffers, so use one planner per thread.
+  virtual PlanResult plan(const PlanRequest& request) = 0;
+};
+
+}  // namespace ofnav

@@ -1,0 +1,51 @@
+// Everything a planner needs to know about one map, computed once per map and shared.
+//
+// PlanningMap owns the grid, its distance field and the traversability mask of the inflated
+// robot. Building it is O(cells); planners built on it never rescan the map.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ofnav/map/distance_field.hpp"
+#include "ofnav/map/occupancy_grid.hpp"
+
+namespace ofnav {
+
+struct PlanningMapOptions {
+  UnknownCells unknown = UnknownCells::Occupied;
+  bool border_is_obstacle = true;
+  /// A cell is traversable when it is not blocked and its clearance (DistanceField::clearance)
+  /// is at least this radius [m]. 0 plans for a point robot (as the Moving AI benchmarks do).
+  double inflation_radius_m = 0.0;
+
+  /// Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+class PlanningMap {
+ public:
+  explicit PlanningMap(OccupancyGrid grid, PlanningMapOptions options = {});
+
+  const OccupancyGrid& grid() const { return grid_; }
+  const DistanceField& distanceField() const { return field_; }
+  const PlanningMapOptions& options() const { return options_; }
+
+  bool traversable(std::size_t index) const { return traversable_[index] != 0; }
+  bool traversable(Cell c) const { return grid_.contains(c) && traversable_[grid_.index(c)] != 0; }
+  const std::vector<std::uint8_t>& traversableMask() const { return traversable_; }
+
+  /// True when a disc of `radius` [m] swept along the segment a -> b keeps clearanceAt() >=
+  /// radius at samples spaced at most `step` [m] apart (both endpoints included). Between
+  /// samples the clearance can dip below the sampled values by at most about step/2, which
+  /// callers cover with a margin. step <= 0 uses resolution / 4.
+  bool segmentFree(const Vec2& a, const Vec2& b, double radius, double step = 0.0) const;
+
+ private:
+  OccupancyGrid grid_;
+  PlanningMapOptions options_;
+  DistanceField field_;
+  std::vector<std::uint8_t> traversable_;
+};
+
+}  // namespace ofnav

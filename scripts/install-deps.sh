@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package ofnav needs to build, test and benchmark.
+# Idempotent: only packages that are not yet installed are passed to apt-get.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # core
+  libeigen3-dev
+  # formats and output adapters
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcairo2-dev libstb-dev libfmt-dev
+  # runtime parallelism
+  libtbb-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
+  # fonts for figures (cairo toy text API falls back to DejaVu)
+  fonts-dejavu-core
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

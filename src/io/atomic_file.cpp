@@ -1,0 +1,70 @@
+#include "ofnav/io/atomic_file.hpp"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace ofnav::io {
+
+namespace fs = std::filesystem;
+
+AtomicOutputGroup::~AtomicOutputGroup() {
+  if (committed_) return;
+  for (const auto& e : entries_) {
+    std::error_code ec;
+    fs::remove(e.temporary, ec);
+  }
+}
+
+fs::path AtomicOutputGroup::add(const fs::path& destination) {
+  for (const auto& e : entries_) {
+    if (e.destination == destination) return e.temporary;
+  }
+  const fs::path parent = destination.has_parent_path() ? destination.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) {
+    throw std::runtime_error(destination.string() + ": output folder '" + parent.string() +
+                             "' does not exist");
+  }
+  // The temporary sits in the destination's folder so that rename() is atomic.
+  fs::path tmp = destination;
+  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(entries_.size());
+  entries_.push_back({tmp, destination});
+  return tmp;
+}
+
+void AtomicOutputGroup::write(const fs::path& destination, const std::string& content) {
+  const fs::path tmp = add(destination);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(destination.string() + ": cannot open for writing");
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.close();
+  if (!out) throw std::runtime_error(destination.string() + ": write failed");
+}
+
+void AtomicOutputGroup::commit() {
+  for (const auto& e : entries_) {
+    std::error_code ec;
+    if (!fs::exists(e.temporary, ec)) {
+      throw std::runtime_error(e.destination.string() + ": nothing was written");
+    }
+  }
+  for (const auto& e : entries_) {
+    std::error_code ec;
+    fs::rename(e.temporary, e.destination, ec);
+    if (ec) {
+      throw std::runtime_error(e.destination.string() + ": cannot move into place: " + ec.message());
+    }
+  }
+  committed_ = true;
+}
+
+void writeFileAtomically(const fs::path& destination, const std::string& content) {
+  AtomicOutputGroup group;
+  group.write(destination, content);
+  group.commit();
+}
+
+}  // namespace ofnav::io

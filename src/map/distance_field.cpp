@@ -1,0 +1,135 @@
+#include "ofnav/map/distance_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ofnav {
+
+void distanceTransform1d(const double* f, int n, double* d, int* v, double* z) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Lower envelope of the parabolas y = (q - p)^2 + f[p] over the sites p with finite f
+  // (a site with f = +inf never attains the minimum, and skipping it avoids inf - inf).
+  auto intersect = [&](int q, int p) {
+    return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) /
+           (2.0 * (q - p));
+  };
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == kInf) continue;
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -kInf;
+      z[1] = kInf;
+      continue;
+    }
+    double s = intersect(q, v[k]);
+    while (s <= z[k]) {  // terminates: z[0] = -inf
+      --k;
+      s = intersect(q, v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  if (k < 0) {
+    std::fill(d, d + n, kInf);
+    return;
+  }
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[j + 1] < q) ++j;
+    const double dq = static_cast<double>(q - v[j]);
+    d[q] = dq * dq + f[v[j]];
+  }
+}
+
+DistanceField::DistanceField(const OccupancyGrid& grid, DistanceFieldOptions options)
+    : width_(grid.width()),
+      height_(grid.height()),
+      resolution_(grid.resolution()),
+      options_(options),
+      frame_(1, 1, grid.resolution(), grid.origin()),
+      blocked_(grid.blockedMask(options.unknown)) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // With a blocked border, work on a grid padded by one blocked cell on every side.
+  const int pad = options.border_is_obstacle ? 1 : 0;
+  const int W = width_ + 2 * pad;
+  const int H = height_ + 2 * pad;
+  std::vector<double> f(static_cast<std::size_t>(W) * H, kInf);
+  for (int r = 0; r < H; ++r) {
+    for (int c = 0; c < W; ++c) {
+      const int ic = c - pad;
+      const int ir = r - pad;
+      const bool inside = ic >= 0 && ir >= 0 && ic < width_ && ir < height_;
+      const bool blocked = inside ? blocked_[static_cast<std::size_t>(ir) * width_ + ic] != 0 : true;
+      if (blocked) f[static_cast<std::size_t>(r) * W + c] = 0.0;
+    }
+  }
+  const int n = std::max(W, H);
+  std::vector<double> in(n), out(n), z(n + 1);
+  std::vector<int> v(n);
+  // Columns.
+  for (int c = 0; c < W; ++c) {
+    for (int r = 0; r < H; ++r) in[r] = f[static_cast<std::size_t>(r) * W + c];
+    distanceTransform1d(in.data(), H, out.data(), v.data(), z.data());
+    for (int r = 0; r < H; ++r) f[static_cast<std::size_t>(r) * W + c] = out[r];
+  }
+  // Rows.
+  for (int r = 0; r < H; ++r) {
+    double* row = &f[static_cast<std::size_t>(r) * W];
+    distanceTransform1d(row, W, out.data(), v.data(), z.data());
+    std::copy(out.begin(), out.begin() + W, row);
+  }
+  distance_.resize(static_cast<std::size_t>(width_) * height_);
+  for (int r = 0; r < height_; ++r) {
+    for (int c = 0; c < width_; ++c) {
+      const double d2 = f[static_cast<std::size_t>(r + pad) * W + (c + pad)];
+      distance_[static_cast<std::size_t>(r) * width_ + c] =
+          d2 == kInf ? kInf : std::sqrt(d2) * resolution_;
+    }
+  }
+}
+
+double DistanceField::clearance(Cell c) const {
+  const double half = 0.5 * resolution_;
+  if (c.col < 0 || c.row < 0 || c.col >= width_ || c.row >= height_) {
+    if (options_.border_is_obstacle) return -half;
+    c.col = std::clamp(c.col, 0, width_ - 1);
+    c.row = std::clamp(c.row, 0, height_ - 1);
+  }
+  const std::size_t i = index(c);
+  if (blocked_[i]) return -half;
+  return distance_[i] - half;
+}
+
+double DistanceField::clearanceAt(const Vec2& world) const {
+  const Vec2 g = frame_.worldToGrid(world);
+  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return -0.5 * resolution_;
+  // Cell centres sit at integer + 0.5; interpolate between the four around g.
+  const double gx = g.x() - 0.5;
+  const double gy = g.y() - 0.5;
+  // Far outside the map: no need to interpolate.
+  if (gx < -1.0 || gy < -1.0 || gx > width_ || gy > height_) {
+    if (options_.border_is_obstacle) return -0.5 * resolution_;
+  }
+  const double fx = std::floor(gx);
+  const double fy = std::floor(gy);
+  const int c0 = static_cast<int>(std::clamp(fx, -2.0, static_cast<double>(width_ + 1)));
+  const int r0 = static_cast<int>(std::clamp(fy, -2.0, static_cast<double>(height_ + 1)));
+  const double tx = std::clamp(gx - fx, 0.0, 1.0);
+  const double ty = std::clamp(gy - fy, 0.0, 1.0);
+  const double c00 = clearance({c0, r0});
+  const double c10 = clearance({c0 + 1, r0});
+  const double c01 = clearance({c0, r0 + 1});
+  const double c11 = clearance({c0 + 1, r0 + 1});
+  // An infinite field (nothing blocked anywhere) stays infinite.
+  if (std::isinf(c00) || std::isinf(c10) || std::isinf(c01) || std::isinf(c11)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return (1 - ty) * ((1 - tx) * c00 + tx * c10) + ty * ((1 - tx) * c01 + tx * c11);
+}
+
+}  // namespace ofnav

@@ -1,0 +1,65 @@
+#include "ofnav/planning/key_turning_nodes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "ofnav/planning/planning_map.hpp"
+
+namespace ofnav {
+
+void KeyTurningNodeOptions::validate() const {
+  auto check = [](double v, const char* field) {
+    if (!(std::isfinite(v) && v >= 0.0)) {
+      throw std::invalid_argument(std::string("KeyTurningNodeOptions.") + field +
+                                  " must be finite and >= 0, got " + std::to_string(v));
+    }
+  };
+  check(robot_radius_m, "robot_radius_m");
+  check(margin_m, "margin_m");
+  check(sample_step_m, "sample_step_m");
+}
+
+std::vector<std::size_t> removeCollinear(const std::vector<Cell>& cells) {
+  std::vector<std::size_t> kept;
+  if (cells.empty()) return kept;
+  kept.push_back(0);
+  for (std::size_t i = 1; i + 1 < cells.size(); ++i) {
+    const Cell a = cells[kept.back()];
+    const Cell b = cells[i];
+    const Cell c = cells[i + 1];
+    // Twice the signed triangle area (the area method), exact in integers.
+    const long long cross = static_cast<long long>(b.col - a.col) * (c.row - a.row) -
+                            static_cast<long long>(b.row - a.row) * (c.col - a.col);
+    if (cross != 0) kept.push_back(i);
+  }
+  if (cells.size() > 1) kept.push_back(cells.size() - 1);
+  return kept;
+}
+
+std::vector<Vec2> extractKeyTurningNodes(const std::vector<Vec2>& points, const PlanningMap& map,
+                                         const KeyTurningNodeOptions& options) {
+  options.validate();
+  std::vector<Vec2> nodes = points;
+  const double radius = options.robot_radius_m + options.margin_m;
+  bool changed = true;
+  while (changed && nodes.size() > 2) {
+    changed = false;
+    std::vector<Vec2> next;
+    next.reserve(nodes.size());
+    next.push_back(nodes.front());
+    for (std::size_t k = 1; k + 1 < nodes.size(); ++k) {
+      // P_{k-1} is the last node kept so far, so a run of redundant nodes collapses in one pass.
+      if (map.segmentFree(next.back(), nodes[k + 1], radius, options.sample_step_m)) {
+        changed = true;  // P_k is redundant
+      } else {
+        next.push_back(nodes[k]);  // key turning node
+      }
+    }
+    next.push_back(nodes.back());
+    nodes.swap(next);
+  }
+  return nodes;
+}
+
+}  // namespace ofnav

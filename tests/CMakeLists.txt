@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Core tests: link only ofnav::core (std + Eigen), so they also build under OFNAV_SANITIZE.
+file(GLOB OFNAV_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+add_executable(ofnav_core_tests ${OFNAV_CORE_TEST_SOURCES})
+target_link_libraries(ofnav_core_tests PRIVATE ofnav::core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(ofnav_core_tests DISCOVERY_TIMEOUT 120)
+
+if(OFNAV_BUILD_APPS)
+  file(GLOB OFNAV_IO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
+  add_executable(ofnav_io_tests ${OFNAV_IO_TEST_SOURCES})
+  target_link_libraries(ofnav_io_tests PRIVATE ofnav::io ofnav::core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ofnav_io_tests PRIVATE
+    OFNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(ofnav_io_tests DISCOVERY_TIMEOUT 120)
+
+  file(GLOB OFNAV_PLOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp)
+  add_executable(ofnav_plot_tests ${OFNAV_PLOT_TEST_SOURCES})
+  target_link_libraries(ofnav_plot_tests PRIVATE ofnav::plot ofnav::core GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(ofnav_plot_tests DISCOVERY_TIMEOUT 120)
+
+  file(GLOB OFNAV_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+  add_executable(ofnav_cli_tests ${OFNAV_CLI_TEST_SOURCES})
+  target_link_libraries(ofnav_cli_tests PRIVATE ofnav::core ofnav::io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ofnav_cli_tests PRIVATE
+    OFNAV_CLI="$<TARGET_FILE:ofnav>"
+    OFNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(ofnav_cli_tests ofnav)
+  gtest_discover_tests(ofnav_cli_tests DISCOVERY_TIMEOUT 120)
+endif()
+
+# Packaging: install into a scratch prefix, then configure and build a consumer that does
+# find_package(ofnav) and links ofnav::core.
+if(OFNAV_INSTALL)
+  add_test(NAME package.find_package_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DOFNAV_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+      -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+endif()
