@@ -63,6 +63,7 @@ if(OFNAV_BUILD_APPS)
   # ofnav::io — file formats (ROS map_server YAML + PGM/PNG, Moving AI .map/.scen).
   add_library(ofnav_io
     src/io/format_error.cpp
+    src/io/file_text.cpp
     src/io/pgm.cpp
     src/io/ros_map.cpp
     src/io/moving_ai.cpp
@@ -91,6 +92,11 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
   target_compile_options(ofnav PRIVATE -Wall -Wextra)
   set_target_properties(ofnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+  # Studies behind the documented parameter choices (docs/planners.md).
+  add_executable(ofnav_sdm_study apps/studies/sdm_mode_study.cpp)
+  target_link_libraries(ofnav_sdm_study PRIVATE ofnav_core ofnav_io fmt::fmt)
+  set_target_properties(ofnav_sdm_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
 if(OFNAV_BUILD_TESTS)

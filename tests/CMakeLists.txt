@@ -10,7 +10,7 @@ gtest_discover_tests(ofnav_core_tests DISCOVERY_TIMEOUT 120)
 if(OFNAV_BUILD_APPS)
   file(GLOB OFNAV_IO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
   add_executable(ofnav_io_tests ${OFNAV_IO_TEST_SOURCES})
-  target_link_libraries(ofnav_io_tests PRIVATE ofnav::io ofnav::core GTest::gtest GTest::gtest_main)
+  target_link_libraries(ofnav_io_tests PRIVATE ofnav::io ofnav::core GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofnav_io_tests PRIVATE
     OFNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -18,12 +18,12 @@ if(OFNAV_BUILD_APPS)
 
   file(GLOB OFNAV_PLOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plot/*.cpp)
   add_executable(ofnav_plot_tests ${OFNAV_PLOT_TEST_SOURCES})
-  target_link_libraries(ofnav_plot_tests PRIVATE ofnav::plot ofnav::core GTest::gtest GTest::gtest_main)
+  target_link_libraries(ofnav_plot_tests PRIVATE ofnav::plot ofnav::core PkgConfig::CAIRO GTest::gtest GTest::gtest_main)
   gtest_discover_tests(ofnav_plot_tests DISCOVERY_TIMEOUT 120)
 
   file(GLOB OFNAV_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
   add_executable(ofnav_cli_tests ${OFNAV_CLI_TEST_SOURCES})
-  target_link_libraries(ofnav_cli_tests PRIVATE ofnav::core ofnav::io nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_link_libraries(ofnav_cli_tests PRIVATE ofnav::core ofnav::io nlohmann_json::nlohmann_json GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofnav_cli_tests PRIVATE
     OFNAV_CLI="$<TARGET_FILE:ofnav>"
     OFNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -1,1 +1,40 @@
-// (being written)
+// ofnav: command-line front end of the ofnav navigation library.
+#include <fmt/core.h>
+
+#include <exception>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "ofnav/io/format_error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace ofnav::cli;
+  CLI::App app{
+      "ofnav: safe, fast navigation among moving obstacles.\n"
+      "Improved A* global planning (Safety Distance Matrix + key turning nodes) on ROS\n"
+      "map_server and Moving AI maps. Units: metres, seconds, radians unless stated.\n"
+      "Exit status: 0 success, 1 valid request that failed (no path, mismatch), 2 bad input."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ofnav 0.1.0");
+  Action action;
+  registerMapCommands(app, action);
+  registerPlanCommand(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    return action ? action() : kExitBadInput;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "ofnav: error: {}\n", e.what());
+  } catch (const ofnav::io::FormatError& e) {
+    fmt::print(stderr, "ofnav: error: {}\n", e.what());
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "ofnav: error: {}\n", e.what());
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ofnav: error: {}\n", e.what());
+  }
+  return kExitBadInput;
+}

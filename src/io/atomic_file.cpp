@@ -45,10 +45,15 @@ void AtomicOutputGroup::write(const fs::path& destination, const std::string& co
 }
 
 void AtomicOutputGroup::commit() {
+  // Check every file before moving any, so that a predictable failure (a folder in the way)
+  // leaves none of the group in place.
   for (const auto& e : entries_) {
     std::error_code ec;
     if (!fs::exists(e.temporary, ec)) {
       throw std::runtime_error(e.destination.string() + ": nothing was written");
+    }
+    if (fs::is_directory(e.destination, ec)) {
+      throw std::runtime_error(e.destination.string() + ": is a folder, cannot replace it with a file");
     }
   }
   for (const auto& e : entries_) {

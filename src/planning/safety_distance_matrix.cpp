@@ -12,8 +12,10 @@ SafetyDistanceMatrix::SafetyDistanceMatrix(const DistanceField& field, double sa
     throw std::invalid_argument("SdmOptions.safety_distance_m must be finite and >= 0, got " +
                                 std::to_string(safety_distance_m));
   }
-  // Eq. (2): d = 2*round(L/res) + 1 cells.
-  half_ = static_cast<int>(std::lround(safety_distance_m / field.resolution()));
+  // Eq. (2): d = 2*round(L/res) + 1 cells. A ratio within rounding error below a half rounds
+  // up, as in exact arithmetic: 0.3 / 0.2 is 1.4999999999999998 in floating point, not 1.5.
+  const double cells = safety_distance_m / field.resolution();
+  half_ = static_cast<int>(std::lround(cells + 1e-9 * std::max(1.0, cells)));
   const int w = field.width();
   const int h = field.height();
   const auto& blocked = field.blockedMask();

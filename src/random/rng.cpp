@@ -41,13 +41,14 @@ double Rng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform01();
 
 std::int64_t Rng::uniformInt(std::int64_t lo, std::int64_t hi) {
   if (hi <= lo) return lo;
-  const std::uint64_t range = static_cast<std::uint64_t>(hi - lo) + 1;
+  // In unsigned arithmetic: hi - lo overflows int64 for ranges wider than 2^63.
+  const std::uint64_t range = static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo) + 1;
   if (range == 0) return static_cast<std::int64_t>(next());  // full 64-bit range
   // Rejection sampling: values below `threshold` would make r % range biased.
   const std::uint64_t threshold = (0 - range) % range;
   std::uint64_t r = next();
   while (r < threshold) r = next();
-  return lo + static_cast<std::int64_t>(r % range);
+  return static_cast<std::int64_t>(static_cast<std::uint64_t>(lo) + r % range);
 }
 
 double Rng::normal() {

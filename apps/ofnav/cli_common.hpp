@@ -1,0 +1,41 @@
+// Shared pieces of the ofnav command-line tool: error handling, value parsing, exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "ofnav/geometry/types.hpp"
+
+namespace ofnav::cli {
+
+/// Exit codes shared by every command.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,   ///< the request was valid but did not succeed (no path, a mismatch)
+  kExitBadInput = 2,  ///< bad files, options or values: nothing was written
+};
+
+/// Bad input detected by a command; main() prints it and exits with kExitBadInput.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses "X,Y" (two finite numbers). Throws InputError naming the option and the value.
+Vec2 parsePair(const std::string& text, const std::string& option);
+/// Parses "C,R" (two integers). Throws InputError naming the option and the value.
+Cell parseCellPair(const std::string& text, const std::string& option);
+
+/// A subcommand's action: returns an exit code; may throw InputError, io::FormatError,
+/// std::invalid_argument (bad parameter values) — all mapped to kExitBadInput by main().
+using Action = std::function<int()>;
+
+/// Registers "map generate" and "map info".
+void registerMapCommands(CLI::App& app, Action& action);
+/// Registers "plan" (single query and Moving AI batch mode).
+void registerPlanCommand(CLI::App& app, Action& action);
+
+}  // namespace ofnav::cli

@@ -1,0 +1,42 @@
+#include "file_text.hpp"
+
+#include <fmt/core.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "ofnav/io/format_error.hpp"
+
+namespace ofnav::io::detail {
+
+std::string readWholeFile(const std::filesystem::path& file, std::string_view what) {
+  const std::string prefix = what.empty() ? "cannot open" : "cannot open " + std::string(what);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw FormatError(file, "", prefix + ": file does not exist");
+  if (std::filesystem::is_directory(file, ec)) {
+    throw FormatError(file, "", prefix + ": it is a directory, not a file");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw FormatError(file, "", prefix + ": " + std::strerror(errno));
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw FormatError(file, "", "read error");
+  return bytes;
+}
+
+std::string printable(std::string_view s, std::size_t max_shown) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size() && i < max_shown; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += fmt::format("\\x{:02x}", c);
+    }
+  }
+  if (s.size() > max_shown) out += "...";
+  return out;
+}
+
+}  // namespace ofnav::io::detail

@@ -1,0 +1,320 @@
+// End-to-end tests of the ofnav command-line tool: exit codes, outputs, and that bad input is
+// reported with the file/option and value and leaves no output behind.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "ofnav/io/ros_map.hpp"
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("ofnav_cli_") + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RunResult run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = std::string(OFNAV_CLI) + " " + args + " > '" + out.string() + "' 2> '" +
+                            err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(out);
+    r.err = readFile(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+
+  /// Files in the scratch folder (the runner's own capture files are removed after each run).
+  std::size_t fileCount() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+  }
+
+  fs::path dir_;
+};
+
+std::string source(const std::string& rel) { return std::string(OFNAV_SOURCE_DIR) + "/" + rel; }
+
+}  // namespace
+
+TEST_F(CliTest, HelpListsCommandsAndUnits) {
+  const auto top = run("--help");
+  EXPECT_EQ(top.code, 0);
+  EXPECT_THAT(top.out, HasSubstr("map"));
+  EXPECT_THAT(top.out, HasSubstr("plan"));
+  const auto plan = run("plan --help");
+  EXPECT_EQ(plan.code, 0);
+  EXPECT_THAT(plan.out, HasSubstr("--robot-radius"));
+  EXPECT_THAT(plan.out, HasSubstr("[m]"));
+  EXPECT_THAT(plan.out, HasSubstr("[s]"));
+  const auto gen = run("map generate --help");
+  EXPECT_EQ(gen.code, 0);
+  EXPECT_THAT(gen.out, HasSubstr("--width-m"));
+  EXPECT_THAT(gen.out, HasSubstr("[m/cell]"));
+  EXPECT_EQ(run("map info --help").code, 0);
+}
+
+TEST_F(CliTest, UnknownCommandOrOptionIsBadInput) {
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("plan --map x.yaml --bogus 3").code, 2);
+  EXPECT_EQ(run("").code, 2);  // a subcommand is required
+}
+
+TEST_F(CliTest, GenerateIsDeterministicPerSeed) {
+  for (const char* kind : {"random", "rooms", "maze", "corridors"}) {
+    const std::string base = "map generate --kind " + std::string(kind) +
+                             " --width-m 12 --height-m 8 --resolution 0.2 ";
+    ASSERT_EQ(run(base + "--seed 5 --out " + (dir_ / "a.yaml").string()).code, 0) << kind;
+    ASSERT_EQ(run(base + "--seed 5 --out " + (dir_ / "b.yaml").string()).code, 0) << kind;
+    ASSERT_EQ(run(base + "--seed 6 --out " + (dir_ / "c.yaml").string()).code, 0) << kind;
+    EXPECT_EQ(readFile(dir_ / "a.pgm"), readFile(dir_ / "b.pgm")) << kind;
+    EXPECT_NE(readFile(dir_ / "a.pgm"), readFile(dir_ / "c.pgm")) << kind;
+    // 12 m x 8 m at 0.2 m/cell = 60 x 40 cells.
+    const auto info = run("map info --json " + (dir_ / "a.yaml").string());
+    ASSERT_EQ(info.code, 0) << info.err;
+    const auto j = nlohmann::json::parse(info.out);
+    EXPECT_EQ(j["width"], 60);
+    EXPECT_EQ(j["height"], 40);
+    EXPECT_DOUBLE_EQ(j["resolution"].get<double>(), 0.2);
+    EXPECT_EQ(j["free"].get<int>() + j["occupied"].get<int>() + j["unknown"].get<int>(), 2400);
+  }
+}
+
+TEST_F(CliTest, GenerateRejectsBadValuesWithoutWriting) {
+  const std::string out = (dir_ / "m.yaml").string();
+  auto r = run("map generate --kind random --density 1.5 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("density"));
+  EXPECT_THAT(r.err, HasSubstr("1.5"));
+  r = run("map generate --kind spiral --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("spiral"));
+  r = run("map generate --resolution abc --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("abc"));
+  r = run("map generate --out " + (dir_ / "m.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(".yaml"));
+  r = run("map generate --out " + (dir_ / "missing" / "m.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("missing"));
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(CliTest, InfoCellsPrintsTopRowFirst) {
+  // 3 x 2 map: bottom row (row 0) is "#..", top row (row 1) is ".?#".
+  ofnav::OccupancyGrid g(3, 2, 0.5, ofnav::Pose2{1.0, -2.0, 0.0});
+  g.set({0, 0}, ofnav::CellState::Occupied);
+  g.set({1, 1}, ofnav::CellState::Unknown);
+  g.set({2, 1}, ofnav::CellState::Occupied);
+  ofnav::io::saveRosMap(g, dir_ / "tiny.yaml");
+  const auto r = run("map info --json --cells " + (dir_ / "tiny.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["rows"], (std::vector<std::string>{".?#", "#.."}));
+  EXPECT_EQ(j["free"], 3);
+  EXPECT_EQ(j["occupied"], 2);
+  EXPECT_EQ(j["unknown"], 1);
+  EXPECT_EQ(j["origin"], (std::vector<double>{1.0, -2.0, 0.0}));
+  const auto text = run("map info --cells " + (dir_ / "tiny.yaml").string());
+  EXPECT_EQ(text.code, 0);
+  EXPECT_THAT(text.out, HasSubstr(".?#\n#..\n"));
+  EXPECT_THAT(text.out, HasSubstr("3 free, 2 occupied, 1 unknown"));
+}
+
+TEST_F(CliTest, InfoOnMissingOrBrokenFileIsBadInput) {
+  auto r = run("map info " + (dir_ / "nope.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("nope.yaml"));
+  std::ofstream(dir_ / "bad.yaml") << "image: x.pgm\nresolution: -1\n";
+  r = run("map info " + (dir_ / "bad.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad.yaml"));
+  r = run("map info " + (dir_ / "map.txt").string());
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
+  const fs::path png = dir_ / "fig1.png";
+  const auto r = run("plan --map " + source("maps/office.yaml") +
+                     " --start 1.5,1.5 --goal 28.5,18.5 --planner all --json --png " + png.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["planners"].size(), 3u);
+  EXPECT_EQ(j["planners"][0]["planner"], "astar");
+  EXPECT_EQ(j["planners"][2]["planner"], "improved-astar");
+  for (const auto& p : j["planners"]) {
+    EXPECT_EQ(p["status"], "Success");
+    const auto& m = p["metrics"];
+    for (const char* key : {"length_m", "waypoints", "turns", "total_heading_change_rad",
+                            "max_heading_change_rad", "min_clearance_m", "mean_clearance_m",
+                            "expansions", "planning_time_s"}) {
+      EXPECT_TRUE(m.contains(key)) << key;
+    }
+    // Endpoints match the request exactly.
+    EXPECT_EQ(p["waypoints"].front(), (std::vector<double>{1.5, 1.5}));
+    EXPECT_EQ(p["waypoints"].back(), (std::vector<double>{28.5, 18.5}));
+  }
+  // Improved A* keeps far fewer waypoints than A*, and is no longer than the A* grid path.
+  EXPECT_LT(j["planners"][2]["metrics"]["waypoints"].get<int>(),
+            j["planners"][0]["metrics"]["waypoints"].get<int>() / 5);
+  EXPECT_LE(j["planners"][2]["metrics"]["length_m"].get<double>(),
+            j["planners"][0]["metrics"]["length_m"].get<double>() + 1e-9);
+  EXPECT_GT(fs::file_size(png), 10000u);
+}
+
+TEST_F(CliTest, PlanWithCellsAndText) {
+  const auto r = run("plan --map " + source("maps/cluttered.yaml") +
+                     " --start-cell 5,5 --goal-cell 140,90 --planner astar");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("astar"));
+  EXPECT_THAT(r.out, HasSubstr("Success"));
+  // Cell (5,5) at 0.2 m/cell has its centre at (1.1, 1.1).
+  EXPECT_THAT(r.out, HasSubstr("start (1.1, 1.1)"));
+}
+
+TEST_F(CliTest, PlanBadEndpointsAreBadInputAndWriteNothing) {
+  const std::string map = " --map " + source("maps/office.yaml");
+  const std::string png = " --png " + (dir_ / "f.png").string();
+  auto r = run("plan" + map + " --start 100,1 --goal 5,5" + png);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--start"));
+  EXPECT_THAT(r.err, HasSubstr("(100, 1)"));
+  EXPECT_THAT(r.err, HasSubstr("outside"));
+  EXPECT_TRUE(r.out.empty()) << r.out;  // nothing half-printed either
+  r = run("plan" + map + " --start 1.5,1.5 --goal 0.1,0.1" + png);  // the border wall
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--goal"));
+  EXPECT_THAT(r.err, HasSubstr("obstacle"));
+  r = run("plan" + map + " --start nan,1 --goal 5,5" + png);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("nan,1"));
+  r = run("plan" + map + " --start 1,2,3 --goal 5,5");
+  EXPECT_EQ(r.code, 2);
+  r = run("plan" + map + " --start 1.5,1.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--goal"));
+  r = run("plan" + map + " --start-cell 500,1 --goal-cell 5,5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--start-cell"));
+  r = run("plan" + map + " --start 1.5,1.5 --goal 5,5 --png " + (dir_ / "no" / "f.png").string());
+  EXPECT_EQ(r.code, 2);
+  r = run("plan" + map + " --start 1.5,1.5 --goal 5,5 --max-time-s -1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--max-time-s"));
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(CliTest, PlanNoPathIsFailureNotBadInput) {
+  // A wall splits the map into two halves.
+  ofnav::OccupancyGrid g(20, 10, 0.2);
+  for (int r = 0; r < 10; ++r) g.set({10, r}, ofnav::CellState::Occupied);
+  ofnav::io::saveRosMap(g, dir_ / "split.yaml");
+  const auto r = run("plan --map " + (dir_ / "split.yaml").string() +
+                     " --start-cell 3,5 --goal-cell 16,5 --json --robot-radius 0");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["planners"][0]["status"], "NoPath");
+}
+
+namespace {
+// A 6 x 4 Moving AI map (y from the top):
+//   y=0  ......
+//   y=1  .@@@@.
+//   y=2  .@....
+//   y=3  ......
+constexpr const char* kMap = "type octile\r\nheight 4\r\nwidth 6\r\nmap\r\n......\r\n.@@@@.\r\n.@....\r\n......";
+}  // namespace
+
+TEST_F(CliTest, BatchScenarioMatchesOptimalLengths) {
+  std::ofstream(dir_ / "tiny.map", std::ios::binary) << kMap;
+  // (0,0)->(5,0): straight along the top row, 5.
+  // (2,2)->(5,3): 3 columns and 1 row: 2 + sqrt(2) = 3.41421356.
+  // (0,3)->(2,2): (1,2) is blocked, so no diagonal from (1,3)->(2,2) corner cut past (1,2):
+  //   (0,3)->(1,3)->(2,3)->(2,2) = 3; the diagonal (1,3)->(2,2) needs (1,2) free, it is not.
+  std::ofstream(dir_ / "tiny.map.scen") << "version 1\n"
+                                        << "0\ttiny.map\t6\t4\t0\t0\t5\t0\t5\n"
+                                        << "0\ttiny.map\t6\t4\t2\t2\t5\t3\t3.41421356\n"
+                                        << "0\ttiny.map\t6\t4\t0\t3\t2\t2\t3\n";
+  const std::string args = "plan --planner astar --map " + (dir_ / "tiny.map").string() +
+                           " --scen " + (dir_ / "tiny.map.scen").string();
+  auto r = run(args + " --json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["summary"]["count"], 3);
+  EXPECT_EQ(j["summary"]["matched"], 3);
+  for (const char* key : {"mean_time_s", "median_time_s", "expansions_per_s"}) {
+    EXPECT_TRUE(j["summary"].contains(key)) << key;
+  }
+  ASSERT_EQ(j["queries"].size(), 3u);
+  const auto& q = j["queries"][1];
+  for (const char* key : {"index", "start", "goal", "optimal", "length", "expansions", "time_s"}) {
+    EXPECT_TRUE(q.contains(key)) << key;
+  }
+  EXPECT_EQ(q["start"], (std::vector<int>{2, 2}));
+  EXPECT_NEAR(q["length"].get<double>(), 2.0 + std::sqrt(2.0), 1e-9);
+  // --limit runs only the first N lines.
+  r = run(args + " --json --limit 2");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["summary"]["count"], 2);
+  // Text mode prints one summary.
+  r = run(args);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("3 of 3"));
+}
+
+TEST_F(CliTest, BatchMismatchIsFailureAndBadScenarioIsBadInput) {
+  std::ofstream(dir_ / "tiny.map", std::ios::binary) << kMap;
+  std::ofstream(dir_ / "wrong.scen") << "version 1\n0\ttiny.map\t6\t4\t0\t0\t5\t0\t4.5\n";
+  const std::string base = "plan --map " + (dir_ / "tiny.map").string() + " --scen ";
+  auto r = run(base + (dir_ / "wrong.scen").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("0 of 1"));
+  std::ofstream(dir_ / "othermap.scen") << "version 1\n0\tother.map\t6\t4\t0\t0\t5\t0\t5\n";
+  r = run(base + (dir_ / "othermap.scen").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("other.map"));
+  EXPECT_THAT(r.err, HasSubstr("line 2"));
+  std::ofstream(dir_ / "broken.scen") << "version 1\n0\ttiny.map\t6\t4\tx\t0\t5\t0\t5\n";
+  r = run(base + (dir_ / "broken.scen").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("broken.scen"));
+  EXPECT_THAT(r.err, HasSubstr("line 2"));
+  std::ofstream(dir_ / "outside.scen") << "version 1\n0\ttiny.map\t6\t4\t9\t0\t5\t0\t5\n";
+  r = run(base + (dir_ / "outside.scen").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("outside"));
+}
