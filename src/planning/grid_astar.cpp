@@ -90,7 +90,7 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   const auto& limits = request.limits;
   if (!(std::isfinite(request.start.x()) && std::isfinite(request.start.y()) &&
         std::isfinite(request.goal.x()) && std::isfinite(request.goal.y())) ||
-      std::isnan(limits.max_time_s)) {
+      !(limits.max_time_s > 0.0)) {  // NaN, zero or negative budgets are requests, not timeouts
     return finish(PlanStatus::InvalidRequest);
   }
   const auto start_cell = grid.worldToCell(request.start);

@@ -318,3 +318,20 @@ TEST_F(CliTest, BatchMismatchIsFailureAndBadScenarioIsBadInput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("outside"));
 }
+
+TEST_F(CliTest, BundledMapsAreReproducibleFromTheirDocumentedCommands) {
+  // The commands of docs/maps.md, writing into the scratch folder instead of maps/.
+  const std::vector<std::pair<std::string, std::string>> maps{
+      {"office", "--kind rooms --width-m 30 --height-m 20 --room-min-m 4 --door-width-m 1.2 --seed 7"},
+      {"cluttered", "--kind random --width-m 30 --height-m 20 --density 0.16 --obstacle-min-m 0.4 "
+                    "--obstacle-max-m 1.8 --seed 3"},
+      {"warehouse", "--kind corridors --width-m 30 --height-m 20 --corridor-width-m 1.4 --block-m 2.6 --seed 5"},
+      {"maze", "--kind maze --width-m 20 --height-m 20 --corridor-width-m 1.4 --seed 11"},
+  };
+  for (const auto& [name, args] : maps) {
+    const auto r = run("map generate " + args + " --out " + (dir_ / (name + ".yaml")).string());
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    EXPECT_EQ(readFile(dir_ / (name + ".pgm")), readFile(source("maps/" + name + ".pgm"))) << name;
+    EXPECT_EQ(readFile(dir_ / (name + ".yaml")), readFile(source("maps/" + name + ".yaml"))) << name;
+  }
+}

@@ -27,7 +27,7 @@ struct MapGeneratorOptions {
   bool border_walls = true;  ///< surround the map with a one-cell wall
 
   // random: axis-aligned rectangular blocks dropped until `density` of the area is occupied.
-  double density = 0.15;           ///< target occupied fraction in (0, 0.9]
+  double density = 0.15;           ///< target occupied fraction in [0, 0.9]
   double obstacle_min_m = 0.4;     ///< smallest block side [m]
   double obstacle_max_m = 1.6;     ///< largest block side [m]
 

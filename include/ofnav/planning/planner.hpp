@@ -14,7 +14,7 @@ namespace ofnav {
 
 enum class PlanStatus {
   Success,
-  InvalidRequest,    ///< NaN/inf coordinates or invalid limits
+  InvalidRequest,    ///< NaN/inf coordinates, or a time budget that is not > 0 (NaN, 0, < 0)
   StartOutOfBounds,
   GoalOutOfBounds,
   StartOccupied,     ///< start cell blocked, or closer to an obstacle than the inflation radius
@@ -29,7 +29,7 @@ std::string_view toString(PlanStatus status);
 /// Bounds on one plan() call. Every planner honours both.
 struct PlanLimits {
   std::size_t max_expansions = 50'000'000;  ///< node expansions (A*) or iterations (sampling)
-  double max_time_s = 10.0;                 ///< wall-clock budget [s]
+  double max_time_s = 10.0;                 ///< wall-clock budget [s], > 0; +inf for none
 };
 
 struct PlanRequest {

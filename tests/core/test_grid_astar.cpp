@@ -1,0 +1,615 @@
+// Grid A* (astar / sdm-astar): statuses, optimality against an independent Dijkstra, path
+// validity, search-buffer reuse, and the two SDM modes of eq. (1).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ofnav/map/occupancy_grid.hpp"
+#include "ofnav/planning/grid_astar.hpp"
+#include "ofnav/planning/path_metrics.hpp"
+#include "ofnav/planning/path_utils.hpp"
+#include "ofnav/planning/planner_factory.hpp"
+#include "ofnav/planning/planning_map.hpp"
+#include "ofnav/random/rng.hpp"
+
+using ofnav::Cell;
+using ofnav::CellState;
+using ofnav::Connectivity;
+using ofnav::GridAStar;
+using ofnav::GridAStarOptions;
+using ofnav::OccupancyGrid;
+using ofnav::PlanningMap;
+using ofnav::PlanningMapOptions;
+using ofnav::PlanRequest;
+using ofnav::PlanResult;
+using ofnav::PlanStatus;
+using ofnav::Rng;
+using ofnav::SdmMode;
+using ofnav::SdmOptions;
+using ofnav::Vec2;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kSqrt2 = std::sqrt(2.0);
+
+PlanningMapOptions noBorder(double inflation = 0.0) {
+  PlanningMapOptions o;
+  o.border_is_obstacle = false;
+  o.inflation_radius_m = inflation;
+  return o;
+}
+
+PlanRequest request(const OccupancyGrid& g, Cell s, Cell goal) {
+  PlanRequest r;
+  r.start = g.cellCenter(s);
+  r.goal = g.cellCenter(goal);
+  return r;
+}
+
+GridAStarOptions astarOptions(Connectivity c = Connectivity::Eight) {
+  GridAStarOptions o;
+  o.connectivity = c;
+  return o;
+}
+
+GridAStarOptions sdmOptions(SdmMode mode, double L, double weight,
+                            Connectivity c = Connectivity::Eight) {
+  GridAStarOptions o;
+  o.connectivity = c;
+  o.sdm = SdmOptions{L, weight, mode};
+  return o;
+}
+
+// Independent reference: Dijkstra over the traversable cells with the same move model
+// (orthogonal steps cost res, diagonal steps res*sqrt(2) and need both orthogonal neighbours
+// traversable), plus an optional per-cell entry penalty (SDM accumulated mode). Returns the
+// cost from `start` to every cell (+inf when unreachable).
+std::vector<double> dijkstra(const PlanningMap& map, Cell start, Connectivity conn,
+                             const std::vector<double>& entry_penalty = {}) {
+  const OccupancyGrid& g = map.grid();
+  const int w = g.width(), h = g.height();
+  const double res = g.resolution();
+  std::vector<double> dist(g.cellCount(), kInf);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+  dist[g.index(start)] = 0.0;
+  pq.push({0.0, g.index(start)});
+  while (!pq.empty()) {
+    const auto [d, i] = pq.top();
+    pq.pop();
+    if (d > dist[i]) continue;
+    const Cell c = g.cellAt(i);
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        if (dc == 0 && dr == 0) continue;
+        const bool diagonal = dc != 0 && dr != 0;
+        if (diagonal && conn == Connectivity::Four) continue;
+        const Cell n{c.col + dc, c.row + dr};
+        if (n.col < 0 || n.row < 0 || n.col >= w || n.row >= h || !map.traversable(n)) continue;
+        if (diagonal && !(map.traversable(Cell{c.col + dc, c.row}) &&
+                          map.traversable(Cell{c.col, c.row + dr}))) {
+          continue;
+        }
+        const std::size_t ni = g.index(n);
+        double nd = d + (diagonal ? res * kSqrt2 : res);
+        if (!entry_penalty.empty()) nd += entry_penalty[ni];
+        if (nd < dist[ni]) {
+          dist[ni] = nd;
+          pq.push({nd, ni});
+        }
+      }
+    }
+  }
+  return dist;
+}
+
+double cellPathLength(const OccupancyGrid& g, const std::vector<Cell>& cells) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < cells.size(); ++i)
+    len += (g.cellCenter(cells[i]) - g.cellCenter(cells[i - 1])).norm();
+  return len;
+}
+
+// Checks that a successful result is a valid grid path for `req` on `map`.
+void expectValidPath(const PlanningMap& map, const PlanRequest& req, const PlanResult& res,
+                     Connectivity conn) {
+  const OccupancyGrid& g = map.grid();
+  ASSERT_TRUE(res.ok());
+  const auto& cells = res.path.cells;
+  ASSERT_FALSE(cells.empty());
+  EXPECT_EQ(cells.front(), *g.worldToCell(req.start));
+  EXPECT_EQ(cells.back(), *g.worldToCell(req.goal));
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    ASSERT_TRUE(map.traversable(cells[i])) << "cell " << i;
+    if (i == 0) continue;
+    const int dc = cells[i].col - cells[i - 1].col;
+    const int dr = cells[i].row - cells[i - 1].row;
+    ASSERT_LE(std::abs(dc), 1);
+    ASSERT_LE(std::abs(dr), 1);
+    ASSERT_FALSE(dc == 0 && dr == 0) << "repeated cell " << i;
+    if (conn == Connectivity::Four) {
+      ASSERT_EQ(std::abs(dc) + std::abs(dr), 1) << "diagonal step in a 4-connected path";
+    } else if (dc != 0 && dr != 0) {
+      ASSERT_TRUE(map.traversable(Cell{cells[i - 1].col + dc, cells[i - 1].row}) &&
+                  map.traversable(Cell{cells[i - 1].col, cells[i - 1].row + dr}))
+          << "corner cut at step " << i;
+    }
+  }
+  ASSERT_GE(res.path.waypoints.size(), 2u);
+  EXPECT_EQ(res.path.waypoints.front(), req.start);
+  EXPECT_EQ(res.path.waypoints.back(), req.goal);
+  ASSERT_FALSE(res.path.dense.empty());
+  EXPECT_EQ(res.path.dense.front(), req.start);
+  EXPECT_EQ(res.path.dense.back(), req.goal);
+}
+
+OccupancyGrid randomGrid(Rng& r, int w, int h, double res, double density) {
+  OccupancyGrid g(w, h, res);
+  for (auto& s : g.cells()) s = r.uniform01() < density ? CellState::Occupied : CellState::Free;
+  return g;
+}
+
+// A random traversable cell, or nullopt if none is found.
+std::optional<Cell> randomTraversable(Rng& r, const PlanningMap& m) {
+  for (int t = 0; t < 1000; ++t) {
+    const Cell c{static_cast<int>(r.uniformInt(0, m.grid().width() - 1)),
+                 static_cast<int>(r.uniformInt(0, m.grid().height() - 1))};
+    if (m.traversable(c)) return c;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+// --- Statuses -----------------------------------------------------------------------------
+
+TEST(GridAStar, OutOfBounds) {
+  const PlanningMap map(OccupancyGrid(10, 10, 0.2));  // covers [0, 2) x [0, 2)
+  GridAStar astar(map, astarOptions());
+  PlanRequest r;
+  r.start = {-0.1, 0.5};
+  r.goal = {1.0, 1.0};
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::StartOutOfBounds);
+  r.start = {1.0, 1.0};
+  r.goal = {2.0, 1.0};  // right edge is outside (half-open cells)
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::GoalOutOfBounds);
+  r.start = {0.5, 2.5};
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::StartOutOfBounds);  // start is checked first
+  const PlanResult failed = astar.plan(r);
+  EXPECT_FALSE(failed.ok());
+  EXPECT_TRUE(failed.path.waypoints.empty());
+  EXPECT_TRUE(failed.path.cells.empty());
+}
+
+TEST(GridAStar, StartOrGoalOccupied) {
+  OccupancyGrid g(10, 10, 0.2);
+  g.set({5, 5}, CellState::Occupied);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  EXPECT_EQ(astar.plan(request(g, {5, 5}, {1, 1})).status, PlanStatus::StartOccupied);
+  EXPECT_EQ(astar.plan(request(g, {1, 1}, {5, 5})).status, PlanStatus::GoalOccupied);
+  // Inflation 0.12 m at 0.2 m/cell: a free cell next to a wall has clearance 0.2 - 0.1 = 0.1 <
+  // 0.12, so it is not traversable; a diagonal neighbour (sqrt(2)*0.2 - 0.1 = 0.183) is.
+  PlanningMapOptions o;
+  o.inflation_radius_m = 0.12;
+  const PlanningMap inflated(g, o);
+  GridAStar a2(inflated, astarOptions());
+  EXPECT_EQ(a2.plan(request(g, {4, 5}, {2, 2})).status,
+            PlanStatus::StartOccupied);  // next to (5,5)
+  EXPECT_EQ(a2.plan(request(g, {0, 3}, {2, 2})).status,
+            PlanStatus::StartOccupied);  // next to border
+  EXPECT_EQ(a2.plan(request(g, {2, 2}, {5, 6})).status, PlanStatus::GoalOccupied);
+  EXPECT_EQ(a2.plan(request(g, {4, 4}, {2, 2})).status, PlanStatus::Success);  // diagonal to (5,5)
+  EXPECT_FALSE(inflated.traversable(Cell{4, 5}));
+  EXPECT_TRUE(inflated.traversable(Cell{4, 4}));
+  EXPECT_TRUE(map.traversable(Cell{4, 5}));
+}
+
+TEST(GridAStar, NoPathWhenTheGoalIsWalledOff) {
+  // 10x10, a ring of blocked cells around the goal cell (5,5): the 91 other free cells are all
+  // expanded before the search gives up.
+  OccupancyGrid g(10, 10, 0.2);
+  for (int r = 4; r <= 6; ++r)
+    for (int c = 4; c <= 6; ++c)
+      if (!(r == 5 && c == 5)) g.set({c, r}, CellState::Occupied);
+  const PlanningMap map(g);
+  for (Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
+    GridAStar astar(map, astarOptions(conn));
+    const PlanResult res = astar.plan(request(g, {0, 0}, {5, 5}));
+    EXPECT_EQ(res.status, PlanStatus::NoPath);
+    EXPECT_EQ(res.stats.expansions, 91u);  // 100 - 8 wall cells - the goal
+    EXPECT_TRUE(res.path.cells.empty());
+  }
+}
+
+TEST(GridAStar, DiagonalGapIsNotPassable) {
+  // Two blocked cells touching at a corner, (2,0) and (1,1), separate (0,0)..(1,0) from
+  // (2,1): a 3x2 map where the only connection would cut that corner.
+  //   row 1:  .  #  .
+  //   row 0:  .  .  #
+  OccupancyGrid g(3, 2, 1.0);
+  g.set({2, 0}, CellState::Occupied);
+  g.set({1, 1}, CellState::Occupied);
+  const PlanningMap map(g, noBorder());
+  GridAStar astar(map, astarOptions());
+  EXPECT_EQ(astar.plan(request(g, {1, 0}, {2, 1})).status, PlanStatus::NoPath);
+}
+
+TEST(GridAStar, IterationLimit) {
+  const OccupancyGrid g(100, 100, 0.2);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  PlanRequest r = request(g, {0, 0}, {99, 99});
+  r.limits.max_expansions = 10;
+  const PlanResult res = astar.plan(r);
+  EXPECT_EQ(res.status, PlanStatus::IterationLimit);
+  EXPECT_EQ(res.stats.expansions, 10u);
+}
+
+TEST(GridAStar, IterationLimitBoundaryIsExact) {
+  // A 10x1 corridor: from cell 0 to cell 9 the search expands cells 0..8 (9 expansions) and
+  // then pops the goal. 9 allowed expansions succeed, 8 do not.
+  const OccupancyGrid g(10, 1, 0.2);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  PlanRequest r = request(g, {0, 0}, {9, 0});
+  const PlanResult free_run = astar.plan(r);
+  ASSERT_TRUE(free_run.ok());
+  EXPECT_EQ(free_run.stats.expansions, 9u);
+  r.limits.max_expansions = 9;
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::Success);
+  r.limits.max_expansions = 8;
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::IterationLimit);
+  // Start == goal needs no expansion at all, so even a zero budget succeeds.
+  r = request(g, {3, 0}, {3, 0});
+  r.limits.max_expansions = 0;
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::Success);
+}
+
+TEST(GridAStar, TimeLimitIsCheckedEvery1024Expansions) {
+  // The clock is read after every 1024th expansion. A 200x200 map whose goal is walled off
+  // needs ~40000 expansions to prove NoPath, so with a 1 ns budget the first check (after
+  // exactly 1024 expansions, which take far longer than 1 ns) must fire: deterministic.
+  OccupancyGrid g(200, 200, 0.2);
+  for (int r = 98; r <= 102; ++r)
+    for (int c = 98; c <= 102; ++c)
+      if (r == 98 || r == 102 || c == 98 || c == 102) g.set({c, r}, CellState::Occupied);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  PlanRequest r = request(g, {0, 0}, {100, 100});
+  r.limits.max_time_s = 1e-9;
+  const PlanResult res = astar.plan(r);
+  EXPECT_EQ(res.status, PlanStatus::TimeLimit);
+  EXPECT_EQ(res.stats.expansions, 1024u);
+  EXPECT_GT(res.stats.time_s, 0.0);
+  // No time limit (inf) runs to completion.
+  r.limits.max_time_s = kInf;
+  const PlanResult full = astar.plan(r);
+  EXPECT_EQ(full.status, PlanStatus::NoPath);
+  EXPECT_EQ(full.stats.expansions, 200u * 200u - 16u - 9u);  // all but the ring and its inside
+}
+
+TEST(GridAStar, InvalidRequest) {
+  const OccupancyGrid g(10, 10, 0.2);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  PlanRequest r = request(g, {1, 1}, {8, 8});
+  r.start = {std::nan(""), 0.5};
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::InvalidRequest);
+  r = request(g, {1, 1}, {8, 8});
+  r.goal = {0.5, kInf};
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::InvalidRequest);
+  r = request(g, {1, 1}, {8, 8});
+  r.limits.max_time_s = std::nan("");
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::InvalidRequest);
+  // NaN is checked before bounds: a NaN start is not "out of bounds".
+  r = request(g, {1, 1}, {8, 8});
+  r.start = {std::nan(""), std::nan("")};
+  r.goal = {-5.0, -5.0};
+  EXPECT_EQ(astar.plan(r).status, PlanStatus::InvalidRequest);
+}
+
+TEST(GridAStar, InvalidOptionsThrow) {
+  const PlanningMap map(OccupancyGrid(4, 4, 0.2));
+  EXPECT_THROW(GridAStar(map, sdmOptions(SdmMode::Accumulated, -0.1, 1.0)), std::invalid_argument);
+  EXPECT_THROW(GridAStar(map, sdmOptions(SdmMode::Accumulated, 0.4, -1.0)), std::invalid_argument);
+  EXPECT_THROW(GridAStar(map, sdmOptions(SdmMode::Priority, 0.4, std::nan(""))),
+               std::invalid_argument);
+  GridAStarOptions o;
+  o.dense_spacing_m = 0.0;
+  EXPECT_THROW(GridAStar(map, o), std::invalid_argument);
+  EXPECT_THROW(ofnav::makePlanner("dijkstra", map), std::invalid_argument);
+}
+
+TEST(GridAStar, PlannerNames) {
+  const PlanningMap map(OccupancyGrid(4, 4, 0.2));
+  EXPECT_EQ(GridAStar(map, astarOptions()).name(), "astar");
+  EXPECT_EQ(GridAStar(map, sdmOptions(SdmMode::Accumulated, 0.4, 1.0)).name(), "sdm-astar");
+  for (const std::string& name : ofnav::plannerNames()) {
+    EXPECT_EQ(ofnav::makePlanner(name, map)->name(), name);
+  }
+}
+
+// --- Hand-worked results ------------------------------------------------------------------
+
+TEST(GridAStar, OpenMapHandWorkedCost) {
+  // Open 10x10 at 0.2: (0,0) -> (9,3) is 3 diagonal + 6 straight steps (octile distance):
+  // 0.2*(6 + 3*sqrt(2)) = 2.0485.
+  const OccupancyGrid g(10, 10, 0.2);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  const PlanRequest r = request(g, {0, 0}, {9, 3});
+  const PlanResult res = astar.plan(r);
+  expectValidPath(map, r, res, Connectivity::Eight);
+  EXPECT_NEAR(res.stats.search_cost, 2.0485, 1e-4);  // 0.2*(6 + 3*sqrt(2))
+  EXPECT_NEAR(res.stats.search_cost, 0.2 * (6 + 3 * kSqrt2), 1e-12);
+  EXPECT_NEAR(cellPathLength(g, res.path.cells), 0.2 * (6 + 3 * kSqrt2), 1e-12);
+  EXPECT_EQ(res.path.cells.size(), 10u);  // 9 steps
+  EXPECT_EQ(res.path.waypoints.size(), 10u);
+  EXPECT_NEAR(ofnav::polylineLength(res.path.waypoints), 0.2 * (6 + 3 * kSqrt2), 1e-12);
+  // 4-connected: Manhattan, 0.2*(9 + 3) = 2.4.
+  GridAStar four(map, astarOptions(Connectivity::Four));
+  const PlanResult r4 = four.plan(r);
+  expectValidPath(map, r, r4, Connectivity::Four);
+  EXPECT_NEAR(r4.stats.search_cost, 2.4, 1e-12);  // 0.2*(9+3)
+  EXPECT_EQ(r4.path.cells.size(), 13u);
+}
+
+TEST(GridAStar, StartEqualsGoalCell) {
+  // Start and goal in the same cell: the start is popped as the goal at once, so there are
+  // 0 expansions; the path is that one cell, and the waypoints are the exact request points.
+  const OccupancyGrid g(10, 10, 0.2);
+  const PlanningMap map(g);
+  for (const auto& name : ofnav::plannerNames()) {
+    auto planner = ofnav::makePlanner(name, map);
+    PlanRequest r;
+    r.start = {0.91, 0.95};
+    r.goal = {0.85, 0.81};  // both in cell (4, 4)
+    const PlanResult res = planner->plan(r);
+    ASSERT_TRUE(res.ok()) << name;
+    EXPECT_EQ(res.stats.expansions, 0u) << name;
+    EXPECT_EQ(res.stats.search_cost, 0.0) << name;
+    ASSERT_EQ(res.path.cells.size(), 1u) << name;
+    EXPECT_EQ(res.path.cells[0], Cell({4, 4}));
+    ASSERT_EQ(res.path.waypoints.size(), 2u) << name;
+    EXPECT_EQ(res.path.waypoints.front(), r.start);
+    EXPECT_EQ(res.path.waypoints.back(), r.goal);
+  }
+}
+
+TEST(GridAStar, WaypointsUseTheExactRequestPoints) {
+  const OccupancyGrid g(20, 20, 0.2);
+  const PlanningMap map(g);
+  GridAStar astar(map, astarOptions());
+  PlanRequest r;
+  r.start = {0.213, 0.377};  // cell (1, 1), off-centre
+  r.goal = {3.051, 2.999};   // cell (15, 14)
+  const PlanResult res = astar.plan(r);
+  expectValidPath(map, r, res, Connectivity::Eight);
+  // Interior waypoints are the cell centres.
+  for (std::size_t i = 1; i + 1 < res.path.cells.size(); ++i)
+    EXPECT_EQ(res.path.waypoints[i], g.cellCenter(res.path.cells[i]));
+  // Dense points are at most dense_spacing_m = 0.1 apart.
+  for (std::size_t i = 1; i < res.path.dense.size(); ++i)
+    EXPECT_LE((res.path.dense[i] - res.path.dense[i - 1]).norm(), 0.1 + 1e-12);
+}
+
+// --- Optimality against Dijkstra ----------------------------------------------------------
+
+TEST(GridAStar, OptimalAgainstDijkstraOnRandomMaps) {
+  int successes = 0, nopaths = 0;
+  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+    Rng r(seed * 7919);
+    const int w = static_cast<int>(r.uniformInt(2, 30));
+    const int h = static_cast<int>(r.uniformInt(2, 30));
+    const double res = seed % 3 == 0 ? 0.05 : 0.2;
+    const OccupancyGrid g = randomGrid(r, w, h, res, r.uniform(0.0, 0.4));
+    // A third of the maps plan for an inflated robot (traversability is then clearance-based).
+    const double inflation = seed % 3 == 1 ? 0.12 : 0.0;
+    const PlanningMap map(g, seed % 2 ? PlanningMapOptions{} : noBorder(inflation));
+    const auto s = randomTraversable(r, map);
+    const auto t = randomTraversable(r, map);
+    if (!s || !t) continue;
+    for (Connectivity conn : {Connectivity::Eight, Connectivity::Four}) {
+      GridAStar astar(map, astarOptions(conn));
+      const PlanRequest req = request(g, *s, *t);
+      const PlanResult res = astar.plan(req);
+      const double expected = dijkstra(map, *s, conn)[g.index(*t)];
+      if (expected == kInf) {
+        EXPECT_EQ(res.status, PlanStatus::NoPath) << "seed " << seed;
+        ++nopaths;
+        continue;
+      }
+      ASSERT_EQ(res.status, PlanStatus::Success) << "seed " << seed;
+      expectValidPath(map, req, res, conn);
+      EXPECT_NEAR(res.stats.search_cost, expected, 1e-9) << "seed " << seed;
+      EXPECT_NEAR(cellPathLength(g, res.path.cells), expected, 1e-9) << "seed " << seed;
+      // One waypoint per cell (start == goal cell gives the two request points).
+      EXPECT_EQ(res.path.waypoints.size(), std::max<std::size_t>(2, res.path.cells.size()));
+      EXPECT_LE(res.stats.expansions, map.grid().cellCount());
+      ++successes;
+    }
+  }
+  EXPECT_GE(successes, 100);
+  EXPECT_GE(nopaths, 5);  // the NoPath agreement is exercised too
+}
+
+TEST(GridAStar, SdmAccumulatedIsOptimalForItsPenalisedCost) {
+  // Accumulated mode is A* on step cost + a*S(entered cell), with an admissible heuristic, so
+  // its search_cost equals Dijkstra's on that cost.
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    Rng r(seed * 104729);
+    const OccupancyGrid g =
+        randomGrid(r, static_cast<int>(r.uniformInt(3, 30)), static_cast<int>(r.uniformInt(3, 30)),
+                   0.2, r.uniform(0.0, 0.3));
+    const PlanningMap map(g, seed % 2 ? PlanningMapOptions{} : noBorder());
+    const double weight = r.uniform(0.0, 2.0);
+    const double L = seed % 3 == 0 ? 0.2 : 0.4;
+    GridAStar sdm(map, sdmOptions(SdmMode::Accumulated, L, weight));
+    std::vector<double> penalty(g.cellCount());
+    for (std::size_t i = 0; i < penalty.size(); ++i)
+      penalty[i] = weight * sdm.safetyDistanceMatrix().at(i);
+    const auto s = randomTraversable(r, map);
+    const auto t = randomTraversable(r, map);
+    if (!s || !t) continue;
+    const PlanRequest req = request(g, *s, *t);
+    const PlanResult res = sdm.plan(req);
+    const double expected = dijkstra(map, *s, Connectivity::Eight, penalty)[g.index(*t)];
+    if (expected == kInf) {
+      EXPECT_EQ(res.status, PlanStatus::NoPath);
+      continue;
+    }
+    ASSERT_TRUE(res.ok()) << "seed " << seed;
+    expectValidPath(map, req, res, Connectivity::Eight);
+    EXPECT_NEAR(res.stats.search_cost, expected, 1e-9) << "seed " << seed;
+    // search_cost = geometric length + a * (number of path cells after the start with S = 1).
+    int flagged = 0;
+    for (std::size_t i = 1; i < res.path.cells.size(); ++i)
+      flagged += sdm.safetyDistanceMatrix().at(g.index(res.path.cells[i]));
+    EXPECT_NEAR(res.stats.search_cost, cellPathLength(g, res.path.cells) + weight * flagged, 1e-9);
+    ++checked;
+  }
+  EXPECT_GE(checked, 40);
+}
+
+TEST(GridAStar, SdmPriorityKeepsGeometricCost) {
+  // Priority mode (literal eq. 1) only reorders the open list: G, hence search_cost, stays the
+  // geometric length of the returned cell path, which can be no shorter than the optimum.
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    Rng r(seed * 15485863);
+    const OccupancyGrid g =
+        randomGrid(r, static_cast<int>(r.uniformInt(3, 30)), static_cast<int>(r.uniformInt(3, 30)),
+                   0.2, r.uniform(0.0, 0.3));
+    const PlanningMap map(g);
+    GridAStar sdm(map, sdmOptions(SdmMode::Priority, 0.4, r.uniform(0.0, 3.0)));
+    const auto s = randomTraversable(r, map);
+    const auto t = randomTraversable(r, map);
+    if (!s || !t) continue;
+    const PlanRequest req = request(g, *s, *t);
+    const PlanResult res = sdm.plan(req);
+    const double optimum = dijkstra(map, *s, Connectivity::Eight)[g.index(*t)];
+    if (optimum == kInf) {
+      EXPECT_EQ(res.status, PlanStatus::NoPath);
+      continue;
+    }
+    ASSERT_TRUE(res.ok()) << "seed " << seed;
+    expectValidPath(map, req, res, Connectivity::Eight);
+    EXPECT_NEAR(res.stats.search_cost, cellPathLength(g, res.path.cells), 1e-9) << "seed " << seed;
+    EXPECT_GE(res.stats.search_cost, optimum - 1e-9) << "seed " << seed;
+    ++checked;
+  }
+  EXPECT_GE(checked, 40);
+}
+
+TEST(GridAStar, SdmAccumulatedHandWorkedCost) {
+  // 7x2 at 0.5 m/cell, no border, blocked (3,0); L = 0.5 -> half-width 1 (3x3 window), so
+  // S = 1 on cols 2..4 of both rows. Every route from col 0 to col 6 has >= 6 steps and
+  // enters >= one cell in each of cols 2, 3, 4, which the straight row-1 route achieves:
+  //   row 1:  .  .  S  S  S  .  .
+  //   row 0:  .  .  S  #  S  .  .
+  // cost = 6*0.5 + 0.7*3 = 5.1.
+  OccupancyGrid g(7, 2, 0.5);
+  g.set({3, 0}, CellState::Occupied);
+  const PlanningMap map(g, noBorder());
+  GridAStar acc(map, sdmOptions(SdmMode::Accumulated, 0.5, 0.7));
+  ASSERT_EQ(acc.safetyDistanceMatrix().windowSize(), 3);
+  const PlanResult res = acc.plan(request(g, {0, 1}, {6, 1}));
+  ASSERT_TRUE(res.ok());
+  EXPECT_NEAR(res.stats.search_cost, 5.1, 1e-12);  // 6*0.5 + 0.7*3
+  EXPECT_EQ(res.path.cells.size(), 7u);
+  // Starting on a flagged cell: the start's own S is not paid. (2,1) -> (6,1):
+  // 4*0.5 + 0.7*2 (cells (3,1), (4,1)) = 3.4.
+  const PlanResult from_flagged = acc.plan(request(g, {2, 1}, {6, 1}));
+  ASSERT_TRUE(from_flagged.ok());
+  EXPECT_NEAR(from_flagged.stats.search_cost, 3.4, 1e-12);  // 4*0.5 + 0.7*2
+  // Priority mode: the same route, but G is the geometric length 6*0.5 = 3.0.
+  GridAStar pri(map, sdmOptions(SdmMode::Priority, 0.5, 0.7));
+  const PlanResult rp = pri.plan(request(g, {0, 1}, {6, 1}));
+  ASSERT_TRUE(rp.ok());
+  EXPECT_NEAR(rp.stats.search_cost, 3.0, 1e-12);  // 6*0.5
+}
+
+TEST(GridAStar, SdmAccumulatedKeepsTheRouteOffAnObstacle) {
+  // A 40x15 corridor at 0.2 m/cell with a blocked border and a bump rising from the bottom
+  // wall (cols 18..21, rows 0..5). Start (3,7) and goal (36,7) are on row 7, 8 cells from both
+  // walls. Robot inflation 0.12 m.
+  //  - astar: the unique shortest route is the straight row 7, which passes 2 cells above the
+  //    bump: clearance 2*0.2 - 0.1 = 0.3 m.
+  //  - sdm-astar (Accumulated, L = 0.4 -> 5x5 window, a = 1): the row-7 cells of cols 16..23
+  //    see the bump (S = 1, 8 m of penalty), while row 8 (window rows 6..10) does not, so the
+  //    route steps up one row for 2*(sqrt(2)-1)*0.2 = 0.166 m extra and passes 3 cells above
+  //    the bump: clearance 3*0.2 - 0.1 = 0.5 m.
+  OccupancyGrid g(40, 15, 0.2);
+  for (int r = 0; r <= 5; ++r)
+    for (int c = 18; c <= 21; ++c) g.set({c, r}, CellState::Occupied);
+  PlanningMapOptions o;
+  o.inflation_radius_m = 0.12;
+  const PlanningMap map(g, o);
+  GridAStar astar(map, astarOptions());
+  GridAStar sdm(map, sdmOptions(SdmMode::Accumulated, 0.4, 1.0));
+  const PlanRequest req = request(g, {3, 7}, {36, 7});
+  const PlanResult ra = astar.plan(req);
+  const PlanResult rs = sdm.plan(req);
+  ASSERT_TRUE(ra.ok());
+  ASSERT_TRUE(rs.ok());
+  const auto ma = ofnav::computePathMetrics(ra, map.distanceField());
+  const auto ms = ofnav::computePathMetrics(rs, map.distanceField());
+  EXPECT_NEAR(ma.length_m, 33 * 0.2, 1e-9);    // straight, 33 cells
+  EXPECT_NEAR(ma.min_clearance_m, 0.3, 1e-9);  // 2*0.2 - 0.1
+  EXPECT_NEAR(ms.min_clearance_m, 0.5, 1e-9);  // 3*0.2 - 0.1
+  EXPECT_GT(ms.min_clearance_m, ma.min_clearance_m + 0.15);
+  EXPECT_NEAR(ms.length_m, 33 * 0.2 + 2 * (kSqrt2 - 1) * 0.2, 1e-9);  // one row up and down
+  // Its search cost has no penalty at all: S = 0 along the whole route.
+  EXPECT_NEAR(rs.stats.search_cost, ms.length_m, 1e-9);
+}
+
+// --- Reuse of the search buffers ----------------------------------------------------------
+
+TEST(GridAStar, ReusedPlannerGivesIdenticalResults) {
+  Rng r(4242);
+  const OccupancyGrid g = randomGrid(r, 40, 30, 0.2, 0.2);
+  const PlanningMap map(g);
+  for (const auto& name : ofnav::plannerNames()) {
+    auto reused = ofnav::makePlanner(name, map);
+    for (int q = 0; q < 30; ++q) {
+      const auto s = randomTraversable(r, map);
+      const auto t = randomTraversable(r, map);
+      ASSERT_TRUE(s && t);
+      const PlanRequest req = request(g, *s, *t);
+      auto fresh = ofnav::makePlanner(name, map);
+      const PlanResult a = reused->plan(req);
+      const PlanResult b = fresh->plan(req);
+      const PlanResult c = reused->plan(req);  // the same query twice in a row
+      for (const PlanResult* x : {&a, &c}) {
+        ASSERT_EQ(x->status, b.status) << name << " query " << q;
+        EXPECT_EQ(x->path.cells, b.path.cells) << name << " query " << q;
+        EXPECT_EQ(x->path.waypoints, b.path.waypoints) << name << " query " << q;
+        EXPECT_EQ(x->stats.expansions, b.stats.expansions) << name << " query " << q;
+        EXPECT_EQ(x->stats.generated, b.stats.generated) << name << " query " << q;
+        EXPECT_EQ(x->stats.search_cost, b.stats.search_cost) << name << " query " << q;
+      }
+    }
+  }
+}
+
+TEST(GridAStarLimits, NonPositiveTimeBudgetIsAnInvalidRequest) {
+  ofnav::PlanningMap map(ofnav::OccupancyGrid(10, 10, 0.2));
+  auto planner = ofnav::makePlanner("astar", map);
+  ofnav::PlanRequest r{map.grid().cellCenter({1, 1}), map.grid().cellCenter({8, 8}), {}};
+  for (double budget : {0.0, -1.0}) {
+    r.limits.max_time_s = budget;
+    EXPECT_EQ(planner->plan(r).status, ofnav::PlanStatus::InvalidRequest) << budget;
+  }
+}
