@@ -344,6 +344,10 @@ void registerPlanCommand(CLI::App& app, Action& action) {
                    "SDM weight a of eq. (1) [m of path per penalised cell]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  plan->add_option("--sdm-heuristic-weight", a->settings.sdm.heuristic_weight,
+                   "w in F = G + w*H for sdm-astar/improved-astar (1 = optimal for the penalised cost)")
+      ->check(CLI::Range(1.0, 10.0))
+      ->capture_default_str();
   plan->add_option("--sdm-mode", a->sdm_mode,
                    "accumulated (a*S added to G) | priority (literal eq. 1: a*S only in F')")
       ->check(CLI::IsMember({"accumulated", "priority"}))

@@ -25,10 +25,11 @@ struct Config {
   ofnav::SdmMode mode;
   double weight;
   double ktn_margin = 0.05;
+  double heuristic_weight = 1.0;
 };
 
 struct Sums {
-  double min_clearance = 0, mean_clearance = 0, length = 0, waypoints = 0, heading = 0;
+  double min_clearance = 0, mean_clearance = 0, length = 0, waypoints = 0, heading = 0, expansions = 0;
   double near_wall = 0;  // share of the dense path closer than r + delta = 0.32 m to a wall
   int n = 0;
 };
@@ -60,13 +61,15 @@ int main(int argc, char** argv) {
       {"accumulated a=0.2", "sdm-astar", ofnav::SdmMode::Accumulated, 0.2},
       {"accumulated a=1", "sdm-astar", ofnav::SdmMode::Accumulated, 1.0},
       {"accumulated a=5", "sdm-astar", ofnav::SdmMode::Accumulated, 5.0},
+      {"accumulated a=1, w=1.5", "sdm-astar", ofnav::SdmMode::Accumulated, 1.0, 0.2, 1.5},
       {"improved, margin 0.05", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.05},
       {"improved, margin 0.10", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.10},
       {"improved, margin 0.20", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.20},
       {"improved, margin 0.30", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.30},
+      {"improved, margin 0.20, w=1.5 (default)", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.20, 1.5},
   };
-  fmt::print("| map | configuration | mean min clearance [m] | mean clearance [m] | share of path within 0.32 m of a wall | mean length [m] | mean waypoints | mean total heading change [rad] |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|\n");
+  fmt::print("| map | configuration | mean min clearance [m] | mean clearance [m] | share of path within 0.32 m of a wall | mean length [m] | mean waypoints | mean total heading change [rad] | mean expansions |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|\n");
   try {
     for (const std::string& file : maps) {
       ofnav::PlanningMapOptions mo;
@@ -91,6 +94,7 @@ int main(int argc, char** argv) {
         settings.sdm.mode = c.mode;
         settings.sdm.weight = c.weight;
         settings.key_turning_nodes.margin_m = c.ktn_margin;
+        settings.sdm.heuristic_weight = c.heuristic_weight;
         auto planner = ofnav::makePlanner(c.planner, map, settings);
         Sums s;
         for (const auto& r : requests) {
@@ -102,15 +106,16 @@ int main(int argc, char** argv) {
           s.length += m.length_m;
           s.waypoints += static_cast<double>(m.waypoints);
           s.heading += m.total_heading_change_rad;
+          s.expansions += static_cast<double>(m.expansions);
           int near = 0;
           for (const auto& p : result.path.dense) near += map.distanceField().clearanceAt(p) < 0.32 ? 1 : 0;
           s.near_wall += static_cast<double>(near) / static_cast<double>(result.path.dense.size());
           ++s.n;
         }
         const double n = s.n > 0 ? s.n : 1;
-        fmt::print("| {} | {} | {:.3f} | {:.3f} | {:.1f}% | {:.2f} | {:.1f} | {:.2f} |\n", file, c.label,
+        fmt::print("| {} | {} | {:.3f} | {:.3f} | {:.1f}% | {:.2f} | {:.1f} | {:.2f} | {:.0f} |\n", file, c.label,
                    s.min_clearance / n, s.mean_clearance / n, 100.0 * s.near_wall / n, s.length / n,
-                   s.waypoints / n, s.heading / n);
+                   s.waypoints / n, s.heading / n, s.expansions / n);
       }
     }
   } catch (const std::exception& e) {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "ofnav/map/map_generators.hpp"
 #include "ofnav/map/occupancy_grid.hpp"
 #include "ofnav/planning/grid_astar.hpp"
 #include "ofnav/planning/path_metrics.hpp"
@@ -62,11 +63,13 @@ GridAStarOptions astarOptions(Connectivity c = Connectivity::Eight) {
   return o;
 }
 
+// SDM options with an unweighted heuristic (w = 1) unless asked: the exact-cost tests below
+// need the search to be optimal for its penalised cost.
 GridAStarOptions sdmOptions(SdmMode mode, double L, double weight,
-                            Connectivity c = Connectivity::Eight) {
+                            Connectivity c = Connectivity::Eight, double heuristic_weight = 1.0) {
   GridAStarOptions o;
   o.connectivity = c;
-  o.sdm = SdmOptions{L, weight, mode};
+  o.sdm = SdmOptions{L, weight, mode, heuristic_weight};
   return o;
 }
 
@@ -446,7 +449,8 @@ TEST(GridAStar, OptimalAgainstDijkstraOnRandomMaps) {
 
 TEST(GridAStar, SdmAccumulatedIsOptimalForItsPenalisedCost) {
   // Accumulated mode is A* on step cost + a*S(entered cell), with an admissible heuristic, so
-  // its search_cost equals Dijkstra's on that cost.
+  // with w = 1 its search_cost equals Dijkstra's on that cost; with the default w = 1.5 it is
+  // weighted A*, whose cost is within a factor w of that optimum.
   int checked = 0;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
     Rng r(seed * 104729);
@@ -457,6 +461,8 @@ TEST(GridAStar, SdmAccumulatedIsOptimalForItsPenalisedCost) {
     const double weight = r.uniform(0.0, 2.0);
     const double L = seed % 3 == 0 ? 0.2 : 0.4;
     GridAStar sdm(map, sdmOptions(SdmMode::Accumulated, L, weight));
+    GridAStar weighted(map, sdmOptions(SdmMode::Accumulated, L, weight, Connectivity::Eight,
+                                       SdmOptions{}.heuristic_weight));
     std::vector<double> penalty(g.cellCount());
     for (std::size_t i = 0; i < penalty.size(); ++i)
       penalty[i] = weight * sdm.safetyDistanceMatrix().at(i);
@@ -473,6 +479,10 @@ TEST(GridAStar, SdmAccumulatedIsOptimalForItsPenalisedCost) {
     ASSERT_TRUE(res.ok()) << "seed " << seed;
     expectValidPath(map, req, res, Connectivity::Eight);
     EXPECT_NEAR(res.stats.search_cost, expected, 1e-9) << "seed " << seed;
+    const PlanResult wres = weighted.plan(req);
+    ASSERT_TRUE(wres.ok());
+    EXPECT_GE(wres.stats.search_cost, expected - 1e-9) << "seed " << seed;
+    EXPECT_LE(wres.stats.search_cost, 1.5 * expected + 1e-9) << "seed " << seed;
     // search_cost = geometric length + a * (number of path cells after the start with S = 1).
     int flagged = 0;
     for (std::size_t i = 1; i < res.path.cells.size(); ++i)
@@ -612,4 +622,38 @@ TEST(GridAStarLimits, NonPositiveTimeBudgetIsAnInvalidRequest) {
     r.limits.max_time_s = budget;
     EXPECT_EQ(planner->plan(r).status, ofnav::PlanStatus::InvalidRequest) << budget;
   }
+}
+
+TEST(GridAStar, OptimalAgainstDijkstraOnLargeMapsWithLongPaths) {
+  // Long paths are where the single-key tie-break (grid_astar.cpp, kTieBreak) would show if it
+  // ever preferred a slightly longer path: 300 x 300 maps of every generator kind, one Dijkstra
+  // per start and several far goals each.
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    ofnav::MapGeneratorOptions o;
+    o.kind = static_cast<ofnav::MapKind>(seed % 4);
+    o.width_m = o.height_m = 60.0;  // 300 x 300 cells at 0.2 m/cell
+    o.density = 0.25;
+    o.seed = seed;
+    const PlanningMap map(ofnav::generateMap(o), noBorder(seed % 2 ? 0.12 : 0.0));
+    Rng r(seed * 104729);
+    const auto s = randomTraversable(r, map);
+    ASSERT_TRUE(s);
+    const std::vector<double> dist = dijkstra(map, *s, Connectivity::Eight);
+    GridAStar astar(map, astarOptions(Connectivity::Eight));
+    for (int q = 0; q < 6; ++q) {
+      const auto t = randomTraversable(r, map);
+      ASSERT_TRUE(t);
+      const double expected = dist[map.grid().index(*t)];
+      const PlanResult res = astar.plan(request(map.grid(), *s, *t));
+      if (expected == kInf) {
+        EXPECT_EQ(res.status, PlanStatus::NoPath);
+        continue;
+      }
+      ASSERT_TRUE(res.ok()) << "seed " << seed << " query " << q;
+      EXPECT_NEAR(res.stats.search_cost, expected, 1e-9) << "seed " << seed << " query " << q;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 30);
 }

@@ -2,11 +2,14 @@
 // (improved-astar) as options of the same search engine (paper §III).
 //
 // The search runs on flat per-cell arrays owned by the planner and reused across queries: no heap
-// allocation per node. The open list is a binary heap with lazy deletion; ties on f are broken
-// towards larger g (deeper nodes), which expands fewer nodes on open maps.
+// allocation per node and no O(cells) reset per query. The open list is an indexed 4-ary heap
+// with decrease-key; ties on f are broken towards larger g (deeper nodes), which expands fewer
+// nodes on open maps.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +42,13 @@ struct SdmOptions {
   double weight = 1.0;
   /// Accumulated by default: measured in docs/planners.md, only it keeps paths off walls.
   SdmMode mode = SdmMode::Accumulated;
+  /// w in F = G + w*H for the SDM planners (plain astar always uses w = 1 and stays exact).
+  /// The penalty makes most steps near obstacles cost (res + a) while H still counts res per
+  /// step, so with w = 1 the search degrades towards Dijkstra in cluttered maps (4.5x the
+  /// expansions of plain A* on a 512 x 512 map at 20 % clutter). w = 1.5 bounds the penalised
+  /// cost at 1.5x its optimum; measured in docs/planners.md it keeps the clearance gain and
+  /// the path length (within 1 %) while running at 0.3-1.3x the time of plain A*.
+  double heuristic_weight = 1.5;
 
   void validate() const;
 };
@@ -68,24 +78,53 @@ class GridAStar final : public GlobalPlanner {
   const SafetyDistanceMatrix& safetyDistanceMatrix() const { return sdm_; }
 
  private:
+  // The search runs in a padded index space: the grid surrounded by a one-cell ring of
+  // non-traversable cells, so neighbour indices are cur + offset with no bounds checks.
   struct HeapEntry {
-    double f;
-    double g;
-    std::uint32_t index;
+    double key;           ///< F' of eq. (1), with ties broken towards larger g (grid_astar.cpp)
+    std::uint32_t index;  ///< padded index
+    std::uint16_t col;    ///< padded column and row, kept here (in what would be padding) so
+    std::uint16_t row;    ///< an expansion needs no division to find them
   };
+  /// Per-cell search state in one 16-byte record, so a neighbour test touches one cache line.
+  /// `state` is 2*stamp for "open in this query" and 2*stamp + 1 for "closed"; anything smaller
+  /// is left over from an earlier query, so nothing is cleared between queries.
+  struct NodeState {
+    double g;
+    std::uint32_t parent;
+    std::uint32_t state;
+  };
+  enum CellClass : std::uint8_t { kBlocked = 0, kFree = 1, kPenalised = 2 };
 
   const PlanningMap& map_;
   GridAStarOptions options_;
   std::string name_;
   SafetyDistanceMatrix sdm_;
-  // Per-cell search state, reused across queries. A cell's g/parent are valid only when its
-  // stamp equals the current query's stamp, so nothing is cleared between queries.
-  std::vector<double> g_;
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> seen_stamp_;
-  std::vector<std::uint32_t> closed_stamp_;
+  int padded_width_ = 0;
+  std::vector<std::uint8_t> cell_class_;  ///< CellClass per padded cell
+  std::vector<NodeState> nodes_;          ///< per padded cell, reused across queries
   std::uint32_t stamp_ = 0;
-  std::vector<HeapEntry> open_;
+  /// 64-byte aligned storage, so that with kHeapPad leading unused entries the four 16-byte
+  /// children of every heap node fill exactly one cache line.
+  template <class T>
+  struct CacheAligned {
+    using value_type = T;
+    CacheAligned() = default;
+    template <class U>
+    CacheAligned(const CacheAligned<U>&) {}
+    T* allocate(std::size_t n) {
+      return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64}));
+    }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
+    template <class U>
+    bool operator==(const CacheAligned<U>&) const { return true; }
+  };
+  static constexpr std::size_t kHeapPad = 3;
+  std::vector<HeapEntry, CacheAligned<HeapEntry>> open_;  ///< indexed 4-ary min-heap
+  std::vector<std::uint32_t> pos_;        ///< heap position of each open node
+
+  void heapSiftUp(std::size_t i, const HeapEntry& e);
+  HeapEntry heapPop();
 };
 
 }  // namespace ofnav
