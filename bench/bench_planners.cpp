@@ -12,6 +12,10 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/graph/astar_search.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/two_bit_color_map.hpp>
+#include <boost/property_map/property_map.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -21,11 +25,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <boost/graph/astar_search.hpp>
-#include <boost/graph/compressed_sparse_row_graph.hpp>
-#include <boost/graph/two_bit_color_map.hpp>
-#include <boost/property_map/property_map.hpp>
 
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/grid_astar.hpp"
@@ -40,12 +39,12 @@ using ofnav::Cell;
 using ofnav::MapKind;
 using ofnav::PlanningMap;
 
-constexpr int kMapCells = 512;              // 512 x 512 cells
-constexpr double kResolution = 0.2;         // [m/cell]
-constexpr int kQueries = 16;                // start/goal pairs per map
-constexpr double kMinSeparationCells = 300; // Euclidean distance between start and goal [cells]
+constexpr int kMapCells = 512;               // 512 x 512 cells
+constexpr double kResolution = 0.2;          // [m/cell]
+constexpr int kQueries = 16;                 // start/goal pairs per map
+constexpr double kMinSeparationCells = 300;  // Euclidean distance between start and goal [cells]
 constexpr std::uint64_t kQuerySeed = 20240917;
-constexpr double kLengthTolerance = 1e-9;   // |BGL distance - ofnav search_cost| [m]
+constexpr double kLengthTolerance = 1e-9;          // |BGL distance - ofnav search_cost| [m]
 constexpr double kSqrt2 = 1.41421356237309504880;  // the same constant as grid_astar.cpp
 
 struct SetupSpec {
@@ -82,8 +81,9 @@ ofnav::OccupancyGrid makeGrid(const SetupSpec& spec) {
 struct EdgeWeight {
   double w;
 };
-using BglGraph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, EdgeWeight,
-                                                    boost::no_property, std::uint32_t, std::uint32_t>;
+using BglGraph =
+    boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, EdgeWeight,
+                                       boost::no_property, std::uint32_t, std::uint32_t>;
 using Vertex = boost::graph_traits<BglGraph>::vertex_descriptor;
 
 // Vertex i is cell i (row-major), blocked cells are isolated vertices. Edges: the 4 orthogonal
@@ -107,7 +107,8 @@ BglGraph buildBglGraph(const PlanningMap& map) {
         if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
         const auto v = static_cast<std::uint32_t>(nr * w + nc);
         if (!t[v]) continue;
-        if (k >= 4 && (!t[static_cast<std::size_t>(r * w + nc)] || !t[static_cast<std::size_t>(nr * w + c)])) {
+        if (k >= 4 && (!t[static_cast<std::size_t>(r * w + nc)] ||
+                       !t[static_cast<std::size_t>(nr * w + c)])) {
           continue;
         }
         edges.emplace_back(u, v);
@@ -123,7 +124,10 @@ BglGraph buildBglGraph(const PlanningMap& map) {
 class OctileHeuristic : public boost::astar_heuristic<BglGraph, double> {
  public:
   OctileHeuristic(int width, double res, Vertex goal)
-      : w_(width), res_(res), gc_(static_cast<int>(goal % width)), gr_(static_cast<int>(goal / width)) {}
+      : w_(width),
+        res_(res),
+        gc_(static_cast<int>(goal % width)),
+        gr_(static_cast<int>(goal / width)) {}
   double operator()(Vertex v) const {
     const int dx = std::abs(static_cast<int>(v % static_cast<std::uint32_t>(w_)) - gc_);
     const int dy = std::abs(static_cast<int>(v / static_cast<std::uint32_t>(w_)) - gr_);
@@ -172,7 +176,10 @@ struct BglResult {
 class BglAStar {
  public:
   explicit BglAStar(const BglGraph& g, int width, double res)
-      : g_(g), width_(width), res_(res), color_(boost::num_vertices(g), boost::typed_identity_property_map<Vertex>()) {
+      : g_(g),
+        width_(width),
+        res_(res),
+        color_(boost::num_vertices(g), boost::typed_identity_property_map<Vertex>()) {
     const std::size_t n = boost::num_vertices(g_);
     const double inf = std::numeric_limits<double>::infinity();
     dist_.assign(n, inf);
@@ -190,13 +197,13 @@ class BglAStar {
     cost_[s] = h(s);
     touched_.push_back(s);
     try {
-      boost::astar_search_no_init(
-          g_, s, h, EarlyExitVisitor(t, &result.expansions, &touched_),
-          boost::make_iterator_property_map(pred_.data(), index),
-          boost::make_iterator_property_map(cost_.data(), index),
-          boost::make_iterator_property_map(dist_.data(), index), boost::get(&EdgeWeight::w, g_),
-          color_, index, std::less<double>(),
-          std::plus<double>(), std::numeric_limits<double>::infinity(), 0.0);
+      boost::astar_search_no_init(g_, s, h, EarlyExitVisitor(t, &result.expansions, &touched_),
+                                  boost::make_iterator_property_map(pred_.data(), index),
+                                  boost::make_iterator_property_map(cost_.data(), index),
+                                  boost::make_iterator_property_map(dist_.data(), index),
+                                  boost::get(&EdgeWeight::w, g_), color_, index,
+                                  std::less<double>(), std::plus<double>(),
+                                  std::numeric_limits<double>::infinity(), 0.0);
     } catch (const FoundGoal&) {
       result.found = true;
     }
@@ -243,7 +250,7 @@ struct Setup {
   std::vector<double> astar_cost;  // ofnav astar search_cost per query [m]
   std::unique_ptr<BglGraph> bgl;
   double max_length_delta = 0.0;  // max over queries of |BGL distance - ofnav search_cost| [m]
-  std::string error;  // non-empty: every benchmark of this map skips with this message
+  std::string error;              // non-empty: every benchmark of this map skips with this message
 };
 
 std::unique_ptr<Setup> buildSetup(const SetupSpec& spec) {
@@ -264,11 +271,13 @@ std::unique_ptr<Setup> buildSetup(const SetupSpec& spec) {
       if (map.traversable(c)) return c;
     }
   };
-  for (int attempt = 0; attempt < 10000 && static_cast<int>(s->queries.size()) < kQueries; ++attempt) {
+  for (int attempt = 0; attempt < 10000 && static_cast<int>(s->queries.size()) < kQueries;
+       ++attempt) {
     Query q;
     q.start = drawCell();
     q.goal = drawCell();
-    if (std::hypot(q.goal.col - q.start.col, q.goal.row - q.start.row) < kMinSeparationCells) continue;
+    if (std::hypot(q.goal.col - q.start.col, q.goal.row - q.start.row) < kMinSeparationCells)
+      continue;
     q.request.start = grid.cellCenter(q.start);
     q.request.goal = grid.cellCenter(q.goal);
     const auto r = astar->plan(q.request);
@@ -286,7 +295,8 @@ std::unique_ptr<Setup> buildSetup(const SetupSpec& spec) {
   BglAStar bgl(*s->bgl, grid.width(), grid.resolution());
   for (std::size_t i = 0; i < s->queries.size(); ++i) {
     const auto& q = s->queries[i];
-    const auto r = bgl.run(static_cast<Vertex>(grid.index(q.start)), static_cast<Vertex>(grid.index(q.goal)));
+    const auto r =
+        bgl.run(static_cast<Vertex>(grid.index(q.start)), static_cast<Vertex>(grid.index(q.goal)));
     const double delta = r.found ? std::abs(r.distance - s->astar_cost[i]) : 1e300;
     s->max_length_delta = std::max(s->max_length_delta, delta);
     if (!(delta <= kLengthTolerance)) {
@@ -333,10 +343,12 @@ void BM_Ofnav(benchmark::State& state, std::size_t setup_index, const std::strin
   for (std::size_t i = 0; i < s.queries.size(); ++i) {
     const auto r = planner->plan(s.queries[i].request);
     if (!r.ok()) {
-      state.SkipWithError((planner_name + ": a query failed: " + std::string(ofnav::toString(r.status))).c_str());
+      state.SkipWithError(
+          (planner_name + ": a query failed: " + std::string(ofnav::toString(r.status))).c_str());
       return;
     }
-    if (planner_name == "astar" && std::abs(r.stats.search_cost - s.astar_cost[i]) > kLengthTolerance) {
+    if (planner_name == "astar" &&
+        std::abs(r.stats.search_cost - s.astar_cost[i]) > kLengthTolerance) {
       state.SkipWithError("astar: search_cost differs from the setup run");
       return;
     }
@@ -353,7 +365,9 @@ void BM_Ofnav(benchmark::State& state, std::size_t setup_index, const std::strin
     }
   }
   setCounters(state, expansions, length);
-  state.counters["gen/query"] = generated / kQueries;  // heap pushes (lazy deletion: duplicates)
+  state.counters["gen/query"] =
+      generated /
+      kQueries;  // nodes inserted into the open list (decrease-key: at most once per node)
 }
 
 void BM_Bgl(benchmark::State& state, std::size_t setup_index) {
@@ -366,7 +380,8 @@ void BM_Bgl(benchmark::State& state, std::size_t setup_index) {
   BglAStar bgl(*s.bgl, grid.width(), grid.resolution());
   std::vector<std::pair<Vertex, Vertex>> st;
   for (const auto& q : s.queries) {
-    st.emplace_back(static_cast<Vertex>(grid.index(q.start)), static_cast<Vertex>(grid.index(q.goal)));
+    st.emplace_back(static_cast<Vertex>(grid.index(q.start)),
+                    static_cast<Vertex>(grid.index(q.goal)));
   }
   double expansions = 0.0, length = 0.0;
   for (const auto& [a, b] : st) {  // untimed warm-up pass, gives the counters
@@ -404,11 +419,14 @@ void BM_BglStock(benchmark::State& state, std::size_t setup_index) {
     scratch.clear();
     std::vector<Vertex> path;
     try {
-      boost::astar_search(g, a, OctileHeuristic(grid.width(), grid.resolution(), b),
-                          boost::predecessor_map(boost::make_iterator_property_map(pred.data(), boost::get(boost::vertex_index, g)))
-                              .distance_map(boost::make_iterator_property_map(dist.data(), boost::get(boost::vertex_index, g)))
-                              .weight_map(boost::get(&EdgeWeight::w, g))
-                              .visitor(EarlyExitVisitor(b, expansions, &scratch)));
+      boost::astar_search(
+          g, a, OctileHeuristic(grid.width(), grid.resolution(), b),
+          boost::predecessor_map(
+              boost::make_iterator_property_map(pred.data(), boost::get(boost::vertex_index, g)))
+              .distance_map(boost::make_iterator_property_map(dist.data(),
+                                                              boost::get(boost::vertex_index, g)))
+              .weight_map(boost::get(&EdgeWeight::w, g))
+              .visitor(EarlyExitVisitor(b, expansions, &scratch)));
     } catch (const FoundGoal&) {
       for (Vertex v = b;; v = pred[v]) {
         path.push_back(v);
@@ -421,7 +439,8 @@ void BM_BglStock(benchmark::State& state, std::size_t setup_index) {
   for (std::size_t i = 0; i < s.queries.size(); ++i) {
     const auto& q = s.queries[i];
     std::size_t e = 0;
-    const auto [d, cells] = run(static_cast<Vertex>(grid.index(q.start)), static_cast<Vertex>(grid.index(q.goal)), &e);
+    const auto [d, cells] =
+        run(static_cast<Vertex>(grid.index(q.start)), static_cast<Vertex>(grid.index(q.goal)), &e);
     if (cells == 0 || std::abs(d - s.astar_cost[i]) > kLengthTolerance) {
       state.SkipWithError("bgl-astar-stock: distance differs from ofnav search_cost");
       return;
@@ -432,7 +451,8 @@ void BM_BglStock(benchmark::State& state, std::size_t setup_index) {
   std::size_t sink = 0;
   for (auto _ : state) {
     for (const auto& q : s.queries) {
-      auto r = run(static_cast<Vertex>(grid.index(q.start)), static_cast<Vertex>(grid.index(q.goal)), &sink);
+      auto r = run(static_cast<Vertex>(grid.index(q.start)),
+                   static_cast<Vertex>(grid.index(q.goal)), &sink);
       benchmark::DoNotOptimize(r);
     }
   }
@@ -449,8 +469,8 @@ const bool kRegistered = [] {
           ->Unit(benchmark::kMillisecond);
     }
     for (const char* planner : {"astar", "sdm-astar", "improved-astar"}) {
-      benchmark::RegisterBenchmark(("query/" + std::string(planner) + "/" + map).c_str(), BM_Ofnav, i,
-                                   std::string(planner), ofnav::PlannerSettings{})
+      benchmark::RegisterBenchmark(("query/" + std::string(planner) + "/" + map).c_str(), BM_Ofnav,
+                                   i, std::string(planner), ofnav::PlannerSettings{})
           ->Unit(benchmark::kMillisecond);
     }
     if (map.rfind("random", 0) == 0) {

@@ -53,9 +53,9 @@ void finish(benchmark::State& state, int side) {
   const auto cells = static_cast<std::int64_t>(side) * side;
   state.SetComplexityN(cells);
   state.counters["cells"] = static_cast<double>(cells);
-  state.counters["t/cell"] = benchmark::Counter(
-      static_cast<double>(cells),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["t/cell"] =
+      benchmark::Counter(static_cast<double>(cells), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
 }
 
 // PlanningMap construction: exact Euclidean distance transform + traversability of the

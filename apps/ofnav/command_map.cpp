@@ -15,9 +15,12 @@ namespace {
 
 char cellChar(CellState s) {
   switch (s) {
-    case CellState::Occupied: return '#';
-    case CellState::Unknown: return '?';
-    case CellState::Free: return '.';
+    case CellState::Occupied:
+      return '#';
+    case CellState::Unknown:
+      return '?';
+    case CellState::Free:
+      return '.';
   }
   return '.';
 }
@@ -37,7 +40,8 @@ std::vector<std::string> cellRows(const OccupancyGrid& g) {
 }  // namespace
 
 void registerMapCommands(CLI::App& app, Action& action) {
-  CLI::App* map = app.add_subcommand("map", "Map tools: generate procedural maps, inspect map files");
+  CLI::App* map =
+      app.add_subcommand("map", "Map tools: generate procedural maps, inspect map files");
   map->require_subcommand(1);
 
   // --- map generate ---------------------------------------------------------------------
@@ -52,8 +56,10 @@ void registerMapCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   gen->add_option("--width-m", gen_opts->width_m, "Map width [m]")->capture_default_str();
   gen->add_option("--height-m", gen_opts->height_m, "Map height [m]")->capture_default_str();
-  gen->add_option("--resolution", gen_opts->resolution, "Cell size [m/cell]")->capture_default_str();
-  gen->add_option("--seed", gen_opts->seed, "Random seed (same seed, same map)")->capture_default_str();
+  gen->add_option("--resolution", gen_opts->resolution, "Cell size [m/cell]")
+      ->capture_default_str();
+  gen->add_option("--seed", gen_opts->seed, "Random seed (same seed, same map)")
+      ->capture_default_str();
   gen->add_option("--out", *out, "Output YAML path; the PGM is written beside it")->required();
   gen->add_flag("--no-border", *no_border, "random/corridors: no wall around the map");
   gen->add_option("--density", gen_opts->density, "random: target occupied fraction (0..0.9)")
@@ -69,7 +75,8 @@ void registerMapCommands(CLI::App& app, Action& action) {
   gen->add_option("--corridor-width-m", gen_opts->corridor_width_m,
                   "maze/corridors: corridor (aisle) width [m]")
       ->capture_default_str();
-  gen->add_option("--wall-thickness-m", gen_opts->wall_thickness_m, "rooms/maze: wall thickness [m]")
+  gen->add_option("--wall-thickness-m", gen_opts->wall_thickness_m,
+                  "rooms/maze: wall thickness [m]")
       ->capture_default_str();
   gen->add_option("--block-m", gen_opts->block_m, "corridors: block side between aisles [m]")
       ->capture_default_str();
@@ -99,8 +106,9 @@ void registerMapCommands(CLI::App& app, Action& action) {
       "info", "Print a map's size, resolution, origin and cell counts (.yaml or Moving AI .map)");
   info->add_option("file", *file, "Map file (.yaml ROS map_server, or .map Moving AI)")->required();
   info->add_flag("--json", *json, "Print one JSON object instead of text");
-  info->add_flag("--cells", *cells,
-                 "Also print the cells, one string per row, top row first: # occupied, . free, ? unknown");
+  info->add_flag(
+      "--cells", *cells,
+      "Also print the cells, one string per row, top row first: # occupied, . free, ? unknown");
   info->callback([&action, file, json, cells] {
     action = [file, json, cells]() {
       const OccupancyGrid g = io::loadMap(*file);

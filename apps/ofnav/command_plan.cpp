@@ -83,7 +83,8 @@ void checkLimits(const PlanLimits& limits) {
 }
 
 /// Statuses that mean the request itself was wrong: reported as bad input (exit 2).
-void rejectBadEndpoint(const PlanResult& r, const PlanArgs& a, const Vec2& start, const Vec2& goal) {
+void rejectBadEndpoint(const PlanResult& r, const PlanArgs& a, const Vec2& start,
+                       const Vec2& goal) {
   const std::string s = fmt::format("({:.6g}, {:.6g})", start.x(), start.y());
   const std::string g = fmt::format("({:.6g}, {:.6g})", goal.x(), goal.y());
   switch (r.status) {
@@ -92,16 +93,17 @@ void rejectBadEndpoint(const PlanResult& r, const PlanArgs& a, const Vec2& start
     case PlanStatus::GoalOutOfBounds:
       throw InputError(fmt::format("--goal: {} is outside the map {}", g, a.map));
     case PlanStatus::StartOccupied:
-      throw InputError(fmt::format(
-          "--start: {} is on an obstacle or within the robot radius {} m of one in {}", s,
-          a.robot_radius, a.map));
+      throw InputError(
+          fmt::format("--start: {} is on an obstacle or within the robot radius {} m of one in {}",
+                      s, a.robot_radius, a.map));
     case PlanStatus::GoalOccupied:
-      throw InputError(fmt::format(
-          "--goal: {} is on an obstacle or within the robot radius {} m of one in {}", g,
-          a.robot_radius, a.map));
+      throw InputError(
+          fmt::format("--goal: {} is on an obstacle or within the robot radius {} m of one in {}",
+                      g, a.robot_radius, a.map));
     case PlanStatus::InvalidRequest:
       throw InputError("invalid request (non-finite coordinates or limits)");
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -129,7 +131,8 @@ int runSingle(const PlanArgs& a) {
   }
   if (!a.png.empty()) {
     const fs::path p(a.png);
-    if (p.extension() != ".png") throw InputError("--png: expected a path ending in .png, got '" + a.png + "'");
+    if (p.extension() != ".png")
+      throw InputError("--png: expected a path ending in .png, got '" + a.png + "'");
     const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
     if (!fs::is_directory(parent)) {
       throw InputError("--png: output folder '" + parent.string() + "' does not exist");
@@ -145,8 +148,10 @@ int runSingle(const PlanArgs& a) {
     }
     return grid.cellCenter(c);
   };
-  const Vec2 start = a.start.empty() ? cellToWorld(a.start_cell, "--start-cell") : parsePair(a.start, "--start");
-  const Vec2 goal = a.goal.empty() ? cellToWorld(a.goal_cell, "--goal-cell") : parsePair(a.goal, "--goal");
+  const Vec2 start =
+      a.start.empty() ? cellToWorld(a.start_cell, "--start-cell") : parsePair(a.start, "--start");
+  const Vec2 goal =
+      a.goal.empty() ? cellToWorld(a.goal_cell, "--goal-cell") : parsePair(a.goal, "--goal");
 
   PlanRequest request{start, goal, a.limits};
   nlohmann::ordered_json out;
@@ -172,8 +177,9 @@ int runSingle(const PlanArgs& a) {
   std::vector<plot::PathSeries> series;
   bool all_ok = true;
   if (!a.json) {
-    fmt::print("map {} ({} x {} cells, {} m/cell), start ({:.6g}, {:.6g}), goal ({:.6g}, {:.6g})\n", a.map,
-               grid.width(), grid.height(), grid.resolution(), start.x(), start.y(), goal.x(), goal.y());
+    fmt::print("map {} ({} x {} cells, {} m/cell), start ({:.6g}, {:.6g}), goal ({:.6g}, {:.6g})\n",
+               a.map, grid.width(), grid.height(), grid.resolution(), start.x(), start.y(),
+               goal.x(), goal.y());
     fmt::print("{:<15} {:<15} {:>9} {:>9} {:>6} {:>10} {:>9} {:>9} {:>9} {:>10} {:>9}\n", "planner",
                "status", "length_m", "waypoints", "turns", "sum|dh|rad", "max|dh|", "clr_min_m",
                "clr_mean", "expansions", "time_ms");
@@ -191,10 +197,12 @@ int runSingle(const PlanArgs& a) {
     j["waypoints"] = std::move(wp);
     out["planners"].push_back(std::move(j));
     if (!a.json) {
-      fmt::print("{:<15} {:<15} {:>9.3f} {:>9} {:>6} {:>10.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10} {:>9.3f}\n",
-                 o.name, toString(r.status), m.length_m, m.waypoints, m.turns,
-                 m.total_heading_change_rad, m.max_heading_change_rad, m.min_clearance_m,
-                 m.mean_clearance_m, m.expansions, 1e3 * m.planning_time_s);
+      fmt::print(
+          "{:<15} {:<15} {:>9.3f} {:>9} {:>6} {:>10.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10} "
+          "{:>9.3f}\n",
+          o.name, toString(r.status), m.length_m, m.waypoints, m.turns, m.total_heading_change_rad,
+          m.max_heading_change_rad, m.min_clearance_m, m.mean_clearance_m, m.expansions,
+          1e3 * m.planning_time_s);
     }
     if (r.ok()) series.push_back({displayName(o.name), r.path.waypoints, r.path.dense});
   }
@@ -209,9 +217,12 @@ int runSingle(const PlanArgs& a) {
 
 int runBatch(const PlanArgs& a) {
   checkLimits(a.limits);
-  if (a.planner == "all") throw InputError("--planner all is not available with --scen; pick one planner");
-  if (!a.start.empty() || !a.goal.empty() || !a.start_cell.empty() || !a.goal_cell.empty() || !a.png.empty()) {
-    throw InputError("--scen runs the scenario's own queries: do not combine it with --start/--goal/--png");
+  if (a.planner == "all")
+    throw InputError("--planner all is not available with --scen; pick one planner");
+  if (!a.start.empty() || !a.goal.empty() || !a.start_cell.empty() || !a.goal_cell.empty() ||
+      !a.png.empty()) {
+    throw InputError(
+        "--scen runs the scenario's own queries: do not combine it with --start/--goal/--png");
   }
   Setup s = makeSetup(a);
   const OccupancyGrid& grid = s.map->grid();
@@ -219,15 +230,17 @@ int runBatch(const PlanArgs& a) {
   const std::string map_name = fs::path(a.map).filename().string();
   for (const auto& q : queries) {
     if (fs::path(q.map).filename().string() != map_name) {
-      throw io::FormatError(a.scen, fmt::format("line {}", q.line),
-                            fmt::format("field 'map' is '{}', which does not match --map {}", q.map, map_name));
+      throw io::FormatError(
+          a.scen, fmt::format("line {}", q.line),
+          fmt::format("field 'map' is '{}', which does not match --map {}", q.map, map_name));
     }
     if (q.map_width != grid.width() || q.map_height != grid.height()) {
       throw io::FormatError(a.scen, fmt::format("line {}", q.line),
                             fmt::format("map size {} x {} does not match {} ({} x {})", q.map_width,
                                         q.map_height, map_name, grid.width(), grid.height()));
     }
-    for (auto [x, y, what] : {std::tuple{q.start_x, q.start_y, "start"}, std::tuple{q.goal_x, q.goal_y, "goal"}}) {
+    for (auto [x, y, what] :
+         {std::tuple{q.start_x, q.start_y, "start"}, std::tuple{q.goal_x, q.goal_y, "goal"}}) {
       if (!grid.contains(io::movingAiCell(x, y, grid.height()))) {
         throw io::FormatError(a.scen, fmt::format("line {}", q.line),
                               fmt::format("{} ({}, {}) is outside the map", what, x, y));
@@ -246,7 +259,8 @@ int runBatch(const PlanArgs& a) {
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const auto& q = queries[i];
     PlanRequest request{grid.cellCenter(io::movingAiCell(q.start_x, q.start_y, grid.height())),
-                        grid.cellCenter(io::movingAiCell(q.goal_x, q.goal_y, grid.height())), a.limits};
+                        grid.cellCenter(io::movingAiCell(q.goal_x, q.goal_y, grid.height())),
+                        a.limits};
     const PlanResult r = planner->plan(request);
     // The benchmark's length is that of the grid path (1 per straight step, sqrt(2) per diagonal).
     std::optional<double> length;
@@ -260,7 +274,8 @@ int runBatch(const PlanArgs& a) {
       length = l;
     }
     // The .scen files print optimal lengths rounded to about 6-8 significant digits.
-    const bool ok = length && std::abs(*length - q.optimal_length) <= 1e-4 + 5e-6 * q.optimal_length;
+    const bool ok =
+        length && std::abs(*length - q.optimal_length) <= 1e-4 + 5e-6 * q.optimal_length;
     if (ok) ++matched;
     total_expansions += r.stats.expansions;
     total_time += r.stats.time_s;
@@ -278,7 +293,8 @@ int runBatch(const PlanArgs& a) {
     out["queries"].push_back(std::move(j));
     if (!a.json && !ok) {
       fmt::print("line {}: {} length {} but optimal {} ({})\n", q.line, a.planner,
-                 length ? fmt::format("{:.6f}", *length) : "none", q.optimal_length, toString(r.status));
+                 length ? fmt::format("{:.6f}", *length) : "none", q.optimal_length,
+                 toString(r.status));
     }
   }
   double median = 0.0;
@@ -300,8 +316,8 @@ int runBatch(const PlanArgs& a) {
   } else {
     fmt::print("{}: {} of {} queries matched the optimal length (planner {})\n", a.scen, matched,
                queries.size(), a.planner);
-    fmt::print("time per query: mean {:.3f} ms, median {:.3f} ms; {:.3g} expansions/s\n", 1e3 * mean,
-               1e3 * median, eps);
+    fmt::print("time per query: mean {:.3f} ms, median {:.3f} ms; {:.3g} expansions/s\n",
+               1e3 * mean, 1e3 * median, eps);
   }
   return matched == queries.size() ? kExitOk : kExitFailure;
 }
@@ -314,7 +330,8 @@ void registerPlanCommand(CLI::App& app, Action& action) {
       "plan",
       "Plan a global path and print path-quality metrics; or, with --scen, run a Moving AI\n"
       "scenario file and check every query against its optimal length");
-  plan->add_option("--map", a->map, "Map file: .yaml (ROS map_server) or .map (Moving AI)")->required();
+  plan->add_option("--map", a->map, "Map file: .yaml (ROS map_server) or .map (Moving AI)")
+      ->required();
   plan->add_option("--start", a->start, "Start X,Y in world coordinates [m]");
   plan->add_option("--goal", a->goal, "Goal X,Y in world coordinates [m]");
   plan->add_option("--start-cell", a->start_cell, "Start cell C,R (column, row from the bottom)");
@@ -327,9 +344,10 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--scen", a->scen, "Moving AI .scen file: batch mode over its queries");
   plan->add_option("--limit", a->limit, "Batch mode: run only the first N queries (0 = all)")
       ->capture_default_str();
-  plan->add_option("--robot-radius", a->robot_radius,
-                   "Robot radius [m]: cells with less clearance are not traversable, and key-turning-node "
-                   "shortcuts keep this plus --ktn-margin")
+  plan->add_option(
+          "--robot-radius", a->robot_radius,
+          "Robot radius [m]: cells with less clearance are not traversable, and key-turning-node "
+          "shortcuts keep this plus --ktn-margin")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   plan->add_option("--ktn-margin", a->settings.key_turning_nodes.margin_m,
@@ -344,8 +362,9 @@ void registerPlanCommand(CLI::App& app, Action& action) {
                    "SDM weight a of eq. (1) [m of path per penalised cell]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  plan->add_option("--sdm-heuristic-weight", a->settings.sdm.heuristic_weight,
-                   "w in F = G + w*H for sdm-astar/improved-astar (1 = optimal for the penalised cost)")
+  plan->add_option(
+          "--sdm-heuristic-weight", a->settings.sdm.heuristic_weight,
+          "w in F = G + w*H for sdm-astar/improved-astar (1 = optimal for the penalised cost)")
       ->check(CLI::Range(1.0, 10.0))
       ->capture_default_str();
   plan->add_option("--sdm-mode", a->sdm_mode,
@@ -365,11 +384,11 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--max-expansions", a->limits.max_expansions,
                    "Expansion bound per query (IterationLimit when hit)")
       ->capture_default_str();
-  plan->add_option("--max-time-s", a->limits.max_time_s, "Time bound per query [s] (TimeLimit when hit)")
+  plan->add_option("--max-time-s", a->limits.max_time_s,
+                   "Time bound per query [s] (TimeLimit when hit)")
       ->capture_default_str();
-  plan->callback([&action, a] {
-    action = [a]() { return a->scen.empty() ? runSingle(*a) : runBatch(*a); };
-  });
+  plan->callback(
+      [&action, a] { action = [a]() { return a->scen.empty() ? runSingle(*a) : runBatch(*a); }; });
 }
 
 }  // namespace ofnav::cli

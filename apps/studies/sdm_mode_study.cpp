@@ -29,7 +29,8 @@ struct Config {
 };
 
 struct Sums {
-  double min_clearance = 0, mean_clearance = 0, length = 0, waypoints = 0, heading = 0, expansions = 0;
+  double min_clearance = 0, mean_clearance = 0, length = 0, waypoints = 0, heading = 0,
+         expansions = 0;
   double near_wall = 0;  // share of the dense path closer than r + delta = 0.32 m to a wall
   int n = 0;
 };
@@ -66,9 +67,13 @@ int main(int argc, char** argv) {
       {"improved, margin 0.10", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.10},
       {"improved, margin 0.20", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.20},
       {"improved, margin 0.30", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.30},
-      {"improved, margin 0.20, w=1.5 (default)", "improved-astar", ofnav::SdmMode::Accumulated, 1.0, 0.20, 1.5},
+      {"improved, margin 0.20, w=1.5 (default)", "improved-astar", ofnav::SdmMode::Accumulated, 1.0,
+       0.20, 1.5},
   };
-  fmt::print("| map | configuration | mean min clearance [m] | mean clearance [m] | share of path within 0.32 m of a wall | mean length [m] | mean waypoints | mean total heading change [rad] | mean expansions |\n");
+  fmt::print(
+      "| map | configuration | mean min clearance [m] | mean clearance [m] | share of path within "
+      "0.32 m of a wall | mean length [m] | mean waypoints | mean total heading change [rad] | "
+      "mean expansions |\n");
   fmt::print("|---|---|---|---|---|---|---|---|---|\n");
   try {
     for (const std::string& file : maps) {
@@ -77,12 +82,15 @@ int main(int argc, char** argv) {
       const ofnav::PlanningMap map(ofnav::io::loadMap(file), mo);
       const auto& grid = map.grid();
       // Draw the query set once per map, so every configuration plans the same queries.
-      ofnav::Rng rng = ofnav::Rng(seed).split(std::hash<std::string>{}(file) & 0xffff);
+      ofnav::Rng rng = ofnav::Rng(seed).split(std::hash<std::string>{}(file)&0xffff);
       auto reference = ofnav::makePlanner("astar", map);
       std::vector<ofnav::PlanRequest> requests;
-      for (int attempt = 0; attempt < 100 * queries && static_cast<int>(requests.size()) < queries; ++attempt) {
-        const auto a = static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(grid.cellCount()) - 1));
-        const auto b = static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(grid.cellCount()) - 1));
+      for (int attempt = 0; attempt < 100 * queries && static_cast<int>(requests.size()) < queries;
+           ++attempt) {
+        const auto a = static_cast<std::size_t>(
+            rng.uniformInt(0, static_cast<std::int64_t>(grid.cellCount()) - 1));
+        const auto b = static_cast<std::size_t>(
+            rng.uniformInt(0, static_cast<std::int64_t>(grid.cellCount()) - 1));
         if (!map.traversable(a) || !map.traversable(b)) continue;
         ofnav::PlanRequest r{grid.cellCenter(grid.cellAt(a)), grid.cellCenter(grid.cellAt(b)), {}};
         if ((r.goal - r.start).norm() < 10.0) continue;
@@ -108,14 +116,16 @@ int main(int argc, char** argv) {
           s.heading += m.total_heading_change_rad;
           s.expansions += static_cast<double>(m.expansions);
           int near = 0;
-          for (const auto& p : result.path.dense) near += map.distanceField().clearanceAt(p) < 0.32 ? 1 : 0;
+          for (const auto& p : result.path.dense)
+            near += map.distanceField().clearanceAt(p) < 0.32 ? 1 : 0;
           s.near_wall += static_cast<double>(near) / static_cast<double>(result.path.dense.size());
           ++s.n;
         }
         const double n = s.n > 0 ? s.n : 1;
-        fmt::print("| {} | {} | {:.3f} | {:.3f} | {:.1f}% | {:.2f} | {:.1f} | {:.2f} | {:.0f} |\n", file, c.label,
-                   s.min_clearance / n, s.mean_clearance / n, 100.0 * s.near_wall / n, s.length / n,
-                   s.waypoints / n, s.heading / n, s.expansions / n);
+        fmt::print("| {} | {} | {:.3f} | {:.3f} | {:.1f}% | {:.2f} | {:.1f} | {:.2f} | {:.0f} |\n",
+                   file, c.label, s.min_clearance / n, s.mean_clearance / n,
+                   100.0 * s.near_wall / n, s.length / n, s.waypoints / n, s.heading / n,
+                   s.expansions / n);
       }
     }
   } catch (const std::exception& e) {

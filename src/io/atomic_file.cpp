@@ -53,14 +53,16 @@ void AtomicOutputGroup::commit() {
       throw std::runtime_error(e.destination.string() + ": nothing was written");
     }
     if (fs::is_directory(e.destination, ec)) {
-      throw std::runtime_error(e.destination.string() + ": is a folder, cannot replace it with a file");
+      throw std::runtime_error(e.destination.string() +
+                               ": is a folder, cannot replace it with a file");
     }
   }
   for (const auto& e : entries_) {
     std::error_code ec;
     fs::rename(e.temporary, e.destination, ec);
     if (ec) {
-      throw std::runtime_error(e.destination.string() + ": cannot move into place: " + ec.message());
+      throw std::runtime_error(e.destination.string() +
+                               ": cannot move into place: " + ec.message());
     }
   }
   committed_ = true;

@@ -14,7 +14,8 @@ namespace ofnav::io::detail {
 std::string readWholeFile(const std::filesystem::path& file, std::string_view what) {
   const std::string prefix = what.empty() ? "cannot open" : "cannot open " + std::string(what);
   std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw FormatError(file, "", prefix + ": file does not exist");
+  if (!std::filesystem::exists(file, ec))
+    throw FormatError(file, "", prefix + ": file does not exist");
   if (std::filesystem::is_directory(file, ec)) {
     throw FormatError(file, "", prefix + ": it is a directory, not a file");
   }

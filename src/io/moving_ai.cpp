@@ -105,8 +105,9 @@ OccupancyGrid loadMovingAiMap(const fs::path& file, double resolution) {
     const std::string loc = lineLocation(i);
     if (f[0] == "type") {
       if (f.size() != 2 || f[1] != "octile") {
-        throw FormatError(file, loc,
-                          fmt::format("expected 'type octile', got '{}'", detail::printable(lines[i], 40)));
+        throw FormatError(
+            file, loc,
+            fmt::format("expected 'type octile', got '{}'", detail::printable(lines[i], 40)));
       }
       have_type = true;
     } else if (f[0] == "height" || f[0] == "width") {
@@ -167,9 +168,9 @@ OccupancyGrid loadMovingAiMap(const fs::path& file, double resolution) {
   }
   for (std::size_t li = first_row + static_cast<std::size_t>(h); li < lines.size(); ++li) {
     if (!isBlankLine(lines[li])) {
-      throw FormatError(
-          file, lineLocation(li),
-          fmt::format("unexpected content after the {} map rows: '{}'", h, detail::printable(lines[li], 40)));
+      throw FormatError(file, lineLocation(li),
+                        fmt::format("unexpected content after the {} map rows: '{}'", h,
+                                    detail::printable(lines[li], 40)));
     }
   }
 
@@ -216,9 +217,9 @@ std::vector<MovingAiQuery> loadMovingAiScenario(const fs::path& file) {
   {
     const std::vector<std::string_view> f = splitFields(lines[i]);
     if (f.size() != 2 || f[0] != "version" || (f[1] != "1" && f[1] != "1.0")) {
-      throw FormatError(
-          file, lineLocation(i),
-          fmt::format("expected the header 'version 1', got '{}'", detail::printable(lines[i], 40)));
+      throw FormatError(file, lineLocation(i),
+                        fmt::format("expected the header 'version 1', got '{}'",
+                                    detail::printable(lines[i], 40)));
     }
   }
 
@@ -240,9 +241,9 @@ std::vector<MovingAiQuery> loadMovingAiScenario(const fs::path& file) {
     auto integer = [&](std::size_t k, long long min) {
       const std::optional<long long> v = parseInteger(f[k]);
       if (!v) {
-        throw FormatError(
-            file, loc,
-            fmt::format("field '{}': expected an integer, got '{}'", kFields[k], detail::printable(f[k], 40)));
+        throw FormatError(file, loc,
+                          fmt::format("field '{}': expected an integer, got '{}'", kFields[k],
+                                      detail::printable(f[k], 40)));
       }
       if (*v < min || *v > kMaxSide) {
         throw FormatError(

@@ -68,13 +68,15 @@ class PgmScanner {
     if (t.empty()) throw FormatError(file_, location, "missing: the file ends inside the header");
     const long long v = parseDecimal(t, max);
     if (v < 0) {
-      throw FormatError(file_, location,
-                        fmt::format("expected a decimal number, got '{}'", detail::printable(t, 24)));
+      throw FormatError(
+          file_, location,
+          fmt::format("expected a decimal number, got '{}'", detail::printable(t, 24)));
     }
     if (v == 0) throw FormatError(file_, location, "must be at least 1, got 0");
     if (v > max) {
-      throw FormatError(file_, location,
-                        fmt::format("{} exceeds the supported maximum {}", detail::printable(t, 24), max));
+      throw FormatError(
+          file_, location,
+          fmt::format("{} exceeds the supported maximum {}", detail::printable(t, 24), max));
     }
     return v;
   }
@@ -187,12 +189,14 @@ RasterImage decodePgm(const fs::path& file, std::string_view data) {
     }
     const long long v = PgmScanner::parseDecimal(t, maxval);
     if (v < 0) {
-      throw FormatError(file, location,
-                        fmt::format("expected a decimal sample, got '{}'", detail::printable(t, 24)));
+      throw FormatError(
+          file, location,
+          fmt::format("expected a decimal sample, got '{}'", detail::printable(t, 24)));
     }
     if (v > maxval) {
-      throw FormatError(file, location,
-                        fmt::format("sample {} exceeds maxval {}", detail::printable(t, 24), maxval));
+      throw FormatError(
+          file, location,
+          fmt::format("sample {} exceeds maxval {}", detail::printable(t, 24), maxval));
     }
     img.samples.push_back(static_cast<std::uint16_t>(v));
   }
@@ -214,8 +218,9 @@ bool hasPngSignature(std::string_view data) {
 
 RasterImage decodePng(const fs::path& file, std::string_view data) {
   if (!hasPngSignature(data)) {
-    throw FormatError(file, "header",
-                      fmt::format("bad magic '{}': not a PNG file", detail::printable(data.substr(0, 8), 24)));
+    throw FormatError(
+        file, "header",
+        fmt::format("bad magic '{}': not a PNG file", detail::printable(data.substr(0, 8), 24)));
   }
   if (data.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw FormatError(file, "", "PNG file too large");

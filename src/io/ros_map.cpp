@@ -18,8 +18,8 @@
 #include <system_error>
 #include <vector>
 
-#include "ofnav/io/atomic_file.hpp"
 #include "file_text.hpp"
+#include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/format_error.hpp"
 #include "ofnav/io/pgm.hpp"
 

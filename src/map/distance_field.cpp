@@ -64,7 +64,8 @@ DistanceField::DistanceField(const OccupancyGrid& grid, DistanceFieldOptions opt
       const int ic = c - pad;
       const int ir = r - pad;
       const bool inside = ic >= 0 && ir >= 0 && ic < width_ && ir < height_;
-      const bool blocked = inside ? blocked_[static_cast<std::size_t>(ir) * width_ + ic] != 0 : true;
+      const bool blocked =
+          inside ? blocked_[static_cast<std::size_t>(ir) * width_ + ic] != 0 : true;
       if (blocked) f[static_cast<std::size_t>(r) * W + c] = 0.0;
     }
   }

@@ -13,10 +13,14 @@ namespace ofnav {
 
 std::string_view toString(MapKind kind) {
   switch (kind) {
-    case MapKind::Random: return "random";
-    case MapKind::Rooms: return "rooms";
-    case MapKind::Maze: return "maze";
-    case MapKind::Corridors: return "corridors";
+    case MapKind::Random:
+      return "random";
+    case MapKind::Rooms:
+      return "rooms";
+    case MapKind::Maze:
+      return "maze";
+    case MapKind::Corridors:
+      return "corridors";
   }
   return "random";
 }
@@ -65,7 +69,8 @@ void generateRandom(OccupancyGrid& g, const MapGeneratorOptions& o, Rng& rng) {
   const double res = o.resolution;
   const int lo = toCells(o.obstacle_min_m, res);
   const int hi = std::max(lo, toCells(o.obstacle_max_m, res));
-  const std::size_t target = static_cast<std::size_t>(o.density * static_cast<double>(g.cellCount()));
+  const std::size_t target =
+      static_cast<std::size_t>(o.density * static_cast<double>(g.cellCount()));
   std::size_t occupied = g.counts().occupied;
   // Bounded: each attempt occupies at least one new cell or is counted as a miss.
   for (int attempt = 0; attempt < 200000 && occupied < target; ++attempt) {
@@ -85,8 +90,8 @@ void generateRandom(OccupancyGrid& g, const MapGeneratorOptions& o, Rng& rng) {
 }
 
 // Rooms: recursive division of the free interior [c0,c1] x [r0,r1] (inclusive, in cells).
-void divideRooms(OccupancyGrid& g, int c0, int r0, int c1, int r1, int min_room, int wall,
-                 int door, Rng& rng, int depth) {
+void divideRooms(OccupancyGrid& g, int c0, int r0, int c1, int r1, int min_room, int wall, int door,
+                 Rng& rng, int depth) {
   const int w = c1 - c0 + 1;
   const int h = r1 - r0 + 1;
   const bool can_split_x = w >= 2 * min_room + wall;
@@ -160,7 +165,8 @@ void generateMaze(OccupancyGrid& g, const MapGeneratorOptions& o, Rng& rng) {
     int count = 0;
     for (int k = 0; k < 4; ++k) {
       const int ni = i + kDi[k], nj = j + kDj[k];
-      if (ni >= 0 && nj >= 0 && ni < nx && nj < ny && !visited[static_cast<std::size_t>(nj) * nx + ni])
+      if (ni >= 0 && nj >= 0 && ni < nx && nj < ny &&
+          !visited[static_cast<std::size_t>(nj) * nx + ni])
         options[count++] = k;
     }
     if (count == 0) {

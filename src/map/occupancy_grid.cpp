@@ -7,8 +7,7 @@
 
 namespace ofnav {
 
-OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Pose2 origin,
-                             CellState fill)
+OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Pose2 origin, CellState fill)
     : width_(width), height_(height), resolution_(resolution), origin_(origin) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("OccupancyGrid: width and height must be positive, got " +
@@ -31,9 +30,10 @@ std::vector<std::uint8_t> OccupancyGrid::blockedMask(UnknownCells unknown) const
   std::vector<std::uint8_t> mask(cells_.size());
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     const CellState s = cells_[i];
-    mask[i] = (s == CellState::Occupied || (s == CellState::Unknown && unknown == UnknownCells::Occupied))
-                  ? 1
-                  : 0;
+    mask[i] =
+        (s == CellState::Occupied || (s == CellState::Unknown && unknown == UnknownCells::Occupied))
+            ? 1
+            : 0;
   }
   return mask;
 }
@@ -42,9 +42,15 @@ CellCounts OccupancyGrid::counts() const {
   CellCounts c;
   for (CellState s : cells_) {
     switch (s) {
-      case CellState::Free: ++c.free; break;
-      case CellState::Occupied: ++c.occupied; break;
-      case CellState::Unknown: ++c.unknown; break;
+      case CellState::Free:
+        ++c.free;
+        break;
+      case CellState::Occupied:
+        ++c.occupied;
+        break;
+      case CellState::Unknown:
+        ++c.unknown;
+        break;
     }
   }
   return c;
@@ -85,6 +91,8 @@ std::optional<Cell> OccupancyGrid::worldToCell(const Vec2& world) const {
   return Cell{static_cast<int>(fc), static_cast<int>(fr)};
 }
 
-Vec2 OccupancyGrid::cellCenter(Cell c) const { return gridToWorld({c.col + 0.5, c.row + 0.5}); }
+Vec2 OccupancyGrid::cellCenter(Cell c) const {
+  return gridToWorld({c.col + 0.5, c.row + 0.5});
+}
 
 }  // namespace ofnav

@@ -12,15 +12,24 @@ namespace ofnav {
 
 std::string_view toString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Success: return "Success";
-    case PlanStatus::InvalidRequest: return "InvalidRequest";
-    case PlanStatus::StartOutOfBounds: return "StartOutOfBounds";
-    case PlanStatus::GoalOutOfBounds: return "GoalOutOfBounds";
-    case PlanStatus::StartOccupied: return "StartOccupied";
-    case PlanStatus::GoalOccupied: return "GoalOccupied";
-    case PlanStatus::NoPath: return "NoPath";
-    case PlanStatus::IterationLimit: return "IterationLimit";
-    case PlanStatus::TimeLimit: return "TimeLimit";
+    case PlanStatus::Success:
+      return "Success";
+    case PlanStatus::InvalidRequest:
+      return "InvalidRequest";
+    case PlanStatus::StartOutOfBounds:
+      return "StartOutOfBounds";
+    case PlanStatus::GoalOutOfBounds:
+      return "GoalOutOfBounds";
+    case PlanStatus::StartOccupied:
+      return "StartOccupied";
+    case PlanStatus::GoalOccupied:
+      return "GoalOccupied";
+    case PlanStatus::NoPath:
+      return "NoPath";
+    case PlanStatus::IterationLimit:
+      return "IterationLimit";
+    case PlanStatus::TimeLimit:
+      return "TimeLimit";
   }
   return "Unknown";
 }
@@ -31,7 +40,8 @@ void SdmOptions::validate() const {
                                 std::to_string(safety_distance_m));
   }
   if (!(std::isfinite(weight) && weight >= 0.0)) {
-    throw std::invalid_argument("sdm.weight must be finite and >= 0, got " + std::to_string(weight));
+    throw std::invalid_argument("sdm.weight must be finite and >= 0, got " +
+                                std::to_string(weight));
   }
   if (!(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 10.0)) {
     throw std::invalid_argument("sdm.heuristic_weight must be in [1, 10], got " +
@@ -54,7 +64,8 @@ GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::stri
   if (name_.empty()) {
     name_ = options_.key_turning_nodes ? "improved-astar" : options_.sdm ? "sdm-astar" : "astar";
   }
-  if (options_.sdm) sdm_ = SafetyDistanceMatrix(map_.distanceField(), options_.sdm->safety_distance_m);
+  if (options_.sdm)
+    sdm_ = SafetyDistanceMatrix(map_.distanceField(), options_.sdm->safety_distance_m);
   const OccupancyGrid& grid = map_.grid();
   padded_width_ = grid.width() + 2;
   const std::size_t n = static_cast<std::size_t>(padded_width_) * (grid.height() + 2);
@@ -157,9 +168,7 @@ GridAStar::HeapEntry GridAStar::heapPop() {
   return top;
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 PlanResult GridAStar::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;

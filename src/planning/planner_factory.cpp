@@ -23,7 +23,8 @@ std::unique_ptr<GlobalPlanner> makePlanner(std::string_view name, const Planning
   } else {
     std::string known;
     for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown planner '" + std::string(name) + "' (known: " + known + ")");
+    throw std::invalid_argument("unknown planner '" + std::string(name) + "' (known: " + known +
+                                ")");
   }
   return std::make_unique<GridAStar>(map, std::move(options), std::string(name));
 }

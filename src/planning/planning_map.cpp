@@ -9,21 +9,23 @@ namespace ofnav {
 
 void PlanningMapOptions::validate() const {
   if (!(std::isfinite(inflation_radius_m) && inflation_radius_m >= 0.0)) {
-    throw std::invalid_argument("PlanningMapOptions.inflation_radius_m must be finite and >= 0, got " +
-                                std::to_string(inflation_radius_m));
+    throw std::invalid_argument(
+        "PlanningMapOptions.inflation_radius_m must be finite and >= 0, got " +
+        std::to_string(inflation_radius_m));
   }
 }
 
 PlanningMap::PlanningMap(OccupancyGrid grid, PlanningMapOptions options)
     : grid_(std::move(grid)), options_(options) {
   options_.validate();
-  field_ = DistanceField(grid_, DistanceFieldOptions{options_.unknown, options_.border_is_obstacle});
+  field_ =
+      DistanceField(grid_, DistanceFieldOptions{options_.unknown, options_.border_is_obstacle});
   traversable_.resize(grid_.cellCount());
   const auto& blocked = field_.blockedMask();
   for (std::size_t i = 0; i < traversable_.size(); ++i) {
-    const bool ok = blocked[i] == 0 &&
-                    (options_.inflation_radius_m <= 0.0 ||
-                     field_.clearance(grid_.cellAt(i)) >= options_.inflation_radius_m);
+    const bool ok =
+        blocked[i] == 0 && (options_.inflation_radius_m <= 0.0 ||
+                            field_.clearance(grid_.cellAt(i)) >= options_.inflation_radius_m);
     traversable_[i] = ok ? 1 : 0;
   }
 }

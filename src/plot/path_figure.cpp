@@ -65,9 +65,9 @@ constexpr Rgb kInk = hex(0x1A1A1A);
 constexpr double kLineAlpha = 0.85;
 
 enum class Marker { Circle, Square, TriangleUp, Diamond, TriangleDown, Pentagon, Hexagon };
-constexpr std::array<Marker, 7> kMarkers = {Marker::Circle,       Marker::Square,   Marker::TriangleUp,
-                                            Marker::Diamond,      Marker::TriangleDown,
-                                            Marker::Pentagon,     Marker::Hexagon};
+constexpr std::array<Marker, 7> kMarkers = {
+    Marker::Circle,       Marker::Square,   Marker::TriangleUp, Marker::Diamond,
+    Marker::TriangleDown, Marker::Pentagon, Marker::Hexagon};
 
 // --- RAII for cairo ------------------------------------------------------------------------
 struct SurfaceDeleter {
@@ -112,7 +112,10 @@ void polygonPath(cairo_t* cr, double cx, double cy, double r, int n, double phas
     const double a = phase + 2.0 * kPi * i / n;
     const double x = cx + r * std::cos(a);
     const double y = cy - r * std::sin(a);
-    if (i == 0) cairo_move_to(cr, x, y); else cairo_line_to(cr, x, y);
+    if (i == 0)
+      cairo_move_to(cr, x, y);
+    else
+      cairo_line_to(cr, x, y);
   }
   cairo_close_path(cr);
 }
@@ -120,17 +123,30 @@ void polygonPath(cairo_t* cr, double cx, double cy, double r, int n, double phas
 void markerPath(cairo_t* cr, Marker m, double cx, double cy, double r) {
   cairo_new_sub_path(cr);
   switch (m) {
-    case Marker::Circle: cairo_arc(cr, cx, cy, r, 0, 2 * kPi); cairo_close_path(cr); break;
+    case Marker::Circle:
+      cairo_arc(cr, cx, cy, r, 0, 2 * kPi);
+      cairo_close_path(cr);
+      break;
     case Marker::Square: {
       const double h = r * 0.88;  // equal visual area-ish with the circle
       cairo_rectangle(cr, cx - h, cy - h, 2 * h, 2 * h);
       break;
     }
-    case Marker::TriangleUp: polygonPath(cr, cx, cy + 0.15 * r, 1.3 * r, 3, kPi / 2); break;
-    case Marker::TriangleDown: polygonPath(cr, cx, cy - 0.15 * r, 1.3 * r, 3, -kPi / 2); break;
-    case Marker::Diamond: polygonPath(cr, cx, cy, 1.25 * r, 4, kPi / 2); break;
-    case Marker::Pentagon: polygonPath(cr, cx, cy, 1.12 * r, 5, kPi / 2); break;
-    case Marker::Hexagon: polygonPath(cr, cx, cy, 1.08 * r, 6, 0); break;
+    case Marker::TriangleUp:
+      polygonPath(cr, cx, cy + 0.15 * r, 1.3 * r, 3, kPi / 2);
+      break;
+    case Marker::TriangleDown:
+      polygonPath(cr, cx, cy - 0.15 * r, 1.3 * r, 3, -kPi / 2);
+      break;
+    case Marker::Diamond:
+      polygonPath(cr, cx, cy, 1.25 * r, 4, kPi / 2);
+      break;
+    case Marker::Pentagon:
+      polygonPath(cr, cx, cy, 1.12 * r, 5, kPi / 2);
+      break;
+    case Marker::Hexagon:
+      polygonPath(cr, cx, cy, 1.08 * r, 6, 0);
+      break;
   }
 }
 
@@ -141,7 +157,10 @@ void starPath(cairo_t* cr, double cx, double cy, double r) {
     const double rr = (i % 2 == 0) ? r : inner;
     const double x = cx + rr * std::cos(a);
     const double y = cy - rr * std::sin(a);
-    if (i == 0) cairo_move_to(cr, x, y); else cairo_line_to(cr, x, y);
+    if (i == 0)
+      cairo_move_to(cr, x, y);
+    else
+      cairo_line_to(cr, x, y);
   }
   cairo_close_path(cr);
 }
@@ -254,12 +273,19 @@ SurfacePtr mapImage(const OccupancyGrid& grid, const std::filesystem::path& file
   const std::uint32_t unk_px = pack(kUnknownColour);
   for (int r = 0; r < h; ++r) {
     // Image row 0 is the top, grid row 0 the bottom.
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(h - 1 - r) * stride);
+    auto* row =
+        reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(h - 1 - r) * stride);
     for (int c = 0; c < w; ++c) {
       switch (grid.at({c, r})) {
-        case CellState::Free: row[c] = free_px; break;
-        case CellState::Occupied: row[c] = occ_px; break;
-        case CellState::Unknown: row[c] = unk_px; break;
+        case CellState::Free:
+          row[c] = free_px;
+          break;
+        case CellState::Occupied:
+          row[c] = occ_px;
+          break;
+        case CellState::Unknown:
+          row[c] = unk_px;
+          break;
       }
     }
   }
@@ -295,7 +321,10 @@ void drawMapOutline(cairo_t* cr, const OccupancyGrid& grid, const Frame& F, cons
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const double x = F.px(corners[i].x());
     const double y = F.py(corners[i].y());
-    if (i == 0) cairo_move_to(cr, x, y); else cairo_line_to(cr, x, y);
+    if (i == 0)
+      cairo_move_to(cr, x, y);
+    else
+      cairo_line_to(cr, x, y);
   }
   cairo_close_path(cr);
   setColour(cr, kInk);
@@ -304,7 +333,9 @@ void drawMapOutline(cairo_t* cr, const OccupancyGrid& grid, const Frame& F, cons
   cairo_stroke(cr);
 }
 
-bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
+bool finite(const Vec2& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y());
+}
 
 }  // namespace
 
@@ -312,7 +343,8 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
                       const Vec2& start, const Vec2& goal, const PathFigureOptions& options,
                       const std::filesystem::path& png_file) {
   // --- Validate the input --------------------------------------------------------------------
-  if (grid.width() <= 0 || grid.height() <= 0 || grid.cellCount() == 0) fail(png_file, "the map is empty");
+  if (grid.width() <= 0 || grid.height() <= 0 || grid.cellCount() == 0)
+    fail(png_file, "the map is empty");
   if (!finite(start) || !finite(goal)) fail(png_file, "start or goal is not finite");
   for (const auto& s : series) {
     for (const auto* pts : {&s.waypoints, &s.line}) {
@@ -353,8 +385,9 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   const double map_w_d = std::max(1.0, std::ceil(world_w * F.ppm - 1e-6));
   const double map_h_d = std::max(1.0, std::ceil(world_h * F.ppm - 1e-6));
   if (map_w_d > kMaxImageSidePx || map_h_d > kMaxImageSidePx) {
-    fail(png_file, fmt::format("the map would be {:.0f} x {:.0f} px at {:g} px/m (cairo's limit is {} px)",
-                               map_w_d, map_h_d, F.ppm, kMaxImageSidePx));
+    fail(png_file,
+         fmt::format("the map would be {:.0f} x {:.0f} px at {:g} px/m (cairo's limit is {} px)",
+                     map_w_d, map_h_d, F.ppm, kMaxImageSidePx));
   }
   const int map_w = static_cast<int>(map_w_d);
   const int map_h = static_cast<int>(map_h_d);
@@ -370,7 +403,8 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   // A scratch context to measure text.
   SurfacePtr scratch(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1));
   ContextPtr mcr(cairo_create(scratch.get()));
-  if (cairo_status(mcr.get()) != CAIRO_STATUS_SUCCESS) fail(png_file, "cannot create a cairo context");
+  if (cairo_status(mcr.get()) != CAIRO_STATUS_SUCCESS)
+    fail(png_file, "cannot create a cairo context");
 
   const double title_h = options.title.empty() ? 0.0 : std::round(L.title_font * 1.8);
   double title_w = 0.0;
@@ -404,11 +438,11 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   const double legend_y = F.y0;
   const double img_w_d =
       std::ceil(std::max(legend_x + legend_w + L.margin, F.x0 + title_w + L.margin));
-  const double img_h_d = std::ceil(
-      std::max(F.y0 + map_h + bar_top_gap + bar_block_h + L.margin, legend_y + legend_h + L.margin));
+  const double img_h_d = std::ceil(std::max(F.y0 + map_h + bar_top_gap + bar_block_h + L.margin,
+                                            legend_y + legend_h + L.margin));
   if (img_w_d > kMaxImageSidePx || img_h_d > kMaxImageSidePx) {
-    fail(png_file, fmt::format("the figure would be {:.0f} x {:.0f} px (cairo's limit is {} px)", img_w_d,
-                               img_h_d, kMaxImageSidePx));
+    fail(png_file, fmt::format("the figure would be {:.0f} x {:.0f} px (cairo's limit is {} px)",
+                               img_w_d, img_h_d, kMaxImageSidePx));
   }
   const int img_w = static_cast<int>(img_w_d);
   const int img_h = static_cast<int>(img_h_d);
@@ -437,8 +471,10 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
     if (pts.size() < 2) continue;
     cairo_new_path(cr);
     for (std::size_t k = 0; k < pts.size(); ++k) {
-      if (k == 0) cairo_move_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
-      else cairo_line_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
+      if (k == 0)
+        cairo_move_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
+      else
+        cairo_line_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
     }
     setColour(cr, kPalette[i % kPalette.size()], kLineAlpha);
     cairo_set_line_width(cr, L.line_w);
@@ -449,8 +485,8 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   if (options.show_waypoints) {
     for (std::size_t i = 0; i < series.size(); ++i) {
       for (const auto& p : series[i].waypoints) {
-        drawWaypointMarker(cr, kMarkers[i % kMarkers.size()], kPalette[i % kPalette.size()], F.px(p.x()),
-                           F.py(p.y()), L);
+        drawWaypointMarker(cr, kMarkers[i % kMarkers.size()], kPalette[i % kPalette.size()],
+                           F.px(p.x()), F.py(p.y()), L);
       }
     }
   }
@@ -488,7 +524,9 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
     setFont(cr, L.font);
     const double sx = legend_x + legend_pad;
     const double tx = sx + sample_w + sample_gap;
-    auto row_y = [&](std::size_t r) { return legend_y + legend_pad + (r + 0.5) * legend_row - 0.2 * L.font; };
+    auto row_y = [&](std::size_t r) {
+      return legend_y + legend_pad + (r + 0.5) * legend_row - 0.2 * L.font;
+    };
     for (std::size_t i = 0; i < series.size(); ++i) {
       const double y = row_y(i);
       const Rgb& c = kPalette[i % kPalette.size()];
@@ -541,7 +579,8 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
 
   // --- Write atomically ----------------------------------------------------------------------
   io::AtomicOutputGroup out;
-  const std::filesystem::path tmp = out.add(png_file);  // throws naming the file if the folder is missing
+  const std::filesystem::path tmp =
+      out.add(png_file);  // throws naming the file if the folder is missing
   const cairo_status_t st = cairo_surface_write_to_png(surface.get(), tmp.c_str());
   if (st != CAIRO_STATUS_SUCCESS) {
     fail(png_file, std::string("cannot write the PNG: ") + cairo_status_to_string(st));

@@ -46,8 +46,8 @@ class CliTest : public ::testing::Test {
   RunResult run(const std::string& args) const {
     const fs::path out = dir_ / "stdout.txt";
     const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string(OFNAV_CLI) + " " + args + " > '" + out.string() + "' 2> '" +
-                            err.string() + "'";
+    const std::string cmd =
+        std::string(OFNAV_CLI) + " " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
     const int status = std::system(cmd.c_str());
     RunResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -60,13 +60,16 @@ class CliTest : public ::testing::Test {
 
   /// Files in the scratch folder (the runner's own capture files are removed after each run).
   std::size_t fileCount() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}));
   }
 
   fs::path dir_;
 };
 
-std::string source(const std::string& rel) { return std::string(OFNAV_SOURCE_DIR) + "/" + rel; }
+std::string source(const std::string& rel) {
+  return std::string(OFNAV_SOURCE_DIR) + "/" + rel;
+}
 
 }  // namespace
 
@@ -95,8 +98,8 @@ TEST_F(CliTest, UnknownCommandOrOptionIsBadInput) {
 
 TEST_F(CliTest, GenerateIsDeterministicPerSeed) {
   for (const char* kind : {"random", "rooms", "maze", "corridors"}) {
-    const std::string base = "map generate --kind " + std::string(kind) +
-                             " --width-m 12 --height-m 8 --resolution 0.2 ";
+    const std::string base =
+        "map generate --kind " + std::string(kind) + " --width-m 12 --height-m 8 --resolution 0.2 ";
     ASSERT_EQ(run(base + "--seed 5 --out " + (dir_ / "a.yaml").string()).code, 0) << kind;
     ASSERT_EQ(run(base + "--seed 5 --out " + (dir_ / "b.yaml").string()).code, 0) << kind;
     ASSERT_EQ(run(base + "--seed 6 --out " + (dir_ / "c.yaml").string()).code, 0) << kind;
@@ -169,8 +172,9 @@ TEST_F(CliTest, InfoOnMissingOrBrokenFileIsBadInput) {
 
 TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
   const fs::path png = dir_ / "fig1.png";
-  const auto r = run("plan --map " + source("maps/office.yaml") +
-                     " --start 1.5,1.5 --goal 28.5,18.5 --planner all --json --png " + png.string());
+  const auto r =
+      run("plan --map " + source("maps/office.yaml") +
+          " --start 1.5,1.5 --goal 28.5,18.5 --planner all --json --png " + png.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["planners"].size(), 3u);
@@ -179,9 +183,9 @@ TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
   for (const auto& p : j["planners"]) {
     EXPECT_EQ(p["status"], "Success");
     const auto& m = p["metrics"];
-    for (const char* key : {"length_m", "waypoints", "turns", "total_heading_change_rad",
-                            "max_heading_change_rad", "min_clearance_m", "mean_clearance_m",
-                            "expansions", "planning_time_s"}) {
+    for (const char* key :
+         {"length_m", "waypoints", "turns", "total_heading_change_rad", "max_heading_change_rad",
+          "min_clearance_m", "mean_clearance_m", "expansions", "planning_time_s"}) {
       EXPECT_TRUE(m.contains(key)) << key;
     }
     // Endpoints match the request exactly.
@@ -214,7 +218,7 @@ TEST_F(CliTest, PlanBadEndpointsAreBadInputAndWriteNothing) {
   EXPECT_THAT(r.err, HasSubstr("--start"));
   EXPECT_THAT(r.err, HasSubstr("(100, 1)"));
   EXPECT_THAT(r.err, HasSubstr("outside"));
-  EXPECT_TRUE(r.out.empty()) << r.out;  // nothing half-printed either
+  EXPECT_TRUE(r.out.empty()) << r.out;                              // nothing half-printed either
   r = run("plan" + map + " --start 1.5,1.5 --goal 0.1,0.1" + png);  // the border wall
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--goal"));
@@ -256,7 +260,8 @@ namespace {
 //   y=1  .@@@@.
 //   y=2  .@....
 //   y=3  ......
-constexpr const char* kMap = "type octile\r\nheight 4\r\nwidth 6\r\nmap\r\n......\r\n.@@@@.\r\n.@....\r\n......";
+constexpr const char* kMap =
+    "type octile\r\nheight 4\r\nwidth 6\r\nmap\r\n......\r\n.@@@@.\r\n.@....\r\n......";
 }  // namespace
 
 TEST_F(CliTest, BatchScenarioMatchesOptimalLengths) {
@@ -322,16 +327,20 @@ TEST_F(CliTest, BatchMismatchIsFailureAndBadScenarioIsBadInput) {
 TEST_F(CliTest, BundledMapsAreReproducibleFromTheirDocumentedCommands) {
   // The commands of docs/maps.md, writing into the scratch folder instead of maps/.
   const std::vector<std::pair<std::string, std::string>> maps{
-      {"office", "--kind rooms --width-m 30 --height-m 20 --room-min-m 4 --door-width-m 1.2 --seed 7"},
-      {"cluttered", "--kind random --width-m 30 --height-m 20 --density 0.16 --obstacle-min-m 0.4 "
-                    "--obstacle-max-m 1.8 --seed 3"},
-      {"warehouse", "--kind corridors --width-m 30 --height-m 20 --corridor-width-m 1.4 --block-m 2.6 --seed 5"},
+      {"office",
+       "--kind rooms --width-m 30 --height-m 20 --room-min-m 4 --door-width-m 1.2 --seed 7"},
+      {"cluttered",
+       "--kind random --width-m 30 --height-m 20 --density 0.16 --obstacle-min-m 0.4 "
+       "--obstacle-max-m 1.8 --seed 3"},
+      {"warehouse",
+       "--kind corridors --width-m 30 --height-m 20 --corridor-width-m 1.4 --block-m 2.6 --seed 5"},
       {"maze", "--kind maze --width-m 20 --height-m 20 --corridor-width-m 1.4 --seed 11"},
   };
   for (const auto& [name, args] : maps) {
     const auto r = run("map generate " + args + " --out " + (dir_ / (name + ".yaml")).string());
     ASSERT_EQ(r.code, 0) << name << ": " << r.err;
     EXPECT_EQ(readFile(dir_ / (name + ".pgm")), readFile(source("maps/" + name + ".pgm"))) << name;
-    EXPECT_EQ(readFile(dir_ / (name + ".yaml")), readFile(source("maps/" + name + ".yaml"))) << name;
+    EXPECT_EQ(readFile(dir_ / (name + ".yaml")), readFile(source("maps/" + name + ".yaml")))
+        << name;
   }
 }

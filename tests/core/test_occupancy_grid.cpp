@@ -44,9 +44,9 @@ TEST(OccupancyGrid, PointsOnCellBordersBelongToTheUpperRightCell) {
 }
 
 TEST(OccupancyGrid, OutsideTheMapIsNullopt) {
-  OccupancyGrid g(10, 5, 0.2);  // covers [0, 2) x [0, 1)
-  EXPECT_FALSE(g.worldToCell({2.0, 0.5}));   // right edge is outside (half-open)
-  EXPECT_FALSE(g.worldToCell({0.5, 1.0}));   // top edge is outside
+  OccupancyGrid g(10, 5, 0.2);              // covers [0, 2) x [0, 1)
+  EXPECT_FALSE(g.worldToCell({2.0, 0.5}));  // right edge is outside (half-open)
+  EXPECT_FALSE(g.worldToCell({0.5, 1.0}));  // top edge is outside
   EXPECT_TRUE(g.worldToCell({1.999, 0.999}));
   EXPECT_FALSE(g.worldToCell({-1e-9 * 0 - 0.001, 0.5}));  // just left of the origin
   EXPECT_FALSE(g.worldToCell({0.5, -0.3}));
@@ -77,7 +77,8 @@ TEST(OccupancyGrid, RotatedOriginRotatesAboutTheOrigin) {
   // Nav2's own test map uses yaw = 1.0 rad; round trips hold for every cell.
   OccupancyGrid n(7, 5, 0.05, Pose2{-3.0, 4.0, 1.0});
   for (int r = 0; r < 5; ++r)
-    for (int col = 0; col < 7; ++col) EXPECT_EQ(n.worldToCell(n.cellCenter({col, r})), Cell({col, r}));
+    for (int col = 0; col < 7; ++col)
+      EXPECT_EQ(n.worldToCell(n.cellCenter({col, r})), Cell({col, r}));
   // A point that is inside the unrotated footprint but outside the rotated one.
   EXPECT_FALSE(g.worldToCell({2.5, 1.5}));  // map frame (0.5, -0.5): below row 0
 }

@@ -22,7 +22,6 @@ using ::testing::HasSubstr;
 constexpr CellState F = CellState::Free;
 constexpr CellState O = CellState::Occupied;
 
-
 std::string crlf(const std::string& s) {
   std::string out;
   for (char c : s) {

@@ -16,8 +16,8 @@ namespace ofnav::io {
 namespace {
 
 using test::encodePng;
-using test::PngColor;
 using test::formatErrorOf;
+using test::PngColor;
 using test::TempDir;
 using test::writeFile;
 using ::testing::AllOf;
@@ -28,7 +28,6 @@ using ::testing::HasSubstr;
 constexpr CellState F = CellState::Free;
 constexpr CellState O = CellState::Occupied;
 constexpr CellState U = CellState::Unknown;
-
 
 TEST(Png, ReadsGray8) {
   TempDir dir;

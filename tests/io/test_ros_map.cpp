@@ -28,7 +28,6 @@ constexpr CellState F = CellState::Free;
 constexpr CellState O = CellState::Occupied;
 constexpr CellState U = CellState::Unknown;
 
-
 struct MapOptions {
   std::string mode = "trinary";
   std::string negate = "0";

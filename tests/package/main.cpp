@@ -1,18 +1,16 @@
-// Consumer of an installed ofnav: plans on a tiny grid through the public API only.
-#include <ofnav/planning/planner_factory.hpp>
-
+// Consumer of an installed ofnav: the README's library example, through the public API only.
 #include <cstdio>
+#include <ofnav/planning/planner_factory.hpp>
+#include <string>
 
 int main() {
-  ofnav::OccupancyGrid grid(10, 10, 0.2);
-  for (int r = 0; r < 8; ++r) grid.set({5, r}, ofnav::CellState::Occupied);
-  ofnav::PlanningMap map(grid);
+  ofnav::OccupancyGrid grid(150, 100, 0.2);                                    // 30 m x 20 m
+  for (int r = 0; r < 80; ++r) grid.set({75, r}, ofnav::CellState::Occupied);  // a wall with a gap
+
+  ofnav::PlanningMap map(grid, {.inflation_radius_m = 0.12});  // distance field etc., once per map
   auto planner = ofnav::makePlanner("improved-astar", map);
-  ofnav::PlanRequest request;
-  request.start = grid.cellCenter({1, 1});
-  request.goal = grid.cellCenter({8, 1});
-  const ofnav::PlanResult result = planner->plan(request);
-  std::printf("status=%s waypoints=%zu\n", std::string(ofnav::toString(result.status)).c_str(),
-              result.path.waypoints.size());
-  return result.ok() ? 0 : 1;
+  ofnav::PlanResult r = planner->plan({.start = {1.5, 1.5}, .goal = {28.5, 18.5}});
+  std::printf("status=%s waypoints=%zu dense=%zu\n", std::string(ofnav::toString(r.status)).c_str(),
+              r.path.waypoints.size(), r.path.dense.size());
+  return r.ok() && r.path.waypoints.size() >= 3 ? 0 : 1;
 }

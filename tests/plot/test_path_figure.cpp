@@ -43,7 +43,8 @@ struct Rgb {
 /// A PNG read back with cairo; ok() is false when cairo cannot read it.
 class Png {
  public:
-  explicit Png(const fs::path& file) : surface_(cairo_image_surface_create_from_png(file.c_str())) {}
+  explicit Png(const fs::path& file)
+      : surface_(cairo_image_surface_create_from_png(file.c_str())) {}
   ~Png() { cairo_surface_destroy(surface_); }
   Png(const Png&) = delete;
   Png& operator=(const Png&) = delete;
@@ -64,29 +65,33 @@ class Png {
 
 ::testing::AssertionResult isDark(const Rgb& c) {
   if (c.r < 0x40 && c.g < 0x40 && c.b < 0x40) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not dark";
+  return ::testing::AssertionFailure()
+         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not dark";
 }
 ::testing::AssertionResult isWhite(const Rgb& c) {
   if (c.r >= 0xF5 && c.g >= 0xF5 && c.b >= 0xF5) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not white";
+  return ::testing::AssertionFailure()
+         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not white";
 }
 ::testing::AssertionResult isGrey(const Rgb& c, int level, int tol = 6) {
-  if (std::abs(c.r - level) <= tol && std::abs(c.g - level) <= tol && std::abs(c.b - level) <= tol) {
+  if (std::abs(c.r - level) <= tol && std::abs(c.g - level) <= tol &&
+      std::abs(c.b - level) <= tol) {
     return ::testing::AssertionSuccess();
   }
-  return ::testing::AssertionFailure() << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not grey "
-                                       << level;
+  return ::testing::AssertionFailure()
+         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not grey " << level;
 }
 /// Blue (Okabe–Ito #0072B2, 85 % over white is about (38, 135, 189)): blue dominates.
 ::testing::AssertionResult isBlue(const Rgb& c) {
   if (c.b > c.g + 30 && c.b > c.r + 80) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not blue";
+  return ::testing::AssertionFailure()
+         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not blue";
 }
 /// Vermillion (#D55E00, 85 % over white is about (219, 118, 38)): red dominates.
 ::testing::AssertionResult isVermillion(const Rgb& c) {
   if (c.r > c.g + 60 && c.g > c.b + 30) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "rgb(" << c.r << "," << c.g << "," << c.b
-                                       << ") is not vermillion";
+  return ::testing::AssertionFailure()
+         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not vermillion";
 }
 
 class PathFigureTest : public ::testing::Test {
@@ -118,7 +123,8 @@ class PathFigureTest : public ::testing::Test {
 OccupancyGrid testMap() {
   OccupancyGrid g(20, 10, 0.5);
   for (int c = 9; c <= 10; ++c) {
-    for (int r = 4; r <= 5; ++r) g.set({c, r}, CellState::Occupied);  // x in [4.5, 5.5), y in [2, 3)
+    for (int r = 4; r <= 5; ++r)
+      g.set({c, r}, CellState::Occupied);  // x in [4.5, 5.5), y in [2, 3)
   }
   for (int c = 0; c <= 3; ++c) {
     for (int r = 0; r <= 1; ++r) g.set({c, r}, CellState::Unknown);  // x in [0, 2), y in [0, 1)
@@ -176,7 +182,8 @@ TEST_F(PathFigureTest, PixelsAtKnownWorldPointsHaveTheMapAndSeriesColours) {
   EXPECT_TRUE(isDark(png.at(234, 114)));
   // Its neighbours across the block: cell (9, 4), centre (4.75, 2.25) -> (214, 134).
   EXPECT_TRUE(isDark(png.at(214, 134)));
-  // Free cell (17, 5), far from paths and markers: centre (8.75, 2.75) -> (24 + 350, 114) = (374, 114).
+  // Free cell (17, 5), far from paths and markers: centre (8.75, 2.75) -> (24 + 350, 114) = (374,
+  // 114).
   EXPECT_TRUE(isWhite(png.at(374, 114)));
   // Free cell just left of the block, (8, 5): centre (4.25, 2.75) -> (194, 114).
   EXPECT_TRUE(isWhite(png.at(194, 114)));
@@ -263,10 +270,10 @@ TEST_F(PathFigureTest, RespectsTheOriginYaw) {
   renderPathFigure(g, {}, {8.5, 2.5}, {9.5, 1.5}, fixedScale(50.0), file);
   const Png png(file);
   ASSERT_TRUE(png.ok());
-  EXPECT_TRUE(isDark(png.at(99, 49)));           // cell (3, 0): (24 + 75, 24 + 25)
-  EXPECT_TRUE(isWhite(png.at(49, 49)));          // cell (3, 1): world (8.5, 3.5)
-  EXPECT_TRUE(isGrey(png.at(99, 199), 0xBB));    // cell (0, 0): world (9.5, 0.5)
-  EXPECT_TRUE(isWhite(png.at(49, 199)));         // cell (0, 1): world (8.5, 0.5)
+  EXPECT_TRUE(isDark(png.at(99, 49)));         // cell (3, 0): (24 + 75, 24 + 25)
+  EXPECT_TRUE(isWhite(png.at(49, 49)));        // cell (3, 1): world (8.5, 3.5)
+  EXPECT_TRUE(isGrey(png.at(99, 199), 0xBB));  // cell (0, 0): world (9.5, 0.5)
+  EXPECT_TRUE(isWhite(png.at(49, 199)));       // cell (0, 1): world (8.5, 0.5)
   // The map's bounding box is 100 px wide (x 24..124), not 200: the gap between it and the
   // legend (which starts at 124 + round(28 * 0.75) = 145) is blank over the map's full height.
   for (int y = 24; y < 224; y += 10) EXPECT_TRUE(isWhite(png.at(134, y))) << "y = " << y;
@@ -370,7 +377,8 @@ TEST_F(PathFigureTest, InvalidInputThrowsAndWritesNothing) {
                std::runtime_error);
   std::vector<PathSeries> bad = testSeries();
   bad[0].waypoints.push_back({INFINITY, 1.0});
-  EXPECT_THROW(renderPathFigure(testMap(), bad, kStart, kGoal, fixedScale(), file), std::runtime_error);
+  EXPECT_THROW(renderPathFigure(testMap(), bad, kStart, kGoal, fixedScale(), file),
+               std::runtime_error);
   // A scale giving a map beyond cairo's 32767 px limit.
   EXPECT_THROW(renderPathFigure(testMap(), testSeries(), kStart, kGoal, fixedScale(1e4), file),
                std::runtime_error);

@@ -20,19 +20,21 @@ OccupancyGrid loadMovingAiMap(const std::filesystem::path& file, double resoluti
 
 struct MovingAiQuery {
   int bucket = 0;
-  std::string map;       ///< as written in the file
+  std::string map;  ///< as written in the file
   int map_width = 0;
   int map_height = 0;
   int start_x = 0, start_y = 0;  ///< Moving AI coordinates (y from the top)
   int goal_x = 0, goal_y = 0;
-  double optimal_length = 0.0;   ///< in cell units
-  int line = 0;                  ///< 1-based line number in the .scen file
+  double optimal_length = 0.0;  ///< in cell units
+  int line = 0;                 ///< 1-based line number in the .scen file
 };
 
 /// Loads a `version 1` .scen (tab- or space-separated). Throws FormatError naming the line.
 std::vector<MovingAiQuery> loadMovingAiScenario(const std::filesystem::path& file);
 
 /// Moving AI (x, y) to an ofnav cell of a map `height` rows tall.
-inline Cell movingAiCell(int x, int y, int height) { return Cell{x, height - 1 - y}; }
+inline Cell movingAiCell(int x, int y, int height) {
+  return Cell{x, height - 1 - y};
+}
 
 }  // namespace ofnav::io

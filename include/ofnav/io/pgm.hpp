@@ -13,7 +13,7 @@ namespace ofnav::io {
 struct RasterImage {
   int width = 0;
   int height = 0;
-  int channels = 1;      ///< 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA
+  int channels = 1;               ///< 1 gray, 2 gray+alpha, 3 RGB, 4 RGBA
   std::uint32_t max_value = 255;  ///< 255 for 8-bit data, 65535 for 16-bit PNG, PGM's maxval
   /// Row-major, top row first, `channels` samples per pixel, each in [0, max_value].
   std::vector<std::uint16_t> samples;

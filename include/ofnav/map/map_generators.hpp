@@ -27,18 +27,18 @@ struct MapGeneratorOptions {
   bool border_walls = true;  ///< surround the map with a one-cell wall
 
   // random: axis-aligned rectangular blocks dropped until `density` of the area is occupied.
-  double density = 0.15;           ///< target occupied fraction in [0, 0.9]
-  double obstacle_min_m = 0.4;     ///< smallest block side [m]
-  double obstacle_max_m = 1.6;     ///< largest block side [m]
+  double density = 0.15;        ///< target occupied fraction in [0, 0.9]
+  double obstacle_min_m = 0.4;  ///< smallest block side [m]
+  double obstacle_max_m = 1.6;  ///< largest block side [m]
 
   // rooms: recursive division into rooms joined by doors.
-  double room_min_m = 3.0;         ///< rooms are not split below this side [m]
-  double door_width_m = 1.0;       ///< [m]
+  double room_min_m = 3.0;    ///< rooms are not split below this side [m]
+  double door_width_m = 1.0;  ///< [m]
 
   // maze (recursive backtracker) and corridors (a warehouse of blocks between aisles).
-  double corridor_width_m = 1.2;   ///< [m]
-  double wall_thickness_m = 0.2;   ///< maze walls and rooms walls [m]
-  double block_m = 2.0;            ///< corridors: side of a block between aisles [m]
+  double corridor_width_m = 1.2;  ///< [m]
+  double wall_thickness_m = 0.2;  ///< maze walls and rooms walls [m]
+  double block_m = 2.0;           ///< corridors: side of a block between aisles [m]
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;

@@ -43,7 +43,9 @@ class OccupancyGrid {
   const Pose2& origin() const { return origin_; }
   std::size_t cellCount() const { return cells_.size(); }
 
-  bool contains(Cell c) const { return c.col >= 0 && c.row >= 0 && c.col < width_ && c.row < height_; }
+  bool contains(Cell c) const {
+    return c.col >= 0 && c.row >= 0 && c.col < width_ && c.row < height_;
+  }
   /// Flat row-major index; the cell must be inside the map.
   std::size_t index(Cell c) const {
     return static_cast<std::size_t>(c.row) * static_cast<std::size_t>(width_) +
@@ -62,7 +64,8 @@ class OccupancyGrid {
   /// Blocked for planning/collision: occupied, or unknown when unknown counts as occupied.
   bool isBlocked(Cell c, UnknownCells unknown = UnknownCells::Occupied) const {
     const CellState s = at(c);
-    return s == CellState::Occupied || (s == CellState::Unknown && unknown == UnknownCells::Occupied);
+    return s == CellState::Occupied ||
+           (s == CellState::Unknown && unknown == UnknownCells::Occupied);
   }
   /// 1 where blocked, 0 elsewhere, row-major.
   std::vector<std::uint8_t> blockedMask(UnknownCells unknown = UnknownCells::Occupied) const;

@@ -113,15 +113,17 @@ class GridAStar final : public GlobalPlanner {
     template <class U>
     CacheAligned(const CacheAligned<U>&) {}
     T* allocate(std::size_t n) {
-      return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64}));
+      return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{64}));
     }
-    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
+    void deallocate(T* p, std::size_t) { ::operator delete (p, std::align_val_t{64}); }
     template <class U>
-    bool operator==(const CacheAligned<U>&) const { return true; }
+    bool operator==(const CacheAligned<U>&) const {
+      return true;
+    }
   };
   static constexpr std::size_t kHeapPad = 3;
   std::vector<HeapEntry, CacheAligned<HeapEntry>> open_;  ///< indexed 4-ary min-heap
-  std::vector<std::uint32_t> pos_;        ///< heap position of each open node
+  std::vector<std::uint32_t> pos_;                        ///< heap position of each open node
 
   void heapSiftUp(std::size_t i, const HeapEntry& e);
   HeapEntry heapPop();

@@ -14,14 +14,14 @@ namespace ofnav {
 
 enum class PlanStatus {
   Success,
-  InvalidRequest,    ///< NaN/inf coordinates, or a time budget that is not > 0 (NaN, 0, < 0)
+  InvalidRequest,  ///< NaN/inf coordinates, or a time budget that is not > 0 (NaN, 0, < 0)
   StartOutOfBounds,
   GoalOutOfBounds,
-  StartOccupied,     ///< start cell blocked, or closer to an obstacle than the inflation radius
+  StartOccupied,  ///< start cell blocked, or closer to an obstacle than the inflation radius
   GoalOccupied,
-  NoPath,            ///< the search space was exhausted
-  IterationLimit,    ///< PlanLimits::max_expansions was reached
-  TimeLimit,         ///< PlanLimits::max_time_s was reached
+  NoPath,          ///< the search space was exhausted
+  IterationLimit,  ///< PlanLimits::max_expansions was reached
+  TimeLimit,       ///< PlanLimits::max_time_s was reached
 };
 
 std::string_view toString(PlanStatus status);

@@ -11,14 +11,14 @@
 namespace ofnav::plot {
 
 struct PathSeries {
-  std::string label;             ///< legend text, e.g. "Improved A*"
-  std::vector<Vec2> waypoints;   ///< drawn as markers [m]
-  std::vector<Vec2> line;        ///< drawn as the path line [m]; waypoints when empty
+  std::string label;            ///< legend text, e.g. "Improved A*"
+  std::vector<Vec2> waypoints;  ///< drawn as markers [m]
+  std::vector<Vec2> line;       ///< drawn as the path line [m]; waypoints when empty
 };
 
 struct PathFigureOptions {
-  std::string title;             ///< optional, drawn above the map
-  double pixels_per_metre = 0.0; ///< 0 picks a scale giving roughly 1600 px on the long side
+  std::string title;              ///< optional, drawn above the map
+  double pixels_per_metre = 0.0;  ///< 0 picks a scale giving roughly 1600 px on the long side
   bool show_waypoints = true;
 };
 
