@@ -12,7 +12,6 @@ if(OFNAV_BUILD_APPS)
   add_executable(ofnav_io_tests ${OFNAV_IO_TEST_SOURCES})
   target_link_libraries(ofnav_io_tests PRIVATE ofnav::io ofnav::core GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofnav_io_tests PRIVATE
-    OFNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(ofnav_io_tests DISCOVERY_TIMEOUT 120)
 
@@ -26,7 +25,6 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav_cli_tests PRIVATE ofnav::core ofnav::io nlohmann_json::nlohmann_json GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofnav_cli_tests PRIVATE
     OFNAV_CLI="$<TARGET_FILE:ofnav>"
-    OFNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(ofnav_cli_tests ofnav)
   gtest_discover_tests(ofnav_cli_tests DISCOVERY_TIMEOUT 120)

@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include <fmt/core.h>
+
 #include <charconv>
 #include <cmath>
 
@@ -18,6 +20,34 @@ bool parseDouble(const std::string& s, double& out) {
 }
 
 }  // namespace
+
+CLI::Validator finiteNumber(double lo, bool lo_allowed) {
+  const bool bounded = lo > -1e308;
+  const std::string what = !bounded ? "a finite number"
+                                    : (lo_allowed ? "a finite number >= " : "a finite number > ") +
+                                          fmt::format("{}", lo);
+  return CLI::Validator(
+      [lo, lo_allowed, what](std::string& value) -> std::string {
+        double v = 0.0;
+        if (!parseDouble(value, v) || v < lo || (!lo_allowed && v == lo)) {
+          return "expected " + what + ", got '" + value + "'";
+        }
+        return {};
+      },
+      bounded ? (lo_allowed ? "NONNEGATIVE" : "POSITIVE") : "FINITE");
+}
+
+CLI::Validator notNegative() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        const auto first = value.find_first_not_of(' ');
+        if (first != std::string::npos && value[first] == '-') {
+          return "expected a non-negative integer, got '" + value + "'";
+        }
+        return {};
+      },
+      "NONNEGATIVE");
+}
 
 Vec2 parsePair(const std::string& text, const std::string& option) {
   const auto comma = text.find(',');

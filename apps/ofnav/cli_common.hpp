@@ -23,6 +23,12 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Rejects NaN and infinities, which CLI11 would otherwise accept for floating-point options,
+/// and values below `lo` (or equal to it, when `lo_allowed` is false).
+CLI::Validator finiteNumber(double lo = -1e308, bool lo_allowed = true);
+/// Rejects a leading '-' on unsigned options, which CLI11 would otherwise wrap to 2^64 - 1.
+CLI::Validator notNegative();
+
 /// Parses "X,Y" (two finite numbers). Throws InputError naming the option and the value.
 Vec2 parsePair(const std::string& text, const std::string& option);
 /// Parses "C,R" (two integers). Throws InputError naming the option and the value.

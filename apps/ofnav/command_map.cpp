@@ -80,6 +80,12 @@ void registerMapCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   gen->add_option("--block-m", gen_opts->block_m, "corridors: block side between aisles [m]")
       ->capture_default_str();
+  for (const char* name : {"--width-m", "--height-m", "--resolution", "--density",
+                           "--obstacle-min-m", "--obstacle-max-m", "--room-min-m", "--door-width-m",
+                           "--corridor-width-m", "--wall-thickness-m", "--block-m"}) {
+    gen->get_option(name)->check(finiteNumber());
+  }
+  gen->get_option("--seed")->check(notNegative());
   gen->callback([&action, gen_opts, kind, out, no_border] {
     action = [gen_opts, kind, out, no_border]() {
       MapGeneratorOptions o = *gen_opts;

@@ -27,6 +27,7 @@ struct PlanArgs {
   std::string map;
   std::string start, goal, start_cell, goal_cell;
   std::string planner = "improved-astar";
+  bool planner_given = false;
   std::string scen;
   std::size_t limit = 0;
   bool json = false;
@@ -176,14 +177,14 @@ int runSingle(const PlanArgs& a) {
 
   std::vector<plot::PathSeries> series;
   bool all_ok = true;
-  if (!a.json) {
-    fmt::print("map {} ({} x {} cells, {} m/cell), start ({:.6g}, {:.6g}), goal ({:.6g}, {:.6g})\n",
-               a.map, grid.width(), grid.height(), grid.resolution(), start.x(), start.y(),
-               goal.x(), goal.y());
-    fmt::print("{:<15} {:<15} {:>9} {:>9} {:>6} {:>10} {:>9} {:>9} {:>9} {:>10} {:>9}\n", "planner",
-               "status", "length_m", "waypoints", "turns", "sum|dh|rad", "max|dh|", "clr_min_m",
-               "clr_mean", "expansions", "time_ms");
-  }
+  // The text report is assembled first and printed after the figure is written, so a failure
+  // to write the figure leaves no result on stdout either.
+  std::string text = fmt::format(
+      "map {} ({} x {} cells, {} m/cell), start ({:.6g}, {:.6g}), goal ({:.6g}, {:.6g})\n", a.map,
+      grid.width(), grid.height(), grid.resolution(), start.x(), start.y(), goal.x(), goal.y());
+  text += fmt::format("{:<15} {:<15} {:>9} {:>9} {:>6} {:>10} {:>9} {:>9} {:>9} {:>10} {:>9}\n",
+                      "planner", "status", "length_m", "waypoints", "turns", "sum|dh|rad",
+                      "max|dh|", "clr_min_m", "clr_mean", "expansions", "time_ms");
   for (const Outcome& o : outcomes) {
     const PlanResult& r = o.result;
     const PathMetrics& m = o.metrics;
@@ -196,27 +197,30 @@ int runSingle(const PlanArgs& a) {
     for (const Vec2& p : r.path.waypoints) wp.push_back({p.x(), p.y()});
     j["waypoints"] = std::move(wp);
     out["planners"].push_back(std::move(j));
-    if (!a.json) {
-      fmt::print(
-          "{:<15} {:<15} {:>9.3f} {:>9} {:>6} {:>10.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10} "
-          "{:>9.3f}\n",
-          o.name, toString(r.status), m.length_m, m.waypoints, m.turns, m.total_heading_change_rad,
-          m.max_heading_change_rad, m.min_clearance_m, m.mean_clearance_m, m.expansions,
-          1e3 * m.planning_time_s);
-    }
+    text += fmt::format(
+        "{:<15} {:<15} {:>9.3f} {:>9} {:>6} {:>10.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>10} "
+        "{:>9.3f}\n",
+        o.name, toString(r.status), m.length_m, m.waypoints, m.turns, m.total_heading_change_rad,
+        m.max_heading_change_rad, m.min_clearance_m, m.mean_clearance_m, m.expansions,
+        1e3 * m.planning_time_s);
     if (r.ok()) series.push_back({displayName(o.name), r.path.waypoints, r.path.dense});
   }
-  if (a.json) fmt::print("{}\n", out.dump(2));
   if (!a.png.empty()) {
-    plot::PathFigureOptions fo;
-    plot::renderPathFigure(grid, series, start, goal, fo, a.png);
-    if (!a.json) fmt::print("wrote {}\n", a.png);
+    plot::renderPathFigure(grid, series, start, goal, {}, a.png);
+    text += fmt::format("wrote {}\n", a.png);
+  }
+  if (a.json) {
+    fmt::print("{}\n", out.dump(2));
+  } else {
+    fmt::print("{}", text);
   }
   return all_ok ? kExitOk : kExitFailure;
 }
 
-int runBatch(const PlanArgs& a) {
+int runBatch(PlanArgs a) {
   checkLimits(a.limits);
+  // The benchmark's lengths are plain A*'s: check that unless a planner is named.
+  if (!a.planner_given) a.planner = "astar";
   if (a.planner == "all")
     throw InputError("--planner all is not available with --scen; pick one planner");
   if (!a.start.empty() || !a.goal.empty() || !a.start_cell.empty() || !a.goal_cell.empty() ||
@@ -336,9 +340,12 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--goal", a->goal, "Goal X,Y in world coordinates [m]");
   plan->add_option("--start-cell", a->start_cell, "Start cell C,R (column, row from the bottom)");
   plan->add_option("--goal-cell", a->goal_cell, "Goal cell C,R (column, row from the bottom)");
-  plan->add_option("--planner", a->planner, "astar | sdm-astar | improved-astar | all")
-      ->check(CLI::IsMember({"astar", "sdm-astar", "improved-astar", "all"}))
-      ->capture_default_str();
+  CLI::Option* planner_option =
+      plan->add_option(
+              "--planner", a->planner,
+              "astar | sdm-astar | improved-astar | all (with --scen the default is astar)")
+          ->check(CLI::IsMember({"astar", "sdm-astar", "improved-astar", "all"}))
+          ->capture_default_str();
   plan->add_flag("--json", a->json, "Print one JSON object instead of text");
   plan->add_option("--png", a->png, "Write the paper's Fig. 1 for the chosen planners to this PNG");
   plan->add_option("--scen", a->scen, "Moving AI .scen file: batch mode over its queries");
@@ -348,19 +355,19 @@ void registerPlanCommand(CLI::App& app, Action& action) {
           "--robot-radius", a->robot_radius,
           "Robot radius [m]: cells with less clearance are not traversable, and key-turning-node "
           "shortcuts keep this plus --ktn-margin")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finiteNumber(0.0))
       ->capture_default_str();
   plan->add_option("--ktn-margin", a->settings.key_turning_nodes.margin_m,
                    "Extra clearance of key-turning-node shortcuts [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finiteNumber(0.0))
       ->capture_default_str();
   plan->add_option("--sdm-distance", a->settings.sdm.safety_distance_m,
                    "Safety distance L of the SDM window, eq. (2) [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finiteNumber(0.0))
       ->capture_default_str();
   plan->add_option("--sdm-weight", a->settings.sdm.weight,
                    "SDM weight a of eq. (1) [m of path per penalised cell]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finiteNumber(0.0))
       ->capture_default_str();
   plan->add_option(
           "--sdm-heuristic-weight", a->settings.sdm.heuristic_weight,
@@ -379,7 +386,7 @@ void registerPlanCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   plan->add_option("--dense-spacing", a->settings.dense_spacing_m,
                    "Spacing of the dense reference polyline [m]")
-      ->check(CLI::PositiveNumber)
+      ->check(finiteNumber(0.0, false))
       ->capture_default_str();
   plan->add_option("--max-expansions", a->limits.max_expansions,
                    "Expansion bound per query (IterationLimit when hit)")
@@ -387,8 +394,18 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--max-time-s", a->limits.max_time_s,
                    "Time bound per query [s] (TimeLimit when hit)")
       ->capture_default_str();
-  plan->callback(
-      [&action, a] { action = [a]() { return a->scen.empty() ? runSingle(*a) : runBatch(*a); }; });
+  // CLI11 accepts "nan"/"inf" for doubles and wraps "-1" for unsigned options: refuse both,
+  // with the option's name in the message.
+  for (const char* name : {"--sdm-heuristic-weight", "--max-time-s"}) {
+    plan->get_option(name)->check(finiteNumber());
+  }
+  for (const char* name : {"--limit", "--max-expansions"}) {
+    plan->get_option(name)->check(notNegative());
+  }
+  plan->callback([&action, a, planner_option] {
+    a->planner_given = planner_option->count() > 0;
+    action = [a]() { return a->scen.empty() ? runSingle(*a) : runBatch(*a); };
+  });
 }
 
 }  // namespace ofnav::cli

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
           s.expansions += static_cast<double>(m.expansions);
           int near = 0;
           for (const auto& p : result.path.dense)
-            near += map.distanceField().clearanceAt(p) < 0.32 ? 1 : 0;
+            near += map.distanceField().obstacleDistance(p) < 0.32 ? 1 : 0;
           s.near_wall += static_cast<double>(near) / static_cast<double>(result.path.dense.size());
           ++s.n;
         }

@@ -133,4 +133,84 @@ double DistanceField::clearanceAt(const Vec2& world) const {
   return (1 - ty) * ((1 - tx) * c00 + tx * c10) + ty * ((1 - tx) * c01 + tx * c11);
 }
 
+namespace {
+
+// Distance from x to the interval [lo, lo + 1] (0 inside).
+inline double gapTo(double x, double lo) {
+  return std::max({lo - x, x - (lo + 1.0), 0.0});
+}
+
+}  // namespace
+
+double DistanceField::exactGridDistance(const Vec2& g, int reach, double cap) const {
+  double best2 = cap * cap;
+  if (options_.border_is_obstacle) {
+    // Everything outside [0, W] x [0, H] is blocked: the distance to it is the distance to the
+    // nearest map edge (0 when g is outside).
+    const double edge = std::min({g.x(), g.y(), width_ - g.x(), height_ - g.y()});
+    const double e = std::max(edge, 0.0);
+    best2 = std::min(best2, e * e);
+  }
+  const int cc = static_cast<int>(std::floor(g.x()));
+  const int cr = static_cast<int>(std::floor(g.y()));
+  const int c0 = std::max(cc - reach, 0), c1 = std::min(cc + reach, width_ - 1);
+  const int r0 = std::max(cr - reach, 0), r1 = std::min(cr + reach, height_ - 1);
+  for (int r = r0; r <= r1; ++r) {
+    const double dy = gapTo(g.y(), r);
+    const double dy2 = dy * dy;
+    if (dy2 >= best2) continue;
+    const std::uint8_t* row = &blocked_[static_cast<std::size_t>(r) * width_];
+    for (int c = c0; c <= c1; ++c) {
+      if (!row[c]) continue;
+      const double dx = gapTo(g.x(), c);
+      best2 = std::min(best2, dx * dx + dy2);
+    }
+  }
+  return std::sqrt(best2);
+}
+
+double DistanceField::obstacleDistance(const Vec2& world) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Vec2 g = frame_.worldToGrid(world);
+  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return 0.0;
+  const bool inside = g.x() >= 0.0 && g.y() >= 0.0 && g.x() < width_ && g.y() < height_;
+  if (!inside) {
+    if (options_.border_is_obstacle) return 0.0;
+  }
+  // Upper bound through the nearest blocked centre of the cell containing g (triangle
+  // inequality: |g - q| <= |g - centre| + |centre - q|); the squares farther than that cannot
+  // be nearest, so the exact search needs only this reach.
+  const Cell c{std::clamp(static_cast<int>(std::floor(g.x())), 0, width_ - 1),
+               std::clamp(static_cast<int>(std::floor(g.y())), 0, height_ - 1)};
+  const double d_centre = distance_[index(c)] / resolution_;  // [cells]
+  if (d_centre == kInf && !options_.border_is_obstacle) return kInf;
+  const double to_centre = (g - Vec2(c.col + 0.5, c.row + 0.5)).norm();
+  double bound = d_centre + to_centre;
+  if (options_.border_is_obstacle) {
+    bound = std::min(
+        bound, std::max({std::min({g.x(), g.y(), width_ - g.x(), height_ - g.y()}), 0.0}) + 1.0);
+  }
+  const int reach = static_cast<int>(std::ceil(bound)) + 1;
+  return exactGridDistance(g, reach, bound + 1.0) * resolution_;
+}
+
+bool DistanceField::isClear(const Vec2& world, double radius) const {
+  if (!(radius > 0.0)) return !std::isnan(radius);  // every distance is >= 0
+  const Vec2 g = frame_.worldToGrid(world);
+  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return false;
+  const bool inside = g.x() >= 0.0 && g.y() >= 0.0 && g.x() < width_ && g.y() < height_;
+  if (!inside && options_.border_is_obstacle) return false;
+  const double r = radius / resolution_;  // [cells]
+  // Lower bound: a blocked square is at least (distance to its centre - half diagonal) away, and
+  // every blocked centre (border padding included) at least d_centre - |g - centre|.
+  const Cell c{std::clamp(static_cast<int>(std::floor(g.x())), 0, width_ - 1),
+               std::clamp(static_cast<int>(std::floor(g.y())), 0, height_ - 1)};
+  const double d_centre = distance_[index(c)] / resolution_;
+  const double to_centre = (g - Vec2(c.col + 0.5, c.row + 0.5)).norm();
+  constexpr double kHalfDiagonal = 0.70710678118654752440;
+  if (d_centre - to_centre - kHalfDiagonal >= r) return true;
+  const int reach = static_cast<int>(std::ceil(r)) + 1;
+  return exactGridDistance(g, reach, r + 1.0) >= r;
+}
+
 }  // namespace ofnav

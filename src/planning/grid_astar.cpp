@@ -98,10 +98,13 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 // costs res * (n + m*sqrt(2)) for integers n, m, and two different such costs C < C' up to
 // N cells differ by at least res / (3N) (|p - q*sqrt(2)| >= 1/(3q)), while the weighting can
 // only prefer a path whose cost is within kTieBreak * C of the optimum. With kTieBreak = 1e-10
-// that admits no other cost for paths shorter than sqrt(1 / (3e-10)) ~ 57,000 cells; 4-connected
+// that admits no other cost for paths shorter than about 1 / (2 sqrt(1e-10)) = 50,000 cells
+// (C <= N*sqrt(2) and the gap >= 1/(2*sqrt(2)*N), so eps*N*sqrt(2) < 1/(2*sqrt(2)*N)); 4-connected
 // costs are multiples of res and exact up to 10^10 cells. The test suite checks the costs against
 // an independent Dijkstra, and `ofnav plan --scen` against Moving AI's optimal lengths.
 constexpr double kTieBreak = 1e-10;
+
+constexpr double kUnlimitedTimeS = 365.0 * 24.0 * 3600.0;
 
 template <class Entry>
 inline bool heapLess(const Entry& a, const Entry& b) {
@@ -203,8 +206,9 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   // a*S(n) of eq. (1), by cell class: in accumulated mode it goes into G, else only into F'.
   const double g_penalty[3] = {0.0, 0.0, accumulate ? sdm_weight : 0.0};
   const double f_penalty[3] = {0.0, 0.0, accumulate ? 0.0 : sdm_weight};
-  // Plain A* orders on exact F (plus the tie-break); the SDM planners weight H (SdmOptions).
-  const double hw = (1.0 + kTieBreak) * (use_sdm ? options_.sdm->heuristic_weight : 1.0);
+  // Plain A* orders on exact F (plus the tie-break); accumulated SDM weights H (SdmOptions);
+  // priority mode is the literal eq. (1), unweighted.
+  const double hw = (1.0 + kTieBreak) * (accumulate ? options_.sdm->heuristic_weight : 1.0);
   const int goal_col = goal_cell->col + 1;  // padded coordinates
   const int goal_row = goal_cell->row + 1;
 
@@ -245,7 +249,8 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   for (int k = 0; k < 8; ++k) offset[k] = kDr[k] * W + kDc[k];
   const int neighbours = eight ? 8 : 4;
   const double step_cost[2] = {res, res * kSqrt2};
-  const bool timed = std::isfinite(limits.max_time_s);
+  // Budgets beyond a year are "no budget": converting them to clock ticks would overflow.
+  const bool timed = limits.max_time_s < kUnlimitedTimeS;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(timed ? limits.max_time_s : 0.0));
   const std::uint8_t* cls = cell_class_.data();

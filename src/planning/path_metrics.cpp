@@ -27,7 +27,7 @@ PathMetrics computePathMetrics(const PlanResult& result, const DistanceField& fi
     double sum = 0.0;
     m.min_clearance_m = std::numeric_limits<double>::infinity();
     for (const Vec2& p : dense) {
-      const double c = field.clearanceAt(p);
+      const double c = field.obstacleDistance(p);
       m.min_clearance_m = std::min(m.min_clearance_m, c);
       sum += c;
     }

@@ -35,9 +35,13 @@ bool PlanningMap::segmentFree(const Vec2& a, const Vec2& b, double radius, doubl
   const double length = (b - a).norm();
   if (!std::isfinite(length)) return false;
   const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+  // The distance to the obstacles is 1-Lipschitz, so between two samples h = length/n apart it
+  // is at least (sampled value - h/2): asking for radius + h/2 at every sample guarantees radius
+  // everywhere on the segment.
+  const double required = radius + 0.5 * length / n;
   for (int i = 0; i <= n; ++i) {
     const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
-    if (field_.clearanceAt(p) < radius) return false;
+    if (!field_.isClear(p, required)) return false;
   }
   return true;
 }

@@ -344,3 +344,33 @@ TEST_F(CliTest, BundledMapsAreReproducibleFromTheirDocumentedCommands) {
         << name;
   }
 }
+
+TEST_F(CliTest, NonFiniteAndNegativeOptionValuesAreRejectedByName) {
+  const std::string plan =
+      "plan --map " + source("maps/office.yaml") + " --start 1.5,1.5 --goal 5,5 ";
+  for (const std::string bad :
+       {"--robot-radius nan", "--sdm-distance inf", "--ktn-margin -1", "--dense-spacing 0",
+        "--sdm-weight nan", "--max-time-s inf", "--max-expansions -1", "--limit -3"}) {
+    const auto r = run(plan + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_THAT(r.err, HasSubstr(bad.substr(0, bad.find(' ')))) << bad;
+    EXPECT_THAT(r.err, HasSubstr(bad.substr(bad.find(' ') + 1))) << bad;
+  }
+  const auto r = run("map generate --seed -1 --out " + (dir_ / "m.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--seed"));
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(CliTest, BatchDefaultsToPlainAStar) {
+  // The benchmark's optimal lengths are plain A*'s, so --scen without --planner checks astar;
+  // naming a planner is still honoured.
+  std::ofstream(dir_ / "tiny.map", std::ios::binary) << kMap;
+  std::ofstream(dir_ / "tiny.map.scen") << "version 1\n0\ttiny.map\t6\t4\t0\t0\t5\t0\t5\n";
+  const std::string args =
+      "plan --map " + (dir_ / "tiny.map").string() + " --scen " + (dir_ / "tiny.map.scen").string();
+  const auto r = run(args);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("(planner astar)"));
+  EXPECT_THAT(run(args + " --planner improved-astar").out, HasSubstr("(planner improved-astar)"));
+}

@@ -393,3 +393,80 @@ TEST(DistanceField, RotatedOriginMapsCorrectly) {
       EXPECT_NEAR(fn.clearanceAt(n.cellCenter({c, r})), fn.clearance({c, r}), 1e-9)
           << c << "," << r;
 }
+
+// --- Exact distance to the blocked squares --------------------------------------------------
+
+namespace {
+
+// Brute force: distance [m] from world point p to every blocked square of the grid and, with a
+// blocked border, to the outside of the map, computed in the map frame.
+double bruteObstacleDistance(const ofnav::OccupancyGrid& g, const ofnav::Vec2& p, bool border) {
+  const ofnav::Vec2 q = g.worldToGrid(p);  // [cells]
+  double best = std::numeric_limits<double>::infinity();
+  const bool inside = q.x() >= 0 && q.y() >= 0 && q.x() < g.width() && q.y() < g.height();
+  if (border) {
+    if (!inside) return 0.0;
+    best = std::min({q.x(), q.y(), g.width() - q.x(), g.height() - q.y()});
+  }
+  for (int r = 0; r < g.height(); ++r) {
+    for (int c = 0; c < g.width(); ++c) {
+      if (!g.isBlocked({c, r})) continue;
+      const double dx = std::max({c - q.x(), q.x() - (c + 1.0), 0.0});
+      const double dy = std::max({r - q.y(), q.y() - (r + 1.0), 0.0});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  }
+  return best * g.resolution();
+}
+
+}  // namespace
+
+TEST(DistanceFieldExact, ConvexCornerIsMeasuredExactly) {
+  // One blocked cell (2,2) at 0.2 m/cell covers [0.4, 0.6]^2. Its corner (0.6, 0.6) is at
+  // distance 0; the point (0.7, 0.7) is sqrt(0.1^2 + 0.1^2) = 0.1414 m away. The bilinear
+  // clearanceAt() over-estimates there (it is 0.354 * res at the corner itself).
+  ofnav::OccupancyGrid g(6, 6, 0.2);
+  g.set({2, 2}, ofnav::CellState::Occupied);
+  const ofnav::DistanceField f(g, {ofnav::UnknownCells::Occupied, false});
+  EXPECT_NEAR(f.obstacleDistance({0.6, 0.6}), 0.0, 1e-12);
+  EXPECT_NEAR(f.obstacleDistance({0.7, 0.7}), std::sqrt(0.02), 1e-12);
+  EXPECT_NEAR(f.clearanceAt({0.6, 0.6}), 0.354 * 0.2, 1e-3);  // the approximation's worst case
+  // A face: (0.5, 0.75) is 0.15 m above the top face y = 0.6.
+  EXPECT_NEAR(f.obstacleDistance({0.5, 0.75}), 0.15, 1e-12);
+  EXPECT_DOUBLE_EQ(f.obstacleDistance({0.5, 0.5}), 0.0);  // inside
+  EXPECT_TRUE(f.isClear({0.7, 0.7}, 0.14));
+  EXPECT_FALSE(f.isClear({0.7, 0.7}, 0.15));
+}
+
+TEST(DistanceFieldExact, MatchesBruteForceOnRandomGridsAndPoints) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    ofnav::Rng r(seed * 6151);
+    const int w = static_cast<int>(r.uniformInt(1, 25));
+    const int h = static_cast<int>(r.uniformInt(1, 25));
+    const double res = seed % 2 ? 0.2 : 0.05;
+    const double yaw = seed % 5 == 0 ? 0.7 : 0.0;
+    ofnav::OccupancyGrid g(w, h, res, ofnav::Pose2{-0.3, 0.4, yaw});
+    const double density = r.uniform(0.0, 0.3);
+    for (auto& s : g.cells())
+      s = r.uniform01() < density ? ofnav::CellState::Occupied : ofnav::CellState::Free;
+    const bool border = seed % 3 != 0;
+    const ofnav::DistanceField f(g, {ofnav::UnknownCells::Occupied, border});
+    for (int k = 0; k < 60; ++k) {
+      // Points inside the map and up to two cells outside it.
+      const ofnav::Vec2 q{r.uniform(-2.0, w + 2.0), r.uniform(-2.0, h + 2.0)};
+      const ofnav::Vec2 p = g.gridToWorld(q);
+      const double expected = bruteObstacleDistance(g, p, border);
+      const double got = f.obstacleDistance(p);
+      if (std::isinf(expected)) {
+        EXPECT_TRUE(std::isinf(got)) << "seed " << seed;
+        continue;
+      }
+      ASSERT_NEAR(got, expected, 1e-9)
+          << "seed " << seed << " point (" << q.x() << ", " << q.y() << ")";
+      for (double radius : {0.05, 0.12, 0.32, 1.0}) {
+        EXPECT_EQ(f.isClear(p, radius), expected >= radius)
+            << "seed " << seed << " radius " << radius << " distance " << expected;
+      }
+    }
+  }
+}

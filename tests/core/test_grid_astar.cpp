@@ -583,6 +583,10 @@ TEST(GridAStar, SdmAccumulatedKeepsTheRouteOffAnObstacle) {
   EXPECT_NEAR(ms.length_m, 33 * 0.2 + 2 * (kSqrt2 - 1) * 0.2, 1e-9);  // one row up and down
   // Its search cost has no penalty at all: S = 0 along the whole route.
   EXPECT_NEAR(rs.stats.search_cost, ms.length_m, 1e-9);
+  // The shipped defaults (heuristic weight 1.5) keep the route off the bump as well.
+  const PlanResult rd = ofnav::makePlanner("sdm-astar", map)->plan(req);
+  ASSERT_TRUE(rd.ok());
+  EXPECT_GE(ofnav::computePathMetrics(rd, map.distanceField()).min_clearance_m, 0.5 - 1e-9);
 }
 
 // --- Reuse of the search buffers ----------------------------------------------------------
@@ -656,4 +660,23 @@ TEST(GridAStar, OptimalAgainstDijkstraOnLargeMapsWithLongPaths) {
     }
   }
   EXPECT_GE(checked, 30);
+}
+
+TEST(GridAStarLimits, HugeTimeBudgetMeansNoBudget) {
+  // 1e10 s does not fit in steady_clock ticks (about 9.2e9 s); it must not turn into an
+  // already-expired deadline. The goal of the 200 x 200 map is walled in, so the search
+  // exhausts the other 39,991 cells: NoPath, not TimeLimit after the first 1024 expansions.
+  ofnav::OccupancyGrid g(200, 200, 0.2);
+  for (int dc = -1; dc <= 1; ++dc)
+    for (int dr = -1; dr <= 1; ++dr)
+      if (dc != 0 || dr != 0) g.set({150 + dc, 150 + dr}, ofnav::CellState::Occupied);
+  ofnav::PlanningMap map(g, noBorder());
+  auto planner = ofnav::makePlanner("astar", map);
+  ofnav::PlanRequest r{g.cellCenter({1, 1}), g.cellCenter({150, 150}), {}};
+  for (double budget : {1e10, 1e300, std::numeric_limits<double>::infinity()}) {
+    r.limits.max_time_s = budget;
+    const auto res = planner->plan(r);
+    EXPECT_EQ(res.status, ofnav::PlanStatus::NoPath) << budget;
+    EXPECT_EQ(res.stats.expansions, 200u * 200u - 9u) << budget;
+  }
 }

@@ -125,12 +125,15 @@ TEST(ImprovedAStar, OpenMapGivesTwoWaypoints) {
 
 namespace {
 
-// Minimum of clearanceAt over points sampled every `step` metres along a -> b (both ends).
+// Minimum of the exact obstacle distance (DistanceField::obstacleDistance, itself checked
+// against a brute force in test_distance_field.cpp) over points sampled every `step` metres
+// along a -> b (both ends).
 double minClearanceAlong(const PlanningMap& map, const Vec2& a, const Vec2& b, double step) {
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
   double m = std::numeric_limits<double>::infinity();
   for (int i = 0; i <= n; ++i)
-    m = std::min(m, map.distanceField().clearanceAt(a + (b - a) * (static_cast<double>(i) / n)));
+    m = std::min(m,
+                 map.distanceField().obstacleDistance(a + (b - a) * (static_cast<double>(i) / n)));
   return m;
 }
 
@@ -144,24 +147,18 @@ std::optional<Cell> randomTraversable(Rng& r, const PlanningMap& m) {
 }
 
 // Runs the improved-astar properties on >= 50 random maps for one KTN margin.
-// With `every_segment_clears_radius`, kept segments are held to the shortcut bound too.
-void checkImprovedAStarProperties(double margin_m, bool every_segment_clears_radius) {
+void checkImprovedAStarProperties(double margin_m) {
   // The A* plans with inflation 0.12 m at 0.2 m/cell, 8-connected, with the default SDM
   // (L = 0.4, a = 1); shortcuts must keep robot_radius_m + margin_m = 0.12 + margin_m.
   //
-  // Shortcut segments (those that replaced removed nodes): segmentFree samples clearanceAt
-  // every res/4 = 0.05 m and requires >= 0.12 + margin_m at each sample. We sample every
-  // 0.01 m, so each of our points is within 0.025 m (half the 0.05 m step) of a checked sample;
-  // the clearance changes by about 1 m per m moved, so it may legitimately read down to
-  // 0.12 + margin_m - 0.025 between the checked samples, and no lower.
+  // Shortcut segments (those that replaced removed nodes) are guaranteed by segmentFree to
+  // stay at least robot_radius_m + margin_m from every obstacle, exactly (it samples every
+  // 0.05 m and asks for radius + 0.025 m, the most the distance can dip between samples). We
+  // sample every 0.01 m, so we may read up to 0.005 m below the true minimum: bound radius - 0.005.
   //
-  // Segments that were kept from the A* path (no node removed between their ends) join cell
+  // Segments kept from the A* path (no node removed between their ends) join traversable cell
   // centres along a straight run of the path. They are only guaranteed the traversability
-  // bound: every traversable cell has clearance >= inflation (0.12 m; at 0.2 m/cell even
-  // sqrt(2)*0.2 - 0.1 = 0.183 m, a cell one step from an obstacle having 0.1 < 0.12), and a
-  // point between them interpolates traversable corners only (no corner cutting), so it is
-  // >= 0.12 too. With margin 0.05 the two bounds coincide in practice (0.183 > 0.145), with
-  // the default margin 0.2 they do not (0.183 < 0.295), which is why they are told apart.
+  // bound, the inflation radius 0.12 m (minus the same 0.005 m sampling tolerance).
   ofnav::PlannerSettings settings;
   settings.connectivity = ofnav::Connectivity::Eight;
   settings.key_turning_nodes.margin_m = margin_m;
@@ -220,7 +217,7 @@ void checkImprovedAStarProperties(double margin_m, bool every_segment_clears_rad
       const bool shortcut = j > prev + 1;
       shortcuts += shortcut;
       EXPECT_GE(minClearanceAlong(map, wp[k - 1], wp[k], 0.01),
-                shortcut || every_segment_clears_radius ? radius - 0.025 : inflation)
+                (shortcut ? radius : inflation) - 0.005)
           << "seed " << seed << " segment " << k << (shortcut ? " (shortcut)" : " (kept)");
       prev = j;
     }
@@ -245,10 +242,28 @@ void checkImprovedAStarProperties(double margin_m, bool every_segment_clears_rad
 
 TEST(ImprovedAStar, PropertiesOnRandomMapsDefaultMargin) {
   EXPECT_EQ(KeyTurningNodeOptions{}.margin_m, 0.2);  // the paper's delta (docs/planners.md)
-  checkImprovedAStarProperties(KeyTurningNodeOptions{}.margin_m, false);
+  checkImprovedAStarProperties(KeyTurningNodeOptions{}.margin_m);
 }
 
 TEST(ImprovedAStar, PropertiesOnRandomMapsSmallMargin) {
-  // With margin 0.05 m every segment, kept or shortcut, clears 0.12 + 0.05 - 0.025 = 0.145 m.
-  checkImprovedAStarProperties(0.05, true);
+  // With margin 0.05 m shortcuts clear 0.12 + 0.05 = 0.17 m; kept segments only the 0.12 m
+  // inflation (a cell centre diagonal to an obstacle corner is 0.707 cells = 0.141 m from it).
+  checkImprovedAStarProperties(0.05);
+}
+
+TEST(SegmentFree, IsExactAtAConvexObstacleCorner) {
+  // A block covering [2, 4] x [2, 4] m (cells 10..19 at 0.2 m/cell). The segment
+  // (3.075, 5.075) -> (5.075, 3.075) runs along x + y = 8.15 and passes the corner (4, 4) at
+  // |4 + 4 - 8.15| / sqrt(2) = 0.1061 m without entering the block. A robot of radius 0.12 m
+  // would hit the corner. segmentFree is conservative by at most half its 0.05 m sample
+  // spacing, so it accepts radii up to 0.106 - 0.025 = 0.081 m for sure. (The bilinear
+  // clearanceAt() reads about 0.16 m there, which is why shortcuts use the exact distance.)
+  ofnav::OccupancyGrid g(40, 40, 0.2);
+  for (int r = 10; r < 20; ++r)
+    for (int c = 10; c < 20; ++c) g.set({c, r}, ofnav::CellState::Occupied);
+  const PlanningMap map(g);
+  const Vec2 a{3.075, 5.075}, b{5.075, 3.075};
+  EXPECT_NEAR(map.distanceField().obstacleDistance({4.075, 4.075}), 0.075 * std::sqrt(2.0), 1e-12);
+  EXPECT_FALSE(map.segmentFree(a, b, 0.12));
+  EXPECT_TRUE(map.segmentFree(a, b, 0.08));
 }

@@ -163,10 +163,11 @@ TEST(HeadingChanges, WrapsAroundPlusMinusPi) {
 // --- computePathMetrics -------------------------------------------------------------------
 
 TEST(PathMetrics, HandWorkedPathOnATinyMap) {
-  // 5x3 at 1 m/cell, no border, blocked (2,2). Clearance at a cell centre = distance - 0.5:
-  //   (0,0): sqrt(2^2+2^2) - 0.5 = 2.3284   (1,0): sqrt(1+4) - 0.5 = 1.7361
-  //   (2,0): 2 - 0.5 = 1.5                   (3,0): sqrt(5) - 0.5 = 1.7361
-  //   (3,1): sqrt(1+1) - 0.5 = 0.9142
+  // 5x3 at 1 m/cell, no border, blocked (2,2): the square [2,3] x [2,3]. The exact distance
+  // from a point to it is hypot(gap in x, gap in y):
+  //   (0.5,0.5): hypot(1.5, 1.5) = 2.1213   (1.5,0.5): hypot(0.5, 1.5) = 1.5811
+  //   (2.5,0.5): hypot(0, 1.5) = 1.5         (3.5,0.5): hypot(0.5, 1.5) = 1.5811
+  //   (3.5,1.5): hypot(0.5, 0.5) = 0.7071
   ofnav::OccupancyGrid g(5, 3, 1.0);
   g.set({2, 2}, ofnav::CellState::Occupied);
   const ofnav::DistanceField field(g, {ofnav::UnknownCells::Occupied, false});
@@ -182,12 +183,10 @@ TEST(PathMetrics, HandWorkedPathOnATinyMap) {
   EXPECT_EQ(m.turns, 1u);
   EXPECT_NEAR(m.total_heading_change_rad, kPi / 2, 1e-12);
   EXPECT_NEAR(m.max_heading_change_rad, kPi / 2, 1e-12);
-  EXPECT_NEAR(m.min_clearance_m, std::sqrt(2.0) - 0.5, 1e-12);  // 0.9142 at (3,1)
-  const double mean =
-      ((std::sqrt(8.0) - 0.5) + 2 * (std::sqrt(5.0) - 0.5) + 1.5 + (std::sqrt(2.0) - 0.5)) /
-      5.0;  // = 1.6430
+  EXPECT_NEAR(m.min_clearance_m, std::sqrt(0.5), 1e-12);  // 0.7071 at (3.5, 1.5)
+  const double mean = (std::sqrt(4.5) + 2 * std::sqrt(2.5) + 1.5 + std::sqrt(0.5)) / 5.0;
   EXPECT_NEAR(m.mean_clearance_m, mean, 1e-12);
-  EXPECT_NEAR(m.mean_clearance_m, 1.6430, 1e-4);
+  EXPECT_NEAR(m.mean_clearance_m, 1.4981, 1e-4);  // (2.1213 + 2*1.5811 + 1.5 + 0.7071) / 5
   EXPECT_EQ(m.expansions, 17u);
   EXPECT_EQ(m.planning_time_s, 0.25);
 }
@@ -206,8 +205,8 @@ TEST(PathMetrics, TurnsAndHeadingTotals) {
   EXPECT_NEAR(m.max_heading_change_rad, kPi / 2, 1e-12);
   EXPECT_NEAR(m.length_m, 2 + std::sqrt(2.0), 1e-12);
   // Empty dense: the clearance samples are the waypoints. (0,0) is the lower-left map corner,
-  // where the interpolation meets the blocked border: 0.25*(+0.25) + 3*0.25*(-0.25) = -0.125.
-  EXPECT_NEAR(m.min_clearance_m, -0.125, 1e-12);
+  // on the blocked border: distance 0.
+  EXPECT_EQ(m.min_clearance_m, 0.0);
   r.path.waypoints = {{0, 0}, {1, 0}, {2, 0}};
   const auto s = ofnav::computePathMetrics(r, field);
   EXPECT_EQ(s.turns, 0u);

@@ -5,12 +5,16 @@
 // lower-envelope-of-parabolas transform. Clearance metrics, the Safety Distance Matrix, the
 // planners' traversability and (later) the simulator's collision checks all share this one field.
 //
-// clearance(c) = distance(c) - res/2 approximates the distance from the cell centre to the
-// *boundary* of the blocked region (the union of blocked squares): it is exact when the nearest
-// obstacle face is axis-aligned with the cell, and over-estimates by at most (sqrt(2)-1)/2 * res
-// (0.041 m at 0.2 m/cell) when the nearest point is an obstacle corner. Blocked cells get
-// -res/2, so the bilinear interpolation clearanceAt() is exactly 0 on a face between a free and
-// a blocked cell.
+// Two ways to ask "how far is this point from an obstacle":
+//  - obstacleDistance(p) / isClear(p, r) are EXACT: the Euclidean distance from p to the union of
+//    blocked cell squares (and to the outside of the map when the border is an obstacle). They
+//    use the field to bound the search, then measure the few candidate squares exactly. Every
+//    safety decision (traversability, key-turning-node shortcuts, path clearance metrics, and
+//    the simulator's collision checks) uses these.
+//  - clearance(c) = distance(c) - res/2 and its bilinear interpolation clearanceAt(p) are a
+//    smooth, cheap approximation (for costs and gradients): clearance(c) over-estimates by up to
+//    (sqrt(2)-1)/2 * res at cell centres, and clearanceAt() by up to 0.354 * res at the convex
+//    corner of an obstacle. It is exactly 0 on the face of a straight wall.
 #pragma once
 
 #include <cstdint>
@@ -50,10 +54,23 @@ class DistanceField {
   double clearance(Cell c) const;
 
   /// Bilinear interpolation of clearance() between the four surrounding cell centres, at a
-  /// world point. This is the field every continuous check samples.
+  /// world point: smooth and cheap, but approximate (see the file comment). Not for safety.
   double clearanceAt(const Vec2& world) const;
 
+  /// Exact Euclidean distance [m] from a world point to the nearest blocked cell square (or to
+  /// the map's outside, with a blocked border); 0 inside an obstacle; +inf when nothing is
+  /// blocked anywhere.
+  double obstacleDistance(const Vec2& world) const;
+
+  /// obstacleDistance(world) >= radius, answered without the exact search when the field alone
+  /// proves it (the common case away from obstacles).
+  bool isClear(const Vec2& world, double radius) const;
+
  private:
+  /// Exact distance [cells] from grid point g to blocked squares within `reach` cells of the
+  /// cell containing g (and to the outside when the border is blocked), capped at `cap`.
+  double exactGridDistance(const Vec2& g, int reach, double cap) const;
+
   std::size_t index(Cell c) const {
     return static_cast<std::size_t>(c.row) * static_cast<std::size_t>(width_) +
            static_cast<std::size_t>(c.col);

@@ -25,8 +25,8 @@ enum class Connectivity : std::uint8_t { Four = 4, Eight = 8 };
 
 /// How the SDM penalty a*S(n) enters the search.
 enum class SdmMode : std::uint8_t {
-  /// Literal eq. (1): F'(n) = G(n) + H(n) + a*S(n). The penalty only reorders the open list;
-  /// G stays the geometric path length, so a penalised node is merely expanded later.
+  /// Literal eq. (1): F'(n) = G(n) + H(n) + a*S(n), unweighted. The penalty only reorders the
+  /// open list; G stays the geometric path length, so a penalised node is merely expanded later.
   Priority,
   /// a*S(n') is added to the cost of every step into n' (as cost-aware planners such as Nav2
   /// Smac do), so G accumulates the penalty and the search trades length against clearance.
@@ -42,12 +42,13 @@ struct SdmOptions {
   double weight = 1.0;
   /// Accumulated by default: measured in docs/planners.md, only it keeps paths off walls.
   SdmMode mode = SdmMode::Accumulated;
-  /// w in F = G + w*H for the SDM planners (plain astar always uses w = 1 and stays exact).
-  /// The penalty makes most steps near obstacles cost (res + a) while H still counts res per
-  /// step, so with w = 1 the search degrades towards Dijkstra in cluttered maps (4.5x the
-  /// expansions of plain A* on a 512 x 512 map at 20 % clutter). w = 1.5 bounds the penalised
-  /// cost at 1.5x its optimum; measured in docs/planners.md it keeps the clearance gain and
-  /// the path length (within 1 %) while running at 0.3-1.3x the time of plain A*.
+  /// w in F = G + w*H, in Accumulated mode (plain astar and the literal Priority mode use
+  /// w = 1). The penalty makes steps near obstacles cost res + a while H still counts res per
+  /// step, so with w = 1 the search degrades towards Dijkstra in clutter (2.4x the expansions
+  /// of plain A* on the bundled cluttered map, about 4.5x on a 512 x 512 map at 20 % clutter).
+  /// w = 1.5 bounds the penalised cost at 1.5x its optimum; measured in docs/planners.md it
+  /// keeps the clearance gain, and the improved path's length within 0.7 %, while expanding
+  /// fewer nodes than plain A* (timings in docs/benchmarks.md).
   double heuristic_weight = 1.5;
 
   void validate() const;

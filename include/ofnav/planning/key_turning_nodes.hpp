@@ -20,11 +20,10 @@ struct KeyTurningNodeOptions {
   /// Robot radius r_r [m] (paper §VIII: 0.12 m).
   double robot_radius_m = 0.12;
   /// Extra clearance required of shortcut segments [m]. Default: the paper's safe-zone margin
-  /// delta = 0.2 m, so a shortcut keeps r_r + delta = 0.32 m from walls. Measured in
-  /// docs/planners.md: with 0.05 m the shortcuts cut corners closer than plain A* does (mean
-  /// minimum clearance 0.22 m vs 0.30 m on the maze); with 0.2 m they keep more clearance than
-  /// plain A* on every bundled map for about one extra waypoint. The margin also covers the
-  /// sampled check's worst-case dip between samples (about sample_step / 2).
+  /// delta = 0.2 m, so a shortcut keeps r_r + delta = 0.32 m from walls (exactly: see
+  /// PlanningMap::segmentFree). Measured in docs/planners.md: with 0.05 m the shortcuts cut
+  /// corners closer than plain A* does; with 0.2 m the improved path keeps more clearance than
+  /// plain A* on every bundled map, for 0.5-3 more waypoints.
   double margin_m = 0.2;
   /// Sample spacing of the segment check [m]; 0 uses resolution / 4.
   double sample_step_m = 0.0;

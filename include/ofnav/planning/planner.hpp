@@ -29,7 +29,7 @@ std::string_view toString(PlanStatus status);
 /// Bounds on one plan() call. Every planner honours both.
 struct PlanLimits {
   std::size_t max_expansions = 50'000'000;  ///< node expansions (A*) or iterations (sampling)
-  double max_time_s = 10.0;                 ///< wall-clock budget [s], > 0; +inf for none
+  double max_time_s = 10.0;  ///< wall-clock budget [s], > 0; +inf (or more than a year) for none
 };
 
 struct PlanRequest {

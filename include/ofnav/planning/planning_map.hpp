@@ -15,8 +15,9 @@ namespace ofnav {
 struct PlanningMapOptions {
   UnknownCells unknown = UnknownCells::Occupied;
   bool border_is_obstacle = true;
-  /// A cell is traversable when it is not blocked and its clearance (DistanceField::clearance)
-  /// is at least this radius [m]. 0 plans for a point robot (as the Moving AI benchmarks do).
+  /// A cell is traversable when it is not blocked and its centre is at least this radius [m]
+  /// from every obstacle (DistanceField::isClear, exact). 0 plans for a point robot (as the
+  /// Moving AI benchmarks do).
   double inflation_radius_m = 0.0;
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
@@ -35,10 +36,11 @@ class PlanningMap {
   bool traversable(Cell c) const { return grid_.contains(c) && traversable_[grid_.index(c)] != 0; }
   const std::vector<std::uint8_t>& traversableMask() const { return traversable_; }
 
-  /// True when a disc of `radius` [m] swept along the segment a -> b keeps clearanceAt() >=
-  /// radius at samples spaced at most `step` [m] apart (both endpoints included). Between
-  /// samples the clearance can dip below the sampled values by at most about step/2, which
-  /// callers cover with a margin. step <= 0 uses resolution / 4.
+  /// True when every point of the segment a -> b is at least `radius` [m] from every obstacle,
+  /// i.e. a disc of that radius swept along it touches nothing. Exact up to floating point: it
+  /// samples at most `step` [m] apart (both endpoints included) and asks each sample for
+  /// radius + half the sample spacing, which the 1-Lipschitz distance cannot lose in between.
+  /// step <= 0 uses resolution / 4.
   bool segmentFree(const Vec2& a, const Vec2& b, double radius, double step = 0.0) const;
 
  private:
