@@ -16,6 +16,7 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/two_bit_color_map.hpp>
 #include <boost/property_map/property_map.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -358,6 +359,27 @@ void BM_Ofnav(benchmark::State& state, std::size_t setup_index, const std::strin
     // sdm/improved search_cost includes the SDM penalty, so it is not used here).
     length += ofnav::polylineLength(r.path.waypoints);
   }
+  // Per-query time against plain astar on the same query (the target is per query):
+  // the minimum of 7 runs of each, so scheduler noise does not decide a ratio. Untimed by the
+  // benchmark loop, but measured in the same run on the same machine.
+  std::vector<double> ratios;
+  if (planner_name != "astar") {
+    auto astar = ofnav::makePlanner("astar", *s.map);
+    auto minTime = [](ofnav::GlobalPlanner& p, const ofnav::PlanRequest& req) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 7; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto r = p.plan(req);
+        benchmark::DoNotOptimize(r);
+        best = std::min(
+            best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      return best;
+    };
+    for (const auto& q : s.queries)
+      ratios.push_back(minTime(*planner, q.request) / minTime(*astar, q.request));
+    std::sort(ratios.begin(), ratios.end());
+  }
   for (auto _ : state) {
     for (const auto& q : s.queries) {
       auto r = planner->plan(q.request);
@@ -365,6 +387,10 @@ void BM_Ofnav(benchmark::State& state, std::size_t setup_index, const std::strin
     }
   }
   setCounters(state, expansions, length);
+  if (!ratios.empty()) {
+    state.counters["max_ratio_vs_astar"] = ratios.back();
+    state.counters["median_ratio_vs_astar"] = ratios[ratios.size() / 2];
+  }
   state.counters["gen/query"] =
       generated /
       kQueries;  // nodes inserted into the open list (decrease-key: at most once per node)

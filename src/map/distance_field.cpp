@@ -194,13 +194,12 @@ double DistanceField::obstacleDistance(const Vec2& world) const {
   return exactGridDistance(g, reach, bound + 1.0) * resolution_;
 }
 
-bool DistanceField::isClear(const Vec2& world, double radius) const {
-  if (!(radius > 0.0)) return !std::isnan(radius);  // every distance is >= 0
+double DistanceField::distanceLowerBound(const Vec2& world, double cap) const {
   const Vec2 g = frame_.worldToGrid(world);
-  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return false;
+  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return 0.0;
   const bool inside = g.x() >= 0.0 && g.y() >= 0.0 && g.x() < width_ && g.y() < height_;
-  if (!inside && options_.border_is_obstacle) return false;
-  const double r = radius / resolution_;  // [cells]
+  if (!inside && options_.border_is_obstacle) return 0.0;
+  const double cap_cells = std::max(cap, 0.0) / resolution_;
   // Lower bound: a blocked square is at least (distance to its centre - half diagonal) away, and
   // every blocked centre (border padding included) at least d_centre - |g - centre|.
   const Cell c{std::clamp(static_cast<int>(std::floor(g.x())), 0, width_ - 1),
@@ -208,9 +207,16 @@ bool DistanceField::isClear(const Vec2& world, double radius) const {
   const double d_centre = distance_[index(c)] / resolution_;
   const double to_centre = (g - Vec2(c.col + 0.5, c.row + 0.5)).norm();
   constexpr double kHalfDiagonal = 0.70710678118654752440;
-  if (d_centre - to_centre - kHalfDiagonal >= r) return true;
-  const int reach = static_cast<int>(std::ceil(r)) + 1;
-  return exactGridDistance(g, reach, r + 1.0) >= r;
+  const double lower = d_centre - to_centre - kHalfDiagonal;
+  if (lower >= cap_cells) return lower * resolution_;
+  // Otherwise measure exactly; min(true distance, cap + 1 cell) is still a lower bound.
+  const int reach = static_cast<int>(std::ceil(cap_cells)) + 1;
+  return exactGridDistance(g, reach, cap_cells + 1.0) * resolution_;
+}
+
+bool DistanceField::isClear(const Vec2& world, double radius) const {
+  if (!(radius > 0.0)) return !std::isnan(radius);  // every distance is >= 0
+  return distanceLowerBound(world, radius) >= radius;
 }
 
 }  // namespace ofnav

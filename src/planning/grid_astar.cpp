@@ -85,6 +85,8 @@ GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::stri
     }
   }
   nodes_.assign(n, NodeState{0.0, 0, 0});
+  // With decrease-key a node is in the heap at most once, so this never grows.
+  open_.resize(kHeapPad + n);
   pos_.assign(n, 0);
 }
 
@@ -133,9 +135,8 @@ void GridAStar::heapSiftUp(std::size_t i, const HeapEntry& e) {
 GridAStar::HeapEntry GridAStar::heapPop() {
   HeapEntry* v = open_.data() + kHeapPad;
   const HeapEntry top = v[0];
-  const HeapEntry last = open_.back();
-  open_.pop_back();
-  const std::size_t n = open_.size() - kHeapPad;
+  const std::size_t n = --heap_size_;
+  const HeapEntry last = v[n];
   if (n == 0) return top;
   std::uint32_t* pos = pos_.data();
   // Floyd's bottom-up deletion: move the smallest child into the hole down to a leaf (3
@@ -170,8 +171,6 @@ GridAStar::HeapEntry GridAStar::heapPop() {
   heapSiftUp(i, last);
   return top;
 }
-
-namespace {}  // namespace
 
 PlanResult GridAStar::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
@@ -229,14 +228,14 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   ++stamp_;
   const std::uint32_t kOpen = 2 * stamp_;
   const std::uint32_t kClosed = kOpen + 1;
-  open_.resize(kHeapPad);
+  heap_size_ = 0;
   auto padded = [&](Cell c) { return static_cast<std::uint32_t>((c.row + 1) * W + (c.col + 1)); };
   const std::uint32_t start_idx = padded(*start_cell);
   const std::uint32_t goal_idx = padded(*goal_cell);
   nodes_[start_idx] = NodeState{0.0, start_idx, kOpen};
   {
     const double h0 = heuristic(start_cell->col + 1, start_cell->row + 1);
-    open_.push_back({});
+    heap_size_ = 1;
     heapSiftUp(0, HeapEntry{hw * h0 + f_penalty[cell_class_[start_idx]], start_idx,
                             static_cast<std::uint16_t>(start_cell->col + 1),
                             static_cast<std::uint16_t>(start_cell->row + 1)});
@@ -257,7 +256,7 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   NodeState* nodes = nodes_.data();
 
   bool found = false;
-  while (open_.size() > kHeapPad) {
+  while (heap_size_ > 0) {
     const HeapEntry top = heapPop();
     const std::uint32_t cur = top.index;
     NodeState& current = nodes[cur];
@@ -297,8 +296,7 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
       if (is_open) {
         heapSiftUp(pos_[nidx], entry);  // decrease-key
       } else {
-        open_.push_back(entry);
-        heapSiftUp(open_.size() - 1 - kHeapPad, entry);
+        heapSiftUp(heap_size_++, entry);
         ++result.stats.generated;
       }
     }

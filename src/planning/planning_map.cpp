@@ -33,17 +33,24 @@ PlanningMap::PlanningMap(OccupancyGrid grid, PlanningMapOptions options)
 bool PlanningMap::segmentFree(const Vec2& a, const Vec2& b, double radius, double step) const {
   if (!(step > 0.0)) step = 0.25 * grid_.resolution();
   const double length = (b - a).norm();
-  if (!std::isfinite(length)) return false;
-  const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
-  // The distance to the obstacles is 1-Lipschitz, so between two samples h = length/n apart it
-  // is at least (sampled value - h/2): asking for radius + h/2 at every sample guarantees radius
-  // everywhere on the segment.
-  const double required = radius + 0.5 * length / n;
-  for (int i = 0; i <= n; ++i) {
-    const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
-    if (!field_.isClear(p, required)) return false;
+  if (!(std::isfinite(length) && std::isfinite(radius))) return false;
+  const Vec2 dir = length > 0.0 ? Vec2((b - a) / length) : Vec2(0.0, 0.0);
+  // Sphere tracing. A sample at t whose obstacle distance is D keeps the disc free on
+  // [t - (D - radius), t + (D - radius)], because the distance is 1-Lipschitz. `covered` is how
+  // far from a the segment is proven free; each new sample must reach back to it, and the next
+  // one goes half a step beyond what this one proves, so near walls the samples are one `step`
+  // apart (each needing radius + step/2) and in the open they leap ahead.
+  const double lookahead = grid_.resolution();  // exact distances are wanted up to need + 1 cell
+  double t = 0.0;
+  double covered = 0.0;
+  while (true) {
+    const double need = radius + std::max(0.0, t - covered);
+    const double d = field_.distanceLowerBound(a + dir * t, need + lookahead);
+    if (d < need) return false;
+    covered = t + (d - radius);
+    if (covered >= length) return true;
+    t = std::min(length, covered + 0.5 * step);
   }
-  return true;
 }
 
 }  // namespace ofnav

@@ -66,6 +66,12 @@ class DistanceField {
   /// proves it (the common case away from obstacles).
   bool isClear(const Vec2& world, double radius) const;
 
+  /// A lower bound L [m] on obstacleDistance(world) that is exact whenever the distance is below
+  /// `cap` [m]: comparing L with any value up to `cap` gives the exact answer. Cheaper than
+  /// obstacleDistance() far from obstacles (no search), and the search near them only reaches
+  /// `cap`. Swept-disc checks use it to step along a segment by the certified free distance.
+  double distanceLowerBound(const Vec2& world, double cap) const;
+
  private:
   /// Exact distance [cells] from grid point g to blocked squares within `reach` cells of the
   /// cell containing g (and to the outside when the border is blocked), capped at `cap`.

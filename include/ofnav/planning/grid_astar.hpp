@@ -124,6 +124,7 @@ class GridAStar final : public GlobalPlanner {
   };
   static constexpr std::size_t kHeapPad = 3;
   std::vector<HeapEntry, CacheAligned<HeapEntry>> open_;  ///< indexed 4-ary min-heap
+  std::size_t heap_size_ = 0;                             ///< entries in open_ past kHeapPad
   std::vector<std::uint32_t> pos_;                        ///< heap position of each open node
 
   void heapSiftUp(std::size_t i, const HeapEntry& e);

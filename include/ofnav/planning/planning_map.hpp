@@ -37,10 +37,10 @@ class PlanningMap {
   const std::vector<std::uint8_t>& traversableMask() const { return traversable_; }
 
   /// True when every point of the segment a -> b is at least `radius` [m] from every obstacle,
-  /// i.e. a disc of that radius swept along it touches nothing. Exact up to floating point: it
-  /// samples at most `step` [m] apart (both endpoints included) and asks each sample for
-  /// radius + half the sample spacing, which the 1-Lipschitz distance cannot lose in between.
-  /// step <= 0 uses resolution / 4.
+  /// i.e. a disc of that radius swept along it touches nothing. It never accepts a segment that
+  /// comes closer; it may reject one whose closest approach is within step/2 of the radius
+  /// (samples near walls are `step` apart and ask for radius + step/2). Away from obstacles it
+  /// steps by the certified free distance (sphere tracing). step <= 0 uses resolution / 4.
   bool segmentFree(const Vec2& a, const Vec2& b, double radius, double step = 0.0) const;
 
  private:
