@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "core_test_support.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/map/occupancy_grid.hpp"
 #include "ofnav/planning/grid_astar.hpp"
@@ -37,6 +38,9 @@ using ofnav::Rng;
 using ofnav::SdmMode;
 using ofnav::SdmOptions;
 using ofnav::Vec2;
+
+using ofnav::test::randomGrid;
+using ofnav::test::randomTraversable;
 
 namespace {
 
@@ -154,22 +158,6 @@ void expectValidPath(const PlanningMap& map, const PlanRequest& req, const PlanR
   ASSERT_FALSE(res.path.dense.empty());
   EXPECT_EQ(res.path.dense.front(), req.start);
   EXPECT_EQ(res.path.dense.back(), req.goal);
-}
-
-OccupancyGrid randomGrid(Rng& r, int w, int h, double res, double density) {
-  OccupancyGrid g(w, h, res);
-  for (auto& s : g.cells()) s = r.uniform01() < density ? CellState::Occupied : CellState::Free;
-  return g;
-}
-
-// A random traversable cell, or nullopt if none is found.
-std::optional<Cell> randomTraversable(Rng& r, const PlanningMap& m) {
-  for (int t = 0; t < 1000; ++t) {
-    const Cell c{static_cast<int>(r.uniformInt(0, m.grid().width() - 1)),
-                 static_cast<int>(r.uniformInt(0, m.grid().height() - 1))};
-    if (m.traversable(c)) return c;
-  }
-  return std::nullopt;
 }
 
 }  // namespace

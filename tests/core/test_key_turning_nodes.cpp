@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core_test_support.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/map/occupancy_grid.hpp"
 #include "ofnav/planning/grid_astar.hpp"
@@ -123,6 +124,8 @@ TEST(ImprovedAStar, OpenMapGivesTwoWaypoints) {
   EXPECT_GT(res.path.cells.size(), 2u);
 }
 
+using ofnav::test::randomTraversable;
+
 namespace {
 
 // Minimum of the exact obstacle distance (DistanceField::obstacleDistance, itself checked
@@ -135,15 +138,6 @@ double minClearanceAlong(const PlanningMap& map, const Vec2& a, const Vec2& b, d
     m = std::min(m,
                  map.distanceField().obstacleDistance(a + (b - a) * (static_cast<double>(i) / n)));
   return m;
-}
-
-std::optional<Cell> randomTraversable(Rng& r, const PlanningMap& m) {
-  for (int t = 0; t < 1000; ++t) {
-    const Cell c{static_cast<int>(r.uniformInt(0, m.grid().width() - 1)),
-                 static_cast<int>(r.uniformInt(0, m.grid().height() - 1))};
-    if (m.traversable(c)) return c;
-  }
-  return std::nullopt;
 }
 
 // Runs the improved-astar properties on >= 50 random maps for one KTN margin.
