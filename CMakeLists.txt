@@ -41,6 +41,8 @@ add_library(ofnav_core
   src/planning/path_utils.cpp
   src/planning/path_metrics.cpp
   src/planning/planner_factory.cpp
+  src/sim/unicycle.cpp
+  src/sim/dynamic_obstacles.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)
 set_target_properties(ofnav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ofnav_core)

@@ -1,0 +1,47 @@
+// The robot: a unicycle with velocity and acceleration limits (paper §IV-A, §VIII, eq. 8).
+//
+// State (x, y, theta); command (v, omega). The pose is integrated exactly along the arc the
+// constant command traces over a step, not with an Euler step, so a long simulation does not
+// drift off the circle a constant command should follow.
+#pragma once
+
+#include "ofnav/geometry/types.hpp"
+
+namespace ofnav {
+
+/// A velocity command: forward speed v [m/s] and turn rate omega [rad/s], counter-clockwise.
+struct UnicycleCommand {
+  double v = 0.0;
+  double omega = 0.0;
+  friend constexpr bool operator==(const UnicycleCommand&, const UnicycleCommand&) = default;
+};
+
+/// Limits of the paper's robot (§VIII) plus acceleration bounds it leaves open.
+struct UnicycleLimits {
+  double v_min = 0.0;                     ///< [m/s]; 0: the robot does not reverse
+  double v_max = 1.0;                     ///< [m/s] (paper §VIII)
+  double omega_max = 0.3490658503988659;  ///< [rad/s] = 20 deg/s (paper §VIII)
+  /// |v_k - v_{k-1}| <= a_max * dt (eq. 8) [m/s^2]. The paper gives no value; 1 m/s^2 takes a
+  /// small indoor robot from rest to v_max in 1 s and stops it from v_max in 0.5 m.
+  double a_max = 1.0;
+  /// |omega_k - omega_{k-1}| <= alpha_max * dt [rad/s^2]. Not in the paper; 1 rad/s^2 reaches
+  /// omega_max in 0.35 s.
+  double alpha_max = 1.0;
+
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
+  void validate() const;
+};
+
+/// Pose after moving for `dt` seconds with a constant command, exactly on the arc (a straight
+/// line when omega = 0). Uses the chord form (v dt sinc(omega dt / 2) along the mean heading),
+/// which stays accurate as omega -> 0.
+Pose2 integrateArc(const Pose2& pose, const UnicycleCommand& command, double dt);
+
+/// The command actually applied: `desired` clamped to [v_min, v_max] x [-omega_max, omega_max]
+/// and then moved no further from `previous` than the acceleration limits allow in `dt` (eq. 8).
+/// The acceleration limit wins over the box when both cannot hold (e.g. previous outside the
+/// box after a limit change), so the command never jumps.
+UnicycleCommand applyLimits(const UnicycleCommand& desired, const UnicycleCommand& previous,
+                            const UnicycleLimits& limits, double dt);
+
+}  // namespace ofnav

@@ -1,0 +1,127 @@
+#include "ofnav/sim/dynamic_obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ofnav {
+
+namespace {
+
+void requireRange(double value, double lo, double hi, const char* field) {
+  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("random_walk.") + field + " = " +
+                                std::to_string(value) + " is outside the allowed range [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+}
+
+// Exact discretisation of an Ornstein-Uhlenbeck process x' = -k x dt + ... with stationary
+// standard deviation sigma, over a step dt: x <- x e^{-k dt} + sigma sqrt(1 - e^{-2 k dt}) N.
+double ouStep(double x, double mean, double sigma, double k, double dt, Rng& rng) {
+  const double decay = std::exp(-k * dt);
+  return mean + (x - mean) * decay + sigma * std::sqrt(1.0 - decay * decay) * rng.normal();
+}
+
+}  // namespace
+
+void StaticWorld::moveWithReflection(Vec2& position, Vec2& velocity, double radius,
+                                     double dt) const {
+  const Vec2 candidates[4] = {velocity, Vec2(-velocity.x(), velocity.y()),
+                              Vec2(velocity.x(), -velocity.y()), -velocity};
+  for (const Vec2& v : candidates) {
+    const Vec2 next = position + v * dt;
+    if (isClear(next, radius)) {
+      position = next;
+      velocity = v;
+      return;
+    }
+  }
+  velocity = -velocity;  // wedged: wait one step, facing back
+}
+
+LinearMotion::LinearMotion(const StaticWorld& world, ObstacleState initial)
+    : world_(world), state_(initial) {}
+
+void LinearMotion::step(double dt) {
+  world_.moveWithReflection(state_.position, state_.velocity, state_.radius, dt);
+}
+
+void RandomWalkParams::validate() const {
+  requireRange(speed_min, 0.0, 10.0, "speed_min");
+  requireRange(speed_max, speed_min, 10.0, "speed_max");
+  requireRange(turn_rate_std, 0.0, 10.0, "turn_rate_std");
+  requireRange(turn_reversion, 1e-3, 100.0, "turn_reversion");
+  requireRange(speed_std, 0.0, 10.0, "speed_std");
+  requireRange(speed_reversion, 1e-3, 100.0, "speed_reversion");
+}
+
+RandomWalkMotion::RandomWalkMotion(const StaticWorld& world, ObstacleState initial,
+                                   RandomWalkParams params, Rng rng)
+    : world_(world), state_(initial), params_(params), rng_(rng) {
+  params_.validate();
+  const double s = state_.velocity.norm();
+  speed_ = std::clamp(s > 0.0 ? s : 0.5 * (params_.speed_min + params_.speed_max),
+                      params_.speed_min, params_.speed_max);
+  heading_ = s > 0.0 ? std::atan2(state_.velocity.y(), state_.velocity.x())
+                     : rng_.uniform(-3.14159265358979323846, 3.14159265358979323846);
+  state_.velocity = speed_ * Vec2(std::cos(heading_), std::sin(heading_));
+}
+
+void RandomWalkMotion::step(double dt) {
+  turn_rate_ = ouStep(turn_rate_, 0.0, params_.turn_rate_std, params_.turn_reversion, dt, rng_);
+  const double lo = params_.speed_min, hi = params_.speed_max;
+  speed_ = ouStep(speed_, 0.5 * (lo + hi), params_.speed_std, params_.speed_reversion, dt, rng_);
+  // Reflect at the ends of the range (repeatedly, for a large step), so the speed stays inside.
+  for (int i = 0; i < 8 && (speed_ < lo || speed_ > hi); ++i) {
+    speed_ = speed_ < lo ? 2 * lo - speed_ : 2 * hi - speed_;
+  }
+  speed_ = std::clamp(speed_, lo, hi);
+  heading_ = wrapAngle(heading_ + turn_rate_ * dt);
+  Vec2 v = speed_ * Vec2(std::cos(heading_), std::sin(heading_));
+  world_.moveWithReflection(state_.position, v, state_.radius, dt);
+  // A reflection turns the heading with the velocity.
+  heading_ = std::atan2(v.y(), v.x());
+  state_.velocity = v;
+}
+
+WaypointMotion::WaypointMotion(std::vector<Vec2> waypoints, double speed, double radius,
+                               double start_offset_m)
+    : points_(std::move(waypoints)), speed_(speed) {
+  if (!(std::isfinite(speed) && speed > 0.0)) {
+    throw std::invalid_argument("waypoints: speed must be positive, got " + std::to_string(speed));
+  }
+  cumulative_.push_back(0.0);
+  for (std::size_t i = 1; i < points_.size(); ++i) {
+    cumulative_.push_back(cumulative_.back() + (points_[i] - points_[i - 1]).norm());
+  }
+  if (points_.size() < 2 || !(cumulative_.back() > 0.0) || !std::isfinite(cumulative_.back())) {
+    throw std::invalid_argument("waypoints: need at least two distinct finite points");
+  }
+  state_.radius = radius;
+  s_ = std::fmod(std::max(start_offset_m, 0.0), 2.0 * cumulative_.back());
+  place();
+}
+
+void WaypointMotion::step(double dt) {
+  s_ = std::fmod(s_ + speed_ * dt, 2.0 * cumulative_.back());
+  place();
+}
+
+void WaypointMotion::place() {
+  const double total = cumulative_.back();
+  const bool back = s_ > total;
+  const double along = back ? 2.0 * total - s_ : s_;
+  // The segment containing `along`.
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), along);
+  const std::size_t i = std::min<std::size_t>(
+      std::max<std::ptrdiff_t>(it - cumulative_.begin(), 1) - 1, points_.size() - 2);
+  const double seg = cumulative_[i + 1] - cumulative_[i];
+  const double t = seg > 0.0 ? (along - cumulative_[i]) / seg : 0.0;
+  state_.position = points_[i] + (points_[i + 1] - points_[i]) * t;
+  const Vec2 dir = seg > 0.0 ? Vec2((points_[i + 1] - points_[i]) / seg) : Vec2(0.0, 0.0);
+  state_.velocity = (back ? -speed_ : speed_) * dir;
+}
+
+}  // namespace ofnav

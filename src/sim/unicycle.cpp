@@ -1,0 +1,58 @@
+#include "ofnav/sim/unicycle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ofnav {
+
+namespace {
+
+void requireRange(double value, double lo, double hi, const char* field) {
+  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("robot.") + field + " = " + std::to_string(value) +
+                                " is outside the allowed range [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  }
+}
+
+// sin(x)/x, with its Taylor series near 0 where the quotient loses precision.
+double sinc(double x) {
+  if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;
+  return std::sin(x) / x;
+}
+
+}  // namespace
+
+void UnicycleLimits::validate() const {
+  requireRange(v_max, 0.0, 100.0, "v_max");
+  requireRange(v_min, -v_max, v_max, "v_min");
+  requireRange(omega_max, 0.0, 100.0, "omega_max");
+  requireRange(a_max, 1e-6, 1e3, "a_max");
+  requireRange(alpha_max, 1e-6, 1e3, "alpha_max");
+}
+
+Pose2 integrateArc(const Pose2& pose, const UnicycleCommand& command, double dt) {
+  const double turn = command.omega * dt;
+  // The chord of the arc: length v dt sinc(turn/2), along the heading at the middle of the step.
+  const double chord = command.v * dt * sinc(0.5 * turn);
+  const double mid = pose.yaw + 0.5 * turn;
+  return Pose2{pose.x + chord * std::cos(mid), pose.y + chord * std::sin(mid),
+               wrapAngle(pose.yaw + turn)};
+}
+
+UnicycleCommand applyLimits(const UnicycleCommand& desired, const UnicycleCommand& previous,
+                            const UnicycleLimits& limits, double dt) {
+  UnicycleCommand out;
+  out.v = std::clamp(desired.v, limits.v_min, limits.v_max);
+  out.omega = std::clamp(desired.omega, -limits.omega_max, limits.omega_max);
+  // Eq. (8): |v_k - v_{k-1}| <= a_max dt, and the same for omega with alpha_max.
+  const double dv = limits.a_max * dt;
+  const double dw = limits.alpha_max * dt;
+  out.v = std::clamp(out.v, previous.v - dv, previous.v + dv);
+  out.omega = std::clamp(out.omega, previous.omega - dw, previous.omega + dw);
+  return out;
+}
+
+}  // namespace ofnav

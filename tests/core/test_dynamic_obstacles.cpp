@@ -1,0 +1,165 @@
+// Dynamic obstacle motion models: constant velocity with reflection, smooth random walk,
+// waypoint shuttles, and the constant-velocity prediction OFMPC uses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ofnav/map/distance_field.hpp"
+#include "ofnav/sim/dynamic_obstacles.hpp"
+
+using ofnav::DistanceField;
+using ofnav::ObstacleState;
+using ofnav::OccupancyGrid;
+using ofnav::StaticWorld;
+using ofnav::Vec2;
+
+TEST(ConstantVelocity, PredictsAlongTheVelocity) {
+  // (1, 2) + 2 s * (0.3, -0.4) = (1.6, 1.2).
+  const ObstacleState o{{1.0, 2.0}, {0.3, -0.4}, 0.2, true};
+  const Vec2 p = ofnav::predictConstantVelocity(o, 2.0);
+  EXPECT_NEAR(p.x(), 1.6, 1e-15);
+  EXPECT_NEAR(p.y(), 1.2, 1e-15);
+}
+
+TEST(LinearMotion, MovesStraightInTheOpen) {
+  const OccupancyGrid g(100, 100, 0.2);  // 20 m square, walls only at the border
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{5.0, 5.0}, {0.3, 0.4}, 0.25, true});
+  for (int i = 0; i < 100; ++i) m.step(0.05);
+  // 100 * 0.05 s = 5 s: (5 + 1.5, 5 + 2).
+  EXPECT_NEAR(m.state().position.x(), 6.5, 1e-12);
+  EXPECT_NEAR(m.state().position.y(), 7.0, 1e-12);
+}
+
+TEST(LinearMotion, ReflectsOffTheBorderAndStaysClear) {
+  // A 2 m square room (border = wall). A disc of r = 0.2 m at (1, 1) moving +x at 0.5 m/s can
+  // go up to x = 2 - 0.2 = 1.8 m; the step that would cross it flips vx instead.
+  const OccupancyGrid g(10, 10, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{1.0, 1.0}, {0.5, 0.0}, 0.2, true});
+  bool reflected = false;
+  for (int i = 0; i < 200; ++i) {
+    m.step(0.1);
+    const auto& s = m.state();
+    ASSERT_LE(s.position.x(), 1.8 + 1e-12);
+    ASSERT_GE(s.position.x(), 0.2 - 1e-12);
+    ASSERT_GE(f.obstacleDistance(s.position), 0.2 - 1e-12);
+    ASSERT_NEAR(s.velocity.norm(), 0.5, 1e-12);  // reflections keep the speed
+    reflected = reflected || s.velocity.x() < 0;
+  }
+  EXPECT_TRUE(reflected);
+}
+
+TEST(LinearMotion, ReflectsOffAStaticObstacleAtAnAngle) {
+  // A vertical wall at x in [2, 2.2] in a 4 m room; a disc heading (+0.3, +0.4) bounces off it
+  // with vx flipped and vy unchanged.
+  OccupancyGrid g(20, 20, 0.2);
+  for (int r = 0; r < 20; ++r) g.set({10, r}, ofnav::CellState::Occupied);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{1.0, 0.8}, {0.3, 0.4}, 0.2, true});
+  for (int i = 0; i < 60; ++i) {
+    m.step(0.05);
+    ASSERT_GE(f.obstacleDistance(m.state().position), 0.2 - 1e-12);
+    ASSERT_LT(m.state().position.x(), 2.0);
+  }
+  EXPECT_NEAR(m.state().velocity.x(), -0.3, 1e-12);
+  EXPECT_NEAR(m.state().velocity.y(), 0.4, 1e-12);
+}
+
+TEST(RandomWalkMotion, SpeedStaysInRangeAndTheDiscStaysClear) {
+  OccupancyGrid g(60, 40, 0.2);  // 12 m x 8 m with a block in the middle
+  for (int r = 15; r < 25; ++r)
+    for (int c = 25; c < 35; ++c) g.set({c, r}, ofnav::CellState::Occupied);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::RandomWalkMotion m(world, {{2.0, 2.0}, {0.0, 0.0}, 0.25, true}, {}, ofnav::Rng(3));
+  Vec2 prev_v = m.state().velocity;
+  int reflections = 0;
+  const int steps = 20000;
+  for (int i = 0; i < steps; ++i) {
+    m.step(0.05);
+    const auto& s = m.state();
+    const double speed = s.velocity.norm();
+    ASSERT_GE(speed, 0.2 - 1e-12);
+    ASSERT_LE(speed, 0.5 + 1e-12);
+    ASSERT_GE(f.obstacleDistance(s.position), 0.25 - 1e-12) << "step " << i;
+    // Smooth: between reflections the heading turns by exactly turn rate * dt each step.
+    const double turn = std::atan2(prev_v.x() * s.velocity.y() - prev_v.y() * s.velocity.x(),
+                                   prev_v.dot(s.velocity));
+    if (std::abs(turn - m.turnRate() * 0.05) > 1e-9) ++reflections;
+    prev_v = s.velocity;
+  }
+  // Reflections happen (the room is small) but are a small share of the steps.
+  EXPECT_GT(reflections, 0);
+  EXPECT_LT(reflections, steps / 20);
+}
+
+TEST(RandomWalkMotion, TurnRateHasTheConfiguredSpread) {
+  // Over 40,000 steps of 0.05 s (2,000 s, about 2,000 correlation times of 1 s) the sample
+  // standard deviation of the OU turn rate is within 10 % of its stationary value 0.6 rad/s.
+  const OccupancyGrid g(500, 500, 0.2);  // 100 m square, so reflections are rare
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::RandomWalkMotion m(world, {{50.0, 50.0}, {0.3, 0.0}, 0.25, true}, {}, ofnav::Rng(11));
+  double sum = 0.0, sum2 = 0.0;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    m.step(0.05);
+    sum += m.turnRate();
+    sum2 += m.turnRate() * m.turnRate();
+  }
+  const double mean = sum / n;
+  const double std = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(std, 0.6, 0.06);
+  EXPECT_NEAR(mean, 0.0, 0.06);
+}
+
+TEST(RandomWalkMotion, SameSeedSameMotionOtherSeedOther) {
+  const OccupancyGrid g(100, 100, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  auto run = [&](std::uint64_t seed) {
+    ofnav::RandomWalkMotion m(world, {{10.0, 10.0}, {0.0, 0.0}, 0.25, true}, {}, ofnav::Rng(seed));
+    for (int i = 0; i < 500; ++i) m.step(0.05);
+    return m.state().position;
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+}
+
+TEST(RandomWalkMotion, ParamsAreValidated) {
+  ofnav::RandomWalkParams p;
+  p.speed_max = 0.1;  // below speed_min 0.2
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.turn_reversion = 0.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+}
+
+TEST(WaypointMotion, ShuttlesBackAndForth) {
+  // (0,0) -> (2,0) -> (2,1): length 3 m, at 0.5 m/s.
+  ofnav::WaypointMotion m({{0, 0}, {2, 0}, {2, 1}}, 0.5, 0.2);
+  auto at = [&](double seconds) {
+    ofnav::WaypointMotion w({{0, 0}, {2, 0}, {2, 1}}, 0.5, 0.2);
+    for (int i = 0; i < static_cast<int>(std::lround(seconds / 0.1)); ++i) w.step(0.1);
+    return w.state();
+  };
+  // 3 s: 1.5 m along the first segment.
+  EXPECT_NEAR(at(3.0).position.x(), 1.5, 1e-9);
+  EXPECT_NEAR(at(3.0).velocity.x(), 0.5, 1e-12);
+  // 5 s: 2.5 m, i.e. 0.5 m up the second segment, moving +y.
+  EXPECT_NEAR(at(5.0).position.x(), 2.0, 1e-9);
+  EXPECT_NEAR(at(5.0).position.y(), 0.5, 1e-9);
+  EXPECT_NEAR(at(5.0).velocity.y(), 0.5, 1e-12);
+  // 7 s: 3.5 m = the far end (3 m) and 0.5 m back: (2, 0.5) moving -y.
+  EXPECT_NEAR(at(7.0).position.y(), 0.5, 1e-9);
+  EXPECT_NEAR(at(7.0).velocity.y(), -0.5, 1e-12);
+  // 12 s: 6 m = there and back: the start again.
+  EXPECT_NEAR(at(12.0).position.x(), 0.0, 1e-9);
+  EXPECT_NEAR(at(12.0).position.y(), 0.0, 1e-9);
+  EXPECT_THROW(ofnav::WaypointMotion({{1, 1}, {1, 1}}, 0.5, 0.2), std::invalid_argument);
+  EXPECT_THROW(ofnav::WaypointMotion({{0, 0}, {1, 1}}, 0.0, 0.2), std::invalid_argument);
+}
