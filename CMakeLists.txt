@@ -43,6 +43,7 @@ add_library(ofnav_core
   src/planning/planner_factory.cpp
   src/sim/unicycle.cpp
   src/sim/dynamic_obstacles.cpp
+  src/sim/recorded_trajectories.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)
 set_target_properties(ofnav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ofnav_core)
@@ -71,6 +72,7 @@ if(OFNAV_BUILD_APPS)
     src/io/moving_ai.cpp
     src/io/atomic_file.cpp
     src/io/map_loader.cpp
+    src/io/recorded_trajectories.cpp
   )
   add_library(ofnav::io ALIAS ofnav_io)
   target_link_libraries(ofnav_io PUBLIC ofnav_core PRIVATE yaml-cpp fmt::fmt PkgConfig::STB)
