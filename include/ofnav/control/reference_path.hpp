@@ -1,0 +1,45 @@
+// The reference path a local controller tracks: a polyline with arc-length parametrisation,
+// projection of the robot onto it, and look-ahead points (shared by every controller).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "ofnav/geometry/types.hpp"
+
+namespace ofnav {
+
+class ReferencePath {
+ public:
+  /// Throws std::invalid_argument for an empty polyline or non-finite points. Consecutive
+  /// duplicate points are dropped.
+  explicit ReferencePath(std::vector<Vec2> points);
+
+  const std::vector<Vec2>& points() const { return points_; }
+  double length() const { return cumulative_.back(); }
+  const Vec2& goal() const { return points_.back(); }
+
+  struct Projection {
+    double s = 0.0;         ///< arc length of the closest point [m]
+    Vec2 point{0.0, 0.0};   ///< the closest point [m]
+    double distance = 0.0;  ///< |p - point| [m]: the tracking (lateral) error
+  };
+
+  /// The closest point of the path to p among arc lengths in [s_min, s_max] (clamped to the
+  /// path). Controllers pass a window around their last progress so that a path that folds
+  /// back on itself is not short-cut.
+  Projection project(const Vec2& p, double s_min = 0.0, double s_max = 1e300) const;
+
+  /// The point at arc length s (clamped to [0, length()]).
+  Vec2 pointAt(double s) const;
+
+  /// Distance from p to the whole polyline [m] (the tracking-error metric).
+  double distanceTo(const Vec2& p) const { return project(p).distance; }
+
+ private:
+  std::size_t segmentAt(double s) const;
+  std::vector<Vec2> points_;
+  std::vector<double> cumulative_;  ///< arc length at each vertex
+};
+
+}  // namespace ofnav
