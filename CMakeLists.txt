@@ -45,6 +45,7 @@ add_library(ofnav_core
   src/sim/dynamic_obstacles.cpp
   src/sim/recorded_trajectories.cpp
   src/control/reference_path.cpp
+  src/control/ofmpc.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)
 set_target_properties(ofnav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ofnav_core)

@@ -1,0 +1,202 @@
+#include "ofnav/control/ofmpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ofnav {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// How far ahead of the last progress the projection looks [m]: far more than a robot moves in a
+// control period, far less than the length of a typical fold of the path.
+constexpr double kProgressWindowM = 2.0;
+
+void requireRange(double value, double lo, double hi, const char* field) {
+  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+    throw std::invalid_argument(std::string("ofmpc.") + field + " = " + std::to_string(value) +
+                                " is outside the allowed range [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  }
+}
+
+}  // namespace
+
+void OfmpcParams::validate() const {
+  requireRange(lookahead_m, 0.05, 10.0, "lookahead_m");
+  requireRange(turn_in_place_rad, 0.0, 3.1416, "turn_in_place_rad");
+  requireRange(heading_gain, 0.01, 100.0, "heading_gain");
+  requireRange(goal_decel, 0.01, 100.0, "goal_decel");
+  requireRange(goal_tolerance_m, 0.0, 10.0, "goal_tolerance_m");
+  requireRange(short_horizon_steps, 1, 10, "short_horizon_steps");
+  requireRange(long_horizon_steps, short_horizon_steps, 1000, "long_horizon_steps");
+  requireRange(reaction_time_s, 0.0, 10.0, "reaction_time_s");
+  requireRange(emergency_decel, 0.01, 100.0, "emergency_decel");
+  requireRange(safe_margin_m, 0.0, 10.0, "safe_margin_m");
+  requireRange(guard_zone_m, 0.0, 10.0, "guard_zone_m");
+  requireRange(alpha_at_risk_edge, 0.0, 1.0, "alpha_at_risk_edge");
+  requireRange(tca_horizon_s, 0.0, 100.0, "tca_horizon_s");
+  requireRange(alpha_min_tca, 0.0, 1.0, "alpha_min_tca");
+  requireRange(static_stop_margin_m, 0.0, 10.0, "static_stop_margin_m");
+}
+
+double safeDistance(double robot_radius, double obstacle_radius, double v, const OfmpcParams& p) {
+  // Eq. (5): d_safe = r_r + r_o + v t_r + v^2 / (2 a_emg).
+  return robot_radius + obstacle_radius + v * p.reaction_time_s + v * v / (2.0 * p.emergency_decel);
+}
+
+double timeToClosestApproach(const Vec2& relative_position, const Vec2& relative_velocity) {
+  // Eq. (6): t_ca = -(p_o - p_r)^T (v_o - v_r) / |v_o - v_r|^2.
+  const double vv = relative_velocity.squaredNorm();
+  if (vv < 1e-12) return kInf;  // moving in parallel: the distance does not shrink
+  const double t = -relative_position.dot(relative_velocity) / vv;
+  return t > 0.0 ? t : kInf;  // receding: the closest approach is behind us
+}
+
+double speedScale(double clearance, double t_ca, const OfmpcParams& p) {
+  const double delta = p.safe_margin_m;
+  const double outer = delta + p.guard_zone_m;
+  if (clearance >= outer) return 1.0;  // outside the guard zone: no slowing
+  if (clearance <= 0.0) return 0.0;    // inside d_safe
+  // Piecewise linear in clearance: 0 -> alpha_at_risk_edge over the risk zone (0, delta],
+  // then -> 1 over the guard zone (delta, delta + guard).
+  double a = 0.0;
+  if (clearance <= delta) {
+    a = delta > 0.0 ? p.alpha_at_risk_edge * clearance / delta : p.alpha_at_risk_edge;
+  } else {
+    const double u = p.guard_zone_m > 0.0 ? (clearance - delta) / p.guard_zone_m : 1.0;
+    a = p.alpha_at_risk_edge + (1.0 - p.alpha_at_risk_edge) * u;
+  }
+  // Time-aware: an approach due soon slows further.
+  const double time_factor =
+      p.tca_horizon_s > 0.0 ? std::clamp(t_ca / p.tca_horizon_s, p.alpha_min_tca, 1.0) : 1.0;
+  return std::clamp(a * time_factor, 0.0, 1.0);
+}
+
+Ofmpc::Ofmpc(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
+             OfmpcParams params)
+    : field_(field), limits_(limits), robot_radius_(robot_radius), dt_(dt), params_(params) {
+  limits_.validate();
+  params_.validate();
+  if (!(std::isfinite(robot_radius) && robot_radius > 0.0)) {
+    throw std::invalid_argument("ofmpc: robot radius must be positive, got " +
+                                std::to_string(robot_radius));
+  }
+  if (!(std::isfinite(dt) && dt > 0.0)) {
+    throw std::invalid_argument("ofmpc: dt must be positive, got " + std::to_string(dt));
+  }
+}
+
+void Ofmpc::reset(const ReferencePath& path) {
+  path_ = path;
+  progress_s_ = 0.0;
+  has_progress_ = false;
+  diag_ = {};
+}
+
+UnicycleCommand Ofmpc::nominal(const Pose2& pose) {
+  const Vec2 p(pose.x, pose.y);
+  // Progress along the path: the whole path on the first step after reset(), then a window
+  // ahead of the last progress, so a folded path is never short-cut and progress never runs
+  // backwards.
+  const auto proj = has_progress_
+                        ? path_.project(p, progress_s_ - 0.25, progress_s_ + kProgressWindowM)
+                        : path_.project(p);
+  progress_s_ = has_progress_ ? std::max(progress_s_, proj.s) : proj.s;
+  has_progress_ = true;
+  diag_.progress_s = progress_s_;
+  const Vec2 goal = path_.goal();
+  const double d_goal = (goal - p).norm();
+  diag_.goal_distance = d_goal;
+  if (d_goal <= params_.goal_tolerance_m) return {0.0, 0.0};
+  const Vec2 target = path_.pointAt(progress_s_ + params_.lookahead_m);
+  const Vec2 to_target = target - p;
+  const double dist = to_target.norm();
+  if (dist < 1e-9) return {0.0, 0.0};
+  const double heading_error = wrapAngle(std::atan2(to_target.y(), to_target.x()) - pose.yaw);
+  if (std::abs(heading_error) > params_.turn_in_place_rad) {
+    return {0.0, std::clamp(params_.heading_gain * heading_error, -limits_.omega_max,
+                            limits_.omega_max)};
+  }
+  // Pure pursuit: the arc through the target has curvature 2 sin(e) / L.
+  const double curvature = 2.0 * std::sin(heading_error) / dist;
+  double v = limits_.v_max;
+  if (std::abs(curvature) > 1e-9) v = std::min(v, limits_.omega_max / std::abs(curvature));
+  v = std::min(
+      v, std::sqrt(2.0 * params_.goal_decel * std::max(d_goal - params_.goal_tolerance_m, 0.0)));
+  v = std::max(v, 0.0);
+  double omega = v * curvature;
+  // At a crawl the arc's turn rate vanishes; keep turning towards the target.
+  if (std::abs(omega) < std::abs(params_.heading_gain * heading_error) && v < 0.05) {
+    omega = params_.heading_gain * heading_error;
+  }
+  return {v, std::clamp(omega, -limits_.omega_max, limits_.omega_max)};
+}
+
+UnicycleCommand Ofmpc::compute(const ControlInput& input) {
+  const UnicycleCommand nom = nominal(input.pose);
+  diag_.nominal = nom;
+  diag_.alpha = 1.0;
+  diag_.d_min = kInf;
+  diag_.clearance = kInf;
+  diag_.t_ca = kInf;
+  diag_.critical_obstacle = -1;
+  diag_.imminent = diag_.risk = diag_.blocked = false;
+  diag_.static_clearance = kInf;
+
+  // Forward simulation of the robot under the nominal command (steps 1..N).
+  const int n_short = params_.short_horizon_steps;
+  const int n_long = params_.long_horizon_steps;
+  Pose2 robot[1001];
+  robot[0] = input.pose;
+  for (int k = 1; k <= n_long; ++k) robot[k] = integrateArc(robot[k - 1], nom, dt_);
+
+  // Static obstacles: the exact distance along the predicted motion.
+  for (int k = 1; k <= n_long; ++k) {
+    const double c = field_.obstacleDistance({robot[k].x, robot[k].y}) - robot_radius_;
+    diag_.static_clearance = std::min(diag_.static_clearance, c);
+    if (k <= n_short && c < params_.static_stop_margin_m && nom.v > 0.0) diag_.blocked = true;
+  }
+
+  const Vec2 v_robot = nom.v * Vec2(std::cos(input.pose.yaw), std::sin(input.pose.yaw));
+  double alpha = 1.0;
+  for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
+    const ObstacleState& o = input.obstacles[i];
+    if (!o.present) continue;
+    double d_short = kInf, d_long = kInf;
+    for (int k = 1; k <= n_long; ++k) {
+      const Vec2 po = predictConstantVelocity(o, k * dt_);
+      const double d = (Vec2(robot[k].x, robot[k].y) - po).norm();
+      d_long = std::min(d_long, d);  // eq. (3) over the long horizon
+      if (k <= n_short) d_short = std::min(d_short, d);
+    }
+    const double d_now = (Vec2(input.pose.x, input.pose.y) - o.position).norm();
+    const double d_safe = safeDistance(robot_radius_, o.radius, nom.v, params_);
+    const double t_ca =
+        timeToClosestApproach(o.position - Vec2(input.pose.x, input.pose.y), o.velocity - v_robot);
+    const double clearance = d_long - d_safe;
+    // Imminent: within the next 1-3 steps the gap closes to inside d_safe.
+    if (d_short <= d_safe && d_short < d_now) diag_.imminent = true;
+    if (d_long <= d_safe + params_.safe_margin_m) diag_.risk = true;  // eq. (4)
+    alpha = std::min(alpha, speedScale(clearance, t_ca, params_));
+    // The most critical obstacle: the smallest predicted clearance on the long horizon.
+    if (clearance < diag_.clearance) {
+      diag_.critical_obstacle = static_cast<int>(i);
+      diag_.d_min = d_long;
+      diag_.clearance = clearance;
+      diag_.t_ca = t_ca;
+    }
+  }
+  diag_.alpha = alpha;
+
+  // Eq. (7); the turn rate is scaled with the speed so the planned arc keeps its curvature,
+  // except when turning in place.
+  UnicycleCommand desired{alpha * nom.v, nom.v > 0.0 ? alpha * nom.omega : nom.omega};
+  if (diag_.imminent || diag_.blocked) desired = {0.0, diag_.blocked ? nom.omega : 0.0};
+  // Eq. (8).
+  return applyLimits(desired, input.previous, limits_, dt_);
+}
+
+}  // namespace ofnav
