@@ -30,6 +30,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # ofnav::core — framework-free: std + Eigen only.
 # ---------------------------------------------------------------------------
 add_library(ofnav_core
+  src/common/validation.cpp
   src/random/rng.cpp
   src/map/occupancy_grid.cpp
   src/map/distance_field.cpp

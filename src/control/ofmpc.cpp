@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ofnav/common/validation.hpp"
+
 namespace ofnav {
 
 namespace {
@@ -15,11 +17,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kProgressWindowM = 2.0;
 
 void requireRange(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string("ofmpc.") + field + " = " + std::to_string(value) +
-                                " is outside the allowed range [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
-  }
+  requireInRange(value, lo, hi, "ofmpc", field);
 }
 
 }  // namespace

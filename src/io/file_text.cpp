@@ -26,6 +26,19 @@ std::string readWholeFile(const std::filesystem::path& file, std::string_view wh
   return bytes;
 }
 
+std::vector<std::string_view> splitFields(std::string_view line) {
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  std::vector<std::string_view> fields;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && blank(line[i])) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !blank(line[i])) ++i;
+    if (i > start) fields.push_back(line.substr(start, i - start));
+  }
+  return fields;
+}
+
 std::string printable(std::string_view s, std::size_t max_shown) {
   std::string out;
   for (std::size_t i = 0; i < s.size() && i < max_shown; ++i) {

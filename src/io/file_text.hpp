@@ -5,12 +5,16 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ofnav::io::detail {
 
 /// The whole file as bytes. Throws FormatError naming the file when it is missing, a directory
 /// or unreadable; `what` ("image", or empty) goes into the message: "cannot open image: ...".
 std::string readWholeFile(const std::filesystem::path& file, std::string_view what = "");
+
+/// The whitespace-separated fields of one line (spaces, tabs, CR, VT, FF separate).
+std::vector<std::string_view> splitFields(std::string_view line);
 
 /// A token from a (possibly binary) file, safe to put in an error message: non-printable bytes
 /// as \xNN, cut after `max_shown` characters.

@@ -41,24 +41,8 @@ std::vector<std::string_view> splitLines(std::string_view text) {
   return lines;
 }
 
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-std::vector<std::string_view> splitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && isBlank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !isBlank(line[i])) ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
-
 bool isBlankLine(std::string_view line) {
-  return splitFields(line).empty();
+  return detail::splitFields(line).empty();
 }
 
 std::string lineLocation(std::size_t index) {
@@ -99,7 +83,7 @@ OccupancyGrid loadMovingAiMap(const fs::path& file, double resolution) {
       throw FormatError(file, lineLocation(i),
                         "the file ends before the 'map' line that starts the grid");
     }
-    const std::vector<std::string_view> f = splitFields(lines[i]);
+    const std::vector<std::string_view> f = detail::splitFields(lines[i]);
     if (f.empty()) continue;
     if (f.size() == 1 && f[0] == "map") break;
     const std::string loc = lineLocation(i);
@@ -215,7 +199,7 @@ std::vector<MovingAiQuery> loadMovingAiScenario(const fs::path& file) {
     throw FormatError(file, lineLocation(i), "the file is empty, expected a 'version 1' header");
   }
   {
-    const std::vector<std::string_view> f = splitFields(lines[i]);
+    const std::vector<std::string_view> f = detail::splitFields(lines[i]);
     if (f.size() != 2 || f[0] != "version" || (f[1] != "1" && f[1] != "1.0")) {
       throw FormatError(file, lineLocation(i),
                         fmt::format("expected the header 'version 1', got '{}'",
@@ -229,7 +213,7 @@ std::vector<MovingAiQuery> loadMovingAiScenario(const fs::path& file) {
 
   std::vector<MovingAiQuery> queries;
   for (++i; i < lines.size(); ++i) {
-    const std::vector<std::string_view> f = splitFields(lines[i]);
+    const std::vector<std::string_view> f = detail::splitFields(lines[i]);
     if (f.empty()) continue;
     const std::string loc = lineLocation(i);
     if (f.size() != kFields.size()) {

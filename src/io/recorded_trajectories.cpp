@@ -14,26 +14,6 @@
 
 namespace ofnav::io {
 
-namespace {
-
-bool isBlank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-
-std::vector<std::string_view> splitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && isBlank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !isBlank(line[i])) ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
-
-}  // namespace
-
 std::vector<RecordedTrack> loadRecordedTrajectories(const std::filesystem::path& file,
                                                     double seconds_per_frame_id,
                                                     const RecordedTransform& transform) {
@@ -58,7 +38,7 @@ std::vector<RecordedTrack> loadRecordedTrajectories(const std::filesystem::path&
     const std::string_view line(text.data() + start, end - start);
     start = end + 1;
     ++line_no;
-    const auto f = splitFields(line);
+    const auto f = detail::splitFields(line);
     if (f.empty()) continue;
     const std::string where = fmt::format("line {}", line_no);
     if (f.size() != 4) {

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "ofnav/common/validation.hpp"
 #include "ofnav/random/rng.hpp"
 
 namespace ofnav {
@@ -37,11 +38,7 @@ MapKind mapKindFromString(std::string_view name) {
 namespace {
 
 void requireRange(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
-                                " is outside the allowed range [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
-  }
+  requireInRange(value, lo, hi, "", field);
 }
 
 int toCells(double metres, double res) {

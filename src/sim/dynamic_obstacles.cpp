@@ -5,16 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "ofnav/common/validation.hpp"
+
 namespace ofnav {
 
 namespace {
 
 void requireRange(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string("random_walk.") + field + " = " +
-                                std::to_string(value) + " is outside the allowed range [" +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
+  requireInRange(value, lo, hi, "random_walk", field);
 }
 
 // Exact discretisation of an Ornstein-Uhlenbeck process x' = -k x dt + ... with stationary

@@ -5,16 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "ofnav/common/validation.hpp"
+
 namespace ofnav {
 
 namespace {
 
 void requireRange(double value, double lo, double hi, const char* field) {
-  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-    throw std::invalid_argument(std::string("robot.") + field + " = " + std::to_string(value) +
-                                " is outside the allowed range [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "]");
-  }
+  requireInRange(value, lo, hi, "robot", field);
 }
 
 // sin(x)/x, with its Taylor series near 0 where the quotient loses precision.
