@@ -45,6 +45,7 @@ add_library(ofnav_core
   src/sim/unicycle.cpp
   src/sim/dynamic_obstacles.cpp
   src/sim/recorded_trajectories.cpp
+  src/sim/episode.cpp
   src/control/reference_path.cpp
   src/control/ofmpc.cpp
 )

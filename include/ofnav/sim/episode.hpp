@@ -1,0 +1,73 @@
+// One episode: plan once, then run the control loop in the dynamic world until the robot
+// reaches the goal, collides, or runs out of steps (paper §VIII; issue #3 §4).
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "ofnav/control/controller.hpp"
+#include "ofnav/planning/planner.hpp"
+#include "ofnav/planning/planning_map.hpp"
+#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/sim/unicycle.hpp"
+
+namespace ofnav {
+
+enum class EpisodeOutcome { Success, CollisionStatic, CollisionDynamic, Timeout, PlanningFailed };
+std::string_view toString(EpisodeOutcome outcome);
+
+struct EpisodeConfig {
+  double dt = 0.05;       ///< control period [s]: 20 Hz
+  int max_steps = 12000;  ///< the paper's step limit (Table I)
+  double goal_tolerance_m = 0.2;
+  double robot_radius_m = 0.12;  ///< paper §VIII
+  UnicycleLimits limits{};
+  Pose2 start{};
+  Vec2 goal{0.0, 0.0};
+  PlanLimits plan_limits{};
+
+  void validate() const;
+};
+
+/// Per-step record, kept when a trace is requested.
+struct TraceStep {
+  double t = 0.0;
+  Pose2 pose{};
+  UnicycleCommand command{};
+  std::vector<ObstacleState> obstacles;
+};
+
+struct EpisodeMetrics {
+  EpisodeOutcome outcome = EpisodeOutcome::Timeout;
+  PlanStatus plan_status = PlanStatus::NoPath;
+  int steps = 0;
+  double sim_time_s = 0.0;
+  double planning_time_s = 0.0;
+  double controller_time_s = 0.0;    ///< sum of the per-step controller calls [s]
+  std::vector<double> step_times_s;  ///< each controller call [s]
+  double mean_speed_mps = 0.0;       ///< mean commanded v over all steps
+  double path_length_m = 0.0;        ///< executed
+  double tracking_error_m = 0.0;     ///< mean distance from the robot to the reference polyline
+  double min_separation_m = std::numeric_limits<double>::infinity();  ///< to obstacle discs
+  double min_static_clearance_m = std::numeric_limits<double>::infinity();
+};
+
+struct EpisodeResult {
+  EpisodeMetrics metrics;
+  Path reference;                ///< the planned path
+  std::vector<TraceStep> trace;  ///< empty unless requested
+};
+
+/// Runs one episode. The planner plans from config.start to config.goal (timed); the controller
+/// tracks the dense reference. Each step: perceive (the controller gets the obstacles' true
+/// states), compute (timed on a steady clock), move the robot exactly along the arc, move the
+/// obstacles, then check for collisions (exact distance to static obstacles; disc overlap with
+/// present obstacles) and for the goal.
+EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
+                         std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
+                         const EpisodeConfig& config, bool keep_trace = false);
+
+}  // namespace ofnav

@@ -1,0 +1,116 @@
+#include "ofnav/sim/episode.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+std::string_view toString(EpisodeOutcome outcome) {
+  switch (outcome) {
+    case EpisodeOutcome::Success:
+      return "success";
+    case EpisodeOutcome::CollisionStatic:
+      return "collision_static";
+    case EpisodeOutcome::CollisionDynamic:
+      return "collision_dynamic";
+    case EpisodeOutcome::Timeout:
+      return "timeout";
+    case EpisodeOutcome::PlanningFailed:
+      return "planning_failed";
+  }
+  return "timeout";
+}
+
+void EpisodeConfig::validate() const {
+  requireInRange(dt, 1e-4, 10.0, "episode", "dt");
+  requireInRange(max_steps, 1, 1e8, "episode", "max_steps");
+  requireInRange(goal_tolerance_m, 0.0, 100.0, "episode", "goal_tolerance_m");
+  requireInRange(robot_radius_m, 1e-3, 100.0, "episode", "robot_radius_m");
+  limits.validate();
+}
+
+EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
+                         std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
+                         const EpisodeConfig& config, bool keep_trace) {
+  using Clock = std::chrono::steady_clock;
+  config.validate();
+  EpisodeResult result;
+  EpisodeMetrics& m = result.metrics;
+
+  // Plan once, timed.
+  PlanRequest request{Vec2(config.start.x, config.start.y), config.goal, config.plan_limits};
+  const PlanResult plan = planner.plan(request);
+  m.plan_status = plan.status;
+  m.planning_time_s = plan.stats.time_s;
+  if (!plan.ok()) {
+    m.outcome = EpisodeOutcome::PlanningFailed;
+    return result;
+  }
+  result.reference = plan.path;
+  const ReferencePath reference(plan.path.dense);
+  controller.reset(reference);
+
+  const DistanceField& field = map.distanceField();
+  Pose2 pose = config.start;
+  UnicycleCommand previous{};
+  std::vector<ObstacleState> perceived;
+  perceived.reserve(obstacles.size());
+  m.step_times_s.reserve(static_cast<std::size_t>(std::min(config.max_steps, 100000)));
+  double speed_sum = 0.0, tracking_sum = 0.0;
+  m.outcome = EpisodeOutcome::Timeout;
+  for (int k = 0; k < config.max_steps; ++k) {
+    perceived.clear();
+    for (const auto& o : obstacles) perceived.push_back(o->state());
+    const auto t0 = Clock::now();
+    const UnicycleCommand u = controller.compute({pose, previous, perceived});
+    const double step_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    m.step_times_s.push_back(step_time);
+    m.controller_time_s += step_time;
+    if (keep_trace) result.trace.push_back({k * config.dt, pose, u, perceived});
+
+    const Pose2 next = integrateArc(pose, u, config.dt);
+    m.path_length_m += std::hypot(next.x - pose.x, next.y - pose.y);
+    pose = next;
+    previous = u;
+    for (auto& o : obstacles) o->step(config.dt);
+    speed_sum += u.v;
+    m.steps = k + 1;
+    m.sim_time_s = m.steps * config.dt;
+    const Vec2 p(pose.x, pose.y);
+    tracking_sum += reference.distanceTo(p);
+
+    // Collisions after the move: the robot disc against static obstacles and obstacle discs.
+    const double static_clearance = field.obstacleDistance(p) - config.robot_radius_m;
+    m.min_static_clearance_m = std::min(m.min_static_clearance_m, static_clearance);
+    bool hit_dynamic = false;
+    for (const auto& o : obstacles) {
+      const ObstacleState& s = o->state();
+      if (!s.present) continue;
+      const double sep = (p - s.position).norm() - config.robot_radius_m - s.radius;
+      m.min_separation_m = std::min(m.min_separation_m, sep);
+      hit_dynamic = hit_dynamic || sep < 0.0;
+    }
+    if (static_clearance < 0.0) {
+      m.outcome = EpisodeOutcome::CollisionStatic;
+      break;
+    }
+    if (hit_dynamic) {
+      m.outcome = EpisodeOutcome::CollisionDynamic;
+      break;
+    }
+    if ((p - config.goal).norm() <= config.goal_tolerance_m) {
+      m.outcome = EpisodeOutcome::Success;
+      break;
+    }
+  }
+  if (m.steps > 0) {
+    m.mean_speed_mps = speed_sum / m.steps;
+    m.tracking_error_m = tracking_sum / m.steps;
+  }
+  return result;
+}
+
+}  // namespace ofnav

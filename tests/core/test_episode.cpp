@@ -1,0 +1,153 @@
+// The episode runner: outcomes, metrics, traces and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "ofnav/control/ofmpc.hpp"
+#include "ofnav/planning/planner_factory.hpp"
+#include "ofnav/sim/episode.hpp"
+
+using ofnav::EpisodeConfig;
+using ofnav::EpisodeOutcome;
+using ofnav::ObstacleMotion;
+using ofnav::OccupancyGrid;
+using ofnav::PlanningMap;
+using ofnav::UnicycleCommand;
+using ofnav::Vec2;
+
+namespace {
+
+// A controller that ignores everything and sends one fixed command.
+class FixedCommand final : public ofnav::Controller {
+ public:
+  explicit FixedCommand(UnicycleCommand u) : u_(u) {}
+  std::string_view name() const override { return "fixed"; }
+  void reset(const ofnav::ReferencePath&) override {}
+  UnicycleCommand compute(const ofnav::ControlInput&) override { return u_; }
+
+ private:
+  UnicycleCommand u_;
+};
+
+// A 20 m x 4 m corridor at 0.2 m/cell (walls at the border), robot of radius 0.12 m.
+struct Corridor {
+  PlanningMap map{OccupancyGrid(100, 20, 0.2), {.inflation_radius_m = 0.12}};
+  EpisodeConfig config;
+  Corridor() {
+    config.start = {1.0, 2.0, 0.0};
+    config.goal = {19.0, 2.0};
+  }
+};
+
+using Obstacles = std::vector<std::unique_ptr<ObstacleMotion>>;
+
+}  // namespace
+
+TEST(Episode, ImprovedAStarWithOfmpcDrivesAnEmptyCorridor) {
+  Corridor c;
+  auto planner = ofnav::makePlanner("improved-astar", c.map);
+  ofnav::Ofmpc ofmpc(c.map.distanceField(), c.config.limits, c.config.robot_radius_m, c.config.dt);
+  Obstacles none;
+  const auto r = ofnav::runEpisode(c.map, *planner, ofmpc, none, c.config);
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.outcome, EpisodeOutcome::Success);
+  // It stops within the 0.2 m goal tolerance of (19, 2): 17.8-18 m driven, nearly on the line.
+  EXPECT_GT(m.path_length_m, 17.7);
+  EXPECT_LT(m.path_length_m, 18.1);
+  EXPECT_LT(m.tracking_error_m, 0.02);
+  EXPECT_GT(m.mean_speed_mps, 0.6);
+  EXPECT_EQ(static_cast<int>(m.step_times_s.size()), m.steps);
+  EXPECT_NEAR(m.sim_time_s, m.steps * 0.05, 1e-9);
+  EXPECT_GT(m.planning_time_s, 0.0);
+  // The closest the disc comes to a wall is at the ends: the start (1, 2) is 1 m from the
+  // left wall, 1 - 0.12 = 0.88 m of clearance (the side walls are 2 m away). Clearance is
+  // measured after each move, and the first step moves 0.05 m/s * 0.05 s = 0.0025 m: 0.8825.
+  EXPECT_NEAR(m.min_static_clearance_m, 0.8825, 1e-9);
+  EXPECT_TRUE(r.trace.empty());
+}
+
+TEST(Episode, DrivingIntoAWallIsAStaticCollision) {
+  // Straight up at 1 m/s from y = 2: the wall (the map border at y = 4) is touched when the
+  // robot's centre passes y = 4 - 0.12, after about 1.9 s.
+  Corridor c;
+  c.config.start = {10.0, 2.0, 1.5707963267948966};
+  c.config.goal = {12.0, 2.0};
+  auto planner = ofnav::makePlanner("astar", c.map);
+  FixedCommand up({1.0, 0.0});
+  Obstacles none;
+  const auto m = ofnav::runEpisode(c.map, *planner, up, none, c.config).metrics;
+  EXPECT_EQ(m.outcome, EpisodeOutcome::CollisionStatic);
+  EXPECT_NEAR(m.steps, 38, 1);  // (4 - 0.12 - 2) / (1 m/s * 0.05 s) = 37.6
+  EXPECT_LT(m.min_static_clearance_m, 0.0);
+}
+
+TEST(Episode, AnObstacleDrivingIntoAStillRobotIsADynamicCollision) {
+  Corridor c;
+  auto planner = ofnav::makePlanner("astar", c.map);
+  FixedCommand still({0.0, 0.0});
+  const ofnav::StaticWorld world(c.map.distanceField());
+  Obstacles obstacles;
+  // 2 m ahead, closing at 0.5 m/s: contact when the gap 2 - 0.12 - 0.25 = 1.63 m is gone, 3.3 s.
+  obstacles.push_back(std::make_unique<ofnav::LinearMotion>(
+      world, ofnav::ObstacleState{{3.0, 2.0}, {-0.5, 0.0}, 0.25, true}));
+  const auto m = ofnav::runEpisode(c.map, *planner, still, obstacles, c.config).metrics;
+  EXPECT_EQ(m.outcome, EpisodeOutcome::CollisionDynamic);
+  EXPECT_NEAR(m.steps, 66, 1);  // 1.63 / (0.5 * 0.05) = 65.2
+  EXPECT_LT(m.min_separation_m, 0.0);
+}
+
+TEST(Episode, StandingStillTimesOutAndBadGoalsFailToPlan) {
+  Corridor c;
+  c.config.max_steps = 50;
+  auto planner = ofnav::makePlanner("astar", c.map);
+  FixedCommand still({0.0, 0.0});
+  Obstacles none;
+  auto r = ofnav::runEpisode(c.map, *planner, still, none, c.config, true);
+  EXPECT_EQ(r.metrics.outcome, EpisodeOutcome::Timeout);
+  EXPECT_EQ(r.metrics.steps, 50);
+  EXPECT_EQ(r.trace.size(), 50u);
+  EXPECT_EQ(r.metrics.mean_speed_mps, 0.0);
+  c.config.goal = {19.0, 3.95};  // inside the robot radius of the wall
+  r = ofnav::runEpisode(c.map, *planner, still, none, c.config);
+  EXPECT_EQ(r.metrics.outcome, EpisodeOutcome::PlanningFailed);
+  EXPECT_EQ(r.metrics.plan_status, ofnav::PlanStatus::GoalOccupied);
+  EXPECT_EQ(r.metrics.steps, 0);
+}
+
+TEST(Episode, SameSeedSameEpisode) {
+  Corridor c;
+  auto run = [&](std::uint64_t seed) {
+    auto planner = ofnav::makePlanner("improved-astar", c.map);
+    ofnav::Ofmpc ofmpc(c.map.distanceField(), c.config.limits, c.config.robot_radius_m,
+                       c.config.dt);
+    const ofnav::StaticWorld world(c.map.distanceField());
+    Obstacles obstacles;
+    for (int i = 0; i < 3; ++i) {
+      obstacles.push_back(std::make_unique<ofnav::RandomWalkMotion>(
+          world, ofnav::ObstacleState{{6.0 + 4.0 * i, 1.0 + i}, {0.0, 0.0}, 0.25, true},
+          ofnav::RandomWalkParams{}, ofnav::Rng(seed).split(static_cast<std::uint64_t>(i))));
+    }
+    return ofnav::runEpisode(c.map, *planner, ofmpc, obstacles, c.config, true);
+  };
+  const auto a = run(9), b = run(9);
+  EXPECT_EQ(a.metrics.outcome, b.metrics.outcome);
+  EXPECT_EQ(a.metrics.steps, b.metrics.steps);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t k = 0; k < a.trace.size(); ++k) {
+    ASSERT_EQ(a.trace[k].pose, b.trace[k].pose) << k;
+    ASSERT_EQ(a.trace[k].command, b.trace[k].command) << k;
+  }
+  EXPECT_EQ(a.metrics.path_length_m, b.metrics.path_length_m);
+  EXPECT_EQ(a.metrics.min_separation_m, b.metrics.min_separation_m);
+}
+
+TEST(Episode, ConfigIsValidated) {
+  EpisodeConfig cfg;
+  cfg.dt = 0.0;
+  EXPECT_THROW(cfg.validate(), std::invalid_argument);
+  cfg = {};
+  cfg.max_steps = 0;
+  EXPECT_THROW(cfg.validate(), std::invalid_argument);
+}
