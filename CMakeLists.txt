@@ -46,6 +46,7 @@ add_library(ofnav_core
   src/sim/dynamic_obstacles.cpp
   src/sim/recorded_trajectories.cpp
   src/sim/episode.cpp
+  src/sim/sampling.cpp
   src/control/reference_path.cpp
   src/control/ofmpc.cpp
 )

@@ -30,6 +30,7 @@ void EpisodeConfig::validate() const {
   requireInRange(goal_tolerance_m, 0.0, 100.0, "episode", "goal_tolerance_m");
   requireInRange(robot_radius_m, 1e-3, 100.0, "episode", "robot_radius_m");
   limits.validate();
+  perception.validate();
 }
 
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
@@ -57,13 +58,18 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
   Pose2 pose = config.start;
   UnicycleCommand previous{};
   std::vector<ObstacleState> perceived;
+  Rng perception_rng(config.perception_seed);
   perceived.reserve(obstacles.size());
   m.step_times_s.reserve(static_cast<std::size_t>(std::min(config.max_steps, 100000)));
   double speed_sum = 0.0, tracking_sum = 0.0;
   m.outcome = EpisodeOutcome::Timeout;
   for (int k = 0; k < config.max_steps; ++k) {
     perceived.clear();
-    for (const auto& o : obstacles) perceived.push_back(o->state());
+    for (const auto& o : obstacles) {
+      perceived.push_back(config.perception.enabled()
+                              ? config.perception.perceive(o->state(), perception_rng)
+                              : o->state());
+    }
     const auto t0 = Clock::now();
     const UnicycleCommand u = controller.compute({pose, previous, perceived});
     const double step_time = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -151,3 +151,37 @@ TEST(Episode, ConfigIsValidated) {
   cfg.max_steps = 0;
   EXPECT_THROW(cfg.validate(), std::invalid_argument);
 }
+
+TEST(Episode, PerceptionNoiseIsSeededAndOnlyChangesWhatTheControllerSees) {
+  // A controller that records what it was shown.
+  class Recorder final : public ofnav::Controller {
+   public:
+    std::vector<Vec2> seen;
+    std::string_view name() const override { return "recorder"; }
+    void reset(const ofnav::ReferencePath&) override {}
+    UnicycleCommand compute(const ofnav::ControlInput& in) override {
+      seen.push_back(in.obstacles[0].position);
+      return {0.0, 0.0};
+    }
+  };
+  Corridor c;
+  c.config.max_steps = 20;
+  c.config.perception = {0.1, 0.0};
+  auto planner = ofnav::makePlanner("astar", c.map);
+  const ofnav::StaticWorld world(c.map.distanceField());
+  auto run = [&](std::uint64_t seed) {
+    c.config.perception_seed = seed;
+    Obstacles obstacles;
+    obstacles.push_back(std::make_unique<ofnav::LinearMotion>(
+        world, ofnav::ObstacleState{{10.0, 2.0}, {0.0, 0.0}, 0.25, true}));
+    Recorder rec;
+    ofnav::runEpisode(c.map, *planner, rec, obstacles, c.config);
+    return rec.seen;
+  };
+  const auto a = run(1), b = run(1), d = run(2);
+  EXPECT_EQ(a, b);  // same seed, same noise
+  EXPECT_NE(a, d);
+  bool moved = false;
+  for (const Vec2& p : a) moved = moved || (p - Vec2(10.0, 2.0)).norm() > 1e-6;
+  EXPECT_TRUE(moved);  // the still obstacle was seen displaced by the noise
+}

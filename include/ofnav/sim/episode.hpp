@@ -12,6 +12,7 @@
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
 #include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/sim/sampling.hpp"
 #include "ofnav/sim/unicycle.hpp"
 
 namespace ofnav {
@@ -28,6 +29,8 @@ struct EpisodeConfig {
   Pose2 start{};
   Vec2 goal{0.0, 0.0};
   PlanLimits plan_limits{};
+  PerceptionNoise perception{};       ///< none by default: the paper assumes perfect perception
+  std::uint64_t perception_seed = 0;  ///< seeds the perception noise stream
 
   void validate() const;
 };
@@ -63,9 +66,9 @@ struct EpisodeResult {
 
 /// Runs one episode. The planner plans from config.start to config.goal (timed); the controller
 /// tracks the dense reference. Each step: perceive (the controller gets the obstacles' true
-/// states), compute (timed on a steady clock), move the robot exactly along the arc, move the
-/// obstacles, then check for collisions (exact distance to static obstacles; disc overlap with
-/// present obstacles) and for the goal.
+/// states, plus config.perception noise when enabled), compute (timed on a steady clock), move the
+/// robot exactly along the arc, move the obstacles, then check for collisions (exact distance to
+/// static obstacles; disc overlap with present obstacles) and for the goal.
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
                          const EpisodeConfig& config, bool keep_trace = false);

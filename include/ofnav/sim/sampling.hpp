@@ -1,0 +1,54 @@
+// Seeded sampling of episode set-ups: start/goal pairs in free space and obstacle spawn points,
+// plus the optional perception noise (issue #3 §1). Every function takes its Rng explicitly.
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "ofnav/planning/planning_map.hpp"
+#include "ofnav/random/rng.hpp"
+#include "ofnav/sim/dynamic_obstacles.hpp"
+
+namespace ofnav {
+
+struct StartGoalSampling {
+  double min_clearance_m = 0.5;  ///< both points at least this far from static obstacles [m]
+  double min_distance_m = 15.0;  ///< straight-line start-goal distance [m] (routes >= 15 m)
+  int max_attempts = 10000;
+
+  void validate() const;
+};
+
+/// A start pose (facing the goal) and a goal, uniformly among the map's cells whose centres
+/// satisfy the clearance, at least min_distance_m apart and in the same connected region of the
+/// planner's traversable cells (so a path exists). nullopt when max_attempts draws find none.
+std::optional<std::pair<Pose2, Vec2>> sampleStartGoal(const PlanningMap& map,
+                                                      const StartGoalSampling& options, Rng& rng);
+
+/// Axis-aligned spawn region [m]; an empty region (max < min) means the whole map.
+struct SpawnRegion {
+  Vec2 min{0.0, 0.0};
+  Vec2 max{-1.0, -1.0};
+};
+
+/// A point for an obstacle disc of `radius` in the region, clear of static obstacles and at
+/// least `keep_out_m` from every point in `avoid` (e.g. the robot's start and goal, and the
+/// obstacles already placed). nullopt after max_attempts draws.
+std::optional<Vec2> sampleSpawnPoint(const PlanningMap& map, const SpawnRegion& region,
+                                     double radius, const std::vector<Vec2>& avoid,
+                                     double keep_out_m, Rng& rng, int max_attempts = 10000);
+
+/// Gaussian perception noise on obstacle positions and velocities (0 = perfect perception, as
+/// in the paper).
+struct PerceptionNoise {
+  double position_std_m = 0.0;
+  double velocity_std_mps = 0.0;
+
+  void validate() const;
+  bool enabled() const { return position_std_m > 0.0 || velocity_std_mps > 0.0; }
+  /// A noisy copy of what the world holds; each component gets independent N(0, std^2) noise.
+  ObstacleState perceive(const ObstacleState& truth, Rng& rng) const;
+};
+
+}  // namespace ofnav

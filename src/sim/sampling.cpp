@@ -1,0 +1,124 @@
+#include "ofnav/sim/sampling.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+namespace {
+
+// Labels the 8-connected components of the traversable cells with no corner cutting (the
+// planner's own move rule), so "same label" means "a path exists".
+std::vector<std::int32_t> componentLabels(const PlanningMap& map) {
+  const OccupancyGrid& g = map.grid();
+  const int w = g.width(), h = g.height();
+  std::vector<std::int32_t> label(g.cellCount(), -1);
+  std::vector<std::size_t> stack;
+  std::int32_t next = 0;
+  for (std::size_t seed = 0; seed < label.size(); ++seed) {
+    if (label[seed] >= 0 || !map.traversable(seed)) continue;
+    label[seed] = next;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      const int c = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int r = static_cast<int>(i / static_cast<std::size_t>(w));
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (dc == 0 && dr == 0) continue;
+          const Cell n{c + dc, r + dr};
+          if (n.col < 0 || n.row < 0 || n.col >= w || n.row >= h || !map.traversable(n)) continue;
+          if (dc != 0 && dr != 0 &&
+              !(map.traversable(Cell{c + dc, r}) && map.traversable(Cell{c, r + dr}))) {
+            continue;
+          }
+          const std::size_t ni = g.index(n);
+          if (label[ni] < 0) {
+            label[ni] = next;
+            stack.push_back(ni);
+          }
+        }
+      }
+    }
+    ++next;
+  }
+  return label;
+}
+
+}  // namespace
+
+void StartGoalSampling::validate() const {
+  requireInRange(min_clearance_m, 0.0, 100.0, "start_goal", "min_clearance_m");
+  requireInRange(min_distance_m, 0.0, 1e5, "start_goal", "min_distance_m");
+  requireInRange(max_attempts, 1, 1e8, "start_goal", "max_attempts");
+}
+
+std::optional<std::pair<Pose2, Vec2>> sampleStartGoal(const PlanningMap& map,
+                                                      const StartGoalSampling& options, Rng& rng) {
+  options.validate();
+  const OccupancyGrid& g = map.grid();
+  const auto labels = componentLabels(map);
+  auto drawCell = [&]() -> std::optional<std::size_t> {
+    const auto i =
+        static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(g.cellCount()) - 1));
+    if (labels[i] < 0) return std::nullopt;
+    if (!map.distanceField().isClear(g.cellCenter(g.cellAt(i)), options.min_clearance_m)) {
+      return std::nullopt;
+    }
+    return i;
+  };
+  for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
+    const auto a = drawCell();
+    if (!a) continue;
+    const auto b = drawCell();
+    if (!b || labels[*a] != labels[*b]) continue;
+    const Vec2 s = g.cellCenter(g.cellAt(*a));
+    const Vec2 t = g.cellCenter(g.cellAt(*b));
+    if ((t - s).norm() < options.min_distance_m) continue;
+    return std::make_pair(Pose2{s.x(), s.y(), std::atan2(t.y() - s.y(), t.x() - s.x())}, t);
+  }
+  return std::nullopt;
+}
+
+std::optional<Vec2> sampleSpawnPoint(const PlanningMap& map, const SpawnRegion& region,
+                                     double radius, const std::vector<Vec2>& avoid,
+                                     double keep_out_m, Rng& rng, int max_attempts) {
+  const OccupancyGrid& g = map.grid();
+  Vec2 lo = region.min, hi = region.max;
+  if (!(hi.x() >= lo.x() && hi.y() >= lo.y())) {  // empty: the map's bounding box
+    const Vec2 corners[4] = {g.gridToWorld({0, 0}), g.gridToWorld({double(g.width()), 0}),
+                             g.gridToWorld({0, double(g.height())}),
+                             g.gridToWorld({double(g.width()), double(g.height())})};
+    lo = hi = corners[0];
+    for (const Vec2& c : corners) {
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+  }
+  for (int attempt = 0; attempt < max_attempts; ++attempt) {
+    const Vec2 p(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
+    if (!map.distanceField().isClear(p, radius)) continue;
+    bool ok = true;
+    for (const Vec2& q : avoid) ok = ok && (p - q).norm() >= keep_out_m;
+    if (ok) return p;
+  }
+  return std::nullopt;
+}
+
+void PerceptionNoise::validate() const {
+  requireInRange(position_std_m, 0.0, 100.0, "perception", "position_std_m");
+  requireInRange(velocity_std_mps, 0.0, 100.0, "perception", "velocity_std_mps");
+}
+
+ObstacleState PerceptionNoise::perceive(const ObstacleState& truth, Rng& rng) const {
+  ObstacleState seen = truth;
+  if (position_std_m > 0.0) seen.position += position_std_m * Vec2(rng.normal(), rng.normal());
+  if (velocity_std_mps > 0.0) seen.velocity += velocity_std_mps * Vec2(rng.normal(), rng.normal());
+  return seen;
+}
+
+}  // namespace ofnav
