@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ofnav/control/ofmpc.hpp"
+#include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/sim/episode.hpp"
 
@@ -14,6 +15,7 @@ using ofnav::EpisodeOutcome;
 using ofnav::ObstacleMotion;
 using ofnav::OccupancyGrid;
 using ofnav::PlanningMap;
+using ofnav::Rng;
 using ofnav::UnicycleCommand;
 using ofnav::Vec2;
 
@@ -184,4 +186,62 @@ TEST(Episode, PerceptionNoiseIsSeededAndOnlyChangesWhatTheControllerSees) {
   bool moved = false;
   for (const Vec2& p : a) moved = moved || (p - Vec2(10.0, 2.0)).norm() > 1e-6;
   EXPECT_TRUE(moved);  // the still obstacle was seen displaced by the noise
+}
+
+TEST(Episode, EveryCommandRespectsTheLimitsOverWholeEpisodes) {
+  // Property test: 12 episodes on generated cluttered maps with random-walk and linear
+  // obstacles; every command in every trace stays within v, omega and both acceleration limits.
+  const ofnav::UnicycleLimits lim;
+  const double dt = 0.05;
+  int steps_checked = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    ofnav::MapGeneratorOptions mo;
+    mo.kind = seed % 2 ? ofnav::MapKind::Random : ofnav::MapKind::Rooms;
+    mo.width_m = 24.0;
+    mo.height_m = 16.0;
+    mo.density = 0.08;
+    mo.seed = seed;
+    const PlanningMap map(ofnav::generateMap(mo), {.inflation_radius_m = 0.12});
+    Rng rng(seed * 31);
+    ofnav::StartGoalSampling sg;
+    sg.min_distance_m = 12.0;
+    const auto pair = ofnav::sampleStartGoal(map, sg, rng);
+    ASSERT_TRUE(pair) << seed;
+    EpisodeConfig cfg;
+    cfg.start = pair->first;
+    cfg.goal = pair->second;
+    cfg.max_steps = 1500;
+    const ofnav::StaticWorld world(map.distanceField());
+    Obstacles obstacles;
+    for (int i = 0; i < 6; ++i) {
+      const auto p = ofnav::sampleSpawnPoint(map, {}, 0.25,
+                                             {Vec2(cfg.start.x, cfg.start.y), cfg.goal}, 1.5, rng);
+      ASSERT_TRUE(p);
+      const double heading = rng.uniform(-3.14159, 3.14159), speed = rng.uniform(0.2, 0.5);
+      const ofnav::ObstacleState s{*p, speed * Vec2(std::cos(heading), std::sin(heading)), 0.25,
+                                   true};
+      if (i % 2) {
+        obstacles.push_back(std::make_unique<ofnav::LinearMotion>(world, s));
+      } else {
+        obstacles.push_back(std::make_unique<ofnav::RandomWalkMotion>(
+            world, s, ofnav::RandomWalkParams{}, rng.split(static_cast<std::uint64_t>(i))));
+      }
+    }
+    auto planner = ofnav::makePlanner("improved-astar", map);
+    ofnav::Ofmpc ofmpc(map.distanceField(), lim, cfg.robot_radius_m, dt);
+    const auto r = ofnav::runEpisode(map, *planner, ofmpc, obstacles, cfg, true);
+    ASSERT_NE(r.metrics.outcome, EpisodeOutcome::PlanningFailed) << seed;
+    UnicycleCommand prev{};
+    for (const auto& step : r.trace) {
+      const UnicycleCommand& u = step.command;
+      ASSERT_GE(u.v, lim.v_min - 1e-12) << seed;
+      ASSERT_LE(u.v, lim.v_max + 1e-12) << seed;
+      ASSERT_LE(std::abs(u.omega), lim.omega_max + 1e-12) << seed;
+      ASSERT_LE(std::abs(u.v - prev.v), lim.a_max * dt + 1e-12) << seed;
+      ASSERT_LE(std::abs(u.omega - prev.omega), lim.alpha_max * dt + 1e-12) << seed;
+      prev = u;
+      ++steps_checked;
+    }
+  }
+  EXPECT_GT(steps_checked, 3000);
 }
