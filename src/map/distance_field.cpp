@@ -169,49 +169,47 @@ double DistanceField::exactGridDistance(const Vec2& g, int reach, double cap) co
   return std::sqrt(best2);
 }
 
+std::optional<DistanceField::Probe> DistanceField::probe(const Vec2& world) const {
+  const Vec2 g = frame_.worldToGrid(world);
+  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return std::nullopt;
+  const bool inside = g.x() >= 0.0 && g.y() >= 0.0 && g.x() < width_ && g.y() < height_;
+  if (!inside && options_.border_is_obstacle) return std::nullopt;  // on the blocked outside
+  // The cell containing g (the nearest one for points outside an open border) and how far g is
+  // from its centre: the field's value there bounds the distance from g both ways.
+  const Cell c{std::clamp(static_cast<int>(std::floor(g.x())), 0, width_ - 1),
+               std::clamp(static_cast<int>(std::floor(g.y())), 0, height_ - 1)};
+  return Probe{g, distance_[index(c)] / resolution_, (g - Vec2(c.col + 0.5, c.row + 0.5)).norm()};
+}
+
 double DistanceField::obstacleDistance(const Vec2& world) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Vec2 g = frame_.worldToGrid(world);
-  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return 0.0;
-  const bool inside = g.x() >= 0.0 && g.y() >= 0.0 && g.x() < width_ && g.y() < height_;
-  if (!inside) {
-    if (options_.border_is_obstacle) return 0.0;
-  }
+  const auto pr = probe(world);
+  if (!pr) return 0.0;
+  if (pr->d_centre == kInf && !options_.border_is_obstacle) return kInf;
   // Upper bound through the nearest blocked centre of the cell containing g (triangle
   // inequality: |g - q| <= |g - centre| + |centre - q|); the squares farther than that cannot
   // be nearest, so the exact search needs only this reach.
-  const Cell c{std::clamp(static_cast<int>(std::floor(g.x())), 0, width_ - 1),
-               std::clamp(static_cast<int>(std::floor(g.y())), 0, height_ - 1)};
-  const double d_centre = distance_[index(c)] / resolution_;  // [cells]
-  if (d_centre == kInf && !options_.border_is_obstacle) return kInf;
-  const double to_centre = (g - Vec2(c.col + 0.5, c.row + 0.5)).norm();
-  double bound = d_centre + to_centre;
+  const Vec2& g = pr->g;
+  double bound = pr->d_centre + pr->to_centre;
   if (options_.border_is_obstacle) {
-    bound = std::min(
-        bound, std::max({std::min({g.x(), g.y(), width_ - g.x(), height_ - g.y()}), 0.0}) + 1.0);
+    bound = std::min(bound, std::min({g.x(), g.y(), width_ - g.x(), height_ - g.y()}) + 1.0);
   }
   const int reach = static_cast<int>(std::ceil(bound)) + 1;
   return exactGridDistance(g, reach, bound + 1.0) * resolution_;
 }
 
 double DistanceField::distanceLowerBound(const Vec2& world, double cap) const {
-  const Vec2 g = frame_.worldToGrid(world);
-  if (!(std::isfinite(g.x()) && std::isfinite(g.y()))) return 0.0;
-  const bool inside = g.x() >= 0.0 && g.y() >= 0.0 && g.x() < width_ && g.y() < height_;
-  if (!inside && options_.border_is_obstacle) return 0.0;
+  const auto pr = probe(world);
+  if (!pr) return 0.0;
   const double cap_cells = std::max(cap, 0.0) / resolution_;
   // Lower bound: a blocked square is at least (distance to its centre - half diagonal) away, and
   // every blocked centre (border padding included) at least d_centre - |g - centre|.
-  const Cell c{std::clamp(static_cast<int>(std::floor(g.x())), 0, width_ - 1),
-               std::clamp(static_cast<int>(std::floor(g.y())), 0, height_ - 1)};
-  const double d_centre = distance_[index(c)] / resolution_;
-  const double to_centre = (g - Vec2(c.col + 0.5, c.row + 0.5)).norm();
   constexpr double kHalfDiagonal = 0.70710678118654752440;
-  const double lower = d_centre - to_centre - kHalfDiagonal;
+  const double lower = pr->d_centre - pr->to_centre - kHalfDiagonal;
   if (lower >= cap_cells) return lower * resolution_;
   // Otherwise measure exactly; min(true distance, cap + 1 cell) is still a lower bound.
   const int reach = static_cast<int>(std::ceil(cap_cells)) + 1;
-  return exactGridDistance(g, reach, cap_cells + 1.0) * resolution_;
+  return exactGridDistance(pr->g, reach, cap_cells + 1.0) * resolution_;
 }
 
 bool DistanceField::isClear(const Vec2& world, double radius) const {

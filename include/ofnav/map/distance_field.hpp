@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "ofnav/map/occupancy_grid.hpp"
@@ -73,6 +74,16 @@ class DistanceField {
   double distanceLowerBound(const Vec2& world, double cap) const;
 
  private:
+  /// A world point in grid coordinates, with the field's value at the cell containing it and the
+  /// point's distance from that cell's centre [cells]. nullopt for a non-finite point or one on
+  /// the blocked outside of the map (distance 0).
+  struct Probe {
+    Vec2 g;
+    double d_centre;
+    double to_centre;
+  };
+  std::optional<Probe> probe(const Vec2& world) const;
+
   /// Exact distance [cells] from grid point g to blocked squares within `reach` cells of the
   /// cell containing g (and to the outside when the border is blocked), capped at `cap`.
   double exactGridDistance(const Vec2& g, int reach, double cap) const;
