@@ -49,6 +49,8 @@ add_library(ofnav_core
   src/sim/sampling.cpp
   src/control/reference_path.cpp
   src/control/ofmpc.cpp
+  src/control/controller_factory.cpp
+  src/scenario/scenario.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)
 set_target_properties(ofnav_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ofnav_core)
@@ -72,6 +74,8 @@ if(OFNAV_BUILD_APPS)
   add_library(ofnav_io
     src/io/format_error.cpp
     src/io/file_text.cpp
+    src/io/yaml_util.cpp
+    src/io/scenario_loader.cpp
     src/io/pgm.cpp
     src/io/ros_map.cpp
     src/io/moving_ai.cpp
@@ -83,9 +87,22 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav_io PUBLIC ofnav_core PRIVATE yaml-cpp fmt::fmt PkgConfig::STB)
   target_compile_options(ofnav_io PRIVATE -Wall -Wextra)
 
+  # ofnav::eval — the evaluation harness (parallel seeded runs on TBB, Table I reports).
+  find_package(TBB REQUIRED)
+  add_library(ofnav_eval
+    src/eval/statistics.cpp
+    src/eval/evaluation.cpp
+    src/eval/report.cpp
+  )
+  add_library(ofnav::eval ALIAS ofnav_eval)
+  target_link_libraries(ofnav_eval PUBLIC ofnav_core PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
+  target_compile_options(ofnav_eval PRIVATE -Wall -Wextra)
+
   # ofnav::plot — cairo figures.
   add_library(ofnav_plot
+    src/plot/figure_common.cpp
     src/plot/path_figure.cpp
+    src/plot/episode_figure.cpp
   )
   add_library(ofnav::plot ALIAS ofnav_plot)
   target_link_libraries(ofnav_plot PUBLIC ofnav_core PRIVATE ofnav_io PkgConfig::CAIRO fmt::fmt)
@@ -97,8 +114,9 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/cli_common.cpp
     apps/ofnav/command_map.cpp
     apps/ofnav/command_plan.cpp
+    apps/ofnav/command_run.cpp
   )
-  target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
   target_compile_options(ofnav PRIVATE -Wall -Wextra)
   set_target_properties(ofnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
@@ -124,7 +142,7 @@ if(OFNAV_INSTALL)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ofnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           FILES_MATCHING PATTERN "*.hpp"
-          PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE)
+          PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE PATTERN "eval" EXCLUDE)
   install(EXPORT ofnavTargets NAMESPACE ofnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
   configure_package_config_file(cmake/ofnavConfig.cmake.in
     ${PROJECT_BINARY_DIR}/ofnavConfig.cmake

@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev
   # formats and output adapters
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcairo2-dev libstb-dev libfmt-dev
+  # runtime: parallel evaluation runs
+  libtbb-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
   # fonts for figures (cairo toy text API falls back to DejaVu)

@@ -20,6 +20,12 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav_plot_tests PRIVATE ofnav::plot ofnav::core PkgConfig::CAIRO GTest::gtest GTest::gtest_main)
   gtest_discover_tests(ofnav_plot_tests DISCOVERY_TIMEOUT 120)
 
+  file(GLOB OFNAV_EVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
+  add_executable(ofnav_eval_tests ${OFNAV_EVAL_TEST_SOURCES})
+  target_link_libraries(ofnav_eval_tests PRIVATE ofnav::eval ofnav::io ofnav::core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_compile_definitions(ofnav_eval_tests PRIVATE OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(ofnav_eval_tests DISCOVERY_TIMEOUT 120)
+
   file(GLOB OFNAV_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
   add_executable(ofnav_cli_tests ${OFNAV_CLI_TEST_SOURCES})
   target_link_libraries(ofnav_cli_tests PRIVATE ofnav::core ofnav::io nlohmann_json::nlohmann_json GTest::gmock GTest::gtest GTest::gtest_main)

@@ -42,5 +42,7 @@ using Action = std::function<int()>;
 void registerMapCommands(CLI::App& app, Action& action);
 /// Registers "plan" (single query and Moving AI batch mode).
 void registerPlanCommand(CLI::App& app, Action& action);
+/// Registers "run" (one scenario episode) and "eval" (the Table I harness).
+void registerRunCommands(CLI::App& app, Action& action);
 
 }  // namespace ofnav::cli

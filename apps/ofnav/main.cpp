@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   Action action;
   registerMapCommands(app, action);
   registerPlanCommand(app, action);
+  registerRunCommands(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -22,10 +22,14 @@
 #include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/format_error.hpp"
 #include "ofnav/io/pgm.hpp"
+#include "yaml_util.hpp"
 
 namespace ofnav::io {
 
 namespace fs = std::filesystem;
+using detail::describe;
+using detail::markSuffix;
+using detail::parseYamlNumber;
 
 namespace {
 
@@ -33,76 +37,6 @@ constexpr std::array<std::string_view, 7> kKnownKeys = {
     "image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"};
 constexpr std::array<std::string_view, 6> kRequiredKeys = {
     "image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"};
-
-std::string markSuffix(const YAML::Mark& mark) {
-  if (mark.is_null()) return "";
-  return fmt::format(" (line {})", mark.line + 1);
-}
-
-// A node as the user wrote it, for error messages: scalars verbatim, sequences as [a, b]. The
-// depth limit matters: a YAML alias can refer to the collection that contains it.
-std::string describeInner(const YAML::Node& node, int depth = 0) {
-  if (depth > 3) return "...";
-  switch (node.Type()) {
-    case YAML::NodeType::Scalar:
-      return node.Scalar();
-    case YAML::NodeType::Sequence: {
-      std::string s = "[";
-      for (std::size_t i = 0; i < node.size(); ++i) {
-        if (i > 0) s += ", ";
-        s += describeInner(node[i], depth + 1);
-      }
-      return s + "]";
-    }
-    case YAML::NodeType::Map: {
-      std::string s = "{";
-      bool first = true;
-      for (const auto& kv : node) {
-        if (!first) s += ", ";
-        first = false;
-        s += describeInner(kv.first, depth + 1) + ": " + describeInner(kv.second, depth + 1);
-      }
-      return s + "}";
-    }
-    case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined:
-      break;
-  }
-  return "null";
-}
-
-std::string describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsNull() || !node.IsDefined()) return "nothing (null)";
-  return describeInner(node);
-}
-
-/// Parses a YAML float scalar as std::strtod would, plus the YAML spellings of NaN and infinity.
-/// Returns nullopt if the text is not a number.
-std::optional<double> parseYamlNumber(std::string text) {
-  if (text == ".nan" || text == ".NaN" || text == ".NAN") {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  bool negative = false;
-  std::string_view body = text;
-  if (!body.empty() && (body.front() == '+' || body.front() == '-')) {
-    negative = body.front() == '-';
-    body.remove_prefix(1);
-  }
-  if (body == ".inf" || body == ".Inf" || body == ".INF") {
-    return negative ? -std::numeric_limits<double>::infinity()
-                    : std::numeric_limits<double>::infinity();
-  }
-  // from_chars does not take a leading '+', which YAML allows.
-  if (!text.empty() && text.front() == '+') text.erase(0, 1);
-  if (text.empty()) return std::nullopt;
-  double value = 0.0;
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
-}
 
 class YamlReader {
  public:

@@ -75,7 +75,12 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
     const double step_time = std::chrono::duration<double>(Clock::now() - t0).count();
     m.step_times_s.push_back(step_time);
     m.controller_time_s += step_time;
-    if (keep_trace) result.trace.push_back({k * config.dt, pose, u, perceived});
+    if (keep_trace) {
+      TraceStep step{k * config.dt, pose, u, {}};
+      step.obstacles.reserve(obstacles.size());
+      for (const auto& o : obstacles) step.obstacles.push_back(o->state());
+      result.trace.push_back(std::move(step));
+    }
 
     const Pose2 next = integrateArc(pose, u, config.dt);
     m.path_length_m += std::hypot(next.x - pose.x, next.y - pose.y);
@@ -92,25 +97,36 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
     const double static_clearance = field.obstacleDistance(p) - config.robot_radius_m;
     m.min_static_clearance_m = std::min(m.min_static_clearance_m, static_clearance);
     bool hit_dynamic = false;
-    for (const auto& o : obstacles) {
-      const ObstacleState& s = o->state();
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const ObstacleState& s = obstacles[i]->state();
       if (!s.present) continue;
       const double sep = (p - s.position).norm() - config.robot_radius_m - s.radius;
       m.min_separation_m = std::min(m.min_separation_m, sep);
-      hit_dynamic = hit_dynamic || sep < 0.0;
+      if (sep < 0.0 && !hit_dynamic) {
+        hit_dynamic = true;
+        result.collided_obstacle = static_cast<int>(i);
+      }
     }
     if (static_clearance < 0.0) {
       m.outcome = EpisodeOutcome::CollisionStatic;
+      result.collided_obstacle = -1;  // the static hit is reported, even if a disc hit too
+      m.collision_speed_mps = u.v;
       break;
     }
     if (hit_dynamic) {
       m.outcome = EpisodeOutcome::CollisionDynamic;
+      m.collision_speed_mps = u.v;
       break;
     }
     if ((p - config.goal).norm() <= config.goal_tolerance_m) {
       m.outcome = EpisodeOutcome::Success;
       break;
     }
+  }
+  result.final_pose = pose;
+  result.final_time_s = m.sim_time_s;
+  if (keep_trace) {
+    for (const auto& o : obstacles) result.final_obstacles.push_back(o->state());
   }
   if (m.steps > 0) {
     m.mean_speed_mps = speed_sum / m.steps;

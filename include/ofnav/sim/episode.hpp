@@ -35,7 +35,8 @@ struct EpisodeConfig {
   void validate() const;
 };
 
-/// Per-step record, kept when a trace is requested.
+/// Per-step record, kept when a trace is requested: the state at time t and the command the
+/// controller chose from it. `obstacles` are the world's true states (not the perceived ones).
 struct TraceStep {
   double t = 0.0;
   Pose2 pose{};
@@ -56,12 +57,19 @@ struct EpisodeMetrics {
   double tracking_error_m = 0.0;     ///< mean distance from the robot to the reference polyline
   double min_separation_m = std::numeric_limits<double>::infinity();  ///< to obstacle discs
   double min_static_clearance_m = std::numeric_limits<double>::infinity();
+  /// The commanded speed of the step that ended in a collision [m/s] (0 otherwise). A dynamic
+  /// collision at 0 m/s is passive: a non-reactive obstacle walked into the stopped robot.
+  double collision_speed_mps = 0.0;
 };
 
 struct EpisodeResult {
   EpisodeMetrics metrics;
-  Path reference;                ///< the planned path
-  std::vector<TraceStep> trace;  ///< empty unless requested
+  Path reference;                              ///< the planned path
+  std::vector<TraceStep> trace;                ///< empty unless requested
+  Pose2 final_pose{};                          ///< the robot's pose when the episode ended
+  double final_time_s = 0.0;                   ///< = metrics.sim_time_s
+  std::vector<ObstacleState> final_obstacles;  ///< true obstacle states at the end (traced only)
+  int collided_obstacle = -1;  ///< index of the obstacle hit (CollisionDynamic), else -1
 };
 
 /// Runs one episode. The planner plans from config.start to config.goal (timed); the controller

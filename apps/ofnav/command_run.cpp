@@ -1,0 +1,240 @@
+// `ofnav run` (one episode of a scenario, with the paper's Fig. 2 and a JSON trace) and
+// `ofnav eval` (many paired episodes, the paper's Table I).
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "ofnav/eval/evaluation.hpp"
+#include "ofnav/eval/report.hpp"
+#include "ofnav/io/atomic_file.hpp"
+#include "ofnav/io/scenario_loader.hpp"
+#include "ofnav/plot/episode_figure.hpp"
+
+namespace ofnav::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json metricsJson(const EpisodeMetrics& m) {
+  nlohmann::json j;
+  j["outcome"] = std::string(toString(m.outcome));
+  j["plan_status"] = std::string(toString(m.plan_status));
+  j["steps"] = m.steps;
+  j["sim_time_s"] = m.sim_time_s;
+  j["planning_time_s"] = m.planning_time_s;
+  j["controller_time_s"] = m.controller_time_s;
+  j["mean_speed_mps"] = m.mean_speed_mps;
+  j["path_length_m"] = m.path_length_m;
+  j["tracking_error_m"] = m.tracking_error_m;
+  j["min_separation_m"] = finiteOrNull(m.min_separation_m);
+  j["min_static_clearance_m"] = finiteOrNull(m.min_static_clearance_m);
+  return j;
+}
+
+nlohmann::json obstaclesJson(const std::vector<ObstacleState>& obstacles) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const ObstacleState& o : obstacles) {
+    a.push_back(
+        {o.position.x(), o.position.y(), o.velocity.x(), o.velocity.y(), o.radius, o.present});
+  }
+  return a;
+}
+
+std::string traceJson(const std::string& scenario, const eval::RunConfig& config,
+                      std::uint64_t seed, const EpisodeConfig& ec, const EpisodeResult& r) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["config"] = config.name;
+  j["run_seed"] = seed;
+  j["dt"] = ec.dt;
+  j["start"] = {ec.start.x, ec.start.y, ec.start.yaw};
+  j["goal"] = {ec.goal.x(), ec.goal.y()};
+  j["metrics"] = metricsJson(r.metrics);
+  j["reference"] = nlohmann::json::array();
+  for (const Vec2& p : r.reference.waypoints) j["reference"].push_back({p.x(), p.y()});
+  j["obstacle_fields"] = {"x", "y", "vx", "vy", "radius", "present"};
+  j["steps"] = nlohmann::json::array();
+  for (const TraceStep& s : r.trace) {
+    j["steps"].push_back({{"t", s.t},
+                          {"pose", {s.pose.x, s.pose.y, s.pose.yaw}},
+                          {"command", {s.command.v, s.command.omega}},
+                          {"obstacles", obstaclesJson(s.obstacles)}});
+  }
+  j["final"] = {{"t", r.final_time_s},
+                {"pose", {r.final_pose.x, r.final_pose.y, r.final_pose.yaw}},
+                {"obstacles", obstaclesJson(r.final_obstacles)},
+                {"collided_obstacle", r.collided_obstacle}};
+  return j.dump() + "\n";
+}
+
+struct RunArgs {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  std::string config = "improved-astar+ofmpc";
+  std::string png, trace;
+  bool json = false;
+};
+
+int runCommand(const RunArgs& a) {
+  const eval::RunConfig config = eval::parseRunConfig(a.config);
+  const Scenario scenario = io::loadScenario(a.scenario);
+  const bool keep_trace = !a.png.empty() || !a.trace.empty();
+  const EpisodeResult r = eval::runScenarioEpisode(scenario, config, a.seed, keep_trace);
+  const InstanceResult drawn = scenario.instantiate(a.seed);
+  const EpisodeConfig& ec = drawn.instance.config;
+  const EpisodeMetrics& m = r.metrics;
+
+  // Outputs first, all or nothing; then the report.
+  io::AtomicOutputGroup outputs;
+  if (!a.trace.empty())
+    outputs.write(a.trace, traceJson(scenario.spec().name, config, a.seed, ec, r));
+  if (!a.png.empty() && !r.trace.empty()) {
+    plot::EpisodeFigureOptions fo;
+    fo.title = fmt::format("{} · {} · seed {} · {} in {:.1f} s", scenario.spec().name,
+                           eval::displayName(config), a.seed, toString(m.outcome), m.sim_time_s);
+    fo.speed_max_mps = ec.limits.v_max;
+    fo.robot_radius_m = ec.robot_radius_m;
+    const fs::path tmp = outputs.add(a.png);
+    plot::renderEpisodeFigure(scenario.map().grid(), r, Vec2(ec.start.x, ec.start.y), ec.goal, fo,
+                              tmp);
+  }
+  outputs.commit();
+
+  if (a.json) {
+    nlohmann::json j = metricsJson(m);
+    j["scenario"] = scenario.spec().name;
+    j["config"] = config.name;
+    j["run_seed"] = a.seed;
+    j["start"] = {ec.start.x, ec.start.y, ec.start.yaw};
+    j["goal"] = {ec.goal.x(), ec.goal.y()};
+    fmt::print("{}\n", j.dump(2));
+  } else {
+    fmt::print("scenario {}  config {}  run seed {}\n", scenario.spec().name, config.name, a.seed);
+    fmt::print("start ({:.2f}, {:.2f})  goal ({:.2f}, {:.2f})  obstacles {}\n", ec.start.x,
+               ec.start.y, ec.goal.x(), ec.goal.y(), drawn.instance.obstacles.size());
+    fmt::print("outcome           {}\n", toString(m.outcome));
+    fmt::print("steps             {}  ({:.2f} s simulated)\n", m.steps, m.sim_time_s);
+    fmt::print("planning time     {:.3f} ms\n", 1e3 * m.planning_time_s);
+    fmt::print("controller time   {:.3f} ms total\n", 1e3 * m.controller_time_s);
+    fmt::print("mean speed        {:.3f} m/s\n", m.mean_speed_mps);
+    fmt::print(
+        "path length       {:.2f} m (reference {:.2f} m)\n", m.path_length_m,
+        r.reference.waypoints.empty() ? 0.0 : [&] {
+          double len = 0;
+          const auto& w = r.reference.waypoints;
+          for (std::size_t i = 1; i < w.size(); ++i) len += (w[i] - w[i - 1]).norm();
+          return len;
+        }());
+    fmt::print("tracking error    {:.4f} m\n", m.tracking_error_m);
+    fmt::print("min separation    {:.3f} m\n", m.min_separation_m);
+    fmt::print("min clearance     {:.3f} m\n", m.min_static_clearance_m);
+  }
+  return m.outcome == EpisodeOutcome::Success ? kExitOk : kExitFailure;
+}
+
+struct EvalArgs {
+  std::string scenario;
+  std::size_t runs = 100;
+  std::uint64_t seed = 1;
+  std::string configs = "astar+ofmpc,improved-astar+ofmpc";
+  int threads = 0;
+  std::string out;
+  bool quiet = false;
+};
+
+/// A one-line progress bar on stderr, redrawn in place.
+void drawProgress(std::size_t done, std::size_t total) {
+  constexpr int kWidth = 40;
+  const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
+  fmt::print(stderr, "\r[{}{}] {}/{} episodes", std::string(filled, '#'),
+             std::string(kWidth - filled, '.'), done, total);
+  if (done == total) fmt::print(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int evalCommand(const EvalArgs& a) {
+  const std::vector<eval::RunConfig> configs = eval::parseRunConfigs(a.configs);
+  if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
+  if (!a.out.empty() && fs::exists(a.out) && !fs::is_directory(a.out)) {
+    throw InputError("--out: '" + a.out + "' exists and is not a folder");
+  }
+  const Scenario scenario = io::loadScenario(a.scenario);
+  eval::EvaluationOptions options;
+  options.runs = a.runs;
+  options.seed = a.seed;
+  options.threads = a.threads;
+  if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
+  const eval::EvaluationResult result = eval::evaluate(scenario, configs, options);
+  const std::string table = eval::tableMarkdown(result);
+  if (!a.out.empty()) {
+    fs::create_directories(a.out);
+    io::AtomicOutputGroup outputs;
+    const fs::path dir = a.out;
+    outputs.write(dir / "runs.csv", eval::runsCsv(result));
+    outputs.write(dir / "timings.csv", eval::timingsCsv(result));
+    outputs.write(dir / "table.md", table);
+    outputs.write(dir / "summary.json", eval::summaryJson(result));
+    outputs.commit();
+  }
+  fmt::print("{}", table);
+  fmt::print(stderr, "ofnav eval: {} episodes in {:.2f} s wall time\n",
+             result.runs * configs.size(), result.wall_time_s);
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerRunCommands(CLI::App& app, Action& action) {
+  auto run_args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run one episode of a scenario and print its metrics (exit 0 on success, 1 on collision, "
+      "timeout or planning failure).");
+  run->add_option("--scenario", run_args->scenario, "Scenario file (docs/scenarios.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--seed", run_args->seed,
+                  "Run seed (the run_seed column of an eval's runs.csv reproduces that run)")
+      ->check(notNegative());
+  run->add_option("--config", run_args->config, "PLANNER+CONTROLLER, e.g. improved-astar+ofmpc")
+      ->capture_default_str();
+  run->add_option("--png", run_args->png, "Write the paper's Fig. 2 for this episode");
+  run->add_option("--trace", run_args->trace, "Write the per-step trace as JSON");
+  run->add_flag("--json", run_args->json, "Print the metrics as JSON");
+  run->callback([run_args, &action] { action = [run_args] { return runCommand(*run_args); }; });
+
+  auto eval_args = std::make_shared<EvalArgs>();
+  CLI::App* ev = app.add_subcommand(
+      "eval",
+      "Run paired seeded episodes of a scenario for several configurations in parallel and "
+      "print a Table I analogue (docs/results.md).");
+  ev->add_option("--scenario", eval_args->scenario, "Scenario file (docs/scenarios.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  ev->add_option("--runs", eval_args->runs, "Episodes per configuration")
+      ->capture_default_str()
+      ->check(notNegative());
+  ev->add_option("--seed", eval_args->seed, "Base seed; run i uses runSeed(seed, i)")
+      ->capture_default_str()
+      ->check(notNegative());
+  ev->add_option("--configs", eval_args->configs, "Comma-separated PLANNER+CONTROLLER list")
+      ->capture_default_str();
+  ev->add_option("--threads", eval_args->threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  ev->add_option("--out", eval_args->out,
+                 "Folder for runs.csv, timings.csv, table.md and summary.json");
+  ev->add_flag("--quiet", eval_args->quiet, "No progress bar");
+  ev->callback([eval_args, &action] { action = [eval_args] { return evalCommand(*eval_args); }; });
+}
+
+}  // namespace ofnav::cli

@@ -1,0 +1,34 @@
+// Builds local controllers by the names the CLI and the evaluation configurations use
+// ("PLANNER+CONTROLLER", e.g. improved-astar+ofmpc).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ofnav/control/ofmpc.hpp"
+
+namespace ofnav {
+
+/// Parameters of every controller the factory can build, each with its documented default.
+struct ControllerSettings {
+  OfmpcParams ofmpc{};
+};
+
+/// Everything about the robot and the loop a controller is built for.
+struct ControllerContext {
+  const DistanceField& field;  ///< must outlive the controller
+  UnicycleLimits limits{};
+  double robot_radius_m = 0.12;
+  double dt = 0.05;
+};
+
+/// "ofmpc".
+const std::vector<std::string>& controllerNames();
+
+/// Throws std::invalid_argument for an unknown name (listing the known ones) or bad settings.
+std::unique_ptr<Controller> makeController(std::string_view name, const ControllerContext& context,
+                                           const ControllerSettings& settings = {});
+
+}  // namespace ofnav

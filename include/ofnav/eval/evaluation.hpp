@@ -1,0 +1,111 @@
+// The evaluation harness: many seeded episodes of one scenario for several PLANNER+CONTROLLER
+// configurations, run in parallel on TBB, summarised in the shape of the paper's Table I.
+//
+// Determinism: run i uses the run seed runSeed(seed, i) for every configuration (paired
+// comparison). Each (run, configuration) pair is an independent task that builds its own
+// planner, controller and obstacles and writes only its own slot of the result, so everything
+// except the wall-clock timings is bit-identical for any thread count.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "ofnav/control/controller_factory.hpp"
+#include "ofnav/scenario/scenario.hpp"
+
+namespace ofnav::eval {
+
+/// One configuration under test, written "PLANNER+CONTROLLER" (e.g. "improved-astar+ofmpc").
+struct RunConfig {
+  std::string name;  ///< the text it was parsed from
+  std::string planner;
+  std::string controller;
+};
+
+/// Parses "PLANNER+CONTROLLER". Throws std::invalid_argument naming the text and listing the
+/// known planners and controllers when either part is unknown.
+RunConfig parseRunConfig(std::string_view text);
+
+/// Parses a comma-separated list of configurations (no duplicates).
+std::vector<RunConfig> parseRunConfigs(std::string_view text);
+
+/// Runs one episode of `scenario` for `config` with run seed `run_seed` (what `ofnav run`
+/// does). Throws std::runtime_error when the scenario cannot produce the episode (no start/goal
+/// pair, no spawn point), naming the run seed.
+EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
+                                 std::uint64_t run_seed, bool keep_trace = false);
+
+/// One (run, configuration) result.
+struct RunRecord {
+  std::size_t run = 0;
+  std::uint64_t run_seed = 0;
+  std::size_t config = 0;  ///< index into EvaluationResult::configs
+  Pose2 start{};
+  Vec2 goal{0.0, 0.0};
+  EpisodeMetrics metrics;  ///< step_times_s is kept (for the percentiles)
+};
+
+/// Aggregates of one configuration. Steps, time to goal, speed, tracking error and controller
+/// time are means over the successful runs (NaN when there are none); the planning time is the
+/// mean over all runs; min_separation_m is the smallest per-run minimum separation among the
+/// successful runs (how close a run that succeeded came to an obstacle disc); step-time
+/// percentiles are nearest-rank over every control step of every run.
+struct ConfigSummary {
+  RunConfig config;
+  std::size_t runs = 0;
+  std::size_t successes = 0;
+  double success_rate = 0.0;
+  std::pair<double, double> success_ci95{0.0, 1.0};  ///< Wilson
+  double collision_rate = 0.0;                       ///< static + dynamic
+  double collision_static_rate = 0.0;
+  double collision_dynamic_rate = 0.0;
+  /// Dynamic collisions in which the robot was standing still (commanded v <= 0.01 m/s): the
+  /// obstacle, which does not react to the robot, walked into it.
+  double passive_collision_rate = 0.0;
+  double timeout_rate = 0.0;
+  double planning_failure_rate = 0.0;
+  double mean_steps = 0.0;
+  double mean_time_to_goal_s = 0.0;
+  double mean_planning_time_s = 0.0;
+  double mean_controller_time_s = 0.0;
+  double step_time_us_p50 = 0.0;
+  double step_time_us_p99 = 0.0;
+  double step_time_us_max = 0.0;
+  double mean_speed_mps = 0.0;
+  double mean_tracking_error_m = 0.0;
+  double min_separation_m = 0.0;
+};
+
+struct EvaluationOptions {
+  std::size_t runs = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: TBB's default (all cores)
+  /// Called after each finished task with (done, total), from worker threads but never
+  /// concurrently with itself.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct EvaluationResult {
+  std::string scenario;
+  std::size_t runs = 0;
+  std::uint64_t seed = 0;
+  std::vector<RunConfig> configs;
+  std::vector<RunRecord> records;  ///< run-major: records[run * configs.size() + config]
+  std::vector<ConfigSummary> summaries;
+  double wall_time_s = 0.0;
+};
+
+/// Throws std::invalid_argument for no configurations or runs = 0, std::runtime_error when the
+/// scenario cannot produce an episode (see runScenarioEpisode).
+EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
+                          const EvaluationOptions& options);
+
+/// The summary of the records of configuration `config`.
+ConfigSummary summarize(const EvaluationResult& result, std::size_t config);
+
+}  // namespace ofnav::eval

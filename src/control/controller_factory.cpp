@@ -1,0 +1,24 @@
+#include "ofnav/control/controller_factory.hpp"
+
+#include <stdexcept>
+
+namespace ofnav {
+
+const std::vector<std::string>& controllerNames() {
+  static const std::vector<std::string> names{"ofmpc"};
+  return names;
+}
+
+std::unique_ptr<Controller> makeController(std::string_view name, const ControllerContext& context,
+                                           const ControllerSettings& settings) {
+  if (name == "ofmpc") {
+    return std::make_unique<Ofmpc>(context.field, context.limits, context.robot_radius_m,
+                                   context.dt, settings.ofmpc);
+  }
+  std::string known;
+  for (const auto& n : controllerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + known +
+                              ")");
+}
+
+}  // namespace ofnav

@@ -1,0 +1,208 @@
+#include "ofnav/eval/evaluation.hpp"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "ofnav/eval/statistics.hpp"
+
+namespace ofnav::eval {
+
+namespace {
+
+constexpr double kPassiveSpeedMps = 0.01;
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+bool contains(const std::vector<std::string>& names, std::string_view name) {
+  for (const auto& n : names) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+RunConfig parseRunConfig(std::string_view text) {
+  const auto plus = text.find('+');
+  const std::string quoted = "'" + std::string(text) + "'";
+  if (plus == std::string_view::npos || text.find('+', plus + 1) != std::string_view::npos) {
+    throw std::invalid_argument("configuration " + quoted +
+                                ": expected PLANNER+CONTROLLER, e.g. improved-astar+ofmpc");
+  }
+  RunConfig c{std::string(text), std::string(text.substr(0, plus)),
+              std::string(text.substr(plus + 1))};
+  if (!contains(plannerNames(), c.planner)) {
+    throw std::invalid_argument("configuration " + quoted + ": unknown planner '" + c.planner +
+                                "' (known: " + joined(plannerNames()) + ")");
+  }
+  if (!contains(controllerNames(), c.controller)) {
+    throw std::invalid_argument("configuration " + quoted + ": unknown controller '" +
+                                c.controller + "' (known: " + joined(controllerNames()) + ")");
+  }
+  return c;
+}
+
+std::vector<RunConfig> parseRunConfigs(std::string_view text) {
+  std::vector<RunConfig> out;
+  std::set<std::string> seen;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const auto comma = text.find(',', begin);
+    const auto end = comma == std::string_view::npos ? text.size() : comma;
+    RunConfig c = parseRunConfig(text.substr(begin, end - begin));
+    if (!seen.insert(c.name).second) {
+      throw std::invalid_argument("configuration '" + c.name + "' is listed twice");
+    }
+    out.push_back(std::move(c));
+    if (comma == std::string_view::npos) break;
+    begin = comma + 1;
+  }
+  return out;
+}
+
+EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
+                                 std::uint64_t run_seed, bool keep_trace) {
+  InstanceResult drawn = scenario.instantiate(run_seed);
+  if (!drawn.ok()) {
+    throw std::runtime_error("scenario '" + scenario.spec().name + "', run seed " +
+                             std::to_string(run_seed) + ": " + std::string(toString(drawn.status)) +
+                             ": " + drawn.detail);
+  }
+  EpisodeInstance& inst = drawn.instance;
+  auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
+  const ControllerContext context{scenario.map().distanceField(), inst.config.limits,
+                                  inst.config.robot_radius_m, inst.config.dt};
+  ControllerSettings settings;
+  settings.ofmpc = scenario.spec().ofmpc;
+  auto controller = makeController(config.controller, context, settings);
+  return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace);
+}
+
+EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
+                          const EvaluationOptions& options) {
+  if (configs.empty()) throw std::invalid_argument("evaluate: no configurations");
+  if (options.runs == 0) throw std::invalid_argument("evaluate: runs must be at least 1");
+  if (options.threads < 0) throw std::invalid_argument("evaluate: threads must be >= 0");
+  const auto t0 = std::chrono::steady_clock::now();
+
+  EvaluationResult result;
+  result.scenario = scenario.spec().name;
+  result.runs = options.runs;
+  result.seed = options.seed;
+  result.configs = configs;
+  const std::size_t total = options.runs * configs.size();
+  result.records.resize(total);
+
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  const auto task = [&](std::size_t k) {
+    const std::size_t run = k / configs.size();
+    const std::size_t ci = k % configs.size();
+    RunRecord& r = result.records[k];
+    r.run = run;
+    r.run_seed = runSeed(options.seed, run);
+    r.config = ci;
+    EpisodeResult episode = runScenarioEpisode(scenario, configs[ci], r.run_seed, false);
+    r.metrics = std::move(episode.metrics);
+    // The drawn start/goal, recorded for runs.csv (cheap: instantiate is O(obstacles)).
+    const InstanceResult drawn = scenario.instantiate(r.run_seed);
+    r.start = drawn.instance.config.start;
+    r.goal = drawn.instance.config.goal;
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(++done, total);
+    }
+  };
+  const int threads =
+      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    // Grain 1: episodes differ in length by orders of magnitude (a timeout runs 12,000 steps).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, total, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) task(k);
+                      });
+  });
+  for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+    result.summaries.push_back(summarize(result, ci));
+  }
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
+  ConfigSummary s;
+  s.config = result.configs.at(config);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double steps = 0, time = 0, speed = 0, tracking = 0, controller = 0, planning = 0;
+  double min_sep = std::numeric_limits<double>::infinity();
+  std::size_t cs = 0, cd = 0, passive = 0, to = 0, pf = 0;
+  std::vector<double> step_us;
+  for (const RunRecord& r : result.records) {
+    if (r.config != config) continue;
+    const EpisodeMetrics& m = r.metrics;
+    ++s.runs;
+    planning += m.planning_time_s;
+    for (double t : m.step_times_s) step_us.push_back(t * 1e6);
+    switch (m.outcome) {
+      case EpisodeOutcome::Success:
+        ++s.successes;
+        steps += m.steps;
+        time += m.sim_time_s;
+        speed += m.mean_speed_mps;
+        tracking += m.tracking_error_m;
+        controller += m.controller_time_s;
+        min_sep = std::min(min_sep, m.min_separation_m);
+        break;
+      case EpisodeOutcome::CollisionStatic:
+        ++cs;
+        break;
+      case EpisodeOutcome::CollisionDynamic:
+        ++cd;
+        if (m.collision_speed_mps <= kPassiveSpeedMps) ++passive;
+        break;
+      case EpisodeOutcome::Timeout:
+        ++to;
+        break;
+      case EpisodeOutcome::PlanningFailed:
+        ++pf;
+        break;
+    }
+  }
+  if (s.runs == 0) return s;
+  const double n = static_cast<double>(s.runs);
+  s.success_rate = static_cast<double>(s.successes) / n;
+  s.success_ci95 = wilsonInterval(s.successes, s.runs);
+  s.collision_static_rate = static_cast<double>(cs) / n;
+  s.collision_dynamic_rate = static_cast<double>(cd) / n;
+  s.collision_rate = static_cast<double>(cs + cd) / n;
+  s.passive_collision_rate = static_cast<double>(passive) / n;
+  s.timeout_rate = static_cast<double>(to) / n;
+  s.planning_failure_rate = static_cast<double>(pf) / n;
+  s.mean_planning_time_s = planning / n;
+  const double k = static_cast<double>(s.successes);
+  s.mean_steps = s.successes ? steps / k : nan;
+  s.mean_time_to_goal_s = s.successes ? time / k : nan;
+  s.mean_speed_mps = s.successes ? speed / k : nan;
+  s.mean_tracking_error_m = s.successes ? tracking / k : nan;
+  s.mean_controller_time_s = s.successes ? controller / k : nan;
+  s.min_separation_m = s.successes ? min_sep : nan;
+  s.step_time_us_p50 = percentileNearestRank(step_us, 50.0);
+  s.step_time_us_p99 = percentileNearestRank(step_us, 99.0);
+  s.step_time_us_max = percentileNearestRank(step_us, 100.0);
+  return s;
+}
+
+}  // namespace ofnav::eval

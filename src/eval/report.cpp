@@ -1,0 +1,209 @@
+// GCC 12 reports a false -Wrestrict in std::operator+(const char*, std::string&&) once inlined
+// (GCC bug 105651, fixed in GCC 13); the string building below is ordinary.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
+#include "ofnav/eval/report.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+
+#include "ofnav/eval/statistics.hpp"
+
+namespace ofnav::eval {
+
+namespace {
+
+/// Shortest round-trip text of a double (std::to_chars), "inf"/"-inf"/"nan" otherwise.
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+/// Appends one CSV row (the fields never contain commas: names, numbers, enum spellings).
+void appendRow(std::string& out, std::initializer_list<std::string> fields) {
+  bool first = true;
+  for (const std::string& f : fields) {
+    if (!first) out.push_back(',');
+    out.append(f);
+    first = false;
+  }
+  out.push_back('\n');
+}
+
+nlohmann::json finiteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+std::string plannerDisplay(const std::string& p) {
+  if (p == "astar") return "A*";
+  if (p == "sdm-astar") return "SDM-A*";
+  if (p == "improved-astar") return "Improved A*";
+  return p;
+}
+
+std::string controllerDisplay(const std::string& c) {
+  if (c == "ofmpc") return "OFMPC";
+  return c;
+}
+
+}  // namespace
+
+std::string displayName(const RunConfig& config) {
+  return plannerDisplay(config.planner) + "-" + controllerDisplay(config.controller);
+}
+
+std::string runsCsv(const EvaluationResult& result) {
+  std::string out =
+      "run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,"
+      "mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,min_static_clearance_m,"
+      "collision_speed_mps,start_x,start_y,start_yaw,goal_x,goal_y\n";
+  for (const RunRecord& r : result.records) {
+    const RunConfig& c = result.configs.at(r.config);
+    const EpisodeMetrics& m = r.metrics;
+    appendRow(out, {std::to_string(r.run),
+                    std::to_string(r.run_seed),
+                    c.name,
+                    c.planner,
+                    c.controller,
+                    std::string(toString(m.outcome)),
+                    std::string(toString(m.plan_status)),
+                    std::to_string(m.steps),
+                    num(m.sim_time_s),
+                    num(m.mean_speed_mps),
+                    num(m.path_length_m),
+                    num(m.tracking_error_m),
+                    num(m.min_separation_m),
+                    num(m.min_static_clearance_m),
+                    num(m.collision_speed_mps),
+                    num(r.start.x),
+                    num(r.start.y),
+                    num(r.start.yaw),
+                    num(r.goal.x()),
+                    num(r.goal.y())});
+  }
+  return out;
+}
+
+std::string timingsCsv(const EvaluationResult& result) {
+  std::string out =
+      "run,run_seed,config,planning_time_s,controller_time_s,step_time_us_p50,"
+      "step_time_us_max\n";
+  for (const RunRecord& r : result.records) {
+    const EpisodeMetrics& m = r.metrics;
+    std::vector<double> us;
+    us.reserve(m.step_times_s.size());
+    for (double t : m.step_times_s) us.push_back(t * 1e6);
+    const double p50 = percentileNearestRank(us, 50.0);
+    const double mx = percentileNearestRank(us, 100.0);
+    appendRow(out,
+              {std::to_string(r.run), std::to_string(r.run_seed), result.configs.at(r.config).name,
+               num(m.planning_time_s), num(m.controller_time_s), num(p50), num(mx)});
+  }
+  return out;
+}
+
+std::string tableMarkdown(const EvaluationResult& result) {
+  const auto& ss = result.summaries;
+  std::string out = "Scenario `" + result.scenario + "`, " + std::to_string(result.runs) +
+                    " runs, seed " + std::to_string(result.seed) + ".\n\n| Metric |";
+  for (const auto& s : ss) out.append(" ").append(displayName(s.config)).append(" |");
+  out += "\n|---|";
+  for (std::size_t i = 0; i < ss.size(); ++i) out += "---:|";
+  out += "\n";
+  const auto row = [&](const std::string& label, auto cell) {
+    out.append("| ").append(label).append(" |");
+    for (const auto& s : ss) out.append(" ").append(cell(s)).append(" |");
+    out.append("\n");
+  };
+  const auto pct = [](double v) { return fixed(100.0 * v, 1) + " %"; };
+  row("Success rate", [&](const ConfigSummary& s) {
+    return pct(s.success_rate) + " (" + std::to_string(s.successes) + "/" + std::to_string(s.runs) +
+           ")";
+  });
+  row("95 % CI (Wilson)", [&](const ConfigSummary& s) {
+    return "[" + fixed(100.0 * s.success_ci95.first, 1) + ", " +
+           fixed(100.0 * s.success_ci95.second, 1) + "] %";
+  });
+  row("Collision rate", [&](const ConfigSummary& s) { return pct(s.collision_rate); });
+  row("&nbsp;&nbsp;static / dynamic", [&](const ConfigSummary& s) {
+    return pct(s.collision_static_rate) + " / " + pct(s.collision_dynamic_rate);
+  });
+  row("&nbsp;&nbsp;dynamic, robot standing still⁵",
+      [&](const ConfigSummary& s) { return pct(s.passive_collision_rate); });
+  row("Timeout rate", [&](const ConfigSummary& s) { return pct(s.timeout_rate); });
+  row("Planning failures", [&](const ConfigSummary& s) { return pct(s.planning_failure_rate); });
+  row("Steps¹", [&](const ConfigSummary& s) { return fixed(s.mean_steps, 1); });
+  row("Time to goal [s]¹", [&](const ConfigSummary& s) { return fixed(s.mean_time_to_goal_s, 2); });
+  row("Planning time [ms]²",
+      [&](const ConfigSummary& s) { return fixed(1e3 * s.mean_planning_time_s, 3); });
+  row("Controller time per run [ms]¹",
+      [&](const ConfigSummary& s) { return fixed(1e3 * s.mean_controller_time_s, 3); });
+  row("Step time p50 / p99 / max [µs]³", [&](const ConfigSummary& s) {
+    return fixed(s.step_time_us_p50, 2) + " / " + fixed(s.step_time_us_p99, 2) + " / " +
+           fixed(s.step_time_us_max, 1);
+  });
+  row("Mean speed [m/s]¹", [&](const ConfigSummary& s) { return fixed(s.mean_speed_mps, 3); });
+  row("Tracking error [m]¹",
+      [&](const ConfigSummary& s) { return fixed(s.mean_tracking_error_m, 4); });
+  row("Min separation [m]⁴", [&](const ConfigSummary& s) { return fixed(s.min_separation_m, 3); });
+  out +=
+      "\n¹ Mean over the successful runs. ² Mean over all runs. ³ Nearest-rank percentiles over "
+      "every control step of every run. ⁴ Smallest gap between the robot disc and an obstacle "
+      "disc over the successful runs. ⁵ The obstacles do not react to the robot (paper §VIII), so "
+      "a stopped robot can be walked into. Timings are wall-clock on the machine that ran the "
+      "evaluation.\n";
+  return out;
+}
+
+std::string summaryJson(const EvaluationResult& result) {
+  nlohmann::json j;
+  j["scenario"] = result.scenario;
+  j["runs"] = result.runs;
+  j["seed"] = result.seed;
+  j["wall_time_s"] = result.wall_time_s;
+  j["configs"] = nlohmann::json::array();
+  for (const ConfigSummary& s : result.summaries) {
+    nlohmann::json c;
+    c["name"] = s.config.name;
+    c["planner"] = s.config.planner;
+    c["controller"] = s.config.controller;
+    c["successes"] = s.successes;
+    c["success_rate"] = s.success_rate;
+    c["success_ci95"] = {s.success_ci95.first, s.success_ci95.second};
+    c["collision_rate"] = s.collision_rate;
+    c["collision_static_rate"] = s.collision_static_rate;
+    c["collision_dynamic_rate"] = s.collision_dynamic_rate;
+    c["passive_collision_rate"] = s.passive_collision_rate;
+    c["timeout_rate"] = s.timeout_rate;
+    c["planning_failure_rate"] = s.planning_failure_rate;
+    c["mean_steps"] = finiteOrNull(s.mean_steps);
+    c["mean_time_to_goal_s"] = finiteOrNull(s.mean_time_to_goal_s);
+    c["mean_planning_time_s"] = finiteOrNull(s.mean_planning_time_s);
+    c["mean_controller_time_s"] = finiteOrNull(s.mean_controller_time_s);
+    c["step_time_us_p50"] = finiteOrNull(s.step_time_us_p50);
+    c["step_time_us_p99"] = finiteOrNull(s.step_time_us_p99);
+    c["step_time_us_max"] = finiteOrNull(s.step_time_us_max);
+    c["mean_speed_mps"] = finiteOrNull(s.mean_speed_mps);
+    c["mean_tracking_error_m"] = finiteOrNull(s.mean_tracking_error_m);
+    c["min_separation_m"] = finiteOrNull(s.min_separation_m);
+    j["configs"].push_back(std::move(c));
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace ofnav::eval

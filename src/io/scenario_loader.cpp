@@ -1,0 +1,555 @@
+#include "ofnav/io/scenario_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "file_text.hpp"
+#include "ofnav/io/format_error.hpp"
+#include "ofnav/io/map_loader.hpp"
+#include "ofnav/io/recorded_trajectories.hpp"
+#include "yaml_util.hpp"
+
+namespace ofnav::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+using detail::describe;
+using detail::markSuffix;
+using detail::parseYamlNumber;
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+/// Reads typed values out of the YAML tree. Every error names the file, the dotted path of the
+/// field (e.g. "obstacles[1].spawn.region") and its line.
+class Reader {
+ public:
+  explicit Reader(fs::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const YAML::Node& node,
+                         const std::string& message) const {
+    throw FormatError(file_, "field '" + path + "'" + markSuffix(node.Mark()), message);
+  }
+
+  /// Rejects keys outside `known` and requires `node` to be a map (or absent).
+  void checkKeys(const YAML::Node& node, const std::string& path,
+                 std::initializer_list<std::string_view> known) const {
+    if (!node.IsDefined() || node.IsNull()) return;
+    if (!node.IsMap()) fail(path, node, "expected a map of keys, got " + describe(node));
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
+      bool ok = false;
+      for (std::string_view k : known) ok = ok || k == key;
+      if (!ok) {
+        std::string list;
+        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        const std::string where = path.empty() ? "at the top level" : "in '" + path + "'";
+        throw FormatError(file_, "line " + std::to_string(kv.first.Mark().line + 1),
+                          "unknown key '" + key + "' " + where + " (known: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, std::string_view key) {
+    return path.empty() ? std::string(key) : path + "." + std::string(key);
+  }
+
+  double number(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(path, node, "expected a number, got " + describe(node));
+    const std::optional<double> v = parseYamlNumber(node.Scalar());
+    if (!v) fail(path, node, "expected a number, got " + describe(node));
+    if (!std::isfinite(*v)) fail(path, node, "expected a finite number, got " + describe(node));
+    return *v;
+  }
+
+  /// The number at `key` if present (checked against [lo, hi]), else `fallback`.
+  double number(const YAML::Node& parent, const std::string& path, std::string_view key,
+                double fallback, double lo, double hi) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    const double v = number(node, p);
+    if (v < lo || v > hi) fail(p, node, outOfRange(node, lo, hi));
+    return v;
+  }
+
+  std::int64_t integer(const YAML::Node& parent, const std::string& path, std::string_view key,
+                       std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    const double v = number(node, p);
+    if (v != std::floor(v) || std::abs(v) > 9e15) {
+      fail(p, node, "expected an integer, got " + describe(node));
+    }
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
+      fail(p, node, outOfRange(node, static_cast<double>(lo), static_cast<double>(hi)));
+    }
+    return static_cast<std::int64_t>(v);
+  }
+
+  std::uint64_t seed(const YAML::Node& parent, const std::string& path, std::string_view key,
+                     std::uint64_t fallback) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    std::uint64_t v = 0;
+    const std::string text = node.IsScalar() ? node.Scalar() : "";
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+      fail(p, node, "expected an unsigned 64-bit integer, got " + describe(node));
+    }
+    return v;
+  }
+
+  std::string string(const YAML::Node& parent, const std::string& path, std::string_view key,
+                     const std::string& fallback) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    if (!node.IsScalar()) fail(join(path, key), node, "expected text, got " + describe(node));
+    return node.Scalar();
+  }
+
+  /// One of `choices`, else an error listing them.
+  std::string choice(const YAML::Node& parent, const std::string& path, std::string_view key,
+                     const std::string& fallback,
+                     std::initializer_list<std::string_view> choices) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    std::string list;
+    for (std::string_view c : choices) {
+      if (node.IsScalar() && node.Scalar() == c) return std::string(c);
+      list += (list.empty() ? "" : ", ") + std::string(c);
+    }
+    fail(join(path, key), node, "expected one of " + list + ", got " + describe(node));
+  }
+
+  /// A sequence of exactly `n` finite numbers.
+  std::vector<double> numbers(const YAML::Node& node, const std::string& path, std::size_t n,
+                              const std::string& shape) const {
+    if (!node.IsSequence() || node.size() != n) {
+      fail(path, node, "expected " + shape + ", got " + describe(node));
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n; ++i) {
+      out.push_back(number(node[i], path + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+
+  Vec2 point(const YAML::Node& node, const std::string& path) const {
+    const auto v = numbers(node, path, 2, "[x, y]");
+    return {v[0], v[1]};
+  }
+
+  /// A scalar (lo = hi) or a sequence [lo, hi] with lo <= hi, both in [min, max].
+  std::pair<double, double> range(const YAML::Node& parent, const std::string& path,
+                                  std::string_view key, std::pair<double, double> fallback,
+                                  double min, double max) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    std::pair<double, double> r;
+    if (node.IsScalar()) {
+      r.first = r.second = number(node, p);
+    } else {
+      const auto v = numbers(node, p, 2, "a number or a range [lo, hi]");
+      r = {v[0], v[1]};
+      if (r.first > r.second) fail(p, node, "range " + describe(node) + " has lo > hi");
+    }
+    if (r.first < min || r.second > max) fail(p, node, outOfRange(node, min, max));
+    return r;
+  }
+
+  fs::path file(const YAML::Node& parent, const std::string& path, std::string_view key) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsScalar() || node.Scalar().empty()) {
+      fail(join(path, key), node, "expected a file name, got " + describe(node));
+    }
+    const fs::path f = node.Scalar();
+    return f.is_absolute() ? f : file_.parent_path() / f;
+  }
+
+  const fs::path& path() const { return file_; }
+
+ private:
+  static std::string fmtNumber(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  static std::string outOfRange(const YAML::Node& node, double lo, double hi) {
+    return describe(node) + " is outside the allowed range [" + fmtNumber(lo) + ", " +
+           fmtNumber(hi) + "]";
+  }
+
+  fs::path file_;
+};
+
+constexpr double kBig = 1e9;
+
+MapSpec readMap(const Reader& r, const YAML::Node& node) {
+  if (!node.IsDefined()) r.fail("map", node, "missing: give map.file or map.generator");
+  r.checkKeys(node, "map", {"file", "generator", "unknown"});
+  MapSpec m;
+  m.unknown = r.choice(node, "map", "unknown", "occupied", {"occupied", "free"}) == "free"
+                  ? UnknownCells::Free
+                  : UnknownCells::Occupied;
+  const bool has_file = node["file"].IsDefined(), has_gen = node["generator"].IsDefined();
+  if (has_file == has_gen) r.fail("map", node, "give exactly one of 'file' and 'generator'");
+  if (has_file) {
+    m.file = r.file(node, "map", "file").string();
+    return m;
+  }
+  const YAML::Node g = node["generator"];
+  const std::string p = "map.generator";
+  r.checkKeys(g, p,
+              {"kind", "width_m", "height_m", "resolution", "seed", "border_walls", "density",
+               "obstacle_min_m", "obstacle_max_m", "room_min_m", "door_width_m", "corridor_width_m",
+               "wall_thickness_m", "block_m"});
+  if (!g.IsMap()) r.fail(p, g, "expected a map of generator options, got " + describe(g));
+  MapGeneratorOptions o;
+  const std::string kind =
+      r.choice(g, p, "kind", "random", {"random", "rooms", "maze", "corridors"});
+  o.kind = mapKindFromString(kind);
+  o.width_m = r.number(g, p, "width_m", o.width_m, 0.2, 2000);
+  o.height_m = r.number(g, p, "height_m", o.height_m, 0.2, 2000);
+  o.resolution = r.number(g, p, "resolution", o.resolution, 0.005, 10);
+  o.seed = r.seed(g, p, "seed", o.seed);
+  o.border_walls = r.integer(g, p, "border_walls", o.border_walls ? 1 : 0, 0, 1) == 1;
+  o.density = r.number(g, p, "density", o.density, 0, 0.9);
+  o.obstacle_min_m = r.number(g, p, "obstacle_min_m", o.obstacle_min_m, 0, kBig);
+  o.obstacle_max_m = r.number(g, p, "obstacle_max_m", o.obstacle_max_m, 0, kBig);
+  o.room_min_m = r.number(g, p, "room_min_m", o.room_min_m, 0, kBig);
+  o.door_width_m = r.number(g, p, "door_width_m", o.door_width_m, 0, kBig);
+  o.corridor_width_m = r.number(g, p, "corridor_width_m", o.corridor_width_m, 0, kBig);
+  o.wall_thickness_m = r.number(g, p, "wall_thickness_m", o.wall_thickness_m, 0, kBig);
+  o.block_m = r.number(g, p, "block_m", o.block_m, 0, kBig);
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(p, g, e.what());
+  }
+  m.generator = o;
+  return m;
+}
+
+void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
+  const std::string p = "robot";
+  r.checkKeys(node, p, {"radius_m", "v_max", "omega_max", "a_max", "alpha_max"});
+  if (!node.IsDefined()) return;
+  s.robot_radius_m = r.number(node, p, "radius_m", s.robot_radius_m, 1e-3, 100);
+  s.limits.v_max = r.number(node, p, "v_max", s.limits.v_max, 1e-3, 100);
+  s.limits.omega_max = r.number(node, p, "omega_max", s.limits.omega_max, 1e-3, 100);
+  s.limits.a_max = r.number(node, p, "a_max", s.limits.a_max, 1e-3, 1000);
+  s.limits.alpha_max = r.number(node, p, "alpha_max", s.limits.alpha_max, 1e-3, 1000);
+}
+
+void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
+  const std::string p = "start_goal";
+  r.checkKeys(node, p,
+              {"mode", "start", "goal", "min_clearance_m", "min_distance_m", "max_attempts"});
+  if (!node.IsDefined()) return;
+  StartGoalSpec& sg = s.start_goal;
+  sg.mode = r.choice(node, p, "mode", "sampled", {"sampled", "fixed"}) == "fixed"
+                ? StartGoalMode::Fixed
+                : StartGoalMode::Sampled;
+  if (sg.mode == StartGoalMode::Fixed) {
+    for (const char* k : {"min_clearance_m", "min_distance_m", "max_attempts"}) {
+      if (node[k].IsDefined()) r.fail(p + "." + k, node[k], "only applies to mode: sampled");
+    }
+    const YAML::Node st = node["start"], gl = node["goal"];
+    if (!st.IsDefined()) r.fail(p + ".start", node, "missing (mode: fixed needs start and goal)");
+    if (!gl.IsDefined()) r.fail(p + ".goal", node, "missing (mode: fixed needs start and goal)");
+    sg.goal = r.point(gl, p + ".goal");
+    // [x, y] faces the goal; [x, y, yaw_deg] sets the heading.
+    if (st.IsSequence() && st.size() == 3) {
+      const auto v = r.numbers(st, p + ".start", 3, "[x, y] or [x, y, yaw_deg]");
+      sg.start = {v[0], v[1], v[2] * kDegToRad};
+    } else {
+      const Vec2 a = r.point(st, p + ".start");
+      sg.start = {a.x(), a.y(), std::atan2(sg.goal.y() - a.y(), sg.goal.x() - a.x())};
+    }
+    return;
+  }
+  for (const char* k : {"start", "goal"}) {
+    if (node[k].IsDefined()) r.fail(p + "." + k, node[k], "only applies to mode: fixed");
+  }
+  StartGoalSampling& o = sg.sampling;
+  o.min_clearance_m = r.number(node, p, "min_clearance_m", o.min_clearance_m, 0, kBig);
+  o.min_distance_m = r.number(node, p, "min_distance_m", o.min_distance_m, 0, kBig);
+  o.max_attempts =
+      static_cast<int>(r.integer(node, p, "max_attempts", o.max_attempts, 1, 100'000'000));
+}
+
+SpawnRegion readRegion(const Reader& r, const YAML::Node& node, const std::string& p) {
+  const auto v = r.numbers(node, p, 4, "[x_min, y_min, x_max, y_max]");
+  if (v[2] < v[0] || v[3] < v[1]) {
+    r.fail(p, node, "x_max < x_min or y_max < y_min in " + describe(node));
+  }
+  return {Vec2(v[0], v[1]), Vec2(v[2], v[3])};
+}
+
+ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t index) {
+  const std::string p = "obstacles[" + std::to_string(index) + "]";
+  if (!node.IsMap()) r.fail(p, node, "expected a map describing a group, got " + describe(node));
+  r.checkKeys(node, p,
+              {"name", "model", "count", "speed_mps", "radius_m", "spawn", "heading",
+               "crossing_spread_deg", "random_walk", "waypoints", "recorded"});
+  ObstacleGroupSpec g;
+  g.name = r.string(node, p, "name", "group" + std::to_string(index));
+  if (!node["model"].IsDefined()) r.fail(p + ".model", node, "missing");
+  g.model = *motionModelFromString(
+      r.choice(node, p, "model", "linear", {"linear", "random_walk", "waypoints", "recorded"}));
+  const bool recorded = g.model == MotionModel::Recorded;
+  g.count =
+      static_cast<int>(r.integer(node, p, "count", recorded ? 0 : 1, recorded ? 0 : 1, 10000));
+  const auto speed = r.range(node, p, "speed_mps", {g.speed_min_mps, g.speed_max_mps},
+                             g.model == MotionModel::Waypoints ? 1e-3 : 0.0, 20.0);
+  g.speed_min_mps = speed.first;
+  g.speed_max_mps = speed.second;
+  g.radius_m = r.number(node, p, "radius_m", g.radius_m, 0.01, 10);
+
+  const auto onlyFor = [&](const char* key, MotionModel model) {
+    if (node[key].IsDefined() && g.model != model) {
+      r.fail(p + "." + key, node[key],
+             "only applies to model: " + std::string(toString(model)) + " (this group is " +
+                 std::string(toString(g.model)) + ")");
+    }
+  };
+  onlyFor("heading", MotionModel::Linear);
+  onlyFor("crossing_spread_deg", MotionModel::Linear);
+  onlyFor("random_walk", MotionModel::RandomWalk);
+  onlyFor("waypoints", MotionModel::Waypoints);
+  onlyFor("recorded", MotionModel::Recorded);
+  if (recorded) {
+    for (const char* k : {"speed_mps", "spawn"}) {
+      if (node[k].IsDefined()) {
+        r.fail(p + "." + k, node[k], "does not apply to model: recorded (the file sets it)");
+      }
+    }
+  }
+
+  const YAML::Node sp = node["spawn"];
+  r.checkKeys(sp, p + ".spawn", {"region", "near_route_m", "keep_out_m", "separation_m"});
+  if (sp.IsDefined()) {
+    const std::string q = p + ".spawn";
+    if (sp["region"].IsDefined()) g.spawn.region = readRegion(r, sp["region"], q + ".region");
+    g.spawn.near_route_m = r.number(sp, q, "near_route_m", g.spawn.near_route_m, 0, kBig);
+    g.spawn.keep_out_m = r.number(sp, q, "keep_out_m", g.spawn.keep_out_m, 0, kBig);
+    g.spawn.separation_m = r.number(sp, q, "separation_m", g.spawn.separation_m, 0, kBig);
+  }
+  g.heading = r.choice(node, p, "heading", "uniform", {"uniform", "crossing"}) == "crossing"
+                  ? HeadingMode::Crossing
+                  : HeadingMode::Uniform;
+  g.crossing_spread_rad =
+      r.number(node, p, "crossing_spread_deg", g.crossing_spread_rad / kDegToRad, 0, 180) *
+      kDegToRad;
+
+  const YAML::Node rw = node["random_walk"];
+  r.checkKeys(rw, p + ".random_walk",
+              {"turn_rate_std", "turn_reversion", "speed_std", "speed_reversion"});
+  if (rw.IsDefined()) {
+    const std::string q = p + ".random_walk";
+    RandomWalkParams& w = g.random_walk;
+    w.turn_rate_std = r.number(rw, q, "turn_rate_std", w.turn_rate_std, 0, 100);
+    w.turn_reversion = r.number(rw, q, "turn_reversion", w.turn_reversion, 1e-6, 1000);
+    w.speed_std = r.number(rw, q, "speed_std", w.speed_std, 0, 100);
+    w.speed_reversion = r.number(rw, q, "speed_reversion", w.speed_reversion, 1e-6, 1000);
+  }
+
+  if (g.model == MotionModel::Waypoints) {
+    const YAML::Node wp = node["waypoints"];
+    const std::string q = p + ".waypoints";
+    if (!wp.IsSequence() || wp.size() < 2) {
+      r.fail(q, wp.IsDefined() ? wp : node,
+             "expected a route of at least 2 points [[x, y], ...], got " + describe(wp));
+    }
+    for (std::size_t i = 0; i < wp.size(); ++i) {
+      g.waypoints.push_back(r.point(wp[i], q + "[" + std::to_string(i) + "]"));
+    }
+  }
+
+  if (recorded) {
+    const YAML::Node rec = node["recorded"];
+    const std::string q = p + ".recorded";
+    if (!rec.IsDefined()) r.fail(q, node, "missing (model: recorded needs recorded.file)");
+    r.checkKeys(rec, q,
+                {"file", "seconds_per_frame_id", "offset", "rotation_deg", "scale", "start_time_s",
+                 "max_gap_s"});
+    RecordedSpec& o = g.recorded;
+    o.file = r.file(rec, q, "file").string();
+    o.seconds_per_frame_id =
+        r.number(rec, q, "seconds_per_frame_id", o.seconds_per_frame_id, 1e-6, 1e6);
+    if (rec["offset"].IsDefined()) o.transform.offset = r.point(rec["offset"], q + ".offset");
+    o.transform.rotation = r.number(rec, q, "rotation_deg", 0.0, -360, 360) * kDegToRad;
+    o.transform.scale = r.number(rec, q, "scale", 1.0, 1e-6, 1e6);
+    const auto t = r.range(rec, q, "start_time_s", {0.0, 0.0}, 0.0, kBig);
+    o.start_time_min_s = t.first;
+    o.start_time_max_s = t.second;
+    o.max_gap_s = r.number(rec, q, "max_gap_s", o.max_gap_s, 0, kBig);
+  }
+  try {
+    g.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(p, node, e.what());
+  }
+  return g;
+}
+
+void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
+  const std::string p = "planner";
+  r.checkKeys(node, p,
+              {"connectivity", "dense_spacing_m", "max_time_s", "max_expansions", "sdm",
+               "key_turning_nodes"});
+  if (!node.IsDefined()) return;
+  PlannerSettings& o = s.planner;
+  const auto connectivity = r.integer(node, p, "connectivity", 8, 4, 8);
+  if (connectivity != 4 && connectivity != 8) {
+    r.fail(p + ".connectivity", node["connectivity"],
+           "expected 4 or 8, got " + describe(node["connectivity"]));
+  }
+  o.connectivity = connectivity == 4 ? Connectivity::Four : Connectivity::Eight;
+  o.dense_spacing_m = r.number(node, p, "dense_spacing_m", o.dense_spacing_m, 1e-3, 100);
+  s.plan_limits.max_time_s = r.number(node, p, "max_time_s", s.plan_limits.max_time_s, 1e-6, 1e12);
+  s.plan_limits.max_expansions = static_cast<std::size_t>(
+      r.integer(node, p, "max_expansions", static_cast<std::int64_t>(s.plan_limits.max_expansions),
+                1, std::int64_t{1} << 50));
+  const YAML::Node sdm = node["sdm"];
+  r.checkKeys(sdm, p + ".sdm", {"safety_distance_m", "weight", "mode", "heuristic_weight"});
+  if (sdm.IsDefined()) {
+    const std::string q = p + ".sdm";
+    o.sdm.safety_distance_m =
+        r.number(sdm, q, "safety_distance_m", o.sdm.safety_distance_m, 0, 100);
+    o.sdm.weight = r.number(sdm, q, "weight", o.sdm.weight, 0, 1e6);
+    o.sdm.mode = r.choice(sdm, q, "mode", "accumulated", {"accumulated", "priority"}) == "priority"
+                     ? SdmMode::Priority
+                     : SdmMode::Accumulated;
+    o.sdm.heuristic_weight = r.number(sdm, q, "heuristic_weight", o.sdm.heuristic_weight, 1.0, 100);
+  }
+  const YAML::Node ktn = node["key_turning_nodes"];
+  r.checkKeys(ktn, p + ".key_turning_nodes", {"margin_m", "sample_step_m"});
+  if (ktn.IsDefined()) {
+    const std::string q = p + ".key_turning_nodes";
+    o.key_turning_nodes.margin_m =
+        r.number(ktn, q, "margin_m", o.key_turning_nodes.margin_m, 0, 100);
+    o.key_turning_nodes.sample_step_m =
+        r.number(ktn, q, "sample_step_m", o.key_turning_nodes.sample_step_m, 0, 100);
+  }
+}
+
+void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
+  const std::string p = "controller";
+  r.checkKeys(node, p, {"ofmpc"});
+  if (!node.IsDefined()) return;
+  const YAML::Node n = node["ofmpc"];
+  const std::string q = "controller.ofmpc";
+  r.checkKeys(n, q,
+              {"lookahead_m", "turn_in_place_rad", "heading_gain", "goal_decel", "goal_tolerance_m",
+               "short_horizon_steps", "long_horizon_steps", "reaction_time_s", "emergency_decel",
+               "safe_margin_m", "guard_zone_m", "alpha_at_risk_edge", "tca_horizon_s",
+               "alpha_min_tca", "static_stop_margin_m"});
+  if (!n.IsDefined()) return;
+  OfmpcParams& o = s.ofmpc;
+  // Ranges here are type-level sanity; OfmpcParams::validate() has the authoritative ones.
+  o.lookahead_m = r.number(n, q, "lookahead_m", o.lookahead_m, -kBig, kBig);
+  o.turn_in_place_rad = r.number(n, q, "turn_in_place_rad", o.turn_in_place_rad, -kBig, kBig);
+  o.heading_gain = r.number(n, q, "heading_gain", o.heading_gain, -kBig, kBig);
+  o.goal_decel = r.number(n, q, "goal_decel", o.goal_decel, -kBig, kBig);
+  o.goal_tolerance_m = r.number(n, q, "goal_tolerance_m", o.goal_tolerance_m, -kBig, kBig);
+  o.short_horizon_steps =
+      static_cast<int>(r.integer(n, q, "short_horizon_steps", o.short_horizon_steps, 1, 1000));
+  o.long_horizon_steps =
+      static_cast<int>(r.integer(n, q, "long_horizon_steps", o.long_horizon_steps, 1, 10000));
+  o.reaction_time_s = r.number(n, q, "reaction_time_s", o.reaction_time_s, -kBig, kBig);
+  o.emergency_decel = r.number(n, q, "emergency_decel", o.emergency_decel, -kBig, kBig);
+  o.safe_margin_m = r.number(n, q, "safe_margin_m", o.safe_margin_m, -kBig, kBig);
+  o.guard_zone_m = r.number(n, q, "guard_zone_m", o.guard_zone_m, -kBig, kBig);
+  o.alpha_at_risk_edge = r.number(n, q, "alpha_at_risk_edge", o.alpha_at_risk_edge, -kBig, kBig);
+  o.tca_horizon_s = r.number(n, q, "tca_horizon_s", o.tca_horizon_s, -kBig, kBig);
+  o.alpha_min_tca = r.number(n, q, "alpha_min_tca", o.alpha_min_tca, -kBig, kBig);
+  o.static_stop_margin_m =
+      r.number(n, q, "static_stop_margin_m", o.static_stop_margin_m, -kBig, kBig);
+  try {
+    o.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail(q, n, e.what());
+  }
+}
+
+}  // namespace
+
+ScenarioSpec parseScenarioSpec(const fs::path& file) {
+  const std::string text = detail::readWholeFile(file, "scenario");
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
+  }
+  const Reader r(file);
+  if (!doc.IsMap()) {
+    throw FormatError(file, "", "expected a map of scenario keys, got " + describe(doc));
+  }
+  r.checkKeys(doc, "",
+              {"name", "description", "map", "dt", "max_steps", "goal_tolerance_m", "robot",
+               "start_goal", "obstacles", "perception", "planner", "controller"});
+  ScenarioSpec s;
+  s.name = r.string(doc, "", "name", file.stem().string());
+  s.description = r.string(doc, "", "description", "");
+  s.map = readMap(r, doc["map"]);
+  s.dt = r.number(doc, "", "dt", s.dt, 1e-4, 10);
+  s.max_steps = static_cast<int>(r.integer(doc, "", "max_steps", s.max_steps, 1, 100'000'000));
+  s.goal_tolerance_m = r.number(doc, "", "goal_tolerance_m", s.goal_tolerance_m, 0, 100);
+  readRobot(r, doc["robot"], s);
+  readStartGoal(r, doc["start_goal"], s);
+  const YAML::Node obs = doc["obstacles"];
+  if (obs.IsDefined() && !obs.IsNull()) {
+    if (!obs.IsSequence()) {
+      r.fail("obstacles", obs, "expected a list of obstacle groups, got " + describe(obs));
+    }
+    for (std::size_t i = 0; i < obs.size(); ++i) s.obstacles.push_back(readGroup(r, obs[i], i));
+  }
+  const YAML::Node per = doc["perception"];
+  r.checkKeys(per, "perception", {"position_std_m", "velocity_std_mps"});
+  if (per.IsDefined()) {
+    s.perception.position_std_m = r.number(per, "perception", "position_std_m", 0.0, 0, 100);
+    s.perception.velocity_std_mps = r.number(per, "perception", "velocity_std_mps", 0.0, 0, 100);
+  }
+  readPlanner(r, doc["planner"], s);
+  readController(r, doc["controller"], s);
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(file, "", e.what());
+  }
+  return s;
+}
+
+Scenario loadScenario(const fs::path& file) {
+  ScenarioSpec spec = parseScenarioSpec(file);
+  OccupancyGrid grid =
+      spec.map.generator ? generateMap(*spec.map.generator) : loadMap(spec.map.file);
+  std::vector<std::vector<RecordedTrack>> tracks(spec.obstacles.size());
+  for (std::size_t g = 0; g < spec.obstacles.size(); ++g) {
+    const ObstacleGroupSpec& group = spec.obstacles[g];
+    if (group.model != MotionModel::Recorded) continue;
+    tracks[g] = loadRecordedTrajectories(group.recorded.file, group.recorded.seconds_per_frame_id,
+                                         group.recorded.transform);
+  }
+  try {
+    return Scenario(std::move(spec), std::move(grid), std::move(tracks));
+  } catch (const std::invalid_argument& e) {
+    throw FormatError(file, "", e.what());
+  }
+}
+
+}  // namespace ofnav::io

@@ -1,0 +1,336 @@
+#include "ofnav/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kSpawnAttempts = 20000;
+
+double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+/// The spawn box: the group's region (or the map's bounding box) intersected with the route's
+/// bounding box grown by near_route_m.
+SpawnRegion spawnBox(const SpawnSpec& spawn, const Vec2& start, const Vec2& goal) {
+  SpawnRegion box = spawn.region;
+  if (spawn.near_route_m > 0.0) {
+    const Vec2 lo = start.cwiseMin(goal).array() - spawn.near_route_m;
+    const Vec2 hi = start.cwiseMax(goal).array() + spawn.near_route_m;
+    const bool empty = !(box.max.x() >= box.min.x() && box.max.y() >= box.min.y());
+    box.min = empty ? lo : Vec2(box.min.cwiseMax(lo));
+    box.max = empty ? hi : Vec2(box.max.cwiseMin(hi));
+    // An empty intersection stays empty in a way sampleSpawnPoint reads as "whole map"; make it
+    // a degenerate box instead so no point is found and the caller reports NoSpawnPoint.
+    if (!(box.max.x() >= box.min.x() && box.max.y() >= box.min.y())) box.max = box.min;
+  }
+  return box;
+}
+
+/// A spawn point in `box`, clear of static obstacles, for which `acceptable` holds; nullopt after
+/// kSpawnAttempts draws.
+template <class Predicate>
+std::optional<Vec2> drawSpawnPoint(const PlanningMap& map, const SpawnRegion& box, double radius,
+                                   const Predicate& acceptable, Rng& rng) {
+  for (int attempt = 0; attempt < kSpawnAttempts; ++attempt) {
+    const std::optional<Vec2> p = sampleSpawnPoint(map, box, radius, {}, 0.0, rng, 1);
+    if (p && acceptable(*p)) return p;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view toString(MotionModel model) {
+  switch (model) {
+    case MotionModel::Linear:
+      return "linear";
+    case MotionModel::RandomWalk:
+      return "random_walk";
+    case MotionModel::Waypoints:
+      return "waypoints";
+    case MotionModel::Recorded:
+      return "recorded";
+  }
+  return "linear";
+}
+
+std::optional<MotionModel> motionModelFromString(std::string_view name) {
+  for (MotionModel m : {MotionModel::Linear, MotionModel::RandomWalk, MotionModel::Waypoints,
+                        MotionModel::Recorded}) {
+    if (toString(m) == name) return m;
+  }
+  return std::nullopt;
+}
+
+std::string_view toString(InstanceStatus status) {
+  switch (status) {
+    case InstanceStatus::Ok:
+      return "ok";
+    case InstanceStatus::NoStartGoal:
+      return "no_start_goal";
+    case InstanceStatus::NoSpawnPoint:
+      return "no_spawn_point";
+  }
+  return "ok";
+}
+
+void ObstacleGroupSpec::validate() const {
+  const std::string g = "obstacles[" + name + "]";
+  requireInRange(count, 0, 10000, g, "count");
+  if (model != MotionModel::Recorded && count == 0) {
+    requireInRange(count, 1, 10000, g, "count");
+  }
+  requireInRange(radius_m, 0.01, 10.0, g, "radius_m");
+  if (model != MotionModel::Recorded) {
+    requireInRange(speed_min_mps, 0.0, 20.0, g, "speed_min_mps");
+    requireInRange(speed_max_mps, speed_min_mps, 20.0, g, "speed_max_mps");
+  }
+  requireInRange(spawn.near_route_m, 0.0, 1e6, g, "spawn.near_route_m");
+  requireInRange(spawn.keep_out_m, 0.0, 1e6, g, "spawn.keep_out_m");
+  requireInRange(spawn.separation_m, 0.0, 1e6, g, "spawn.separation_m");
+  requireInRange(crossing_spread_rad, 0.0, kPi, g, "crossing_spread_rad");
+  if (model == MotionModel::RandomWalk) {
+    RandomWalkParams p = random_walk;
+    p.speed_min = speed_min_mps;
+    p.speed_max = speed_max_mps;
+    p.validate();
+  }
+  if (model == MotionModel::Waypoints) {
+    if (waypoints.size() < 2) {
+      throw std::invalid_argument(g + ".waypoints: a route needs at least 2 points, got " +
+                                  std::to_string(waypoints.size()));
+    }
+    requireInRange(speed_min_mps, 1e-3, 20.0, g, "speed_min_mps");
+  }
+  if (model == MotionModel::Recorded) {
+    if (recorded.file.empty()) throw std::invalid_argument(g + ".recorded.file: missing");
+    requireInRange(recorded.seconds_per_frame_id, 1e-6, 1e6, g, "recorded.seconds_per_frame_id");
+    requireInRange(recorded.transform.scale, 1e-6, 1e6, g, "recorded.scale");
+    requireInRange(recorded.start_time_min_s, 0.0, 1e9, g, "recorded.start_time_s[0]");
+    requireInRange(recorded.start_time_max_s, recorded.start_time_min_s, 1e9, g,
+                   "recorded.start_time_s[1]");
+    requireInRange(recorded.max_gap_s, 0.0, 1e9, g, "recorded.max_gap_s");
+  }
+}
+
+void ScenarioSpec::validate() const {
+  requireInRange(dt, 1e-4, 10.0, "", "dt");
+  requireInRange(max_steps, 1, 1e8, "", "max_steps");
+  requireInRange(goal_tolerance_m, 0.0, 100.0, "", "goal_tolerance_m");
+  requireInRange(robot_radius_m, 1e-3, 100.0, "robot", "radius_m");
+  limits.validate();
+  if (map.file.empty() == !map.generator.has_value()) {
+    throw std::invalid_argument("map: give exactly one of 'file' and 'generator'");
+  }
+  if (map.generator) map.generator->validate();
+  if (start_goal.mode == StartGoalMode::Sampled) start_goal.sampling.validate();
+  for (const ObstacleGroupSpec& g : obstacles) g.validate();
+  perception.validate();
+  planner.sdm.validate();
+  planner.key_turning_nodes.validate();
+  requireInRange(planner.dense_spacing_m, 1e-3, 100.0, "planner", "dense_spacing_m");
+  requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
+  ofmpc.validate();
+}
+
+Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
+                   std::vector<std::vector<RecordedTrack>> recorded_tracks)
+    : spec_(std::move(spec)), recorded_(std::move(recorded_tracks)) {
+  spec_.validate();
+  if (recorded_.size() > spec_.obstacles.size()) {
+    throw std::invalid_argument("Scenario: more recorded track lists than obstacle groups");
+  }
+  recorded_.resize(spec_.obstacles.size());
+  for (std::size_t g = 0; g < recorded_.size(); ++g) {
+    const bool is_recorded = spec_.obstacles[g].model == MotionModel::Recorded;
+    if (!is_recorded && !recorded_[g].empty()) {
+      throw std::invalid_argument("Scenario: group '" + spec_.obstacles[g].name +
+                                  "' is not `recorded` but was given tracks");
+    }
+    if (is_recorded && recorded_[g].empty()) {
+      throw std::invalid_argument("Scenario: recorded group '" + spec_.obstacles[g].name +
+                                  "' has no tracks");
+    }
+  }
+  PlanningMapOptions mo;
+  mo.unknown = spec_.map.unknown;
+  mo.inflation_radius_m = spec_.robot_radius_m;
+  map_ = std::make_unique<PlanningMap>(std::move(grid), mo);
+  world_ = std::make_unique<StaticWorld>(map_->distanceField());
+}
+
+const std::vector<RecordedTrack>& Scenario::recordedTracks(std::size_t group) const {
+  return recorded_.at(group);
+}
+
+PlannerSettings Scenario::plannerSettings() const {
+  PlannerSettings s = spec_.planner;
+  s.key_turning_nodes.robot_radius_m = spec_.robot_radius_m;
+  return s;
+}
+
+InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
+  InstanceResult out;
+  EpisodeInstance& inst = out.instance;
+  inst.run_seed = run_seed;
+  const Rng root(run_seed);
+
+  EpisodeConfig& c = inst.config;
+  c.dt = spec_.dt;
+  c.max_steps = spec_.max_steps;
+  c.goal_tolerance_m = spec_.goal_tolerance_m;
+  c.robot_radius_m = spec_.robot_radius_m;
+  c.limits = spec_.limits;
+  c.plan_limits = spec_.plan_limits;
+  c.perception = spec_.perception;
+  c.perception_seed = root.split(2).next();
+
+  if (spec_.start_goal.mode == StartGoalMode::Fixed) {
+    c.start = spec_.start_goal.start;
+    c.goal = spec_.start_goal.goal;
+  } else {
+    Rng rng = root.split(0);
+    const auto pair = sampleStartGoal(*map_, spec_.start_goal.sampling, rng);
+    if (!pair) {
+      out.status = InstanceStatus::NoStartGoal;
+      out.detail = "no start/goal pair satisfies start_goal.min_clearance_m and min_distance_m";
+      return out;
+    }
+    c.start = pair->first;
+    c.goal = pair->second;
+  }
+  const Vec2 start(c.start.x, c.start.y);
+
+  Rng placement = root.split(1);
+  std::vector<ObstacleState> placed;  // discs present at t = 0, to keep them apart
+  std::uint64_t index = 0;
+  for (std::size_t gi = 0; gi < spec_.obstacles.size(); ++gi) {
+    const ObstacleGroupSpec& g = spec_.obstacles[gi];
+    const double robot_keep = c.robot_radius_m + g.radius_m + g.spawn.keep_out_m;
+    const auto clearOfOthers = [&](const Vec2& p) {
+      for (const ObstacleState& o : placed) {
+        if ((p - o.position).norm() < o.radius + g.radius_m + g.spawn.separation_m) return false;
+      }
+      return (p - start).norm() >= robot_keep && (p - c.goal).norm() >= robot_keep;
+    };
+    const auto fail = [&](int k) {
+      out.status = InstanceStatus::NoSpawnPoint;
+      out.detail = "obstacles[" + g.name + "]: no free spawn point for obstacle " +
+                   std::to_string(k) + " after " + std::to_string(kSpawnAttempts) + " draws";
+      inst.obstacles.clear();
+      return std::move(out);
+    };
+
+    if (g.model == MotionModel::Recorded) {
+      const std::vector<RecordedTrack>& tracks = recorded_[gi];
+      std::vector<std::size_t> chosen(tracks.size());
+      std::iota(chosen.begin(), chosen.end(), std::size_t{0});
+      if (g.count > 0 && static_cast<std::size_t>(g.count) < chosen.size()) {
+        // Seeded partial Fisher-Yates: a uniform subset of `count` tracks, kept in id order.
+        for (std::size_t i = 0; i < static_cast<std::size_t>(g.count); ++i) {
+          const auto j = static_cast<std::size_t>(placement.uniformInt(
+              static_cast<std::int64_t>(i), static_cast<std::int64_t>(chosen.size()) - 1));
+          std::swap(chosen[i], chosen[j]);
+        }
+        chosen.resize(static_cast<std::size_t>(g.count));
+        std::sort(chosen.begin(), chosen.end());
+      }
+      const double t0 =
+          g.recorded.start_time_max_s > g.recorded.start_time_min_s
+              ? placement.uniform(g.recorded.start_time_min_s, g.recorded.start_time_max_s)
+              : g.recorded.start_time_min_s;
+      for (std::size_t ti : chosen) {
+        auto motion =
+            std::make_unique<RecordedMotion>(tracks[ti], g.radius_m, t0, g.recorded.max_gap_s);
+        // A pedestrian already on the robot's start disc at t = 0 is dropped for this run:
+        // obstacles never spawn overlapping the robot.
+        const ObstacleState& s = motion->state();
+        if (s.present && (s.position - start).norm() < c.robot_radius_m + g.radius_m) continue;
+        if (s.present) placed.push_back(s);
+        inst.obstacles.push_back(std::move(motion));
+        ++index;
+      }
+      continue;
+    }
+
+    if (g.model == MotionModel::Waypoints) {
+      double route = 0.0;
+      for (std::size_t i = 1; i < g.waypoints.size(); ++i) {
+        route += (g.waypoints[i] - g.waypoints[i - 1]).norm();
+      }
+      for (int k = 0; k < g.count; ++k) {
+        const double speed = placement.uniform(g.speed_min_mps, g.speed_max_mps);
+        std::unique_ptr<WaypointMotion> motion;
+        for (int attempt = 0; attempt < kSpawnAttempts && !motion; ++attempt) {
+          auto m = std::make_unique<WaypointMotion>(g.waypoints, speed, g.radius_m,
+                                                    placement.uniform(0.0, 2.0 * route));
+          if (clearOfOthers(m->state().position)) motion = std::move(m);
+        }
+        if (!motion) return fail(k);
+        placed.push_back(motion->state());
+        inst.obstacles.push_back(std::move(motion));
+        ++index;
+      }
+      continue;
+    }
+
+    const SpawnRegion box = spawnBox(g.spawn, start, c.goal);
+    for (int k = 0; k < g.count; ++k) {
+      const auto acceptable = [&](const Vec2& q) {
+        return (g.spawn.near_route_m <= 0.0 ||
+                distanceToSegment(q, start, c.goal) <= g.spawn.near_route_m) &&
+               clearOfOthers(q);
+      };
+      const std::optional<Vec2> p = drawSpawnPoint(*map_, box, g.radius_m, acceptable, placement);
+      if (!p) return fail(k);
+      ObstacleState s;
+      s.position = *p;
+      s.radius = g.radius_m;
+      const double speed = placement.uniform(g.speed_min_mps, g.speed_max_mps);
+      double heading = placement.uniform(0.0, 2.0 * kPi);
+      if (g.model == MotionModel::Linear && g.heading == HeadingMode::Crossing) {
+        const Vec2 d = c.goal - start;
+        const double side = placement.uniform01() < 0.5 ? 0.5 * kPi : -0.5 * kPi;
+        heading = std::atan2(d.y(), d.x()) + side +
+                  placement.uniform(-g.crossing_spread_rad, g.crossing_spread_rad);
+      }
+      s.velocity = speed * Vec2(std::cos(heading), std::sin(heading));
+      placed.push_back(s);
+      if (g.model == MotionModel::Linear) {
+        inst.obstacles.push_back(std::make_unique<LinearMotion>(*world_, s));
+      } else {
+        RandomWalkParams params = g.random_walk;
+        params.speed_min = g.speed_min_mps;
+        params.speed_max = g.speed_max_mps;
+        inst.obstacles.push_back(
+            std::make_unique<RandomWalkMotion>(*world_, s, params, root.split(1000 + index)));
+      }
+      ++index;
+    }
+  }
+  return out;
+}
+
+std::uint64_t runSeed(std::uint64_t seed, std::uint64_t index) {
+  // Two rounds of the splitmix64 finaliser over (seed, index).
+  auto mix = [](std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(seed + 0x9e3779b97f4a7c15ULL) ^ (index * 0xd1b54a32d192ed03ULL + 1));
+}
+
+}  // namespace ofnav
