@@ -1,0 +1,174 @@
+// `ofnav run` and `ofnav eval` end to end: outputs, schemas, exit codes, thread-count
+// determinism of runs.csv, and bad input (exit 2, a message naming the culprit, no output).
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.hpp"
+
+namespace {
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+constexpr const char* kSmallScenario = R"(name: small
+map:
+  generator: {kind: random, width_m: 20, height_m: 12, seed: 4, density: 0.06}
+start_goal: {mode: sampled, min_clearance_m: 0.5, min_distance_m: 12.0}
+obstacles:
+  - {name: walkers, model: random_walk, count: 2, radius_m: 0.25}
+)";
+
+}  // namespace
+
+TEST_F(CliTest, RunPrintsMetricsAndWritesFigureAndTrace) {
+  const fs::path png = dir_ / "fig2.png", trace = dir_ / "trace.json";
+  const auto r = run("run --scenario " + source("scenarios/s1.yaml") +
+                     " --seed 7 --config improved-astar+ofmpc --png " + png.string() + " --trace " +
+                     trace.string());
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("config improved-astar+ofmpc"));
+  EXPECT_THAT(r.out, HasSubstr("outcome"));
+  EXPECT_THAT(r.out, HasSubstr("tracking error"));
+  EXPECT_EQ(readFile(png).substr(1, 3), "PNG");
+  const auto j = nlohmann::json::parse(readFile(trace));
+  EXPECT_EQ(j["config"], "improved-astar+ofmpc");
+  EXPECT_EQ(j["run_seed"], 7);
+  ASSERT_FALSE(j["steps"].empty());
+  EXPECT_EQ(j["steps"].size(), j["metrics"]["steps"].get<std::size_t>());
+  EXPECT_EQ(j["steps"][0]["obstacles"].size(), 3u);  // s1 has three walkers
+  EXPECT_EQ(r.code == 0, j["metrics"]["outcome"] == "success");
+}
+
+TEST_F(CliTest, RunReproducesARowOfAnEvaluation) {
+  const fs::path out = dir_ / "eval";
+  const auto e = run("eval --scenario " + source("scenarios/s2.yaml") +
+                     " --runs 3 --seed 11 --configs astar+ofmpc --out " + out.string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::istringstream csv(readFile(out / "runs.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);  // run 0
+  std::vector<std::string> f;
+  std::stringstream rs(row);
+  for (std::string x; std::getline(rs, x, ',');) f.push_back(x);
+  ASSERT_GE(f.size(), 8u);
+  const auto r = run("run --scenario " + source("scenarios/s2.yaml") + " --seed " + f[1] +
+                     " --config astar+ofmpc --json");
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], f[5]);
+  EXPECT_EQ(std::to_string(j["steps"].get<int>()), f[7]);
+}
+
+TEST_F(CliTest, EvalWritesTheFourOutputsWithTheDocumentedSchema) {
+  const fs::path out = dir_ / "e";
+  const auto r =
+      run("eval --scenario " + source("scenarios/s1.yaml") +
+          " --runs 6 --seed 3 --configs astar+ofmpc,improved-astar+ofmpc --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| Metric | A*-OFMPC | Improved A*-OFMPC |"));
+  EXPECT_EQ(readFile(out / "table.md"), r.out);
+  const auto j = nlohmann::json::parse(readFile(out / "summary.json"));
+  EXPECT_EQ(j["scenario"], "s1");
+  EXPECT_EQ(j["runs"], 6);
+  EXPECT_EQ(j["seed"], 3);
+  ASSERT_EQ(j["configs"].size(), 2u);
+  EXPECT_EQ(j["configs"][0]["planner"], "astar");
+  EXPECT_EQ(j["configs"][1]["controller"], "ofmpc");
+  const std::string runs = readFile(out / "runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 13);  // header + 6 runs x 2 configs
+  const std::string timings = readFile(out / "timings.csv");
+  EXPECT_EQ(std::count(timings.begin(), timings.end(), '\n'), 13);
+  // Not a terminal: no progress bar on stderr, only the one-line wall-time note.
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("episodes]")));
+  EXPECT_THAT(r.err, HasSubstr("12 episodes in"));
+}
+
+TEST_F(CliTest, EvalRunsCsvIsIdenticalForOneAndTwoThreads) {
+  writeText(dir_ / "small.yaml", kSmallScenario);
+  const std::string base = "eval --scenario " + (dir_ / "small.yaml").string() +
+                           " --runs 8 --seed 9 --configs astar+ofmpc,improved-astar+ofmpc";
+  ASSERT_EQ(run(base + " --threads 1 --out " + (dir_ / "t1").string()).code, 0);
+  ASSERT_EQ(run(base + " --threads 2 --out " + (dir_ / "t2").string()).code, 0);
+  const std::string a = readFile(dir_ / "t1" / "runs.csv"), b = readFile(dir_ / "t2" / "runs.csv");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
+  writeText(dir_ / "small.yaml", kSmallScenario);
+  const std::string small = (dir_ / "small.yaml").string();
+  const fs::path out = dir_ / "never";
+
+  auto r = run("eval --scenario " + small + " --runs 2 --configs astar+dwa --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown controller 'dwa'"));
+
+  r = run("run --scenario " + small + " --config bogus+ofmpc");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unknown planner 'bogus'"));
+
+  writeText(dir_ / "bad.yaml", std::string(kSmallScenario) + "speed_limit: 3\n");
+  r = run("eval --scenario " + (dir_ / "bad.yaml").string() + " --runs 2 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("bad.yaml"));
+  EXPECT_THAT(r.err, HasSubstr("unknown key 'speed_limit'"));
+
+  writeText(dir_ / "range.yaml",
+            "map: {generator: {kind: random, width_m: 20, height_m: 12}}\ndt: -0.1\n");
+  r = run("run --scenario " + (dir_ / "range.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("field 'dt'"));
+  EXPECT_THAT(r.err, HasSubstr("'-0.1' is outside the allowed range"));
+
+  writeText(dir_ / "rec.yaml", std::string(kSmallScenario) +
+                                   "  - {name: peds, model: recorded, recorded: {file: "
+                                   "missing_peds.txt}}\n");
+  r = run("eval --scenario " + (dir_ / "rec.yaml").string() + " --runs 2 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("missing_peds.txt"));
+
+  writeText(dir_ / "peds.txt", "0 1 1.0 2.0\n10 1 oops 2.0\n");
+  writeText(dir_ / "rec2.yaml", std::string(kSmallScenario) +
+                                    "  - {name: peds, model: recorded, recorded: {file: "
+                                    "peds.txt}}\n");
+  r = run("eval --scenario " + (dir_ / "rec2.yaml").string() + " --runs 2 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("peds.txt"));
+  EXPECT_THAT(r.err, HasSubstr("line 2"));
+
+  r = run("eval --scenario " + small + " --runs 0 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  r = run("eval --scenario " + (dir_ / "nope.yaml").string() + " --runs 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(out)) << "bad input must leave no output";
+}
+
+TEST_F(CliTest, EvalOutIntoAFileIsRejected) {
+  writeText(dir_ / "small.yaml", kSmallScenario);
+  writeText(dir_ / "file", "x");
+  const auto r = run("eval --scenario " + (dir_ / "small.yaml").string() + " --runs 1 --out " +
+                     (dir_ / "file").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("is not a folder"));
+  EXPECT_EQ(readFile(dir_ / "file"), "x");
+}
+
+TEST_F(CliTest, EvalDrawsAProgressBarOnlyOnATerminal) {
+  // util-linux `script` runs the command on a pseudo-terminal (bsdutils is essential in Debian).
+  if (!fs::exists("/usr/bin/script")) GTEST_SKIP() << "no /usr/bin/script";
+  writeText(dir_ / "small.yaml", kSmallScenario);
+  const fs::path log = dir_ / "tty.txt";
+  const std::string inner = std::string(OFNAV_CLI) + " eval --scenario " +
+                            (dir_ / "small.yaml").string() +
+                            " --runs 2 --configs astar+ofmpc > /dev/null";
+  const std::string cmd =
+      "/usr/bin/script -qec \"" + inner + "\" /dev/null > '" + log.string() + "' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string tty = readFile(log);
+  EXPECT_THAT(tty, HasSubstr("] 1/2 episodes"));
+  EXPECT_THAT(tty, HasSubstr("] 2/2 episodes"));
+  const auto quiet =
+      run("eval --scenario " + (dir_ / "small.yaml").string() + " --runs 2 --configs astar+ofmpc");
+  EXPECT_THAT(quiet.err, ::testing::Not(HasSubstr("episodes]")));
+  EXPECT_THAT(quiet.err, ::testing::Not(HasSubstr("1/2")));
+}
