@@ -36,7 +36,8 @@ bool contains(const std::vector<std::string>& names, std::string_view name) {
 
 RunConfig parseRunConfig(std::string_view text) {
   const auto plus = text.find('+');
-  const std::string quoted = "'" + std::string(text) + "'";
+  std::string quoted;
+  quoted.append("'").append(text).append("'");
   if (plus == std::string_view::npos || text.find('+', plus + 1) != std::string_view::npos) {
     throw std::invalid_argument("configuration " + quoted +
                                 ": expected PLANNER+CONTROLLER, e.g. improved-astar+ofmpc");
@@ -203,6 +204,36 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
   s.step_time_us_p99 = percentileNearestRank(step_us, 99.0);
   s.step_time_us_max = percentileNearestRank(step_us, 100.0);
   return s;
+}
+
+PairedSummary summarizePaired(const EvaluationResult& result) {
+  const std::size_t nc = result.configs.size();
+  PairedSummary p;
+  p.configs.resize(nc);
+  for (std::size_t run = 0; run < result.runs; ++run) {
+    bool all = true;
+    for (std::size_t c = 0; c < nc; ++c) {
+      all = all && result.records.at(run * nc + c).metrics.outcome == EpisodeOutcome::Success;
+    }
+    if (!all) continue;
+    ++p.runs;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const EpisodeMetrics& m = result.records[run * nc + c].metrics;
+      p.configs[c].mean_steps += m.steps;
+      p.configs[c].mean_speed_mps += m.mean_speed_mps;
+      p.configs[c].mean_tracking_error_m += m.tracking_error_m;
+      p.configs[c].mean_path_length_m += m.path_length_m;
+    }
+  }
+  const double n =
+      p.runs > 0 ? static_cast<double>(p.runs) : std::numeric_limits<double>::quiet_NaN();
+  for (auto& c : p.configs) {
+    c.mean_steps /= n;
+    c.mean_speed_mps /= n;
+    c.mean_tracking_error_m /= n;
+    c.mean_path_length_m /= n;
+  }
+  return p;
 }
 
 }  // namespace ofnav::eval

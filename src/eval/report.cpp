@@ -167,6 +167,24 @@ std::string tableMarkdown(const EvaluationResult& result) {
       "disc over the successful runs. ⁵ The obstacles do not react to the robot (paper §VIII), so "
       "a stopped robot can be walked into. Timings are wall-clock on the machine that ran the "
       "evaluation.\n";
+  const PairedSummary paired = summarizePaired(result);
+  out.append("\nPaired: means over the " + std::to_string(paired.runs) +
+             " runs that every configuration completed.\n\n| Metric |");
+  for (const auto& s : ss) out.append(" ").append(displayName(s.config)).append(" |");
+  out.append("\n|---|");
+  for (std::size_t i = 0; i < ss.size(); ++i) out.append("---:|");
+  out.append("\n");
+  const auto paired_row = [&](const std::string& label, auto cell) {
+    out.append("| ").append(label).append(" |");
+    for (const auto& c : paired.configs) out.append(" ").append(cell(c)).append(" |");
+    out.append("\n");
+  };
+  using Per = PairedSummary::PerConfig;
+  paired_row("Steps", [](const Per& c) { return fixed(c.mean_steps, 1); });
+  paired_row("Mean speed [m/s]", [](const Per& c) { return fixed(c.mean_speed_mps, 3); });
+  paired_row("Tracking error [m]", [](const Per& c) { return fixed(c.mean_tracking_error_m, 4); });
+  paired_row("Executed path length [m]",
+             [](const Per& c) { return fixed(c.mean_path_length_m, 2); });
   return out;
 }
 
@@ -202,6 +220,18 @@ std::string summaryJson(const EvaluationResult& result) {
     c["mean_tracking_error_m"] = finiteOrNull(s.mean_tracking_error_m);
     c["min_separation_m"] = finiteOrNull(s.min_separation_m);
     j["configs"].push_back(std::move(c));
+  }
+  const PairedSummary paired = summarizePaired(result);
+  j["paired"]["runs"] = paired.runs;
+  j["paired"]["configs"] = nlohmann::json::array();
+  for (std::size_t c = 0; c < paired.configs.size(); ++c) {
+    const auto& p = paired.configs[c];
+    j["paired"]["configs"].push_back(
+        {{"name", result.configs[c].name},
+         {"mean_steps", finiteOrNull(p.mean_steps)},
+         {"mean_speed_mps", finiteOrNull(p.mean_speed_mps)},
+         {"mean_tracking_error_m", finiteOrNull(p.mean_tracking_error_m)},
+         {"mean_path_length_m", finiteOrNull(p.mean_path_length_m)}});
   }
   return j.dump(2) + "\n";
 }

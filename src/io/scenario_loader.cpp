@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <initializer_list>
@@ -44,8 +45,16 @@ class Reader {
                  std::initializer_list<std::string_view> known) const {
     if (!node.IsDefined() || node.IsNull()) return;
     if (!node.IsMap()) fail(path, node, "expected a map of keys, got " + describe(node));
+    std::vector<std::string> seen;
     for (const auto& kv : node) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
+      // yaml-cpp keeps the first of two equal keys and drops the second without a word.
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        const std::string where = path.empty() ? "at the top level" : "in '" + path + "'";
+        throw FormatError(file_, "line " + std::to_string(kv.first.Mark().line + 1),
+                          "key '" + key + "' appears twice " + where);
+      }
+      seen.push_back(key);
       bool ok = false;
       for (std::string_view k : known) ok = ok || k == key;
       if (!ok) {
@@ -68,6 +77,21 @@ class Reader {
     if (!v) fail(path, node, "expected a number, got " + describe(node));
     if (!std::isfinite(*v)) fail(path, node, "expected a finite number, got " + describe(node));
     return *v;
+  }
+
+  /// Like number(), but `.inf` (YAML's infinity) is accepted and returned as +inf.
+  double numberOrInfinity(const YAML::Node& parent, const std::string& path, std::string_view key,
+                          double fallback, double lo) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    if (node.IsScalar()) {
+      const std::optional<double> v = parseYamlNumber(node.Scalar());
+      if (v && std::isinf(*v) && *v > 0) return *v;
+    }
+    const double v = number(node, p);
+    if (v < lo) fail(p, node, outOfRange(node, lo, std::numeric_limits<double>::infinity()));
+    return v;
   }
 
   /// The number at `key` if present (checked against [lo, hi]), else `fallback`.
@@ -171,6 +195,7 @@ class Reader {
 
   fs::path file(const YAML::Node& parent, const std::string& path, std::string_view key) const {
     const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) fail(join(path, key), parent, "missing: a file name is required");
     if (!node.IsScalar() || node.Scalar().empty()) {
       fail(join(path, key), node, "expected a file name, got " + describe(node));
     }
@@ -275,6 +300,9 @@ void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
       const auto v = r.numbers(st, p + ".start", 3, "[x, y] or [x, y, yaw_deg]");
       sg.start = {v[0], v[1], v[2] * kDegToRad};
     } else {
+      if (!st.IsSequence() || st.size() != 2) {
+        r.fail(p + ".start", st, "expected [x, y] or [x, y, yaw_deg], got " + describe(st));
+      }
       const Vec2 a = r.point(st, p + ".start");
       sg.start = {a.x(), a.y(), std::atan2(sg.goal.y() - a.y(), sg.goal.x() - a.x())};
     }
@@ -312,8 +340,10 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
   const bool recorded = g.model == MotionModel::Recorded;
   g.count =
       static_cast<int>(r.integer(node, p, "count", recorded ? 0 : 1, recorded ? 0 : 1, 10000));
+  // Random walks share RandomWalkParams' speed limit (10 m/s); the others allow 20 m/s.
   const auto speed = r.range(node, p, "speed_mps", {g.speed_min_mps, g.speed_max_mps},
-                             g.model == MotionModel::Waypoints ? 1e-3 : 0.0, 20.0);
+                             g.model == MotionModel::Waypoints ? 1e-3 : 0.0,
+                             g.model == MotionModel::RandomWalk ? 10.0 : 20.0);
   g.speed_min_mps = speed.first;
   g.speed_max_mps = speed.second;
   g.radius_m = r.number(node, p, "radius_m", g.radius_m, 0.01, 10);
@@ -360,18 +390,19 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
   if (rw.IsDefined()) {
     const std::string q = p + ".random_walk";
     RandomWalkParams& w = g.random_walk;
-    w.turn_rate_std = r.number(rw, q, "turn_rate_std", w.turn_rate_std, 0, 100);
-    w.turn_reversion = r.number(rw, q, "turn_reversion", w.turn_reversion, 1e-6, 1000);
-    w.speed_std = r.number(rw, q, "speed_std", w.speed_std, 0, 100);
-    w.speed_reversion = r.number(rw, q, "speed_reversion", w.speed_reversion, 1e-6, 1000);
+    // The ranges of RandomWalkParams::validate(), checked here so the error has the line.
+    w.turn_rate_std = r.number(rw, q, "turn_rate_std", w.turn_rate_std, 0, 10);
+    w.turn_reversion = r.number(rw, q, "turn_reversion", w.turn_reversion, 1e-3, 100);
+    w.speed_std = r.number(rw, q, "speed_std", w.speed_std, 0, 10);
+    w.speed_reversion = r.number(rw, q, "speed_reversion", w.speed_reversion, 1e-3, 100);
   }
 
   if (g.model == MotionModel::Waypoints) {
     const YAML::Node wp = node["waypoints"];
     const std::string q = p + ".waypoints";
+    if (!wp.IsDefined()) r.fail(q, node, "missing (model: waypoints needs a route)");
     if (!wp.IsSequence() || wp.size() < 2) {
-      r.fail(q, wp.IsDefined() ? wp : node,
-             "expected a route of at least 2 points [[x, y], ...], got " + describe(wp));
+      r.fail(q, wp, "expected a route of at least 2 points [[x, y], ...], got " + describe(wp));
     }
     for (std::size_t i = 0; i < wp.size(); ++i) {
       g.waypoints.push_back(r.point(wp[i], q + "[" + std::to_string(i) + "]"));
@@ -419,7 +450,8 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   }
   o.connectivity = connectivity == 4 ? Connectivity::Four : Connectivity::Eight;
   o.dense_spacing_m = r.number(node, p, "dense_spacing_m", o.dense_spacing_m, 1e-3, 100);
-  s.plan_limits.max_time_s = r.number(node, p, "max_time_s", s.plan_limits.max_time_s, 1e-6, 1e12);
+  s.plan_limits.max_time_s =
+      r.numberOrInfinity(node, p, "max_time_s", s.plan_limits.max_time_s, 1e-6);
   s.plan_limits.max_expansions = static_cast<std::size_t>(
       r.integer(node, p, "max_expansions", static_cast<std::int64_t>(s.plan_limits.max_expansions),
                 1, std::int64_t{1} << 50));
@@ -433,7 +465,7 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
     o.sdm.mode = r.choice(sdm, q, "mode", "accumulated", {"accumulated", "priority"}) == "priority"
                      ? SdmMode::Priority
                      : SdmMode::Accumulated;
-    o.sdm.heuristic_weight = r.number(sdm, q, "heuristic_weight", o.sdm.heuristic_weight, 1.0, 100);
+    o.sdm.heuristic_weight = r.number(sdm, q, "heuristic_weight", o.sdm.heuristic_weight, 1.0, 10);
   }
   const YAML::Node ktn = node["key_turning_nodes"];
   r.checkKeys(ktn, p + ".key_turning_nodes", {"margin_m", "sample_step_m"});
@@ -536,14 +568,26 @@ ScenarioSpec parseScenarioSpec(const fs::path& file) {
 
 Scenario loadScenario(const fs::path& file) {
   ScenarioSpec spec = parseScenarioSpec(file);
-  OccupancyGrid grid =
-      spec.map.generator ? generateMap(*spec.map.generator) : loadMap(spec.map.file);
+  // A broken map or recorded file is named by its own error; the scenario and the field that
+  // refer to it go in front, so the user knows which scenario to fix.
+  const auto referenced = [&](const std::string& field, auto&& load) {
+    try {
+      return load();
+    } catch (const FormatError& e) {
+      throw FormatError(file, "field '" + field + "'", e.what());
+    }
+  };
+  OccupancyGrid grid = spec.map.generator
+                           ? generateMap(*spec.map.generator)
+                           : referenced("map.file", [&] { return loadMap(spec.map.file); });
   std::vector<std::vector<RecordedTrack>> tracks(spec.obstacles.size());
   for (std::size_t g = 0; g < spec.obstacles.size(); ++g) {
     const ObstacleGroupSpec& group = spec.obstacles[g];
     if (group.model != MotionModel::Recorded) continue;
-    tracks[g] = loadRecordedTrajectories(group.recorded.file, group.recorded.seconds_per_frame_id,
-                                         group.recorded.transform);
+    tracks[g] = referenced("obstacles[" + std::to_string(g) + "].recorded.file", [&] {
+      return loadRecordedTrajectories(group.recorded.file, group.recorded.seconds_per_frame_id,
+                                      group.recorded.transform);
+    });
   }
   try {
     return Scenario(std::move(spec), std::move(grid), std::move(tracks));

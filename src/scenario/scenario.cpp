@@ -141,7 +141,9 @@ void ScenarioSpec::validate() const {
   planner.sdm.validate();
   planner.key_turning_nodes.validate();
   requireInRange(planner.dense_spacing_m, 1e-3, 100.0, "planner", "dense_spacing_m");
-  requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
+  if (!(std::isinf(plan_limits.max_time_s) && plan_limits.max_time_s > 0)) {  // +inf: no limit
+    requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
+  }
   ofmpc.validate();
 }
 

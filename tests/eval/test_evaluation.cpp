@@ -171,6 +171,22 @@ TEST(Reports, FormatsHaveTheDocumentedShape) {
     EXPECT_TRUE(j["configs"][0].contains(key)) << key;
   }
   EXPECT_EQ(j["configs"][1]["name"], "improved-astar+ofmpc");
+  // The paired block counts the runs both configurations completed and averages only those.
+  std::size_t both = 0;
+  double steps0 = 0;
+  for (std::size_t run = 0; run < 4; ++run) {
+    const auto& a = r.records[2 * run].metrics;
+    const auto& b = r.records[2 * run + 1].metrics;
+    if (a.outcome == EpisodeOutcome::Success && b.outcome == EpisodeOutcome::Success) {
+      ++both;
+      steps0 += a.steps;
+    }
+  }
+  EXPECT_EQ(j["paired"]["runs"], both);
+  ASSERT_EQ(j["paired"]["configs"].size(), 2u);
+  if (both > 0) {
+    EXPECT_DOUBLE_EQ(j["paired"]["configs"][0]["mean_steps"].get<double>(), steps0 / both);
+  }
   EXPECT_EQ(j["configs"][0]["success_ci95"].size(), 2u);
 
   const std::string table = tableMarkdown(r);

@@ -81,6 +81,19 @@ struct ConfigSummary {
   double min_separation_m = 0.0;
 };
 
+/// The paired view: means over only the runs that every configuration completed, so no
+/// configuration's averages leave out the runs that were hard for it (survivor bias).
+struct PairedSummary {
+  std::size_t runs = 0;  ///< runs in which every configuration succeeded
+  struct PerConfig {
+    double mean_steps = 0.0;
+    double mean_speed_mps = 0.0;
+    double mean_tracking_error_m = 0.0;
+    double mean_path_length_m = 0.0;
+  };
+  std::vector<PerConfig> configs;  ///< NaN when runs = 0
+};
+
 struct EvaluationOptions {
   std::size_t runs = 100;
   std::uint64_t seed = 1;
@@ -107,5 +120,8 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
 
 /// The summary of the records of configuration `config`.
 ConfigSummary summarize(const EvaluationResult& result, std::size_t config);
+
+/// Means over the runs that every configuration completed.
+PairedSummary summarizePaired(const EvaluationResult& result);
 
 }  // namespace ofnav::eval

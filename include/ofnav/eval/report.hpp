@@ -23,7 +23,8 @@ std::string runsCsv(const EvaluationResult& result);
 std::string timingsCsv(const EvaluationResult& result);
 
 /// Table I analogue: metrics as rows, configurations as columns, in Markdown, with a header
-/// line naming the scenario, runs and seed, and a footnote on how each row is averaged.
+/// line naming the scenario, runs and seed, a second table of the paired means (runs every
+/// configuration completed), and a footnote on how each row is averaged.
 std::string tableMarkdown(const EvaluationResult& result);
 
 /// {"scenario", "runs", "seed", "wall_time_s", "configs": [{"name", "planner", "controller",
@@ -31,8 +32,9 @@ std::string tableMarkdown(const EvaluationResult& result);
 /// "mean_time_to_goal_s", "mean_planning_time_s", "mean_controller_time_s", "step_time_us_p50",
 /// "step_time_us_p99", "step_time_us_max", "mean_speed_mps", "mean_tracking_error_m",
 /// "min_separation_m", plus "successes", "collision_static_rate", "collision_dynamic_rate",
-/// "passive_collision_rate", "planning_failure_rate"}]}. NaN and infinities (no successful run, no
-/// obstacle) are null.
+/// "passive_collision_rate", "planning_failure_rate"}], "paired": {"runs", "configs": [{"name",
+/// "mean_steps", "mean_speed_mps", "mean_tracking_error_m", "mean_path_length_m"}]}}. NaN and
+/// infinities (no successful run, no obstacle) are null.
 std::string summaryJson(const EvaluationResult& result);
 
 /// The paper's display name of a configuration, e.g. "Improved A*-OFMPC".
