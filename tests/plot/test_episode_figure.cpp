@@ -25,6 +25,7 @@
 
 #include "ofnav/map/occupancy_grid.hpp"
 #include "ofnav/plot/episode_figure.hpp"
+#include "plot_test_support.hpp"
 
 namespace fs = std::filesystem;
 using ofnav::CellState;
@@ -40,32 +41,10 @@ using ofnav::plot::renderEpisodeFigure;
 
 namespace {
 
-struct Rgb {
-  int r = 0, g = 0, b = 0;
-};
-
-/// A PNG read back with cairo; ok() is false when cairo cannot read it.
-class Png {
- public:
-  explicit Png(const fs::path& file)
-      : surface_(cairo_image_surface_create_from_png(file.c_str())) {}
-  ~Png() { cairo_surface_destroy(surface_); }
-  Png(const Png&) = delete;
-  Png& operator=(const Png&) = delete;
-
-  bool ok() const { return cairo_surface_status(surface_) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(surface_); }
-  int height() const { return cairo_image_surface_get_height(surface_); }
-  Rgb at(int x, int y) const {
-    const unsigned char* data = cairo_image_surface_get_data(surface_);
-    const int stride = cairo_image_surface_get_stride(surface_);
-    const auto v = *reinterpret_cast<const std::uint32_t*>(data + y * stride + 4 * x);
-    return {int((v >> 16) & 0xFF), int((v >> 8) & 0xFF), int(v & 0xFF)};
-  }
-
- private:
-  cairo_surface_t* surface_;
-};
+using ofnav::plot::test::isDark;
+using ofnav::plot::test::isWhite;
+using ofnav::plot::test::Png;
+using ofnav::plot::test::Rgb;
 
 ::testing::AssertionResult isColour(const Rgb& c, const Rgb& want, int tol) {
   if (std::abs(c.r - want.r) <= tol && std::abs(c.g - want.g) <= tol &&
@@ -75,16 +54,6 @@ class Png {
   return ::testing::AssertionFailure()
          << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not rgb(" << want.r << "," << want.g
          << "," << want.b << ") +- " << tol;
-}
-::testing::AssertionResult isWhite(const Rgb& c) {
-  if (c.r >= 0xF5 && c.g >= 0xF5 && c.b >= 0xF5) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not white";
-}
-::testing::AssertionResult isDark(const Rgb& c) {
-  if (c.r < 0x40 && c.g < 0x40 && c.b < 0x40) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not dark";
 }
 /// The collision red (#E31A1C = (227, 26, 28)), not the pinkish tint of a translucent disc.
 ::testing::AssertionResult isRed(const Rgb& c) {
