@@ -50,6 +50,10 @@ add_library(ofnav_core
   src/control/reference_path.cpp
   src/control/ofmpc.cpp
   src/control/controller_factory.cpp
+  src/control/safety_shield.cpp
+  src/control/neural_ofmpc.cpp
+  src/learning/features.cpp
+  src/learning/residual_mlp.cpp
   src/scenario/scenario.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)
@@ -76,6 +80,7 @@ if(OFNAV_BUILD_APPS)
     src/io/file_text.cpp
     src/io/yaml_util.cpp
     src/io/scenario_loader.cpp
+    src/io/model_file.cpp
     src/io/pgm.cpp
     src/io/ros_map.cpp
     src/io/moving_ai.cpp

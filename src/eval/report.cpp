@@ -71,7 +71,8 @@ std::string runsCsv(const EvaluationResult& result) {
   std::string out =
       "run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,"
       "mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,min_static_clearance_m,"
-      "collision_speed_mps,start_x,start_y,start_yaw,goal_x,goal_y\n";
+      "collision_speed_mps,shield_checks,shield_interventions,start_x,start_y,start_yaw,goal_x,"
+      "goal_y\n";
   for (const RunRecord& r : result.records) {
     const RunConfig& c = result.configs.at(r.config);
     const EpisodeMetrics& m = r.metrics;
@@ -90,6 +91,8 @@ std::string runsCsv(const EvaluationResult& result) {
                     num(m.min_separation_m),
                     num(m.min_static_clearance_m),
                     num(m.collision_speed_mps),
+                    std::to_string(m.shield_checks),
+                    std::to_string(m.shield_interventions),
                     num(r.start.x),
                     num(r.start.y),
                     num(r.start.yaw),
@@ -161,11 +164,16 @@ std::string tableMarkdown(const EvaluationResult& result) {
   row("Tracking error [m]¹",
       [&](const ConfigSummary& s) { return fixed(s.mean_tracking_error_m, 4); });
   row("Min separation [m]⁴", [&](const ConfigSummary& s) { return fixed(s.min_separation_m, 3); });
+  row("Shield interventions⁶", [&](const ConfigSummary& s) {
+    return std::isfinite(s.shield_intervention_rate) ? pct(s.shield_intervention_rate) : "–";
+  });
   out +=
       "\n¹ Mean over the successful runs. ² Mean over all runs. ³ Nearest-rank percentiles over "
       "every control step of every run. ⁴ Smallest gap between the robot disc and an obstacle "
       "disc over the successful runs. ⁵ The obstacles do not react to the robot (paper §VIII), so "
-      "a stopped robot can be walked into. Timings are wall-clock on the machine that ran the "
+      "a stopped robot can be walked into. ⁶ Learned commands the safety shield replaced by "
+      "OFMPC's, over every step (– for controllers without a shield). Timings are wall-clock on "
+      "the machine that ran the "
       "evaluation.\n";
   const PairedSummary paired = summarizePaired(result);
   out.append("\nPaired: means over the " + std::to_string(paired.runs) +
@@ -219,6 +227,7 @@ std::string summaryJson(const EvaluationResult& result) {
     c["mean_speed_mps"] = finiteOrNull(s.mean_speed_mps);
     c["mean_tracking_error_m"] = finiteOrNull(s.mean_tracking_error_m);
     c["min_separation_m"] = finiteOrNull(s.min_separation_m);
+    c["shield_intervention_rate"] = finiteOrNull(s.shield_intervention_rate);
     j["configs"].push_back(std::move(c));
   }
   const PairedSummary paired = summarizePaired(result);

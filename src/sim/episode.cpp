@@ -123,6 +123,9 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
       break;
     }
   }
+  const ControllerStats stats = controller.stats();
+  m.shield_checks = stats.shield_checks;
+  m.shield_interventions = stats.shield_interventions;
   result.final_pose = pose;
   result.final_time_s = m.sim_time_s;
   if (keep_trace) {

@@ -150,11 +150,12 @@ TEST(Reports, FormatsHaveTheDocumentedShape) {
   EXPECT_EQ(line,
             "run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,"
             "mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,"
-            "min_static_clearance_m,collision_speed_mps,start_x,start_y,start_yaw,goal_x,goal_y");
+            "min_static_clearance_m,collision_speed_mps,shield_checks,shield_interventions,start_x,"
+            "start_y,start_yaw,goal_x,goal_y");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 19) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 21) << line;
   }
   EXPECT_EQ(rows, 8);
 

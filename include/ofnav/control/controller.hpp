@@ -1,6 +1,7 @@
 // The one local-controller interface (OFMPC, Neural-OFMPC and the peer baselines implement it).
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string_view>
 
@@ -18,6 +19,12 @@ struct ControlInput {
   std::span<const ObstacleState> obstacles;  ///< perceived dynamic obstacles
 };
 
+/// Counters a controller may keep over an episode (zero for those that keep none).
+struct ControllerStats {
+  std::size_t shield_checks = 0;         ///< learned commands checked by a safety shield
+  std::size_t shield_interventions = 0;  ///< of those, replaced by the fallback command
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -27,6 +34,8 @@ class Controller {
   /// The command for this step; it already respects the robot's velocity and acceleration
   /// limits. Not thread-safe: one controller per episode.
   virtual UnicycleCommand compute(const ControlInput& input) = 0;
+  /// Counters since the last reset().
+  virtual ControllerStats stats() const { return {}; }
 };
 
 }  // namespace ofnav

@@ -79,6 +79,9 @@ struct ConfigSummary {
   double mean_speed_mps = 0.0;
   double mean_tracking_error_m = 0.0;
   double min_separation_m = 0.0;
+  /// Shield interventions / shield checks over every step of every run (NaN when the
+  /// controller has no shield).
+  double shield_intervention_rate = 0.0;
 };
 
 /// The paired view: means over only the runs that every configuration completed, so no

@@ -14,8 +14,9 @@ namespace ofnav::eval {
 
 /// Header: run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,
 /// mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,min_static_clearance_m,
-/// collision_speed_mps,start_x,start_y,start_yaw,goal_x,goal_y. Numbers are the shortest text that
-/// reads back to the same double; "inf" when there was nothing to measure (no obstacle).
+/// collision_speed_mps,shield_checks,shield_interventions,start_x,start_y,start_yaw,goal_x,goal_y.
+/// Numbers are the shortest text that reads back to the same double; "inf" when there was nothing
+/// to measure (no obstacle).
 std::string runsCsv(const EvaluationResult& result);
 
 /// Header: run,run_seed,config,planning_time_s,controller_time_s,step_time_us_p50,
@@ -32,9 +33,9 @@ std::string tableMarkdown(const EvaluationResult& result);
 /// "mean_time_to_goal_s", "mean_planning_time_s", "mean_controller_time_s", "step_time_us_p50",
 /// "step_time_us_p99", "step_time_us_max", "mean_speed_mps", "mean_tracking_error_m",
 /// "min_separation_m", plus "successes", "collision_static_rate", "collision_dynamic_rate",
-/// "passive_collision_rate", "planning_failure_rate"}], "paired": {"runs", "configs": [{"name",
-/// "mean_steps", "mean_speed_mps", "mean_tracking_error_m", "mean_path_length_m"}]}}. NaN and
-/// infinities (no successful run, no obstacle) are null.
+/// "passive_collision_rate", "planning_failure_rate", "shield_intervention_rate"}], "paired":
+/// {"runs", "configs": [{"name", "mean_steps", "mean_speed_mps", "mean_tracking_error_m",
+/// "mean_path_length_m"}]}}. NaN and infinities (no successful run, no obstacle) are null.
 std::string summaryJson(const EvaluationResult& result);
 
 /// The paper's display name of a configuration, e.g. "Improved A*-OFMPC".

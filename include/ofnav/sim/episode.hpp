@@ -60,6 +60,9 @@ struct EpisodeMetrics {
   /// The commanded speed of the step that ended in a collision [m/s] (0 otherwise). A dynamic
   /// collision at 0 m/s is passive: a non-reactive obstacle walked into the stopped robot.
   double collision_speed_mps = 0.0;
+  /// The controller's safety-shield counters (Neural-OFMPC; zero for the others).
+  std::size_t shield_checks = 0;
+  std::size_t shield_interventions = 0;
 };
 
 struct EpisodeResult {

@@ -1,0 +1,73 @@
+// Neural-OFMPC (paper §V): OFMPC plus a learned residual, behind a deterministic safety shield.
+//
+// Each step:
+//   1. OFMPC computes u_of = (v_of, omega_of) (its nominal command, prediction, speed law,
+//      overrides and limits).
+//   2. The residual MLP maps the 15 features (learning/features.hpp) to (beta_v, delta_omega)
+//      (eq. 9-12); the command is v = clamp(beta_v * v_base), omega = clamp(omega_of +
+//      delta_omega), then the acceleration limits (eq. 8). v_base is v_of by default, the
+//      paper's choice; ResidualBase::Nominal scales OFMPC's pre-modulation nominal speed
+//      instead, so the policy can move when OFMPC has stopped (docs/neural_ofmpc.md).
+//   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command or replaces it by
+//      u_of. Interventions are counted (stats()).
+#pragma once
+
+#include <memory>
+
+#include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/safety_shield.hpp"
+#include "ofnav/learning/features.hpp"
+#include "ofnav/learning/residual_mlp.hpp"
+
+namespace ofnav {
+
+enum class ResidualBase : std::uint8_t {
+  Ofmpc,    ///< v = beta_v * v_of (paper eq. 10)
+  Nominal,  ///< v = beta_v * v_nom, OFMPC's speed before its safety modulation
+};
+
+struct NeuralOfmpcParams {
+  ResidualBase base = ResidualBase::Ofmpc;
+  bool shield_enabled = true;
+  ShieldParams shield{};
+  FeatureScales features{};
+
+  void validate() const;
+};
+
+class NeuralOfmpc final : public Controller {
+ public:
+  /// `field` must outlive the controller; `model` must not be null. Throws
+  /// std::invalid_argument on invalid parameters.
+  NeuralOfmpc(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
+              OfmpcParams ofmpc, std::shared_ptr<const ResidualMlp> model,
+              NeuralOfmpcParams params = {});
+
+  std::string_view name() const override { return "neural-ofmpc"; }
+  void reset(const ReferencePath& path) override;
+  UnicycleCommand compute(const ControlInput& input) override;
+  ControllerStats stats() const override { return stats_; }
+
+  /// What the last step did, for tests and traces.
+  struct StepInfo {
+    UnicycleCommand ofmpc{};     ///< u_of
+    UnicycleCommand residual{};  ///< the learned command before the shield
+    FeatureVector features = FeatureVector::Zero();
+    bool shield_rejected = false;
+  };
+  const StepInfo& lastStep() const { return last_; }
+  const Ofmpc& ofmpc() const { return ofmpc_; }
+
+ private:
+  Ofmpc ofmpc_;
+  ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
+  UnicycleLimits limits_;
+  double dt_;
+  std::shared_ptr<const ResidualMlp> model_;
+  NeuralOfmpcParams params_;
+  ShieldContext shield_context_;
+  ControllerStats stats_;
+  StepInfo last_;
+};
+
+}  // namespace ofnav

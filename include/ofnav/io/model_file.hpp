@@ -1,0 +1,43 @@
+// The Neural-OFMPC model file (`.ofnn`), version 1: a little-endian binary file that carries
+// the residual MLP's weights, its input standardisation and output scaling, and its
+// provenance, guarded by a checksum.
+//
+//   offset  size            field
+//   0       8               magic "OFNAVMLP"
+//   8       4   u32         format version (1)
+//   12      4   u32         layer count (4)
+//   16      4 x (4 + 4)     layer shapes (outputs, inputs): (64,15) (64,64) (32,64) (2,32)
+//   48      4   u32         feature count (15)
+//   52      15 x 4  f32     feature mean
+//           15 x 4  f32     feature standard deviation (> 0)
+//           8   f64         delta_omega_max [rad/s]
+//           8   u64         training seed
+//           4   u32         commit length n (<= 256), then n bytes: the project commit
+//           per layer: outputs x inputs f32 weights (row-major), outputs f32 biases
+//           8   u64         FNV-1a 64 checksum of every byte before it
+//
+// Loading checks all of it: a wrong magic, version, shape or length, a truncated or padded
+// file, a checksum mismatch or non-finite values are errors naming the file and the field.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "ofnav/learning/residual_mlp.hpp"
+
+namespace ofnav::io {
+
+constexpr std::uint32_t kModelFormatVersion = 1;
+
+/// The file's bytes for `model`.
+std::string serializeResidualModel(const ResidualMlp& model);
+/// Parses bytes written by serializeResidualModel. Throws FormatError naming `file` (used in
+/// messages only) and the field.
+ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::path& file);
+
+/// Reads and validates a model file. Throws FormatError.
+ResidualMlp loadResidualModel(const std::filesystem::path& file);
+/// Writes atomically (temporary file, then rename). Throws std::runtime_error naming the file.
+void saveResidualModel(const ResidualMlp& model, const std::filesystem::path& file);
+
+}  // namespace ofnav::io

@@ -1,0 +1,56 @@
+// The 15 input features of the Neural-OFMPC residual policy (paper §V-C), computed from what
+// OFMPC already knows at a control step (its diagnostics, the robot state, the reference path).
+//
+// The paper names the feature groups but not their definitions; this is ofnav's choice, each
+// entry normalised to about [-1, 1] (docs/neural_ofmpc.md lists them with their scales):
+//
+//   #   feature                                           normalisation
+//   0   imminent-collision flag (1-3 step horizon)        0 / 1
+//   1   risk flag d_min <= d_safe + delta (10 steps)      0 / 1
+//   2   time to closest approach of the critical obst.    clamp(t_ca / tca_scale_s, 0, 1); 1 if
+//   none 3   predicted clearance (d_min - d_safe) / guard      clamp to [-1, 1]; 1 if none 4-5
+//   critical obstacle's velocity relative to the      R(-yaw) (v_o - v_r) / relative_speed_scale,
+//       robot, in the robot frame (x ahead, y left)       each clamped to [-1, 1]; 0 if none
+//   6   heading error to the path tangent / pi            in [-1, 1]
+//   7   signed lateral deviation (left of the path > 0)   / lateral_scale_m, clamped to [-1, 1]
+//   8   v / v_max (the command applied last step)         [0, 1]
+//   9   omega / omega_max (idem)                          [-1, 1]
+//   10  goal distance                                     / goal_scale_m, clamped to [0, 1]
+//   11  goal-proximity flag                               goal distance < goal_proximity_m
+//   12-13 bearing of the critical obstacle in the robot   sin, cos; (0, 0) if none
+//       frame
+//   14  static clearance along OFMPC's predicted motion   / static_clearance_scale_m, clamp [0, 1]
+//
+// The "most critical obstacle" is the one with the smallest predicted clearance on the long
+// horizon (OfmpcDiagnostics::critical_obstacle). Entry 14 replaces the paper's "binary episode
+// outcome indicator", which is not known while an episode runs.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "ofnav/control/controller.hpp"
+#include "ofnav/control/ofmpc.hpp"
+
+namespace ofnav {
+
+constexpr int kFeatureCount = 15;
+using FeatureVector = Eigen::Matrix<float, kFeatureCount, 1>;
+
+struct FeatureScales {
+  double tca_scale_s = 5.0;               ///< feature 2 [s]
+  double relative_speed_scale = 1.5;      ///< features 4-5 [m/s]: v_max + the fastest obstacles
+  double lateral_scale_m = 0.5;           ///< feature 7 [m]
+  double goal_scale_m = 10.0;             ///< feature 10 [m]
+  double goal_proximity_m = 1.0;          ///< feature 11 [m]
+  double static_clearance_scale_m = 1.0;  ///< feature 14 [m]
+
+  void validate() const;
+};
+
+/// The features for the step OFMPC has just computed: `diag` is Ofmpc::diagnostics() after
+/// compute(input), `path` the reference it tracks. Deterministic and allocation-free.
+FeatureVector computeFeatures(const OfmpcDiagnostics& diag, const ControlInput& input,
+                              const ReferencePath& path, const UnicycleLimits& limits,
+                              const OfmpcParams& params, const FeatureScales& scales = {});
+
+}  // namespace ofnav

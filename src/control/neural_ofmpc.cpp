@@ -1,0 +1,59 @@
+#include "ofnav/control/neural_ofmpc.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ofnav {
+
+void NeuralOfmpcParams::validate() const {
+  shield.validate();
+  features.validate();
+}
+
+NeuralOfmpc::NeuralOfmpc(const DistanceField& field, UnicycleLimits limits, double robot_radius,
+                         double dt, OfmpcParams ofmpc, std::shared_ptr<const ResidualMlp> model,
+                         NeuralOfmpcParams params)
+    : ofmpc_(field, limits, robot_radius, dt, ofmpc),
+      limits_(limits),
+      dt_(dt),
+      model_(std::move(model)),
+      params_(params),
+      shield_context_{field, limits, robot_radius, dt, ofmpc} {
+  if (!model_) throw std::invalid_argument("neural-ofmpc: no model");
+  model_->validate();
+  params_.validate();
+}
+
+void NeuralOfmpc::reset(const ReferencePath& path) {
+  ofmpc_.reset(path);
+  path_ = path;
+  stats_ = {};
+  last_ = {};
+}
+
+UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
+  const UnicycleCommand u_of = ofmpc_.compute(input);
+  const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
+  last_.ofmpc = u_of;
+  last_.features = computeFeatures(diag, input, path_, limits_, ofmpc_.params(), params_.features);
+  const auto o = model_->forward(last_.features);
+  // Eq. (10)-(11): beta_v = 1 + o_1, delta_omega = o_2 * delta_omega_max.
+  const double beta_v = 1.0 + static_cast<double>(o(0));
+  const double delta_omega = static_cast<double>(o(1)) * model_->delta_omega_max;
+  const double v_base = params_.base == ResidualBase::Ofmpc ? u_of.v : diag.nominal.v;
+  const UnicycleCommand desired{
+      std::clamp(beta_v * v_base, limits_.v_min, limits_.v_max),
+      std::clamp(u_of.omega + delta_omega, -limits_.omega_max, limits_.omega_max)};
+  last_.residual = applyLimits(desired, input.previous, limits_, dt_);
+  last_.shield_rejected = false;
+  if (!params_.shield_enabled) return last_.residual;
+  ++stats_.shield_checks;
+  if (shieldAccepts(last_.residual, input.pose, input.obstacles, shield_context_, params_.shield)) {
+    return last_.residual;
+  }
+  ++stats_.shield_interventions;
+  last_.shield_rejected = true;
+  return u_of;
+}
+
+}  // namespace ofnav

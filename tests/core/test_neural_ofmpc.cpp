@@ -1,0 +1,258 @@
+// Neural-OFMPC pieces: the 15 features, the Eigen MLP, the safety shield (eq. 13-14) and the
+// controller that combines them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "ofnav/control/neural_ofmpc.hpp"
+#include "ofnav/control/safety_shield.hpp"
+#include "ofnav/learning/features.hpp"
+#include "ofnav/learning/residual_mlp.hpp"
+#include "ofnav/map/distance_field.hpp"
+#include "ofnav/random/rng.hpp"
+
+namespace ofnav {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDt = 0.05;
+constexpr double kRobotRadius = 0.12;
+
+/// An open 20 m x 12 m plane: no obstacles, the border not counted as one.
+struct OpenPlane {
+  OccupancyGrid grid{100, 60, 0.2};
+  DistanceField field{grid, {UnknownCells::Occupied, false}};
+};
+
+TEST(Features, HandWorkedSceneWithOneObstacle) {
+  // Path along the x axis from (0, 0) to (10, 0). Robot at (1, 0.25), yaw 0.1 rad, moving at
+  // (v, omega) = (0.5, 0.1). One obstacle at (3, 0.25) moving at (-0.4, 0), r = 0.25.
+  OpenPlane plane;
+  const ReferencePath path({{0.0, 0.0}, {10.0, 0.0}});
+  Ofmpc ofmpc(plane.field, UnicycleLimits{}, kRobotRadius, kDt);
+  ofmpc.reset(path);
+  const std::vector<ObstacleState> obstacles{{{3.0, 0.25}, {-0.4, 0.0}, 0.25, true}};
+  const ControlInput input{{1.0, 0.25, 0.1}, {0.5, 0.1}, obstacles};
+  ofmpc.compute(input);
+  const OfmpcDiagnostics& d = ofmpc.diagnostics();
+  ASSERT_EQ(d.critical_obstacle, 0);
+  const FeatureVector f = computeFeatures(d, input, path, UnicycleLimits{}, ofmpc.params());
+
+  // OFMPC's own quantities, normalised.
+  EXPECT_EQ(f(0), d.imminent ? 1.0f : 0.0f);
+  EXPECT_EQ(f(1), d.risk ? 1.0f : 0.0f);
+  EXPECT_FLOAT_EQ(f(2), static_cast<float>(std::clamp(d.t_ca / 5.0, 0.0, 1.0)));
+  EXPECT_FLOAT_EQ(f(3), static_cast<float>(std::clamp(d.clearance / 0.5, -1.0, 1.0)));
+  // Relative velocity in the robot frame: v_r = 0.5 (cos 0.1, sin 0.1) = (0.497502, 0.049917);
+  // v_o - v_r = (-0.897502, -0.049917); rotated by -0.1 rad: (-0.898002, 0.039933); / 1.5.
+  EXPECT_NEAR(f(4), -0.5986678, 1e-6);
+  EXPECT_NEAR(f(5), 0.0266222, 1e-6);
+  // Heading error: path heading 0 - yaw 0.1 = -0.1 rad, / pi.
+  EXPECT_NEAR(f(6), -0.0318310, 1e-6);
+  // Lateral: 0.25 m left of the path, / 0.5 m.
+  EXPECT_NEAR(f(7), 0.5, 1e-6);
+  EXPECT_NEAR(f(8), 0.5, 1e-6);         // 0.5 / 1.0
+  EXPECT_NEAR(f(9), 0.2864789, 1e-6);   // 0.1 / (20 deg/s = 0.349066 rad/s)
+  EXPECT_NEAR(f(10), 0.9003472, 1e-6);  // |(9, -0.25)| = 9.003472 m, / 10 m
+  EXPECT_EQ(f(11), 0.0f);               // not within 1 m of the goal
+  // Bearing: (2, 0) in the world is (1.990008, -0.199667) in the robot frame: -0.1 rad.
+  EXPECT_NEAR(f(12), -0.0998334, 1e-6);
+  EXPECT_NEAR(f(13), 0.9950042, 1e-6);
+  EXPECT_FLOAT_EQ(f(14), static_cast<float>(std::clamp(d.static_clearance, 0.0, 1.0)));
+}
+
+TEST(Features, NoObstacleGivesTheDocumentedNeutralValues) {
+  OpenPlane plane;
+  const ReferencePath path({{0.0, 0.0}, {10.0, 0.0}});
+  Ofmpc ofmpc(plane.field, UnicycleLimits{}, kRobotRadius, kDt);
+  ofmpc.reset(path);
+  const ControlInput input{{9.5, -0.1, 0.0}, {0.2, 0.0}, {}};
+  ofmpc.compute(input);
+  const FeatureVector f =
+      computeFeatures(ofmpc.diagnostics(), input, path, UnicycleLimits{}, ofmpc.params());
+  EXPECT_EQ(f(0), 0.0f);
+  EXPECT_EQ(f(1), 0.0f);
+  EXPECT_EQ(f(2), 1.0f);  // no approach
+  EXPECT_EQ(f(3), 1.0f);  // all clear
+  EXPECT_EQ(f(4), 0.0f);
+  EXPECT_EQ(f(5), 0.0f);
+  EXPECT_NEAR(f(7), -0.2, 1e-6);  // 0.1 m right of the path, / 0.5 m
+  EXPECT_EQ(f(11), 1.0f);         // 0.51 m from the goal
+  EXPECT_EQ(f(12), 0.0f);
+  EXPECT_EQ(f(13), 0.0f);
+  for (int i = 0; i < kFeatureCount; ++i) {
+    EXPECT_GE(f(i), -1.0f);
+    EXPECT_LE(f(i), 1.0f);
+  }
+}
+
+TEST(ResidualMlp, ForwardPassByHand) {
+  // One path through the network: x0 standardised by std 2, then w1(0,0) = w2(0,0) = w3(0,0) =
+  // 1 and w4 = (0.5, -1): for x0 = 2, h = 1 all the way, o = (tanh 0.5, tanh -1)
+  // = (0.4621172, -0.7615942). For x0 = -2 the ReLUs cut it: o = tanh(b4) = (0, 0).
+  ResidualMlp m;
+  m.feature_std(0) = 2.0f;
+  m.w1(0, 0) = 1.0f;
+  m.w2(0, 0) = 1.0f;
+  m.w3(0, 0) = 1.0f;
+  m.w4(0, 0) = 0.5f;
+  m.w4(1, 0) = -1.0f;
+  FeatureVector x = FeatureVector::Zero();
+  x(0) = 2.0f;
+  auto o = m.forward(x);
+  EXPECT_NEAR(o(0), 0.4621172, 1e-6);
+  EXPECT_NEAR(o(1), -0.7615942, 1e-6);
+  x(0) = -2.0f;
+  o = m.forward(x);
+  EXPECT_EQ(o(0), 0.0f);
+  EXPECT_EQ(o(1), 0.0f);
+  // The identity network is exactly zero on any input.
+  Rng rng(3);
+  for (int i = 0; i < kFeatureCount; ++i) x(i) = static_cast<float>(rng.uniform(-1, 1));
+  EXPECT_EQ(ResidualMlp::identity().forward(x), (Eigen::Vector2f::Zero()));
+}
+
+TEST(ResidualMlp, ValidateRejectsNonFiniteWeightsAndBadScaling) {
+  ResidualMlp m;
+  m.w3(4, 7) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(m.validate(), std::invalid_argument);
+  ResidualMlp s;
+  s.feature_std(3) = 0.0f;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+}
+
+TEST(SafetyShield, RejectsASteerIntoAnObstacleAndAcceptsTheSafeOne) {
+  // Robot at (5, 5) heading +x at v = 0.5; a standing obstacle (r = 0.25) ahead-left at
+  // (5.8, 5.5). d_safe(0.5) = 0.12 + 0.25 + 0.5 * 0.2 + 0.25 / 2 = 0.595 m. Over a 1 s horizon
+  // (20 steps) the closest approach is 0.517 m turning left at 20 deg/s, 0.583 m straight
+  // ahead and 0.663 m turning right: only the right turn is accepted.
+  OpenPlane plane;
+  const std::vector<ObstacleState> obstacles{{{5.8, 5.5}, {0.0, 0.0}, 0.25, true}};
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  ShieldParams p;
+  p.horizon_steps = 20;
+  const Pose2 pose{5.0, 5.0, 0.0};
+  EXPECT_FALSE(shieldAccepts({0.5, 0.349}, pose, obstacles, ctx, p));
+  EXPECT_FALSE(shieldAccepts({0.5, 0.0}, pose, obstacles, ctx, p));
+  EXPECT_TRUE(shieldAccepts({0.5, -0.349}, pose, obstacles, ctx, p));
+  // An absent obstacle does not count.
+  std::vector<ObstacleState> absent = obstacles;
+  absent[0].present = false;
+  EXPECT_TRUE(shieldAccepts({0.5, 0.349}, pose, absent, ctx, p));
+}
+
+TEST(SafetyShield, EnforcesTheCommandLimitsAndStaticClearance) {
+  OpenPlane plane;
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  const ShieldParams p;  // 3 steps
+  const Pose2 pose{5.0, 5.0, 0.0};
+  EXPECT_TRUE(shieldAccepts({1.0, 0.349}, pose, {}, ctx, p));
+  EXPECT_FALSE(shieldAccepts({1.01, 0.0}, pose, {}, ctx, p));  // v > v_max
+  EXPECT_FALSE(shieldAccepts({-0.1, 0.0}, pose, {}, ctx, p));  // v < v_min = 0
+  EXPECT_FALSE(shieldAccepts({0.5, 0.36}, pose, {}, ctx, p));  // |omega| > 20 deg/s
+  EXPECT_FALSE(shieldAccepts({std::nan(""), 0.0}, pose, {}, ctx, p));
+
+  // A wall: cells x >= 6 m occupied. From x = 5.76 at 1 m/s the disc (r = 0.12) reaches the
+  // wall within 3 steps (5.76 + 0.15 + 0.12 > 6); at 0.2 m/s it stays 0.09 m clear.
+  OccupancyGrid g(100, 60, 0.2);
+  for (int r = 0; r < 60; ++r) {
+    for (int c = 30; c < 100; ++c) g.set({c, r}, CellState::Occupied);
+  }
+  const DistanceField wall(g, {UnknownCells::Occupied, false});
+  const ShieldContext wc{wall, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  EXPECT_FALSE(shieldAccepts({1.0, 0.0}, {5.76, 5.0, 0.0}, {}, wc, p));
+  EXPECT_TRUE(shieldAccepts({0.2, 0.0}, {5.76, 5.0, 0.0}, {}, wc, p));
+}
+
+/// Drives `controller` along a straight 16 m reference on the open plane for `steps` steps
+/// with one obstacle crossing ahead; returns the commands.
+std::vector<UnicycleCommand> drive(Controller& controller, int steps) {
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
+  controller.reset(path);
+  Pose2 pose{2.0, 6.0, 0.0};
+  UnicycleCommand prev{};
+  ObstacleState o{{8.0, 9.0}, {0.0, -0.4}, 0.25, true};
+  std::vector<UnicycleCommand> out;
+  for (int k = 0; k < steps; ++k) {
+    const std::vector<ObstacleState> obs{o};
+    const UnicycleCommand u = controller.compute({pose, prev, obs});
+    out.push_back(u);
+    pose = integrateArc(pose, u, kDt);
+    prev = u;
+    o.position += o.velocity * kDt;
+  }
+  return out;
+}
+
+TEST(NeuralOfmpc, AZeroResidualReproducesOfmpcStepForStep) {
+  OpenPlane plane;
+  Ofmpc ofmpc(plane.field, UnicycleLimits{}, kRobotRadius, kDt);
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
+                     std::make_shared<ResidualMlp>(ResidualMlp::identity()));
+  const auto a = drive(ofmpc, 400);
+  const auto b = drive(neural, 400);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].v, b[k].v) << "step " << k;
+    ASSERT_EQ(a[k].omega, b[k].omega) << "step " << k;
+  }
+  EXPECT_EQ(neural.stats().shield_checks, 400u);
+}
+
+TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
+  // A residual that always asks for 1.9x OFMPC's speed and a hard left turn. A standing
+  // obstacle 0.63 m ahead-left: the learned command (0.65 m/s after the acceleration limit)
+  // would come within 0.54 m in 3 steps, inside d_safe(0.65) = 0.12 + 0.25 + 0.13 + 0.21 =
+  // 0.71 m, so the shield replaces it by u_of exactly.
+  OpenPlane plane;
+  auto model = std::make_shared<ResidualMlp>();
+  model->b4 << static_cast<float>(std::atanh(0.9)), static_cast<float>(std::atanh(0.8));
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model);
+  const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
+  neural.reset(path);
+  Pose2 pose{6.0, 6.0, 0.0};
+  const std::vector<ObstacleState> obs{{{6.6, 6.2}, {0.0, 0.0}, 0.25, true}};
+  const UnicycleCommand u = neural.compute({pose, {0.6, 0.0}, obs});
+  EXPECT_TRUE(neural.lastStep().shield_rejected);
+  EXPECT_EQ(u.v, neural.lastStep().ofmpc.v);
+  EXPECT_EQ(u.omega, neural.lastStep().ofmpc.omega);
+  EXPECT_EQ(neural.stats().shield_interventions, 1u);
+  // Far from everything the same residual is accepted: faster and turning left.
+  const UnicycleCommand free = neural.compute({{6.0, 6.0, 0.0}, {0.6, 0.0}, {}});
+  EXPECT_FALSE(neural.lastStep().shield_rejected);
+  EXPECT_GT(free.omega, neural.lastStep().ofmpc.omega);
+  NeuralOfmpcParams off;
+  off.shield_enabled = false;
+  NeuralOfmpc unshielded(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                         off);
+  unshielded.reset(path);
+  unshielded.compute({pose, {0.6, 0.0}, obs});
+  EXPECT_EQ(unshielded.stats().shield_checks, 0u);
+}
+
+TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
+  // An obstacle right in front: OFMPC stops (v_of = 0), so with the paper's base no beta can
+  // move the robot; with ResidualBase::Nominal beta scales OFMPC's pre-modulation speed.
+  OpenPlane plane;
+  auto model = std::make_shared<ResidualMlp>();
+  model->b4 << static_cast<float>(std::atanh(-0.5)), 0.0f;  // beta_v = 0.5
+  const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
+  const std::vector<ObstacleState> obs{{{6.5, 6.0}, {-0.3, 0.0}, 0.25, true}};
+  const ControlInput in{{6.0, 6.0, 0.0}, {0.0, 0.0}, obs};
+  NeuralOfmpcParams paper;
+  paper.shield_enabled = false;
+  NeuralOfmpc a(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, paper);
+  a.reset(path);
+  EXPECT_EQ(a.compute(in).v, 0.0);
+  NeuralOfmpcParams nominal = paper;
+  nominal.base = ResidualBase::Nominal;
+  NeuralOfmpc b(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, nominal);
+  b.reset(path);
+  // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
+  // a_max * dt = 0.05 m/s.
+  EXPECT_NEAR(b.compute(in).v, 0.05, 1e-12);
+}
+
+}  // namespace
+}  // namespace ofnav

@@ -1,0 +1,143 @@
+// The Neural-OFMPC model file: a byte-exact round trip, and every corruption is an error that
+// names the file and the field, never a silently wrong network.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <functional>
+
+#include "io_test_util.hpp"
+#include "ofnav/io/format_error.hpp"
+#include "ofnav/io/model_file.hpp"
+#include "ofnav/random/rng.hpp"
+
+namespace ofnav::io {
+namespace {
+
+using test::formatErrorOf;
+using test::TempDir;
+using ::testing::HasSubstr;
+
+ResidualMlp randomModel(std::uint64_t seed) {
+  Rng rng(seed);
+  ResidualMlp m;
+  const auto fill = [&](auto& mat) {
+    for (int r = 0; r < mat.rows(); ++r) {
+      for (int c = 0; c < mat.cols(); ++c) mat(r, c) = static_cast<float>(rng.uniform(-0.5, 0.5));
+    }
+  };
+  fill(m.w1), fill(m.b1), fill(m.w2), fill(m.b2), fill(m.w3), fill(m.b3), fill(m.w4), fill(m.b4);
+  fill(m.feature_mean);
+  for (int i = 0; i < kFeatureCount; ++i) m.feature_std(i) = 0.5f + static_cast<float>(i) / 10;
+  m.delta_omega_max = 0.3;
+  m.training_seed = 1234567890123ULL;
+  m.commit = "0123abcd";
+  return m;
+}
+
+// Header layout: magic 8, version 4, layer count 4, shapes 32, feature count 4 -> 52 bytes,
+// then 2 x 15 floats (120), delta_omega_max 8, seed 8, commit length 4 + 8 bytes.
+constexpr std::size_t kVersionOffset = 8;
+constexpr std::size_t kShapeOffset = 16;
+constexpr std::size_t kWeightsOffset = 52 + 120 + 8 + 8 + 4 + 8;
+
+/// Rewrites the trailing checksum so a deliberate edit reaches the field checks behind it.
+void reseal(std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i + 8 < bytes.size(); ++i) {
+    h ^= static_cast<unsigned char>(bytes[i]);
+    h *= 0x100000001b3ULL;
+  }
+  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+}
+
+TEST(ModelFile, RoundTripIsExact) {
+  TempDir dir;
+  const ResidualMlp m = randomModel(5);
+  const auto file = dir / "m.ofnn";
+  saveResidualModel(m, file);
+  const ResidualMlp back = loadResidualModel(file);
+  EXPECT_EQ(serializeResidualModel(back), serializeResidualModel(m));
+  EXPECT_EQ(back.commit, "0123abcd");
+  EXPECT_EQ(back.training_seed, 1234567890123ULL);
+  EXPECT_EQ(back.delta_omega_max, 0.3);
+  Rng rng(9);
+  for (int t = 0; t < 20; ++t) {
+    FeatureVector x;
+    for (int i = 0; i < kFeatureCount; ++i) x(i) = static_cast<float>(rng.uniform(-1, 1));
+    EXPECT_EQ(back.forward(x), m.forward(x));
+  }
+  // 52 + 120 + 8 + 8 + 4 + 8 header bytes, 15*64+64 + 64*64+64 + 64*32+32 + 32*2+2 = 7330
+  // floats, 8 checksum bytes.
+  EXPECT_EQ(serializeResidualModel(m).size(), kWeightsOffset + 7330 * 4 + 8);
+}
+
+struct Corruption {
+  const char* name;
+  std::function<void(std::string&)> edit;
+  const char* expected;
+};
+
+class ModelFileCorruption : public ::testing::TestWithParam<Corruption> {};
+
+TEST_P(ModelFileCorruption, IsAFormatErrorNamingTheField) {
+  std::string bytes = serializeResidualModel(randomModel(1));
+  GetParam().edit(bytes);
+  const std::string msg = formatErrorOf([&] { parseResidualModel(bytes, "model.ofnn"); });
+  EXPECT_THAT(msg, HasSubstr("model.ofnn: "));
+  EXPECT_THAT(msg, HasSubstr(GetParam().expected));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ModelFileCorruption,
+    ::testing::Values(
+        Corruption{"Empty", [](std::string& b) { b.clear(); }, "not an ofnav model file"},
+        Corruption{"BadMagic", [](std::string& b) { b[0] = 'X'; }, "not an ofnav model file"},
+        Corruption{"FutureVersion",
+                   [](std::string& b) {
+                     b[kVersionOffset] = 2;
+                     reseal(b);
+                   },
+                   "field 'version': format version 2, this build reads version 1"},
+        Corruption{"WrongShape",
+                   [](std::string& b) {
+                     b[kShapeOffset] = 32;  // first layer 32 x 15 instead of 64 x 15
+                     reseal(b);
+                   },
+                   "field 'layer_shape[0]': expected 64 x 15, got 32 x 15"},
+        Corruption{"TruncatedInTheWeights", [](std::string& b) { b.resize(b.size() - 100); },
+                   "truncated"},
+        Corruption{"TruncatedInTheHeader", [](std::string& b) { b.resize(30); }, "truncated"},
+        Corruption{"TrailingBytes", [](std::string& b) { b += "junk"; }, "unexpected bytes"},
+        Corruption{"FlippedWeightByte", [](std::string& b) { b[kWeightsOffset + 1001] ^= 0x40; },
+                   "field 'checksum': mismatch: the file is corrupted"},
+        Corruption{"NaNWeightResealed",
+                   [](std::string& b) {
+                     const float nan = std::numeric_limits<float>::quiet_NaN();
+                     std::memcpy(b.data() + kWeightsOffset + 40, &nan, 4);
+                     reseal(b);
+                   },
+                   "non-finite weight"},
+        Corruption{"ZeroFeatureStdResealed",
+                   [](std::string& b) {
+                     const float zero = 0.0f;
+                     std::memcpy(b.data() + 52 + 60, &zero, 4);  // feature_std[0]
+                     reseal(b);
+                   },
+                   "feature_std must be positive"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ModelFile, MissingFileIsNamed) {
+  TempDir dir;
+  EXPECT_THAT(formatErrorOf([&] { loadResidualModel(dir / "none.ofnn"); }), HasSubstr("none.ofnn"));
+}
+
+TEST(ModelFile, RefusesToWriteAnInvalidModel) {
+  ResidualMlp m = randomModel(2);
+  m.commit = std::string(300, 'a');
+  EXPECT_THROW(serializeResidualModel(m), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ofnav::io
