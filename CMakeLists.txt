@@ -54,6 +54,7 @@ add_library(ofnav_core
   src/control/neural_ofmpc.cpp
   src/learning/features.cpp
   src/learning/residual_mlp.cpp
+  src/learning/hybrid_expert.cpp
   src/scenario/scenario.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)

@@ -8,6 +8,7 @@
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/safety_shield.hpp"
 #include "ofnav/learning/features.hpp"
+#include "ofnav/learning/hybrid_expert.hpp"
 #include "ofnav/learning/residual_mlp.hpp"
 #include "ofnav/map/distance_field.hpp"
 #include "ofnav/random/rng.hpp"
@@ -252,6 +253,78 @@ TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
   // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
   // a_max * dt = 0.05 m/s.
   EXPECT_NEAR(b.compute(in).v, 0.05, 1e-12);
+}
+
+}  // namespace
+}  // namespace ofnav
+
+namespace ofnav {
+namespace {
+
+/// Limits whose acceleration bounds do not bind, so each candidate is executed as asked.
+UnicycleLimits looseLimits() {
+  UnicycleLimits l;
+  l.a_max = 100.0;
+  l.alpha_max = 100.0;
+  return l;
+}
+
+TEST(HybridExpert, PicksTheOnlyCollisionFreeCandidate) {
+  // The shield scene above: robot (5, 5) heading +x at 0.5 m/s, a standing obstacle at
+  // (5.8, 5.5). Candidates alpha = 1 and delta_omega in {-0.349, 0, +0.349} over 20 steps:
+  // closest approaches 0.663 (right), 0.583 (straight), 0.517 m (left) against d_safe = 0.595 m.
+  // Only the right turn survives.
+  OpenPlane plane;
+  const ReferencePath path({{5.0, 5.0}, {15.0, 5.0}});
+  const std::vector<ObstacleState> obs{{{5.8, 5.5}, {0.0, 0.0}, 0.25, true}};
+  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
+  OfmpcDiagnostics diag;
+  diag.progress_s = 0.0;
+  diag.nominal = {0.5, 0.0};
+  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  ExpertParams p;
+  p.alphas = {1.0};
+  p.omega_candidates = 3;
+  p.horizon_steps = 20;
+  const ExpertLabel label = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  ASSERT_TRUE(label.found);
+  EXPECT_EQ(label.safe_candidates, 1);
+  EXPECT_DOUBLE_EQ(label.delta_omega, -p.delta_omega_max);
+  EXPECT_DOUBLE_EQ(label.target_omega, -1.0);
+  EXPECT_DOUBLE_EQ(label.target_v, 0.0);  // beta = 1
+}
+
+TEST(HybridExpert, OnAnOpenStraightPathItAsksForSpeedAndNoTurn) {
+  // No obstacles: progress dominates, so the fastest straight candidate wins: alpha = 2 on
+  // v_of = 0.5 gives v = 1 = v_max (target o_1 = 1), delta_omega = 0 (target o_2 = 0).
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
+  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, {}};
+  OfmpcDiagnostics diag;
+  diag.progress_s = 3.0;
+  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  const ExpertLabel label = expertLabel(input, {0.5, 0.0}, diag, path, ctx, ExpertParams{});
+  ASSERT_TRUE(label.found);
+  EXPECT_EQ(label.safe_candidates, 99);  // 9 alphas x 11 turn rates, all safe
+  EXPECT_DOUBLE_EQ(label.beta, 2.0);
+  EXPECT_DOUBLE_EQ(label.delta_omega, 0.0);
+  EXPECT_DOUBLE_EQ(label.target_v, 1.0);
+  EXPECT_DOUBLE_EQ(label.command.v, 1.0);
+}
+
+TEST(HybridExpert, WithNothingSafeTheLabelFollowsOfmpc) {
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
+  const std::vector<ObstacleState> obs{{{5.2, 5.0}, {0.0, 0.0}, 0.25, true}};  // overlapping
+  const ControlInput input{{5.0, 5.0, 0.0}, {0.0, 0.0}, obs};
+  OfmpcDiagnostics diag;
+  const ExpertContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  const ExpertLabel label = expertLabel(input, {0.0, 0.1}, diag, path, ctx, ExpertParams{});
+  EXPECT_FALSE(label.found);
+  EXPECT_EQ(label.safe_candidates, 0);
+  EXPECT_EQ(label.target_v, 0.0);
+  EXPECT_EQ(label.target_omega, 0.0);
+  EXPECT_EQ(label.command.omega, 0.1);
 }
 
 }  // namespace

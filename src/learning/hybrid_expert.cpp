@@ -1,0 +1,94 @@
+#include "ofnav/learning/hybrid_expert.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+void ExpertParams::validate() const {
+  if (alphas.empty()) throw std::invalid_argument("expert.alphas: at least one value");
+  for (double a : alphas) requireInRange(a, 0.0, 2.0, "expert", "alphas[]");
+  requireInRange(omega_candidates, 1, 1001, "expert", "omega_candidates");
+  requireInRange(delta_omega_max, 0.0, 100.0, "expert", "delta_omega_max");
+  requireInRange(horizon_steps, 1, 200, "expert", "horizon_steps");
+  requireInRange(lateral_scale_m, 1e-3, 100.0, "expert", "lateral_scale_m");
+  requireInRange(w_tracking, 0.0, 1e6, "expert", "w_tracking");
+  requireInRange(w_clearance, 0.0, 1e6, "expert", "w_clearance");
+  requireInRange(w_smoothness, 0.0, 1e6, "expert", "w_smoothness");
+  requireInRange(w_progress, 0.0, 1e6, "expert", "w_progress");
+}
+
+ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
+                        const OfmpcDiagnostics& diag, const ReferencePath& path,
+                        const ExpertContext& ctx, const ExpertParams& p) {
+  const UnicycleLimits& l = ctx.limits;
+  const double v_base = p.base == ResidualBase::Ofmpc ? u_of.v : diag.nominal.v;
+  const ShieldContext shield{ctx.field, l, ctx.robot_radius_m, ctx.dt, ctx.ofmpc};
+  ShieldParams sp;
+  sp.horizon_steps = p.horizon_steps;
+  const double s0 = diag.progress_s;
+  const double horizon_s = p.horizon_steps * ctx.dt;
+  const double guard = std::max(ctx.ofmpc.guard_zone_m, 1e-6);
+
+  ExpertLabel best;
+  best.cost = std::numeric_limits<double>::infinity();
+  for (double alpha : p.alphas) {
+    for (int j = 0; j < p.omega_candidates; ++j) {
+      const double dw = p.omega_candidates == 1
+                            ? 0.0
+                            : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
+      const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, l.v_max),
+                                    std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
+      const UnicycleCommand u = applyLimits(desired, input.previous, l, ctx.dt);
+      if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
+      ++best.safe_candidates;
+      // Roll out once more for the cost terms (cheap: horizon x obstacles).
+      Pose2 pose = input.pose;
+      double clearance_penalty = 0.0;
+      std::vector<double> min_gap(input.obstacles.size(), std::numeric_limits<double>::infinity());
+      for (int k = 1; k <= p.horizon_steps; ++k) {
+        pose = integrateArc(pose, u, ctx.dt);
+        for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
+          const ObstacleState& o = input.obstacles[i];
+          if (!o.present) continue;
+          const double d = (Vec2(pose.x, pose.y) - predictConstantVelocity(o, k * ctx.dt)).norm() -
+                           safeDistance(ctx.robot_radius_m, o.radius, u.v, ctx.ofmpc);
+          min_gap[i] = std::min(min_gap[i], d);
+        }
+      }
+      for (double g : min_gap) {
+        if (std::isfinite(g)) clearance_penalty += std::max(0.0, 1.0 - g / guard);
+      }
+      const auto proj = path.project({pose.x, pose.y}, s0 - 0.25, s0 + 2.0 + l.v_max * horizon_s);
+      const double progress = (proj.s - s0) / std::max(l.v_max * horizon_s, 1e-9);
+      const double smooth = std::abs(u.v - input.previous.v) / l.v_max +
+                            std::abs(u.omega - input.previous.omega) / l.omega_max;
+      const double cost = p.w_tracking * proj.distance / p.lateral_scale_m +
+                          p.w_clearance * clearance_penalty + p.w_smoothness * smooth -
+                          p.w_progress * progress;
+      if (cost < best.cost) {
+        best.found = true;
+        best.beta = alpha;
+        best.delta_omega = dw;
+        best.command = u;
+        best.cost = cost;
+      }
+    }
+  }
+  if (!best.found) {  // nothing safe: follow OFMPC (beta = 1, no turn residual)
+    best.beta = 1.0;
+    best.delta_omega = 0.0;
+    best.command = u_of;
+    best.cost = 0.0;
+  }
+  best.target_v = std::clamp(best.beta - 1.0, -1.0, 1.0);
+  best.target_omega =
+      p.delta_omega_max > 0.0 ? std::clamp(best.delta_omega / p.delta_omega_max, -1.0, 1.0) : 0.0;
+  return best;
+}
+
+}  // namespace ofnav
