@@ -11,6 +11,7 @@
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
 #include "ofnav/io/atomic_file.hpp"
+#include "ofnav/io/model_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/episode_figure.hpp"
 
@@ -76,7 +77,17 @@ std::string traceJson(const std::string& scenario, const eval::RunConfig& config
   return j.dump() + "\n";
 }
 
+/// The Neural-OFMPC model, loaded only when a configuration needs it.
+std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& configs,
+                                            const std::string& file) {
+  if (!eval::needsModel(configs)) return nullptr;
+  return std::make_shared<const ResidualMlp>(io::loadResidualModel(file));
+}
+
+constexpr const char* kDefaultModel = "models/neural_ofmpc.ofnn";
+
 struct RunArgs {
+  std::string model = kDefaultModel;
   std::string scenario;
   std::uint64_t seed = 1;
   std::string config = "improved-astar+ofmpc";
@@ -88,7 +99,8 @@ int runCommand(const RunArgs& a) {
   const eval::RunConfig config = eval::parseRunConfig(a.config);
   const Scenario scenario = io::loadScenario(a.scenario);
   const bool keep_trace = !a.png.empty() || !a.trace.empty();
-  const EpisodeResult r = eval::runScenarioEpisode(scenario, config, a.seed, keep_trace);
+  const EpisodeResult r =
+      eval::runScenarioEpisode(scenario, config, a.seed, keep_trace, modelFor({config}, a.model));
   const InstanceResult drawn = scenario.instantiate(a.seed);
   const EpisodeConfig& ec = drawn.instance.config;
   const EpisodeMetrics& m = r.metrics;
@@ -142,6 +154,7 @@ int runCommand(const RunArgs& a) {
 }
 
 struct EvalArgs {
+  std::string model = kDefaultModel;
   std::string scenario;
   std::size_t runs = 100;
   std::uint64_t seed = 1;
@@ -172,6 +185,7 @@ int evalCommand(const EvalArgs& a) {
   options.runs = a.runs;
   options.seed = a.seed;
   options.threads = a.threads;
+  options.model = modelFor(configs, a.model);
   if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
   const eval::EvaluationResult result = eval::evaluate(scenario, configs, options);
   const std::string table = eval::tableMarkdown(result);
@@ -210,6 +224,8 @@ void registerRunCommands(CLI::App& app, Action& action) {
   run->add_option("--png", run_args->png, "Write the paper's Fig. 2 for this episode");
   run->add_option("--trace", run_args->trace, "Write the per-step trace as JSON");
   run->add_flag("--json", run_args->json, "Print the metrics as JSON");
+  run->add_option("--model", run_args->model, "Neural-OFMPC model file (.ofnn)")
+      ->capture_default_str();
   run->callback([run_args, &action] { action = [run_args] { return runCommand(*run_args); }; });
 
   auto eval_args = std::make_shared<EvalArgs>();
@@ -234,6 +250,8 @@ void registerRunCommands(CLI::App& app, Action& action) {
   ev->add_option("--out", eval_args->out,
                  "Folder for runs.csv, timings.csv, table.md and summary.json");
   ev->add_flag("--quiet", eval_args->quiet, "No progress bar");
+  ev->add_option("--model", eval_args->model, "Neural-OFMPC model file (.ofnn)")
+      ->capture_default_str();
   ev->callback([eval_args, &action] { action = [eval_args] { return evalCommand(*eval_args); }; });
 }
 

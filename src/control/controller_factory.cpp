@@ -5,7 +5,7 @@
 namespace ofnav {
 
 const std::vector<std::string>& controllerNames() {
-  static const std::vector<std::string> names{"ofmpc"};
+  static const std::vector<std::string> names{"ofmpc", "neural-ofmpc"};
   return names;
 }
 
@@ -14,6 +14,14 @@ std::unique_ptr<Controller> makeController(std::string_view name, const Controll
   if (name == "ofmpc") {
     return std::make_unique<Ofmpc>(context.field, context.limits, context.robot_radius_m,
                                    context.dt, settings.ofmpc);
+  }
+  if (name == "neural-ofmpc") {
+    if (!settings.model) {
+      throw std::invalid_argument("controller 'neural-ofmpc' needs a model file (--model FILE)");
+    }
+    return std::make_unique<NeuralOfmpc>(context.field, context.limits, context.robot_radius_m,
+                                         context.dt, settings.ofmpc, settings.model,
+                                         settings.neural);
   }
   std::string known;
   for (const auto& n : controllerNames()) known += (known.empty() ? "" : ", ") + n;

@@ -73,8 +73,16 @@ std::vector<RunConfig> parseRunConfigs(std::string_view text) {
   return out;
 }
 
+bool needsModel(const std::vector<RunConfig>& configs) {
+  for (const RunConfig& c : configs) {
+    if (c.controller == "neural-ofmpc") return true;
+  }
+  return false;
+}
+
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
-                                 std::uint64_t run_seed, bool keep_trace) {
+                                 std::uint64_t run_seed, bool keep_trace,
+                                 std::shared_ptr<const ResidualMlp> model) {
   InstanceResult drawn = scenario.instantiate(run_seed);
   if (!drawn.ok()) {
     throw std::runtime_error("scenario '" + scenario.spec().name + "', run seed " +
@@ -87,6 +95,8 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
                                   inst.config.robot_radius_m, inst.config.dt};
   ControllerSettings settings;
   settings.ofmpc = scenario.spec().ofmpc;
+  settings.neural = scenario.spec().neural;
+  settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
   return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace);
 }
@@ -96,6 +106,9 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   if (configs.empty()) throw std::invalid_argument("evaluate: no configurations");
   if (options.runs == 0) throw std::invalid_argument("evaluate: runs must be at least 1");
   if (options.threads < 0) throw std::invalid_argument("evaluate: threads must be >= 0");
+  if (needsModel(configs) && !options.model) {
+    throw std::invalid_argument("evaluate: a neural-ofmpc configuration needs a model");
+  }
   const auto t0 = std::chrono::steady_clock::now();
 
   EvaluationResult result;
@@ -115,7 +128,8 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     r.run = run;
     r.run_seed = runSeed(options.seed, run);
     r.config = ci;
-    EpisodeResult episode = runScenarioEpisode(scenario, configs[ci], r.run_seed, false);
+    EpisodeResult episode =
+        runScenarioEpisode(scenario, configs[ci], r.run_seed, false, options.model);
     r.metrics = std::move(episode.metrics);
     // The drawn start/goal, recorded for runs.csv (cheap: instantiate is O(obstacles)).
     const InstanceResult drawn = scenario.instantiate(r.run_seed);

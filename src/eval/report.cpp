@@ -58,6 +58,7 @@ std::string plannerDisplay(const std::string& p) {
 
 std::string controllerDisplay(const std::string& c) {
   if (c == "ofmpc") return "OFMPC";
+  if (c == "neural-ofmpc") return "Neural-OFMPC";
   return c;
 }
 

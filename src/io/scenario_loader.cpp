@@ -480,8 +480,22 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
 
 void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "controller";
-  r.checkKeys(node, p, {"ofmpc"});
+  r.checkKeys(node, p, {"ofmpc", "neural_ofmpc"});
   if (!node.IsDefined()) return;
+  const YAML::Node nn = node["neural_ofmpc"];
+  const std::string qn = "controller.neural_ofmpc";
+  r.checkKeys(nn, qn, {"base", "shield", "shield_horizon_steps", "shield_static_margin_m"});
+  if (nn.IsDefined()) {
+    NeuralOfmpcParams& o = s.neural;
+    o.base = r.choice(nn, qn, "base", "ofmpc", {"ofmpc", "nominal"}) == "nominal"
+                 ? ResidualBase::Nominal
+                 : ResidualBase::Ofmpc;
+    o.shield_enabled = r.choice(nn, qn, "shield", "on", {"on", "off"}) == "on";
+    o.shield.horizon_steps =
+        static_cast<int>(r.integer(nn, qn, "shield_horizon_steps", o.shield.horizon_steps, 1, 100));
+    o.shield.static_margin_m =
+        r.number(nn, qn, "shield_static_margin_m", o.shield.static_margin_m, 0, 10);
+  }
   const YAML::Node n = node["ofmpc"];
   const std::string q = "controller.ofmpc";
   r.checkKeys(n, q,

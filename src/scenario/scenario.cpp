@@ -145,6 +145,7 @@ void ScenarioSpec::validate() const {
     requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
   }
   ofmpc.validate();
+  neural.validate();
 }
 
 Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,

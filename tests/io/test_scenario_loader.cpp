@@ -129,7 +129,15 @@ INSTANTIATE_TEST_SUITE_P(
                     {"line 5: unknown key 'margin' in 'planner.key_turning_nodes' (known: "
                      "margin_m, sample_step_m)"}},
         BadSpecCase{"UnknownControllerKey", kHead + "controller:\n  mpc: {}\n",
-                    {"line 4: unknown key 'mpc' in 'controller' (known: ofmpc)"}},
+                    {"line 4: unknown key 'mpc' in 'controller' (known: ofmpc, neural_ofmpc)"}},
+        BadSpecCase{"UnknownNeuralOfmpcKey",
+                    kHead + "controller:\n  neural_ofmpc:\n    shield_steps: 3\n",
+                    {"line 5: unknown key 'shield_steps' in 'controller.neural_ofmpc' (known: "
+                     "base, shield, shield_horizon_steps, shield_static_margin_m)"}},
+        BadSpecCase{"NeuralBaseUnknown",
+                    kHead + "controller:\n  neural_ofmpc:\n    base: fast\n",
+                    {"field 'controller.neural_ofmpc.base' (line 5): expected one of ofmpc, "
+                     "nominal, got 'fast'"}},
         BadSpecCase{"UnknownOfmpcKey", kHead + "controller:\n  ofmpc:\n    lookahead: 1\n",
                     {"line 5: unknown key 'lookahead' in 'controller.ofmpc' (known: lookahead_m, "
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
@@ -1123,6 +1131,28 @@ TEST(ScenarioLoaderErrors, AMissingMapFileNamesTheScenarioTheFieldAndTheMap) {
     EXPECT_NE(m.find((dir / "nowhere.yaml").string()), std::string::npos) << m;
   }
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ofnav::io
+
+namespace ofnav::io {
+namespace {
+
+TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
+  test::TempDir dir;
+  const auto file = test::writeFile(
+      dir / "s.yaml",
+      "name: t\n"
+      "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
+      "controller:\n"
+      "  neural_ofmpc: {base: nominal, shield: off, shield_horizon_steps: 5,\n"
+      "                 shield_static_margin_m: 0.05}\n");
+  const ScenarioSpec s = parseScenarioSpec(file);
+  EXPECT_EQ(s.neural.base, ResidualBase::Nominal);
+  EXPECT_FALSE(s.neural.shield_enabled);
+  EXPECT_EQ(s.neural.shield.horizon_steps, 5);
+  EXPECT_DOUBLE_EQ(s.neural.shield.static_margin_m, 0.05);
 }
 
 }  // namespace

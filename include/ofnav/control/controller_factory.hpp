@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
 
 namespace ofnav {
@@ -14,6 +15,9 @@ namespace ofnav {
 /// Parameters of every controller the factory can build, each with its documented default.
 struct ControllerSettings {
   OfmpcParams ofmpc{};
+  NeuralOfmpcParams neural{};
+  /// The residual network of "neural-ofmpc" (io::loadResidualModel); required for it.
+  std::shared_ptr<const ResidualMlp> model;
 };
 
 /// Everything about the robot and the loop a controller is built for.
@@ -24,7 +28,7 @@ struct ControllerContext {
   double dt = 0.05;
 };
 
-/// "ofmpc".
+/// "ofmpc", "neural-ofmpc".
 const std::vector<std::string>& controllerNames();
 
 /// Throws std::invalid_argument for an unknown name (listing the known ones) or bad settings.

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -38,7 +39,11 @@ std::vector<RunConfig> parseRunConfigs(std::string_view text);
 /// does). Throws std::runtime_error when the scenario cannot produce the episode (no start/goal
 /// pair, no spawn point), naming the run seed.
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
-                                 std::uint64_t run_seed, bool keep_trace = false);
+                                 std::uint64_t run_seed, bool keep_trace = false,
+                                 std::shared_ptr<const ResidualMlp> model = nullptr);
+
+/// True when some configuration needs a Neural-OFMPC model.
+bool needsModel(const std::vector<RunConfig>& configs);
 
 /// One (run, configuration) result.
 struct RunRecord {
@@ -100,7 +105,8 @@ struct PairedSummary {
 struct EvaluationOptions {
   std::size_t runs = 100;
   std::uint64_t seed = 1;
-  int threads = 0;  ///< 0: TBB's default (all cores)
+  int threads = 0;                           ///< 0: TBB's default (all cores)
+  std::shared_ptr<const ResidualMlp> model;  ///< for neural-ofmpc configurations
   /// Called after each finished task with (done, total), from worker threads but never
   /// concurrently with itself.
   std::function<void(std::size_t, std::size_t)> progress;

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
@@ -106,8 +107,9 @@ struct ScenarioSpec {
   std::vector<ObstacleGroupSpec> obstacles;
   PerceptionNoise perception{};
   PlanLimits plan_limits{};
-  PlannerSettings planner{};  ///< overrides; key_turning_nodes.robot_radius_m follows the robot
-  OfmpcParams ofmpc{};        ///< controller overrides
+  PlannerSettings planner{};   ///< overrides; key_turning_nodes.robot_radius_m follows the robot
+  OfmpcParams ofmpc{};         ///< controller overrides
+  NeuralOfmpcParams neural{};  ///< Neural-OFMPC overrides (the model comes from the caller)
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
