@@ -9,6 +9,7 @@ option(OFNAV_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${OF
 option(OFNAV_BUILD_APPS "Build the adapters (io, plot) and the ofnav CLI" ON)
 option(OFNAV_INSTALL "Generate install rules" ${OFNAV_IS_TOP_LEVEL})
 option(OFNAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(OFNAV_WITH_TORCH "Build Neural-OFMPC training (ofnav train) when libtorch is found" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -55,6 +56,8 @@ add_library(ofnav_core
   src/learning/features.cpp
   src/learning/residual_mlp.cpp
   src/learning/hybrid_expert.cpp
+  src/learning/dataset.cpp
+  src/learning/learning_config.cpp
   src/scenario/scenario.cpp
 )
 add_library(ofnav::core ALIAS ofnav_core)
@@ -82,6 +85,7 @@ if(OFNAV_BUILD_APPS)
     src/io/yaml_util.cpp
     src/io/scenario_loader.cpp
     src/io/model_file.cpp
+    src/io/training_config.cpp
     src/io/pgm.cpp
     src/io/ros_map.cpp
     src/io/moving_ai.cpp
@@ -104,9 +108,30 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav_eval PUBLIC ofnav_core PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
   target_compile_options(ofnav_eval PRIVATE -Wall -Wextra)
 
+  # ofnav::train — Neural-OFMPC training on libtorch (optional: only `ofnav train` needs it;
+  # inference is in ofnav::core). Only src/train/torch_trainer.cpp includes torch.
+  set(OFNAV_HAVE_TORCH OFF)
+  if(OFNAV_WITH_TORCH)
+    find_package(Torch QUIET)
+    if(Torch_FOUND)
+      set(OFNAV_HAVE_TORCH ON)
+      add_library(ofnav_train
+        src/train/torch_trainer.cpp
+        src/train/learning_loop.cpp
+      )
+      add_library(ofnav::train ALIAS ofnav_train)
+      target_link_libraries(ofnav_train PUBLIC ofnav_core PRIVATE ${TORCH_LIBRARIES})
+      target_compile_options(ofnav_train PRIVATE -Wall -Wextra)
+      message(STATUS "ofnav: libtorch found, building ofnav train")
+    else()
+      message(STATUS "ofnav: libtorch not found, ofnav train is disabled (apt install libtorch-dev)")
+    endif()
+  endif()
+
   # ofnav::plot — cairo figures.
   add_library(ofnav_plot
     src/plot/figure_common.cpp
+    src/plot/line_chart.cpp
     src/plot/path_figure.cpp
     src/plot/episode_figure.cpp
   )
@@ -121,8 +146,13 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/command_map.cpp
     apps/ofnav/command_plan.cpp
     apps/ofnav/command_run.cpp
+    apps/ofnav/command_train.cpp
   )
   target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  if(OFNAV_HAVE_TORCH)
+    target_link_libraries(ofnav PRIVATE ofnav_train)
+    target_compile_definitions(ofnav PRIVATE OFNAV_HAVE_TORCH=1)
+  endif()
   target_compile_options(ofnav PRIVATE -Wall -Wextra)
   set_target_properties(ofnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

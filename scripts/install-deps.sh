@@ -12,6 +12,9 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libcairo2-dev libstb-dev libfmt-dev
   # runtime: parallel evaluation runs
   libtbb-dev
+  # training only (ofnav train; inference does not need it): libtorch and its BLAS, and
+  # Debian's Python torch to check that the saved state dict loads in Python
+  libtorch-dev libopenblas0-pthread python3-torch
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
   # fonts for figures (cairo toy text API falls back to DejaVu)

@@ -44,5 +44,7 @@ void registerMapCommands(CLI::App& app, Action& action);
 void registerPlanCommand(CLI::App& app, Action& action);
 /// Registers "run" (one scenario episode) and "eval" (the Table I harness).
 void registerRunCommands(CLI::App& app, Action& action);
+/// Registers "train" (Neural-OFMPC training; needs libtorch).
+void registerTrainCommand(CLI::App& app, Action& action);
 
 }  // namespace ofnav::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   registerMapCommands(app, action);
   registerPlanCommand(app, action);
   registerRunCommands(app, action);
+  registerTrainCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

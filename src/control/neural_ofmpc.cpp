@@ -53,7 +53,13 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
   }
   ++stats_.shield_interventions;
   last_.shield_rejected = true;
-  return u_of;
+  last_.emergency_brake = false;
+  if (shieldAccepts(u_of, input.pose, input.obstacles, shield_context_, params_.shield)) {
+    return u_of;
+  }
+  // u_of is not provably safe either: brake as hard as the limits allow, holding omega_of.
+  last_.emergency_brake = true;
+  return applyLimits({limits_.v_min, u_of.omega}, input.previous, limits_, dt_);
 }
 
 }  // namespace ofnav

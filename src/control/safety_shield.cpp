@@ -1,5 +1,6 @@
 #include "ofnav/control/safety_shield.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ofnav/common/validation.hpp"
@@ -35,7 +36,67 @@ bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
       if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_safe) return false;
     }
   }
+  if (!params.check_braking) return true;
+  // The braking tail: v falls by a_max * dt per step, omega is held; no contact allowed.
+  UnicycleCommand u = command;
+  const double dv = l.a_max * context.dt;
+  for (int k = params.horizon_steps + 1; u.v > 0.0; ++k) {
+    u.v = std::max(0.0, u.v - dv);
+    p = integrateArc(p, u, context.dt);
+    const Vec2 r(p.x, p.y);
+    if (context.field.obstacleDistance(r) - context.robot_radius_m < params.static_margin_m) {
+      return false;
+    }
+    for (const ObstacleState& o : obstacles) {
+      if (!o.present) continue;
+      if ((r - predictConstantVelocity(o, k * context.dt)).norm() <
+          context.robot_radius_m + o.radius) {
+        return false;
+      }
+    }
+  }
   return true;
+}
+
+PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose2& pose,
+                                      std::span<const ObstacleState> obstacles,
+                                      const ShieldContext& context, const ShieldParams& params) {
+  PredictedSeparation out;
+  Pose2 p = pose;
+  UnicycleCommand u = command;
+  const double dv = context.limits.a_max * context.dt;
+  // The horizon at constant command, then (if checked) the braking tail.
+  for (int k = 1; k <= params.horizon_steps || (params.check_braking && u.v > 0.0); ++k) {
+    if (k > params.horizon_steps) u.v = std::max(0.0, u.v - dv);
+    p = integrateArc(p, u, context.dt);
+    const Vec2 r(p.x, p.y);
+    if (context.field.obstacleDistance(r) - context.robot_radius_m < params.static_margin_m) {
+      out.static_clear = false;
+    }
+    for (const ObstacleState& o : obstacles) {
+      if (!o.present) continue;
+      out.contact_gap_m =
+          std::min(out.contact_gap_m, (r - predictConstantVelocity(o, k * context.dt)).norm() -
+                                          context.robot_radius_m - o.radius);
+    }
+  }
+  return out;
+}
+
+bool shieldAcceptsEvasion(const UnicycleCommand& command, const UnicycleCommand& fallback,
+                          const Pose2& pose, std::span<const ObstacleState> obstacles,
+                          const ShieldContext& context, const ShieldParams& params) {
+  if (!params.allow_evasion) return false;
+  const UnicycleLimits& l = context.limits;
+  if (!(std::isfinite(command.v) && std::isfinite(command.omega))) return false;
+  if (command.v < l.v_min - 1e-9 || command.v > l.v_max + 1e-9 ||
+      std::abs(command.omega) > l.omega_max + 1e-9) {
+    return false;
+  }
+  const PredictedSeparation a = predictSeparation(command, pose, obstacles, context, params);
+  if (!a.static_clear || !(a.contact_gap_m > 0.0)) return false;
+  const PredictedSeparation b = predictSeparation(fallback, pose, obstacles, context, params);
+  return a.contact_gap_m > b.contact_gap_m + 1e-6;
 }
 
 }  // namespace ofnav

@@ -15,6 +15,7 @@ void ExpertParams::validate() const {
   requireInRange(omega_candidates, 1, 1001, "expert", "omega_candidates");
   requireInRange(delta_omega_max, 0.0, 100.0, "expert", "delta_omega_max");
   requireInRange(horizon_steps, 1, 200, "expert", "horizon_steps");
+  requireInRange(contact_margin_m, 0.0, 10.0, "expert", "contact_margin_m");
   requireInRange(lateral_scale_m, 1e-3, 100.0, "expert", "lateral_scale_m");
   requireInRange(w_tracking, 0.0, 1e6, "expert", "w_tracking");
   requireInRange(w_clearance, 0.0, 1e6, "expert", "w_clearance");
@@ -27,6 +28,8 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
                         const ExpertContext& ctx, const ExpertParams& p) {
   const UnicycleLimits& l = ctx.limits;
   const double v_base = p.base == ResidualBase::Ofmpc ? u_of.v : diag.nominal.v;
+  const double v_cap =
+      std::max(l.v_min, p.cap_at_nominal ? std::min(l.v_max, diag.nominal.v) : l.v_max);
   const ShieldContext shield{ctx.field, l, ctx.robot_radius_m, ctx.dt, ctx.ofmpc};
   ShieldParams sp;
   sp.horizon_steps = p.horizon_steps;
@@ -41,10 +44,16 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       const double dw = p.omega_candidates == 1
                             ? 0.0
                             : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
-      const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, l.v_max),
+      const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, v_cap),
                                     std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
       const UnicycleCommand u = applyLimits(desired, input.previous, l, ctx.dt);
-      if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
+      if (p.screening == ExpertScreening::DSafe) {
+        if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
+      } else {
+        const PredictedSeparation sep =
+            predictSeparation(u, input.pose, input.obstacles, shield, sp);
+        if (!sep.static_clear || !(sep.contact_gap_m >= p.contact_margin_m)) continue;
+      }
       ++best.safe_candidates;
       // Roll out once more for the cost terms (cheap: horizon x obstacles).
       Pose2 pose = input.pose;
@@ -67,15 +76,51 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       const double progress = (proj.s - s0) / std::max(l.v_max * horizon_s, 1e-9);
       const double smooth = std::abs(u.v - input.previous.v) / l.v_max +
                             std::abs(u.omega - input.previous.omega) / l.omega_max;
+      // The last term only breaks ties (e.g. every alpha is the same command when v_base = 0):
+      // the smallest residual wins, so a stopped OFMPC is labelled beta = 1, not beta = 0.
       const double cost = p.w_tracking * proj.distance / p.lateral_scale_m +
                           p.w_clearance * clearance_penalty + p.w_smoothness * smooth -
-                          p.w_progress * progress;
+                          p.w_progress * progress +
+                          1e-9 * (std::abs(alpha - 1.0) +
+                                  (p.delta_omega_max > 0 ? std::abs(dw) / p.delta_omega_max : 0));
       if (cost < best.cost) {
         best.found = true;
         best.beta = alpha;
         best.delta_omega = dw;
         best.command = u;
         best.cost = cost;
+      }
+    }
+  }
+  if (!best.found) {
+    // Nothing passes the literal check (an obstacle is already closing in): label the most
+    // evasive candidate the shield's evasion rule accepts, i.e. the largest predicted contact
+    // gap, clear of static obstacles, strictly better than OFMPC's own command.
+    ShieldParams tail = sp;
+    tail.allow_evasion = true;
+    const double gap_of =
+        predictSeparation(u_of, input.pose, input.obstacles, shield, tail).contact_gap_m;
+    double best_gap = gap_of + 1e-6;
+    for (double alpha : p.alphas) {
+      for (int j = 0; j < p.omega_candidates; ++j) {
+        const double dw = p.omega_candidates == 1
+                              ? 0.0
+                              : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
+        const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, v_cap),
+                                      std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
+        const UnicycleCommand u = applyLimits(desired, input.previous, l, ctx.dt);
+        const PredictedSeparation s =
+            predictSeparation(u, input.pose, input.obstacles, shield, tail);
+        if (!s.static_clear || !(s.contact_gap_m > 0.0)) continue;
+        if (s.contact_gap_m > best_gap + 1e-9) {
+          best_gap = s.contact_gap_m;
+          best.found = true;
+          best.evasive = true;
+          best.beta = alpha;
+          best.delta_omega = dw;
+          best.command = u;
+          best.cost = -s.contact_gap_m;
+        }
       }
     }
   }

@@ -172,3 +172,48 @@ TEST_F(CliTest, EvalDrawsAProgressBarOnlyOnATerminal) {
   EXPECT_THAT(quiet.err, ::testing::Not(HasSubstr("episodes]")));
   EXPECT_THAT(quiet.err, ::testing::Not(HasSubstr("1/2")));
 }
+
+TEST_F(CliTest, TrainWritesTheModelStateDictAndLearningCurves) {
+#ifndef OFNAV_HAVE_TORCH
+  const auto r =
+      run("train --config " + source("configs/train.yaml") + " --out " + (dir_ / "m").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("built without libtorch"));
+#else
+  writeText(dir_ / "tiny.yaml", "episodes: 2\nmax_steps: 300\nscenarios: [" +
+                                    source("scenarios/train/clutter.yaml") +
+                                    "]\ntrainer: {epochs: 2}\n");
+  const fs::path out = dir_ / "m";
+  const auto r = run("train --config " + (dir_ / "tiny.yaml").string() + " --seed 3 --out " +
+                     out.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("trained 2 learning episodes"));
+  for (const char* f :
+       {"neural_ofmpc.ofnn", "neural_ofmpc.pt", "learning_curve.csv", "learning_curve.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const std::string csv = readFile(out / "learning_curve.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + 2 episodes
+  // The model it wrote drives the harness.
+  const auto e = run("eval --scenario " + source("scenarios/s2.yaml") +
+                     " --runs 2 --configs improved-astar+neural-ofmpc --model " +
+                     (out / "neural_ofmpc.ofnn").string());
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_THAT(e.out, HasSubstr("Improved A*-Neural-OFMPC"));
+  // Bad input: exit 2, nothing written.
+  writeText(dir_ / "bad.yaml", "episodes: 2\nscenarios: [nowhere.yaml]\n");
+  const auto b =
+      run("train --config " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "never").string());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_THAT(b.err, HasSubstr("nowhere.yaml"));
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+#endif
+}
+
+TEST_F(CliTest, NeuralOfmpcWithoutAModelIsBadInput) {
+  const auto r = run("eval --scenario " + source("scenarios/s2.yaml") +
+                     " --runs 1 --configs improved-astar+neural-ofmpc --model " +
+                     (dir_ / "missing.ofnn").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("missing.ofnn"));
+}

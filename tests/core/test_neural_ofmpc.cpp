@@ -286,6 +286,7 @@ TEST(HybridExpert, PicksTheOnlyCollisionFreeCandidate) {
   p.alphas = {1.0};
   p.omega_candidates = 3;
   p.horizon_steps = 20;
+  p.screening = ExpertScreening::DSafe;
   const ExpertLabel label = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
   ASSERT_TRUE(label.found);
   EXPECT_EQ(label.safe_candidates, 1);
@@ -302,6 +303,7 @@ TEST(HybridExpert, OnAnOpenStraightPathItAsksForSpeedAndNoTurn) {
   const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, {}};
   OfmpcDiagnostics diag;
   diag.progress_s = 3.0;
+  diag.nominal = {1.0, 0.0};  // OFMPC's nominal speed on an open straight path: v_max
   const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
   const ExpertLabel label = expertLabel(input, {0.5, 0.0}, diag, path, ctx, ExpertParams{});
   ASSERT_TRUE(label.found);

@@ -8,8 +8,15 @@
 //      delta_omega), then the acceleration limits (eq. 8). v_base is v_of by default, the
 //      paper's choice; ResidualBase::Nominal scales OFMPC's pre-modulation nominal speed
 //      instead, so the policy can move when OFMPC has stopped (docs/neural_ofmpc.md).
+//      The speed is also capped at OFMPC's nominal pure-pursuit speed v_nom (ofnav's choice,
+//      `cap_at_nominal`): v_nom is the fastest speed at which the path's curvature is reachable
+//      with omega_max = 20 deg/s, so going faster only leaves the path; the residual's job is to
+//      undo OFMPC's conservative slowing (alpha < 1) and to steer.
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command or replaces it by
-//      u_of. Interventions are counted (stats()).
+//      u_of. If u_of fails the shield's braking check too (the policy was faster than OFMPC
+//      would have been, so OFMPC's own deceleration may come too late), the fallback is a full
+//      brake at a_max holding omega_of (ofnav's addition; documented in docs/neural_ofmpc.md).
+//      Interventions are counted (stats()).
 #pragma once
 
 #include <memory>
@@ -29,6 +36,7 @@ enum class ResidualBase : std::uint8_t {
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
+  bool cap_at_nominal = true;  ///< v <= OFMPC's nominal (curvature-feasible) speed
   ShieldParams shield{};
   FeatureScales features{};
 
@@ -54,6 +62,7 @@ class NeuralOfmpc final : public Controller {
     UnicycleCommand residual{};  ///< the learned command before the shield
     FeatureVector features = FeatureVector::Zero();
     bool shield_rejected = false;
+    bool emergency_brake = false;  ///< u_of failed the check too: full brake
   };
   const StepInfo& lastStep() const { return last_; }
   const Ofmpc& ofmpc() const { return ofmpc_; }

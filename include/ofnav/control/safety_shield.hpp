@@ -5,10 +5,16 @@
 // field. It is accepted only if
 //   - v_min <= v <= v_max and |omega| <= omega_max,
 //   - at every predicted step, every present obstacle is at least d_safe(v) away (eq. 5), and
-//   - the robot disc stays at least static_margin_m clear of static obstacles.
+//   - the robot disc stays at least static_margin_m clear of static obstacles, and
+//   - (ofnav's addition, `check_braking`) from the end of the horizon the robot can still brake
+//     to a stop at a_max, holding omega, without touching a static obstacle or an obstacle disc.
+//     The paper's d_safe (eq. 5) gives obstacles a braking distance but static obstacles none;
+//     without this, a short horizon accepts speeds from which the fallback cannot stop before
+//     a wall (measured: static collisions during training with a 3-step horizon).
 // Otherwise the caller falls back to the OFMPC command, which keeps its own stop overrides.
 #pragma once
 
+#include <limits>
 #include <span>
 
 #include "ofnav/control/ofmpc.hpp"
@@ -18,6 +24,8 @@ namespace ofnav {
 struct ShieldParams {
   int horizon_steps = 3;         ///< the short horizon of OFMPC's imminent check (paper §IV-B)
   double static_margin_m = 0.0;  ///< extra clearance from static obstacles [m]
+  bool check_braking = true;     ///< also require a collision-free stop after the horizon
+  bool allow_evasion = true;     ///< accept evasive commands that beat the fallback (below)
 
   void validate() const;
 };
@@ -34,5 +42,25 @@ struct ShieldContext {
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
                    std::span<const ObstacleState> obstacles, const ShieldContext& context,
                    const ShieldParams& params);
+
+/// What a command leads to over the shield's horizon and its braking tail.
+struct PredictedSeparation {
+  bool static_clear = true;  ///< never within static_margin_m of a static obstacle
+  /// min over steps and present obstacles of (distance - r_r - r_o): > 0 means no contact
+  /// predicted; +inf without obstacles.
+  double contact_gap_m = std::numeric_limits<double>::infinity();
+};
+PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose2& pose,
+                                      std::span<const ObstacleState> obstacles,
+                                      const ShieldContext& context, const ShieldParams& params);
+
+/// The evasion rule (ofnav's addition, `ShieldParams::allow_evasion`): when an obstacle is
+/// already closing in, every command, stopping included, violates d >= d_safe, and the
+/// literal shield would fall back to a stop that the obstacle then walks into. A command that
+/// fails the literal check is still accepted when it stays clear of static obstacles, predicts
+/// no contact, and keeps a strictly larger contact gap than the fallback command.
+bool shieldAcceptsEvasion(const UnicycleCommand& command, const UnicycleCommand& fallback,
+                          const Pose2& pose, std::span<const ObstacleState> obstacles,
+                          const ShieldContext& context, const ShieldParams& params);
 
 }  // namespace ofnav

@@ -5,13 +5,19 @@
 // (v_base = v_of, or OFMPC's pre-modulation nominal speed with ResidualBase::Nominal), clamps
 // each to the command limits and applies the acceleration limits from the previous command, as
 // the policy's own output would be. Each candidate is forward-simulated at constant command over
-// `horizon_steps` and discarded unless the safety shield's check passes at every step (d >= d_safe
-// to every predicted obstacle, clear of static obstacles, eq. 13-14), so every label is a
-// command the shield accepts. Among the survivors the lowest cost wins:
+// `horizon_steps`, then braking to a stop, and discarded when it collides: ExpertScreening::Contact
+// (default) requires contact_margin_m to every obstacle disc predicted at constant velocity and
+// clearance from static obstacles; DSafe uses the shield's literal d >= d_safe instead. Among
+// the survivors the lowest cost wins:
 //   cost = w_tracking * lateral / lateral_scale        (distance to the path at the horizon)
 //        + w_clearance * sum_o max(0, 1 - c_o / guard)  (c_o: min over the horizon of d - d_safe)
 //        + w_smoothness * (|dv| / v_max + |domega| / omega_max)
 //        - w_progress * ds / (v_max * horizon * dt)     (arc length gained along the path)
+//        + 1e-9 * (|alpha - 1| + |delta_omega| / delta_omega_max)   (ties: the smallest residual)
+// When no candidate passes (an obstacle is already closing in, so even stopping violates
+// d >= d_safe), the label is the candidate with the largest predicted contact gap that the
+// shield's evasion rule accepts (clear of static obstacles, no predicted contact, strictly
+// better than u_of): this is where "accelerate or steer to avoid" is learned.
 // The label (eq. 16) is y* = (beta* - 1, delta_omega* / delta_omega_max), the network's output
 // range: beta = alpha in [0, 2], delta_omega in [-delta_omega_max, delta_omega_max].
 #pragma once
@@ -23,12 +29,25 @@
 
 namespace ofnav {
 
+/// How the expert discards unsafe candidates.
+enum class ExpertScreening : std::uint8_t {
+  /// Multi-step collision check (paper §VI-A): over the horizon and the braking tail the robot
+  /// stays clear of static obstacles and at least contact_margin_m from every obstacle disc.
+  Contact,
+  /// The shield's literal check (d >= d_safe(v), eq. 13). Measured in docs/neural_ofmpc.md:
+  /// it rewards stopping (d_safe grows with v), so its labels are as conservative as OFMPC.
+  DSafe,
+};
+
 struct ExpertParams {
   std::vector<double> alphas{0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0};
   int omega_candidates = 11;  ///< delta_omega evenly across [-delta_omega_max, delta_omega_max]
   double delta_omega_max = 0.3490658503988659;  ///< [rad/s], = omega_max
-  int horizon_steps = 10;  ///< forward-simulation horizon (docs/neural_ofmpc.md)
+  int horizon_steps = 20;  ///< forward-simulation horizon (docs/neural_ofmpc.md)
+  ExpertScreening screening = ExpertScreening::Contact;
+  double contact_margin_m = 0.1;  ///< Contact screening: required gap to obstacle discs [m]
   ResidualBase base = ResidualBase::Ofmpc;
+  bool cap_at_nominal = true;  ///< candidates' v <= OFMPC's nominal speed, as the policy's
   double lateral_scale_m = 0.5;
   double w_tracking = 1.0;
   double w_clearance = 1.0;
@@ -40,6 +59,7 @@ struct ExpertParams {
 
 struct ExpertLabel {
   bool found = false;         ///< a safe candidate existed; otherwise the label follows OFMPC
+  bool evasive = false;       ///< none passed the literal check; the most evasive one was taken
   double beta = 1.0;          ///< alpha* (speed factor on v_base)
   double delta_omega = 0;     ///< [rad/s]
   double target_v = 0.0;      ///< network target o_1 = beta - 1, in [-1, 1]

@@ -1,0 +1,43 @@
+// The parameters of Neural-OFMPC training (paper §VI): the learning loop, the expert, the
+// sample weights and the optimiser. Plain validated structs in the core, so configuration files
+// can be read without libtorch; the training itself is in ofnav::train.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "ofnav/control/neural_ofmpc.hpp"
+#include "ofnav/learning/dataset.hpp"
+#include "ofnav/learning/hybrid_expert.hpp"
+
+namespace ofnav {
+
+struct TrainerOptions {
+  int epochs = 20;                   ///< paper §VI-B
+  int batch_size = 64;               ///< paper §VI-B
+  double learning_rate = 1e-3;       ///< Adam (paper §VI-B)
+  double validation_fraction = 0.2;  ///< 80/20 split (paper §VI-B)
+  double huber_delta = 0.2;          ///< eq. (17); the targets lie in [-1, 1]
+  std::uint64_t seed = 1;            ///< weight initialisation and shuffling
+
+  void validate() const;
+};
+
+/// The learning loop (train/learning_loop.hpp).
+struct LearningConfig {
+  int episodes = 50;  ///< paper §VI-B
+  std::uint64_t seed = 1;
+  std::string planner = "improved-astar";
+  /// Step limit of a learning episode (the scenarios' own limit applies if lower): a policy that
+  /// stalls early in training would otherwise fill the dataset with 12,000 near-identical
+  /// states and the 5-minute budget with their retraining.
+  int max_steps = 3000;
+  ExpertParams expert{};
+  SampleWeights weights{};
+  TrainerOptions trainer{};
+  NeuralOfmpcParams neural{};
+
+  void validate() const;
+};
+
+}  // namespace ofnav

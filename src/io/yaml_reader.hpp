@@ -1,0 +1,216 @@
+// A typed, strict reader over a YAML tree, shared by the io loaders of YAML files (scenarios,
+// training configurations). Private to ofnav::io (not installed).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ofnav/geometry/types.hpp"
+#include "ofnav/io/format_error.hpp"
+#include "yaml_util.hpp"
+
+namespace ofnav::io::detail {
+
+/// Reads typed values out of the YAML tree. Every error names the file, the dotted path of the
+/// field (e.g. "obstacles[1].spawn.region") and its line.
+class YamlReader {
+ public:
+  explicit YamlReader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const YAML::Node& node,
+                         const std::string& message) const {
+    throw FormatError(file_, "field '" + path + "'" + markSuffix(node.Mark()), message);
+  }
+
+  /// Rejects keys outside `known` and requires `node` to be a map (or absent).
+  void checkKeys(const YAML::Node& node, const std::string& path,
+                 std::initializer_list<std::string_view> known) const {
+    if (!node.IsDefined() || node.IsNull()) return;
+    if (!node.IsMap()) fail(path, node, "expected a map of keys, got " + describe(node));
+    std::vector<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
+      // yaml-cpp keeps the first of two equal keys and drops the second without a word.
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        const std::string where = path.empty() ? "at the top level" : "in '" + path + "'";
+        throw FormatError(file_, "line " + std::to_string(kv.first.Mark().line + 1),
+                          "key '" + key + "' appears twice " + where);
+      }
+      seen.push_back(key);
+      bool ok = false;
+      for (std::string_view k : known) ok = ok || k == key;
+      if (!ok) {
+        std::string list;
+        for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        const std::string where = path.empty() ? "at the top level" : "in '" + path + "'";
+        throw FormatError(file_, "line " + std::to_string(kv.first.Mark().line + 1),
+                          "unknown key '" + key + "' " + where + " (known: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& path, std::string_view key) {
+    return path.empty() ? std::string(key) : path + "." + std::string(key);
+  }
+
+  double number(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(path, node, "expected a number, got " + describe(node));
+    const std::optional<double> v = parseYamlNumber(node.Scalar());
+    if (!v) fail(path, node, "expected a number, got " + describe(node));
+    if (!std::isfinite(*v)) fail(path, node, "expected a finite number, got " + describe(node));
+    return *v;
+  }
+
+  /// Like number(), but `.inf` (YAML's infinity) is accepted and returned as +inf.
+  double numberOrInfinity(const YAML::Node& parent, const std::string& path, std::string_view key,
+                          double fallback, double lo) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    if (node.IsScalar()) {
+      const std::optional<double> v = parseYamlNumber(node.Scalar());
+      if (v && std::isinf(*v) && *v > 0) return *v;
+    }
+    const double v = number(node, p);
+    if (v < lo) fail(p, node, outOfRange(node, lo, std::numeric_limits<double>::infinity()));
+    return v;
+  }
+
+  /// The number at `key` if present (checked against [lo, hi]), else `fallback`.
+  double number(const YAML::Node& parent, const std::string& path, std::string_view key,
+                double fallback, double lo, double hi) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    const double v = number(node, p);
+    if (v < lo || v > hi) fail(p, node, outOfRange(node, lo, hi));
+    return v;
+  }
+
+  std::int64_t integer(const YAML::Node& parent, const std::string& path, std::string_view key,
+                       std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    const double v = number(node, p);
+    if (v != std::floor(v) || std::abs(v) > 9e15) {
+      fail(p, node, "expected an integer, got " + describe(node));
+    }
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
+      fail(p, node, outOfRange(node, static_cast<double>(lo), static_cast<double>(hi)));
+    }
+    return static_cast<std::int64_t>(v);
+  }
+
+  std::uint64_t seed(const YAML::Node& parent, const std::string& path, std::string_view key,
+                     std::uint64_t fallback) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    std::uint64_t v = 0;
+    const std::string text = node.IsScalar() ? node.Scalar() : "";
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+      fail(p, node, "expected an unsigned 64-bit integer, got " + describe(node));
+    }
+    return v;
+  }
+
+  std::string string(const YAML::Node& parent, const std::string& path, std::string_view key,
+                     const std::string& fallback) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    if (!node.IsScalar()) fail(join(path, key), node, "expected text, got " + describe(node));
+    return node.Scalar();
+  }
+
+  /// One of `choices`, else an error listing them.
+  std::string choice(const YAML::Node& parent, const std::string& path, std::string_view key,
+                     const std::string& fallback,
+                     std::initializer_list<std::string_view> choices) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    std::string list;
+    for (std::string_view c : choices) {
+      if (node.IsScalar() && node.Scalar() == c) return std::string(c);
+      list += (list.empty() ? "" : ", ") + std::string(c);
+    }
+    fail(join(path, key), node, "expected one of " + list + ", got " + describe(node));
+  }
+
+  /// A sequence of exactly `n` finite numbers.
+  std::vector<double> numbers(const YAML::Node& node, const std::string& path, std::size_t n,
+                              const std::string& shape) const {
+    if (!node.IsSequence() || node.size() != n) {
+      fail(path, node, "expected " + shape + ", got " + describe(node));
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n; ++i) {
+      out.push_back(number(node[i], path + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+
+  Vec2 point(const YAML::Node& node, const std::string& path) const {
+    const auto v = numbers(node, path, 2, "[x, y]");
+    return {v[0], v[1]};
+  }
+
+  /// A scalar (lo = hi) or a sequence [lo, hi] with lo <= hi, both in [min, max].
+  std::pair<double, double> range(const YAML::Node& parent, const std::string& path,
+                                  std::string_view key, std::pair<double, double> fallback,
+                                  double min, double max) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) return fallback;
+    const std::string p = join(path, key);
+    std::pair<double, double> r;
+    if (node.IsScalar()) {
+      r.first = r.second = number(node, p);
+    } else {
+      const auto v = numbers(node, p, 2, "a number or a range [lo, hi]");
+      r = {v[0], v[1]};
+      if (r.first > r.second) fail(p, node, "range " + describe(node) + " has lo > hi");
+    }
+    if (r.first < min || r.second > max) fail(p, node, outOfRange(node, min, max));
+    return r;
+  }
+
+  std::filesystem::path file(const YAML::Node& parent, const std::string& path,
+                             std::string_view key) const {
+    const YAML::Node node = parent[std::string(key)];
+    if (!node.IsDefined()) fail(join(path, key), parent, "missing: a file name is required");
+    if (!node.IsScalar() || node.Scalar().empty()) {
+      fail(join(path, key), node, "expected a file name, got " + describe(node));
+    }
+    const std::filesystem::path f = node.Scalar();
+    return f.is_absolute() ? f : file_.parent_path() / f;
+  }
+
+  const std::filesystem::path& path() const { return file_; }
+
+ private:
+  static std::string fmtNumber(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  static std::string outOfRange(const YAML::Node& node, double lo, double hi) {
+    return describe(node) + " is outside the allowed range [" + fmtNumber(lo) + ", " +
+           fmtNumber(hi) + "]";
+  }
+
+  std::filesystem::path file_;
+};
+
+}  // namespace ofnav::io::detail

@@ -1,0 +1,78 @@
+#include "ofnav/learning/dataset.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+void SampleWeights::validate() const {
+  requireInRange(critical, 0.0, 1e3, "weights", "critical");
+  requireInRange(manoeuvre, 0.0, 1e3, "weights", "manoeuvre");
+  requireInRange(manoeuvre_beta, 0.0, 2.0, "weights", "manoeuvre_beta");
+  requireInRange(manoeuvre_omega_fraction, 0.0, 1.0, "weights", "manoeuvre_omega_fraction");
+}
+
+float SampleWeights::weightOf(const OfmpcDiagnostics& diag, const ExpertLabel& label) const {
+  double w = 1.0;
+  if (diag.risk || diag.imminent || !label.found) w += critical;
+  if (std::abs(label.beta - 1.0) > manoeuvre_beta ||
+      std::abs(label.target_omega) > manoeuvre_omega_fraction) {
+    w += manoeuvre;
+  }
+  return static_cast<float>(w);
+}
+
+LabellingController::LabellingController(const DistanceField& field, UnicycleLimits limits,
+                                         double robot_radius, double dt, OfmpcParams ofmpc,
+                                         NeuralOfmpcParams neural, ExpertParams expert,
+                                         SampleWeights weights, Driver driver,
+                                         std::shared_ptr<const ResidualMlp> model,
+                                         std::vector<TrainingSample>& dataset)
+    : ofmpc_(field, limits, robot_radius, dt, ofmpc),
+      limits_(limits),
+      neural_(neural),
+      expert_(std::move(expert)),
+      context_{field, limits, robot_radius, dt, ofmpc},
+      weights_(weights),
+      driver_(driver),
+      dataset_(dataset) {
+  expert_.validate();
+  weights_.validate();
+  // The expert labels in the same residual base the policy uses.
+  expert_.base = neural_.base;
+  expert_.cap_at_nominal = neural_.cap_at_nominal;
+  if (driver_ == Driver::Policy) {
+    if (!model)
+      throw std::invalid_argument("labelling controller: the policy driver needs a model");
+    policy_ = std::make_unique<NeuralOfmpc>(field, limits, robot_radius, dt, ofmpc,
+                                            std::move(model), neural);
+  }
+}
+
+void LabellingController::reset(const ReferencePath& path) {
+  ofmpc_.reset(path);
+  if (policy_) policy_->reset(path);
+  path_ = path;
+}
+
+UnicycleCommand LabellingController::compute(const ControlInput& input) {
+  const UnicycleCommand u_of = ofmpc_.compute(input);
+  const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
+  const ExpertLabel label = expertLabel(input, u_of, diag, path_, context_, expert_);
+  TrainingSample s;
+  s.features = computeFeatures(diag, input, path_, limits_, ofmpc_.params(), neural_.features);
+  s.target =
+      Eigen::Vector2f(static_cast<float>(label.target_v), static_cast<float>(label.target_omega));
+  s.weight = weights_.weightOf(diag, label);
+  dataset_.push_back(s);
+  if (driver_ == Driver::Policy) return policy_->compute(input);
+  return label.found ? label.command : u_of;
+}
+
+ControllerStats LabellingController::stats() const {
+  return policy_ ? policy_->stats() : ControllerStats{};
+}
+
+}  // namespace ofnav

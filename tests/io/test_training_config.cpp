@@ -1,0 +1,51 @@
+// Training configurations: the shipped one loads with its documented values; errors name the
+// file, the line and the field.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "io_test_util.hpp"
+#include "ofnav/io/training_config.hpp"
+
+namespace ofnav::io {
+namespace {
+
+using test::formatErrorOf;
+using test::TempDir;
+using test::writeFile;
+using ::testing::HasSubstr;
+
+TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
+  const TrainingConfigFile f =
+      loadTrainingConfig(std::string(OFNAV_SOURCE_DIR) + "/configs/train.yaml");
+  EXPECT_EQ(f.config.episodes, 50);            // paper §VI-B
+  EXPECT_EQ(f.config.trainer.epochs, 20);      // paper §VI-B
+  EXPECT_EQ(f.config.trainer.batch_size, 64);  // paper §VI-B
+  EXPECT_DOUBLE_EQ(f.config.trainer.learning_rate, 1e-3);
+  EXPECT_DOUBLE_EQ(f.config.trainer.validation_fraction, 0.2);
+  EXPECT_EQ(f.config.expert.alphas.size(), 9u);
+  EXPECT_EQ(f.config.expert.omega_candidates, 11);
+  ASSERT_EQ(f.scenarios.size(), 3u);
+  for (const auto& s : f.scenarios) EXPECT_TRUE(std::filesystem::exists(s)) << s;
+}
+
+TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
+  TempDir dir;
+  const auto bad = [&](const std::string& text) {
+    const auto file = writeFile(dir / "t.yaml", text);
+    return formatErrorOf([&] { loadTrainingConfig(file); });
+  };
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nepochs: 3\n"),
+              HasSubstr("line 2: unknown key 'epochs' at the top level"));
+  EXPECT_THAT(bad("scenarios: [a.yaml]\ntrainer: {epochs: 0}\n"),
+              HasSubstr("field 'trainer.epochs' (line 2): '0' is outside the allowed range"));
+  EXPECT_THAT(bad("episodes: 5\n"), HasSubstr("field 'scenarios'"));
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nexpert: {alphas: [0.5, 3]}\n"),
+              HasSubstr("field 'expert.alphas[1]' (line 2): '3' is outside [0, 2]"));
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nexpert: {screening: magic}\n"),
+              HasSubstr("expected one of contact, dsafe, got 'magic'"));
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nplanner: rrt\n"),
+              HasSubstr("field 'planner' (line 2): expected one of astar, sdm-astar"));
+}
+
+}  // namespace
+}  // namespace ofnav::io
