@@ -1,40 +1,75 @@
-// Per-step cost of the local controllers (docs/benchmarks.md): OFMPC with 1, 10 and 50
-// obstacles around the robot on a 512 x 512 map.
+// Per-step cost of the local controllers (docs/benchmarks.md): OFMPC and Neural-OFMPC with 1,
+// 10 and 50 obstacles around the robot on a 512 x 512 map.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <vector>
 
+#include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/random/rng.hpp"
 
 namespace {
 
+/// The benchmark scene: a 512 x 512 map at 10 % clutter, a straight reference through the
+/// middle with the robot on it, and n obstacles scattered within 4 m, moving at 0.2-0.5 m/s.
+struct Scene {
+  explicit Scene(int n_obstacles) {
+    ofnav::Rng rng(42);
+    for (int i = 0; i < n_obstacles; ++i) {
+      const double speed = rng.uniform(0.2, 0.5), heading = rng.uniform(-3.14159, 3.14159);
+      obstacles.push_back({{30.0 + rng.uniform(-4.0, 4.0), 50.0 + rng.uniform(-4.0, 4.0)},
+                           {speed * std::cos(heading), speed * std::sin(heading)},
+                           0.25,
+                           true});
+    }
+  }
+  static ofnav::OccupancyGrid makeGrid() {
+    ofnav::MapGeneratorOptions o;
+    o.kind = ofnav::MapKind::Random;
+    o.width_m = o.height_m = 512 * 0.2;
+    o.density = 0.1;
+    o.seed = 7;
+    return ofnav::generateMap(o);
+  }
+  ofnav::OccupancyGrid grid = makeGrid();
+  ofnav::DistanceField field{grid};
+  ofnav::ReferencePath path{{{10.0, 50.0}, {90.0, 50.0}}};
+  std::vector<ofnav::ObstacleState> obstacles;
+  ofnav::ControlInput input() const { return {{30.0, 50.0, 0.0}, {0.6, 0.0}, obstacles}; }
+};
+
 void BM_OfmpcStep(benchmark::State& state) {
   const int n_obstacles = static_cast<int>(state.range(0));
-  ofnav::MapGeneratorOptions o;
-  o.kind = ofnav::MapKind::Random;
-  o.width_m = o.height_m = 512 * 0.2;
-  o.density = 0.1;
-  o.seed = 7;
-  const ofnav::OccupancyGrid grid = ofnav::generateMap(o);
-  const ofnav::DistanceField field(grid);
-  // A straight reference through the middle, with the robot on it.
-  const ofnav::ReferencePath path({{10.0, 50.0}, {90.0, 50.0}});
-  ofnav::Ofmpc ctl(field, ofnav::UnicycleLimits{}, 0.12, 0.05);
-  ctl.reset(path);
-  // Obstacles scattered within 4 m of the robot, moving at 0.2-0.5 m/s (paper §VIII).
-  ofnav::Rng rng(42);
-  std::vector<ofnav::ObstacleState> obstacles;
-  for (int i = 0; i < n_obstacles; ++i) {
-    const double speed = rng.uniform(0.2, 0.5), heading = rng.uniform(-3.14159, 3.14159);
-    obstacles.push_back({{30.0 + rng.uniform(-4.0, 4.0), 50.0 + rng.uniform(-4.0, 4.0)},
-                         {speed * std::cos(heading), speed * std::sin(heading)},
-                         0.25,
-                         true});
+  const Scene scene(n_obstacles);
+  ofnav::Ofmpc ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05);
+  ctl.reset(scene.path);
+  const ofnav::ControlInput input = scene.input();
+  for (auto _ : state) {
+    auto u = ctl.compute(input);
+    benchmark::DoNotOptimize(u);
   }
-  const ofnav::ControlInput input{{30.0, 50.0, 0.0}, {0.6, 0.0}, obstacles};
+  state.counters["obstacles"] = n_obstacles;
+}
+
+// OFMPC + features + the 15-64-64-32-2 forward pass + the shield. The network's weights do not
+// change its cost; random weights make the residual non-trivial so the shield runs its checks.
+void BM_NeuralOfmpcStep(benchmark::State& state) {
+  const int n_obstacles = static_cast<int>(state.range(0));
+  const Scene scene(n_obstacles);
+  auto model = std::make_shared<ofnav::ResidualMlp>();
+  ofnav::Rng rng(3);
+  const auto fill = [&](auto& m) {
+    for (int r = 0; r < m.rows(); ++r) {
+      for (int c = 0; c < m.cols(); ++c) m(r, c) = static_cast<float>(rng.uniform(-0.3, 0.3));
+    }
+  };
+  fill(model->w1), fill(model->w2), fill(model->w3), fill(model->w4);
+  ofnav::NeuralOfmpc ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05, ofnav::OfmpcParams{},
+                         model);
+  ctl.reset(scene.path);
+  const ofnav::ControlInput input = scene.input();
   for (auto _ : state) {
     auto u = ctl.compute(input);
     benchmark::DoNotOptimize(u);
@@ -46,6 +81,13 @@ void BM_OfmpcStep(benchmark::State& state) {
 
 BENCHMARK(BM_OfmpcStep)
     ->Name("control/ofmpc-step")
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
+
+BENCHMARK(BM_NeuralOfmpcStep)
+    ->Name("control/neural-ofmpc-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)
