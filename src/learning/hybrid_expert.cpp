@@ -39,14 +39,21 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
 
   ExpertLabel best;
   best.cost = std::numeric_limits<double>::infinity();
+  // Candidate (alpha, j) of eq. (15): its turn residual and the command it executes.
+  const auto deltaOmega = [&](int j) {
+    return p.omega_candidates == 1
+               ? 0.0
+               : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
+  };
+  const auto candidate = [&](double alpha, double dw) {
+    const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, v_cap),
+                                  std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
+    return applyLimits(desired, input.previous, l, ctx.dt);
+  };
   for (double alpha : p.alphas) {
     for (int j = 0; j < p.omega_candidates; ++j) {
-      const double dw = p.omega_candidates == 1
-                            ? 0.0
-                            : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
-      const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, v_cap),
-                                    std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
-      const UnicycleCommand u = applyLimits(desired, input.previous, l, ctx.dt);
+      const double dw = deltaOmega(j);
+      const UnicycleCommand u = candidate(alpha, dw);
       if (p.screening == ExpertScreening::DSafe) {
         if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
       } else {
@@ -103,12 +110,8 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
     double best_gap = gap_of + 1e-6;
     for (double alpha : p.alphas) {
       for (int j = 0; j < p.omega_candidates; ++j) {
-        const double dw = p.omega_candidates == 1
-                              ? 0.0
-                              : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
-        const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, v_cap),
-                                      std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
-        const UnicycleCommand u = applyLimits(desired, input.previous, l, ctx.dt);
+        const double dw = deltaOmega(j);
+        const UnicycleCommand u = candidate(alpha, dw);
         const PredictedSeparation s =
             predictSeparation(u, input.pose, input.obstacles, shield, tail);
         if (!s.static_clear || !(s.contact_gap_m > 0.0)) continue;

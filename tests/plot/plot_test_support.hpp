@@ -5,9 +5,13 @@
 // cairo.h only includes its siblings, which resolve relative to it.
 #include <cairo/cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
 
 namespace ofnav::plot::test {
 
@@ -48,5 +52,30 @@ inline ::testing::AssertionResult isDark(const Rgb& c) {
   return ::testing::AssertionFailure()
          << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not dark";
 }
+
+/// A fresh scratch folder per test (pid and test name in its name: ctest runs tests of one
+/// binary in parallel processes), removed afterwards.
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           (std::string("ofnav_plot_") + info->test_suite_name() + "_" +
+            std::to_string(::getpid()) + "_" + info->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::vector<std::filesystem::path> filesIn(const std::filesystem::path& d) const {
+    std::vector<std::filesystem::path> out;
+    for (const auto& e : std::filesystem::directory_iterator(d)) out.push_back(e.path());
+    return out;
+  }
+
+  std::filesystem::path dir_;
+};
 
 }  // namespace ofnav::plot::test

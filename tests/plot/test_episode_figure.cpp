@@ -83,27 +83,7 @@ constexpr Rgb kViridisTop{0xFD, 0xE7, 0x25};     // viridis(1)
 constexpr Rgb kViridisBottom{0x44, 0x01, 0x54};  // viridis(0)
 constexpr Rgb kViridisMiddle{0x21, 0x90, 0x8D};  // viridis(0.5)
 
-class EpisodeFigureTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ofnav_episode_figure_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::vector<fs::path> filesIn(const fs::path& d) const {
-    std::vector<fs::path> out;
-    for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path());
-    return out;
-  }
-
-  fs::path dir_;
-};
+class EpisodeFigureTest : public ofnav::plot::test::ScratchDirTest {};
 
 // The test map: 20 x 10 cells at 0.5 m = 10 m x 5 m, origin (0, 0, 0). At 40 px/m the map is
 // 400 x 200 px, s = 0.75, margin = 24 and without a title

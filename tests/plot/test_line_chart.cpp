@@ -104,27 +104,7 @@ ChartPanel unitPanel(std::string title, std::vector<LineSeries> ss) {
   return p;
 }
 
-class LineChartTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ofnav_line_chart_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::vector<fs::path> filesIn(const fs::path& d) const {
-    std::vector<fs::path> out;
-    for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path());
-    return out;
-  }
-
-  fs::path dir_;
-};
+class LineChartTest : public ofnav::plot::test::ScratchDirTest {};
 
 TEST_F(LineChartTest, TwoPanelsHaveTheDocumentedSize) {
   const std::vector<ChartPanel> panels = {unitPanel("(a) success", {constant("a", 5, 0.5)}),

@@ -63,27 +63,7 @@ using ofnav::plot::test::Rgb;
          << "rgb(" << c.r << "," << c.g << "," << c.b << ") is not vermillion";
 }
 
-class PathFigureTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("ofnav_plot_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::vector<fs::path> filesIn(const fs::path& d) const {
-    std::vector<fs::path> out;
-    for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path());
-    return out;
-  }
-
-  fs::path dir_;
-};
+class PathFigureTest : public ofnav::plot::test::ScratchDirTest {};
 
 // The main test map: 20 x 10 cells at 0.5 m = 10 m x 5 m, origin (0, 0, 0), so the world
 // bounding box is x in [0, 10], y in [0, 5]. At 40 px/m the map is 400 x 200 px, so
