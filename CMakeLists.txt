@@ -147,8 +147,18 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/command_plan.cpp
     apps/ofnav/command_run.cpp
     apps/ofnav/command_train.cpp
+    apps/ofnav/command_reproduce.cpp
   )
   target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  # The commit the reports name (configure time; "unknown" outside a git checkout).
+  execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE OFNAV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET RESULT_VARIABLE _git_result)
+  if(NOT _git_result EQUAL 0 OR OFNAV_GIT_COMMIT STREQUAL "")
+    set(OFNAV_GIT_COMMIT unknown)
+  endif()
+  set_source_files_properties(apps/ofnav/command_reproduce.cpp PROPERTIES
+    COMPILE_DEFINITIONS OFNAV_GIT_COMMIT="${OFNAV_GIT_COMMIT}")
   if(OFNAV_HAVE_TORCH)
     target_link_libraries(ofnav PRIVATE ofnav_train)
     target_compile_definitions(ofnav PRIVATE OFNAV_HAVE_TORCH=1)

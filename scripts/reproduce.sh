@@ -6,9 +6,10 @@
 #   - Table I (A*-OFMPC vs Improved A*-OFMPC, 100 paired runs of scenarios/s1.yaml) in
 #     out/table1/ (table.md, summary.json, runs.csv, timings.csv), and the same evaluation of
 #     s2 and s3 in out/eval_s2/, out/eval_s3/;
-#   - Fig. 2 (both configurations on run 0 of the Table I evaluation) as out/fig2_*.png.
-# docs/results.md records what this printed and compares it with the paper. Tables II and
-# Figs. 3-5 (Neural-OFMPC) come with issue 4.
+#   - Fig. 2 (both configurations on run 0 of the Table I evaluation) as out/fig2_*.png;
+#   - `ofnav reproduce`: Tables I-II and Figs. 1-5 with the shipped Neural-OFMPC model, and
+#     out/reproduce/REPORT.md with the paper's numbers beside ofnav's.
+# docs/results.md records what this printed and compares it with the paper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${OFNAV_JOBS:-2}"
@@ -44,4 +45,6 @@ for c in astar improved-astar; do
   build/ofnav run --scenario scenarios/s1.yaml --seed "$run0" --config "$c+ofmpc" \
     --png "out/fig2_$c.png" --trace "out/fig2_$c.json" || [ $? -eq 1 ]
 done
-echo "figures, tables and metrics written to out/"
+echo "== ofnav reproduce (Tables I-II, Figs. 1-5)"
+build/ofnav reproduce --out out/reproduce --runs 100 --seed "$seed" --threads "$jobs" > /dev/null
+echo "figures, tables and metrics written to out/ (report: out/reproduce/REPORT.md)"

@@ -46,5 +46,7 @@ void registerPlanCommand(CLI::App& app, Action& action);
 void registerRunCommands(CLI::App& app, Action& action);
 /// Registers "train" (Neural-OFMPC training; needs libtorch).
 void registerTrainCommand(CLI::App& app, Action& action);
+/// Registers "reproduce" (Tables I-II, Figs. 1-5, REPORT.md).
+void registerReproduceCommand(CLI::App& app, Action& action);
 
 }  // namespace ofnav::cli

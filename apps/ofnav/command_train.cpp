@@ -31,8 +31,10 @@ struct TrainArgs {
   bool quiet = false;
 };
 
+}  // namespace
+
 #ifdef OFNAV_HAVE_TORCH
-std::string curveCsv(const train::LearningResult& r) {
+std::string learningCurveCsv(const train::LearningResult& r) {
   std::string out =
       "episode,scenario,run_seed,driver,outcome,steps,samples,dataset_size,"
       "cumulative_success_rate,cumulative_collision_rate,shield_intervention_rate,train_loss,"
@@ -48,7 +50,7 @@ std::string curveCsv(const train::LearningResult& r) {
 
 /// The paper's Fig. 3: (a) cumulative success rate, (b) cumulative collision rate, plus (c) the
 /// weighted Huber loss after each retrain.
-void renderLearningCurves(const train::LearningResult& r, const fs::path& png) {
+void renderLearningCurvesFor(const train::LearningResult& r, const std::filesystem::path& png) {
   plot::LineSeries success{"success rate", {}, {}}, collisions{"collision rate", {}, {}};
   plot::LineSeries train_loss{"train", {}, {}}, val_loss{"validation", {}, {}};
   for (const auto& e : r.episodes) {
@@ -87,6 +89,11 @@ void renderLearningCurves(const train::LearningResult& r, const fs::path& png) {
   plot::renderLineChart(panels, {"Neural-OFMPC learning curves (Fig. 3)", 640, 420}, png);
 }
 
+#endif
+
+namespace {
+
+#ifdef OFNAV_HAVE_TORCH
 int trainCommand(const TrainArgs& a) {
   io::TrainingConfigFile file = io::loadTrainingConfig(a.config);
   if (a.seed_given) file.config.seed = a.seed;
@@ -118,8 +125,8 @@ int trainCommand(const TrainArgs& a) {
   outputs.write(dir / "neural_ofmpc.ofnn", io::serializeResidualModel(result.model));
   const std::vector<char> state = train::torchStateDict(result.model);
   outputs.write(dir / "neural_ofmpc.pt", std::string(state.begin(), state.end()));
-  outputs.write(dir / "learning_curve.csv", curveCsv(result));
-  renderLearningCurves(result, outputs.add(dir / "learning_curve.png"));
+  outputs.write(dir / "learning_curve.csv", learningCurveCsv(result));
+  renderLearningCurvesFor(result, outputs.add(dir / "learning_curve.png"));
   outputs.commit();
   const auto& last = result.episodes.back();
   fmt::print(

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   registerPlanCommand(app, action);
   registerRunCommands(app, action);
   registerTrainCommand(app, action);
+  registerReproduceCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -217,3 +217,28 @@ TEST_F(CliTest, NeuralOfmpcWithoutAModelIsBadInput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("missing.ofnn"));
 }
+
+TEST_F(CliTest, ReproduceWritesTheReportTablesAndFigures) {
+  const fs::path out = dir_ / "rep";
+  const auto r = run("reproduce --root " + source("") + " --model " +
+                     source("models/neural_ofmpc.ofnn") + " --runs 3 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string report = readFile(out / "REPORT.md");
+  EXPECT_THAT(report, HasSubstr("## Table I — S1: A*-OFMPC vs Improved A*-OFMPC"));
+  EXPECT_THAT(report, HasSubstr("## Table II — S2"));
+  EXPECT_THAT(report, HasSubstr("## Table II — S3"));
+  EXPECT_THAT(report, HasSubstr("paper (Python, i9)"));
+  EXPECT_THAT(report, HasSubstr("runs per scenario: 3"));
+  for (const char* f :
+       {"fig1_paths.png", "fig2a_astar_ofmpc.png", "fig2b_improved_astar_ofmpc.png",
+        "fig3_learning_curves.png", "fig4a_s2_ofmpc.png", "fig4b_s2_neural_ofmpc.png",
+        "fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png", "table1_s1_runs.csv"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const auto bad =
+      run("reproduce --root " + source("") + " --model " + (dir_ / "none.ofnn").string() +
+          " --runs 1 --out " + (dir_ / "never").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("none.ofnn"));
+  EXPECT_FALSE(fs::exists(dir_ / "never")) << "bad input must leave no output";
+}

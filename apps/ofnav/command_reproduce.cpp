@@ -1,0 +1,315 @@
+// `ofnav reproduce`: the paper's results in one command — Table I (S1), Table II (S2, S3),
+// Figs. 1-5 and DIR/REPORT.md beside the paper's own numbers. With --train it first retrains
+// the Neural-OFMPC model from scratch (needs libtorch); otherwise it uses the shipped model.
+#include <fmt/core.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "ofnav/eval/evaluation.hpp"
+#include "ofnav/eval/report.hpp"
+#include "ofnav/io/atomic_file.hpp"
+#include "ofnav/io/map_loader.hpp"
+#include "ofnav/io/model_file.hpp"
+#include "ofnav/io/scenario_loader.hpp"
+#include "ofnav/io/training_config.hpp"
+#include "ofnav/planning/planner_factory.hpp"
+#include "ofnav/plot/episode_figure.hpp"
+#include "ofnav/plot/path_figure.hpp"
+#ifdef OFNAV_HAVE_TORCH
+#include "ofnav/train/learning_loop.hpp"
+#include "ofnav/train/trainer.hpp"
+#endif
+
+#ifndef OFNAV_GIT_COMMIT
+#define OFNAV_GIT_COMMIT "unknown"
+#endif
+
+namespace ofnav::cli {
+
+#ifdef OFNAV_HAVE_TORCH
+// command_train.cpp
+void renderLearningCurvesFor(const train::LearningResult& r, const std::filesystem::path& png);
+std::string learningCurveCsv(const train::LearningResult& r);
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReproduceArgs {
+  std::string out = "out/reproduce";
+  std::size_t runs = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool train = false;
+  std::string model = "models/neural_ofmpc.ofnn";
+  std::string root = ".";  ///< the repository: scenarios/, maps/, configs/, models/
+};
+
+std::string machine() {
+  std::string cpu = "unknown CPU";
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  utsname u{};
+  uname(&u);
+  return fmt::format("{}, {} hardware threads, {} {}", cpu, sysconf(_SC_NPROCESSORS_ONLN),
+                     u.sysname, u.release);
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+std::string pct(double v) {
+  return std::isfinite(v) ? fmt::format("{:.1f}", 100.0 * v) : "–";
+}
+std::string num(double v, int d) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : "–";
+}
+
+/// Paper's Table I and Table II values, for the reference columns.
+struct PaperColumn {
+  double success, steps, controller_s, speed, tracking, planning_s;
+};
+constexpr PaperColumn kPaperT1Astar{77.0, 7224.8, 5.6688, 0.381, 0.065, 0.0075};
+constexpr PaperColumn kPaperT1Improved{93.0, 7112.7, 3.0207, 0.442, 0.019, 0.0587};
+constexpr PaperColumn kPaperS2Ofmpc{99.0, 1716.4, 0.7851, 0.315, 0.012, NAN};
+constexpr PaperColumn kPaperS2Neural{100.0, 526.6, 0.4819, 0.462, 0.05, NAN};
+constexpr PaperColumn kPaperS3Ofmpc{86.0, 6680.9, 4.6056, 0.363, NAN, NAN};
+constexpr PaperColumn kPaperS3Neural{97.0, 846.9, 1.3658, 0.488, NAN, NAN};
+
+/// A side-by-side table: paper columns then ofnav columns.
+std::string comparison(const eval::EvaluationResult& r, const PaperColumn& p0,
+                       const PaperColumn& p1) {
+  const auto& a = r.summaries.at(0);
+  const auto& b = r.summaries.at(1);
+  std::string t = fmt::format(
+      "| Metric | paper (Python, i9): {0} | paper (Python, i9): {1} | ofnav: {0} | ofnav: {1} "
+      "|\n|---|---:|---:|---:|---:|\n",
+      eval::displayName(a.config), eval::displayName(b.config));
+  const auto row = [&](const std::string& name, double q0, double q1, const std::string& o0,
+                       const std::string& o1) {
+    t += fmt::format("| {} | {} | {} | {} | {} |\n", name,
+                     std::isfinite(q0) ? fmt::format("{}", q0) : "–",
+                     std::isfinite(q1) ? fmt::format("{}", q1) : "–", o0, o1);
+  };
+  row("Success rate (%)", p0.success, p1.success,
+      fmt::format("{} [{}, {}]", pct(a.success_rate), pct(a.success_ci95.first),
+                  pct(a.success_ci95.second)),
+      fmt::format("{} [{}, {}]", pct(b.success_rate), pct(b.success_ci95.first),
+                  pct(b.success_ci95.second)));
+  row("Avg. steps", p0.steps, p1.steps, num(a.mean_steps, 1), num(b.mean_steps, 1));
+  row("Avg. planning time (s)", p0.planning_s, p1.planning_s, num(a.mean_planning_time_s, 5),
+      num(b.mean_planning_time_s, 5));
+  row("Avg. controller time (s)", p0.controller_s, p1.controller_s,
+      num(a.mean_controller_time_s, 4), num(b.mean_controller_time_s, 4));
+  row("Avg. speed (m/s)", p0.speed, p1.speed, num(a.mean_speed_mps, 3), num(b.mean_speed_mps, 3));
+  row("Avg. tracking error (m)", p0.tracking, p1.tracking, num(a.mean_tracking_error_m, 4),
+      num(b.mean_tracking_error_m, 4));
+  row("Collision rate (%)", NAN, NAN, pct(a.collision_rate), pct(b.collision_rate));
+  row("Timeout rate (%)", NAN, NAN, pct(a.timeout_rate), pct(b.timeout_rate));
+  return t;
+}
+
+/// Fig. 2/4/5: one episode of `scenario` under `config`, drawn to `png`.
+void episodeFigure(const Scenario& scenario, const eval::RunConfig& config, std::uint64_t seed,
+                   const std::shared_ptr<const ResidualMlp>& model, const fs::path& png) {
+  const EpisodeResult r = eval::runScenarioEpisode(scenario, config, seed, true, model);
+  const EpisodeConfig ec = scenario.instantiate(seed).instance.config;
+  plot::EpisodeFigureOptions fo;
+  fo.title =
+      fmt::format("{} · {} · {} in {:.1f} s", scenario.spec().name, eval::displayName(config),
+                  toString(r.metrics.outcome), r.metrics.sim_time_s);
+  fo.speed_max_mps = ec.limits.v_max;
+  fo.robot_radius_m = ec.robot_radius_m;
+  if (r.trace.empty()) return;  // planning failed: no episode to draw
+  plot::renderEpisodeFigure(scenario.map().grid(), r, Vec2(ec.start.x, ec.start.y), ec.goal, fo,
+                            png);
+}
+
+int reproduceCommand(const ReproduceArgs& a) {
+  const fs::path root = a.root, out = a.out;
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out: '" + a.out + "' exists and is not a folder");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scenario s1 = io::loadScenario(root / "scenarios/s1.yaml");
+  const Scenario s2 = io::loadScenario(root / "scenarios/s2.yaml");
+  const Scenario s3 = io::loadScenario(root / "scenarios/s3.yaml");
+  // Everything that can be bad input is read before the output folder is created.
+  std::shared_ptr<const ResidualMlp> model;
+  std::string training_note;
+  if (!a.train) model = std::make_shared<const ResidualMlp>(io::loadResidualModel(a.model));
+#ifdef OFNAV_HAVE_TORCH
+  io::TrainingConfigFile tc;
+  std::vector<Scenario> train_scenarios;
+  if (a.train) {
+    tc = io::loadTrainingConfig(root / "configs/train.yaml");
+    tc.config.seed = a.seed;
+    for (const auto& f : tc.scenarios) train_scenarios.push_back(io::loadScenario(f));
+  }
+#else
+  if (a.train) {
+    throw InputError(
+        "--train needs an ofnav built with libtorch (scripts/install-deps.sh "
+        "installs libtorch-dev; rebuild with -DOFNAV_WITH_TORCH=ON)");
+  }
+#endif
+  fs::create_directories(out);
+  io::AtomicOutputGroup outputs;
+  if (a.train) {
+#ifdef OFNAV_HAVE_TORCH
+    std::vector<const Scenario*> ptrs;
+    for (const auto& s : train_scenarios) ptrs.push_back(&s);
+    fmt::print(stderr, "reproduce: training {} learning episodes\n", tc.config.episodes);
+    train::LearningResult lr = train::runLearningLoop(ptrs, tc.config);
+    lr.model.commit = OFNAV_GIT_COMMIT;
+    outputs.write(out / "neural_ofmpc.ofnn", io::serializeResidualModel(lr.model));
+    outputs.write(out / "learning_curve.csv", learningCurveCsv(lr));
+    renderLearningCurvesFor(lr, outputs.add(out / "fig3_learning_curves.png"));
+    model = std::make_shared<const ResidualMlp>(lr.model);
+    training_note = fmt::format("retrained from scratch with configs/train.yaml, seed {}", a.seed);
+#endif
+  } else {
+    training_note =
+        fmt::format("the shipped model {} (trained at commit {}, seed {})", a.model,
+                    model->commit.empty() ? "unknown" : model->commit, model->training_seed);
+    const fs::path curve = fs::path(a.model).parent_path() / "learning_curve.png";
+    if (fs::exists(curve)) {
+      fs::copy_file(curve, outputs.add(out / "fig3_learning_curves.png"),
+                    fs::copy_options::overwrite_existing);
+    }
+  }
+
+  eval::EvaluationOptions eo;
+  eo.runs = a.runs;
+  eo.seed = a.seed;
+  eo.threads = a.threads;
+  eo.model = model;
+  const auto t1 = eval::parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");
+  const auto t2 = eval::parseRunConfigs("improved-astar+ofmpc,improved-astar+neural-ofmpc");
+  fmt::print(stderr, "reproduce: Table I on S1, Table II on S2 and S3 ({} runs each)\n", a.runs);
+  const eval::EvaluationResult r1 = eval::evaluate(s1, t1, eo);
+  const eval::EvaluationResult r2 = eval::evaluate(s2, t2, eo);
+  const eval::EvaluationResult r3 = eval::evaluate(s3, t2, eo);
+  outputs.write(out / "table1_s1_runs.csv", eval::runsCsv(r1));
+  outputs.write(out / "table2_s2_runs.csv", eval::runsCsv(r2));
+  outputs.write(out / "table2_s3_runs.csv", eval::runsCsv(r3));
+
+  // Figures. Fig. 1: the three planners on the office map; Fig. 2: run 0 of Table I under both
+  // planners; Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC.
+  {
+    const OccupancyGrid grid = io::loadMap(root / "maps/office.yaml");
+    PlanningMapOptions mo;
+    mo.inflation_radius_m = 0.12;
+    const PlanningMap map(grid, mo);
+    std::vector<plot::PathSeries> series;
+    const Vec2 start(1.5, 1.5), goal(28.5, 18.5);
+    for (const std::string& p : plannerNames()) {
+      auto planner = makePlanner(p, map);
+      const PlanResult pr = planner->plan({start, goal, {}});
+      if (pr.ok()) {
+        const std::string label = p == "astar" ? "A*" : p == "sdm-astar" ? "SDM-A*" : "Improved A*";
+        series.push_back({label, pr.path.waypoints, pr.path.dense});
+      }
+    }
+    plot::renderPathFigure(grid, series, start, goal, {"Fig. 1: office map"},
+                           outputs.add(out / "fig1_paths.png"));
+  }
+  const std::uint64_t run0 = runSeed(a.seed, 0);
+  episodeFigure(s1, t1[0], run0, model, outputs.add(out / "fig2a_astar_ofmpc.png"));
+  episodeFigure(s1, t1[1], run0, model, outputs.add(out / "fig2b_improved_astar_ofmpc.png"));
+  episodeFigure(s2, t2[0], run0, model, outputs.add(out / "fig4a_s2_ofmpc.png"));
+  episodeFigure(s2, t2[1], run0, model, outputs.add(out / "fig4b_s2_neural_ofmpc.png"));
+  episodeFigure(s3, t2[0], run0, model, outputs.add(out / "fig5a_s3_ofmpc.png"));
+  episodeFigure(s3, t2[1], run0, model, outputs.add(out / "fig5b_s3_neural_ofmpc.png"));
+
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::string md;
+  md += "# ofnav reproduction report\n\n";
+  md += fmt::format(
+      "- date: {}\n- ofnav commit: {}\n- machine: {}\n- runs per scenario: {}, base seed {} "
+      "(run i uses runSeed({}, i)), threads {}\n- Neural-OFMPC model: {}\n- wall time: {:.1f} s\n"
+      "- command: `ofnav reproduce --out {} --runs {} --seed {}{}`\n\n",
+      today(), OFNAV_GIT_COMMIT, machine(), a.runs, a.seed, a.seed,
+      a.threads > 0 ? std::to_string(a.threads) : std::string("all"), training_note, seconds, a.out,
+      a.runs, a.seed, a.train ? " --train" : "");
+  md +=
+      "The paper's columns are its own numbers (Python on an Intel Core i9, its own maps and "
+      "step length); ofnav's are measured here. docs/results.md explains the differences.\n\n";
+  md += "## Table I — S1: A*-OFMPC vs Improved A*-OFMPC\n\n" +
+        comparison(r1, kPaperT1Astar, kPaperT1Improved);
+  md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r1) +
+        "\n</details>\n\n";
+  md += "## Table II — S2: Improved A*-OFMPC vs Improved A*-Neural-OFMPC\n\n" +
+        comparison(r2, kPaperS2Ofmpc, kPaperS2Neural);
+  md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r2) +
+        "\n</details>\n\n";
+  md += "## Table II — S3: Improved A*-OFMPC vs Improved A*-Neural-OFMPC\n\n" +
+        comparison(r3, kPaperS3Ofmpc, kPaperS3Neural);
+  md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r3) +
+        "\n</details>\n\n";
+  md += "## Figures\n\n";
+  md += "Fig. 1 — A*, SDM-A* and Improved A* on the office map:\n\n![Fig. 1](fig1_paths.png)\n\n";
+  md +=
+      "Fig. 2 — S1, run 0, (a) A*-OFMPC and (b) Improved A*-OFMPC:\n\n"
+      "| (a) | (b) |\n|---|---|\n| ![](fig2a_astar_ofmpc.png) | "
+      "![](fig2b_improved_astar_ofmpc.png) |\n\n";
+  if (fs::exists(out / "fig3_learning_curves.png") || a.train) {
+    md += "Fig. 3 — learning curves:\n\n![Fig. 3](fig3_learning_curves.png)\n\n";
+  }
+  md +=
+      "Fig. 4 — S2, run 0, (a) Improved A*-OFMPC and (b) Improved A*-Neural-OFMPC:\n\n"
+      "| (a) | (b) |\n|---|---|\n| ![](fig4a_s2_ofmpc.png) | ![](fig4b_s2_neural_ofmpc.png) |\n\n";
+  md +=
+      "Fig. 5 — S3, run 0, (a) Improved A*-OFMPC and (b) Improved A*-Neural-OFMPC:\n\n"
+      "| (a) | (b) |\n|---|---|\n| ![](fig5a_s3_ofmpc.png) | ![](fig5b_s3_neural_ofmpc.png) |\n";
+  outputs.write(out / "REPORT.md", md);
+  outputs.commit();
+  fmt::print("{}", md);
+  fmt::print(stderr, "reproduce: wrote {} in {:.1f} s\n", (out / "REPORT.md").string(), seconds);
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerReproduceCommand(CLI::App& app, Action& action) {
+  auto a = std::make_shared<ReproduceArgs>();
+  CLI::App* c = app.add_subcommand(
+      "reproduce",
+      "Regenerate the paper's results: Table I (S1), Table II (S2, S3), Figs. 1-5 and "
+      "OUT/REPORT.md with the paper's numbers beside ofnav's. Run from the repository root "
+      "(or give --root).");
+  c->add_option("--out", a->out, "Output folder")->capture_default_str();
+  c->add_option("--runs", a->runs, "Runs per scenario")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  c->add_option("--seed", a->seed, "Base seed")->capture_default_str()->check(notNegative());
+  c->add_option("--threads", a->threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  c->add_flag("--train", a->train, "Retrain the Neural-OFMPC model first (needs libtorch)");
+  c->add_option("--model", a->model, "Model to evaluate without --train")->capture_default_str();
+  c->add_option("--root", a->root, "Repository root (scenarios/, maps/, configs/)")
+      ->capture_default_str()
+      ->check(CLI::ExistingDirectory);
+  c->callback([a, &action] { action = [a] { return reproduceCommand(*a); }; });
+}
+
+}  // namespace ofnav::cli
