@@ -9,6 +9,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -73,6 +76,40 @@ class ScratchDirTest : public ::testing::Test {
     std::vector<std::filesystem::path> out;
     for (const auto& e : std::filesystem::directory_iterator(d)) out.push_back(e.path());
     return out;
+  }
+
+  /// The atomic-write contract every renderer keeps (`render` draws to the given file):
+  /// a missing folder is a std::runtime_error naming the file, and nothing is created.
+  void expectMissingFolderFails(const std::function<void(const std::filesystem::path&)>& render,
+                                const std::string& name = "fig.png") const {
+    const std::filesystem::path file = dir_ / "no_such_folder" / name;
+    try {
+      render(file);
+      ADD_FAILURE() << "expected std::runtime_error";
+    } catch (const std::invalid_argument& e) {
+      ADD_FAILURE() << "not an input error: " << e.what();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(file));
+    EXPECT_FALSE(std::filesystem::exists(file.parent_path()));
+    EXPECT_TRUE(filesIn(dir_).empty());
+  }
+  /// ... and when the destination is a non-empty folder, the PNG goes to its temporary but the
+  /// rename fails: a std::runtime_error naming the file, and no temporary is left behind.
+  void expectFailedRenameFails(
+      const std::function<void(const std::filesystem::path&)>& render) const {
+    const std::filesystem::path file = dir_ / "taken.png";
+    std::filesystem::create_directory(file);
+    { std::ofstream(file / "keep") << "x"; }
+    try {
+      render(file);
+      ADD_FAILURE() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(std::filesystem::is_directory(file));
+    EXPECT_EQ(filesIn(dir_).size(), 1u);  // only the folder, no "taken.png.tmp-*"
   }
 
   std::filesystem::path dir_;

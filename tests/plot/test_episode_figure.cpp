@@ -510,32 +510,15 @@ TEST_F(EpisodeFigureTest, InvalidOptionsOrInputThrowInvalidArgumentAndWriteNothi
 }
 
 TEST_F(EpisodeFigureTest, AMissingFolderThrowsNamingTheFileAndWritesNothing) {
-  const fs::path file = dir_ / "no_such_folder" / "fig.png";
-  try {
+  expectMissingFolderFails([&](const fs::path& file) {
     renderEpisodeFigure(testMap(), testEpisode(), kStart, kGoal, fixedScale(), file);
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(file));
-  EXPECT_FALSE(fs::exists(file.parent_path()));
-  EXPECT_TRUE(filesIn(dir_).empty());
+  });
 }
 
 TEST_F(EpisodeFigureTest, AnUnwritableDestinationThrowsAndLeavesNoFile) {
-  // The destination is a non-empty folder: the PNG goes to its temporary, but renaming it into
-  // place fails. Neither the figure nor the temporary may be left behind.
-  const fs::path file = dir_ / "taken.png";
-  fs::create_directory(file);
-  { std::ofstream(file / "keep") << "x"; }
-  try {
+  expectFailedRenameFails([&](const fs::path& file) {
     renderEpisodeFigure(testMap(), testEpisode(), kStart, kGoal, fixedScale(), file);
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-  }
-  EXPECT_TRUE(fs::is_directory(file));
-  EXPECT_EQ(filesIn(dir_).size(), 1u);  // only the folder, no "taken.png.tmp-*"
+  });
 }
 
 TEST_F(EpisodeFigureTest, ReplacesAnExistingFileAndIsDeterministic) {

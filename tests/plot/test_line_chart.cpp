@@ -359,33 +359,17 @@ TEST_F(LineChartTest, InvalidInputThrowsInvalidArgumentAndWritesNothing) {
 }
 
 TEST_F(LineChartTest, AMissingFolderThrowsNamingTheFileAndWritesNothing) {
-  const fs::path file = dir_ / "no_such_folder" / "fig3.png";
-  try {
-    renderLineChart({unitPanel("(a)", {constant("s", 3, 0.5)})}, LineChartOptions{}, file);
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::invalid_argument& e) {
-    FAIL() << "not an input error: " << e.what();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-  }
-  EXPECT_FALSE(fs::exists(file.parent_path()));
-  EXPECT_TRUE(filesIn(dir_).empty());
+  expectMissingFolderFails(
+      [&](const fs::path& file) {
+        renderLineChart({unitPanel("(a)", {constant("s", 3, 0.5)})}, LineChartOptions{}, file);
+      },
+      "fig3.png");
 }
 
 TEST_F(LineChartTest, AnUnwritableDestinationThrowsAndLeavesNoFile) {
-  // The destination is a non-empty folder: the PNG goes to its temporary, but renaming it into
-  // place fails. Neither the chart nor the temporary may be left behind.
-  const fs::path file = dir_ / "taken.png";
-  fs::create_directory(file);
-  { std::ofstream(file / "keep") << "x"; }
-  try {
+  expectFailedRenameFails([&](const fs::path& file) {
     renderLineChart({unitPanel("(a)", {constant("s", 3, 0.5)})}, LineChartOptions{}, file);
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
-  }
-  EXPECT_TRUE(fs::is_directory(file));
-  EXPECT_EQ(filesIn(dir_).size(), 1u);  // only the folder, no "taken.png.tmp-*"
+  });
 }
 
 TEST_F(LineChartTest, RendersTheLearningCurveFigureDeterministically) {
