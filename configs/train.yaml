@@ -18,7 +18,7 @@ expert:                      # the hybrid expert (paper §VI-A, eq. 15-16)
   w_tracking: 1.0
   w_clearance: 1.0
   w_smoothness: 0.1
-  w_progress: 1.0
+  w_progress: 3.0            # chosen on the training scenarios (docs/neural_ofmpc.md)
 weights:                     # per-sample weights of the Huber loss (eq. 17)
   critical: 2.0
   manoeuvre: 1.0
@@ -33,3 +33,4 @@ trainer:                     # paper §VI-B
 neural:
   base: ofmpc                # the paper's v = beta * v_of
   shield_horizon_steps: 3
+  feature_set: lookahead     # entries 0 and 11: stop and go gaps (docs/neural_ofmpc.md)

@@ -21,7 +21,10 @@ NeuralOfmpc::NeuralOfmpc(const DistanceField& field, UnicycleLimits limits, doub
       shield_context_{field, limits, robot_radius, dt, ofmpc} {
   if (!model_) throw std::invalid_argument("neural-ofmpc: no model");
   model_->validate();
+  // The model says which features it was trained on; it is fed exactly those.
+  params_.features.set = model_->feature_set;
   params_.validate();
+  features_ = FeatureContext{limits, ofmpc, robot_radius, dt, params_.features};
 }
 
 void NeuralOfmpc::reset(const ReferencePath& path) {
@@ -35,7 +38,7 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
   const UnicycleCommand u_of = ofmpc_.compute(input);
   const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
   last_.ofmpc = u_of;
-  last_.features = computeFeatures(diag, input, path_, limits_, ofmpc_.params(), params_.features);
+  last_.features = computeFeatures(diag, input, path_, features_);
   const auto o = model_->forward(last_.features);
   // Eq. (10)-(11): beta_v = 1 + o_1, delta_omega = o_2 * delta_omega_max.
   const double beta_v = 1.0 + static_cast<double>(o(0));
@@ -51,9 +54,16 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
   if (shieldAccepts(last_.residual, input.pose, input.obstacles, shield_context_, params_.shield)) {
     return last_.residual;
   }
+  last_.emergency_brake = false;
+  // The evasion rule (safety_shield.hpp): an obstacle is already closing in and the residual
+  // keeps a strictly larger contact gap than u_of, clear of static obstacles.
+  if (shieldAcceptsEvasion(last_.residual, u_of, input.pose, input.obstacles, shield_context_,
+                           params_.shield)) {
+    ++stats_.shield_evasions;
+    return last_.residual;
+  }
   ++stats_.shield_interventions;
   last_.shield_rejected = true;
-  last_.emergency_brake = false;
   if (shieldAccepts(u_of, input.pose, input.obstacles, shield_context_, params_.shield)) {
     return u_of;
   }

@@ -165,13 +165,14 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
   double min_sep = std::numeric_limits<double>::infinity();
   std::size_t cs = 0, cd = 0, passive = 0, to = 0, pf = 0;
   std::vector<double> step_us;
-  std::size_t checks = 0, interventions = 0;
+  std::size_t checks = 0, interventions = 0, evasions = 0;
   for (const RunRecord& r : result.records) {
     if (r.config != config) continue;
     const EpisodeMetrics& m = r.metrics;
     ++s.runs;
     checks += m.shield_checks;
     interventions += m.shield_interventions;
+    evasions += m.shield_evasions;
     planning += m.planning_time_s;
     for (double t : m.step_times_s) step_us.push_back(t * 1e6);
     switch (m.outcome) {
@@ -219,6 +220,8 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
   s.min_separation_m = s.successes ? min_sep : nan;
   s.shield_intervention_rate =
       checks > 0 ? static_cast<double>(interventions) / static_cast<double>(checks) : nan;
+  s.shield_evasion_rate =
+      checks > 0 ? static_cast<double>(evasions) / static_cast<double>(checks) : nan;
   s.step_time_us_p50 = percentileNearestRank(step_us, 50.0);
   s.step_time_us_p99 = percentileNearestRank(step_us, 99.0);
   s.step_time_us_max = percentileNearestRank(step_us, 100.0);

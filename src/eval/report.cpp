@@ -168,14 +168,18 @@ std::string tableMarkdown(const EvaluationResult& result) {
   row("Shield interventions⁶", [&](const ConfigSummary& s) {
     return std::isfinite(s.shield_intervention_rate) ? pct(s.shield_intervention_rate) : "–";
   });
+  row("Shield evasions⁷", [&](const ConfigSummary& s) {
+    return std::isfinite(s.shield_evasion_rate) ? pct(s.shield_evasion_rate) : "–";
+  });
   out +=
       "\n¹ Mean over the successful runs. ² Mean over all runs. ³ Nearest-rank percentiles over "
       "every control step of every run. ⁴ Smallest gap between the robot disc and an obstacle "
       "disc over the successful runs. ⁵ The obstacles do not react to the robot (paper §VIII), so "
       "a stopped robot can be walked into. ⁶ Learned commands the safety shield replaced by "
-      "OFMPC's, over every step (– for controllers without a shield). Timings are wall-clock on "
-      "the machine that ran the "
-      "evaluation.\n";
+      "OFMPC's, over every step (– for controllers without a shield). ⁷ Learned commands that "
+      "failed d ≥ d_safe but were kept by the evasion rule (an obstacle closing in, a strictly "
+      "larger predicted gap than OFMPC's command). Timings are wall-clock on the machine that "
+      "ran the evaluation.\n";
   const PairedSummary paired = summarizePaired(result);
   out.append("\nPaired: means over the " + std::to_string(paired.runs) +
              " runs that every configuration completed.\n\n| Metric |");
@@ -229,6 +233,7 @@ std::string summaryJson(const EvaluationResult& result) {
     c["mean_tracking_error_m"] = finiteOrNull(s.mean_tracking_error_m);
     c["min_separation_m"] = finiteOrNull(s.min_separation_m);
     c["shield_intervention_rate"] = finiteOrNull(s.shield_intervention_rate);
+    c["shield_evasion_rate"] = finiteOrNull(s.shield_evasion_rate);
     j["configs"].push_back(std::move(c));
   }
   const PairedSummary paired = summarizePaired(result);

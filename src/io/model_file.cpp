@@ -103,6 +103,7 @@ std::string serializeResidualModel(const ResidualMlp& m) {
     w.put<std::uint32_t>(s[1]);
   }
   w.put<std::uint32_t>(kFeatureCount);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(m.feature_set));
   w.matrix(m.feature_mean);
   w.matrix(m.feature_std);
   w.put<double>(m.delta_omega_max);
@@ -154,6 +155,12 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
     r.fail("feature_count", "expected 15, got " + std::to_string(features));
   }
   ResidualMlp m;
+  const auto set = r.get<std::uint32_t>("feature_set");
+  if (set != static_cast<std::uint32_t>(FeatureSet::Table) &&
+      set != static_cast<std::uint32_t>(FeatureSet::Lookahead)) {
+    r.fail("feature_set", "expected 1 (table) or 2 (lookahead), got " + std::to_string(set));
+  }
+  m.feature_set = static_cast<FeatureSet>(set);
   r.matrix(m.feature_mean, "feature_mean");
   r.matrix(m.feature_std, "feature_std");
   m.delta_omega_max = r.get<double>("delta_omega_max");

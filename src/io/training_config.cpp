@@ -108,13 +108,17 @@ TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
     o.huber_delta = r.number(t, "trainer", "huber_delta", o.huber_delta, 1e-6, 100);
   }
   const YAML::Node nn = doc["neural"];
-  r.checkKeys(nn, "neural", {"base", "shield_horizon_steps"});
+  r.checkKeys(nn, "neural", {"base", "shield_horizon_steps", "feature_set"});
   if (nn.IsDefined()) {
     c.neural.base = r.choice(nn, "neural", "base", "ofmpc", {"ofmpc", "nominal"}) == "nominal"
                         ? ResidualBase::Nominal
                         : ResidualBase::Ofmpc;
     c.neural.shield.horizon_steps = static_cast<int>(
         r.integer(nn, "neural", "shield_horizon_steps", c.neural.shield.horizon_steps, 1, 100));
+    c.neural.features.set =
+        r.choice(nn, "neural", "feature_set", "lookahead", {"lookahead", "table"}) == "table"
+            ? FeatureSet::Table
+            : FeatureSet::Lookahead;
   }
   try {
     c.validate();

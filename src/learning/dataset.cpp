@@ -38,14 +38,19 @@ LabellingController::LabellingController(const DistanceField& field, UnicycleLim
       weights_(weights),
       driver_(driver),
       dataset_(dataset) {
+  neural_.validate();
   expert_.validate();
   weights_.validate();
   // The expert labels in the same residual base the policy uses.
   expert_.base = neural_.base;
   expert_.cap_at_nominal = neural_.cap_at_nominal;
+  features_ = FeatureContext{limits, ofmpc, robot_radius, dt, neural_.features};
   if (driver_ == Driver::Policy) {
     if (!model)
       throw std::invalid_argument("labelling controller: the policy driver needs a model");
+    if (model->feature_set != neural_.features.set)
+      throw std::invalid_argument("labelling controller: the model's feature set differs from "
+                                  "the one the samples are labelled with");
     policy_ = std::make_unique<NeuralOfmpc>(field, limits, robot_radius, dt, ofmpc,
                                             std::move(model), neural);
   }
@@ -62,7 +67,7 @@ UnicycleCommand LabellingController::compute(const ControlInput& input) {
   const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
   const ExpertLabel label = expertLabel(input, u_of, diag, path_, context_, expert_);
   TrainingSample s;
-  s.features = computeFeatures(diag, input, path_, limits_, ofmpc_.params(), neural_.features);
+  s.features = computeFeatures(diag, input, path_, features_);
   s.target =
       Eigen::Vector2f(static_cast<float>(label.target_v), static_cast<float>(label.target_omega));
   s.weight = weights_.weightOf(diag, label);

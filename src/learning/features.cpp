@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "ofnav/common/validation.hpp"
+#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/sim/unicycle.hpp"
 
 namespace ofnav {
 
@@ -17,7 +22,13 @@ float clamp1(double x, double lo = -1.0, double hi = 1.0) {
 
 }  // namespace
 
-void FeatureScales::validate() const {
+void FeatureOptions::validate() const {
+  if (set != FeatureSet::Table && set != FeatureSet::Lookahead) {
+    throw std::invalid_argument("features.set: unknown feature set " +
+                                std::to_string(static_cast<int>(set)));
+  }
+  requireInRange(lookahead_steps, 1, 400, "features", "lookahead_steps");
+  requireInRange(contact_gap_scale_m, 1e-3, 1e3, "features", "contact_gap_scale_m");
   requireInRange(tca_scale_s, 1e-3, 1e3, "features", "tca_scale_s");
   requireInRange(relative_speed_scale, 1e-3, 1e3, "features", "relative_speed_scale");
   requireInRange(lateral_scale_m, 1e-3, 1e3, "features", "lateral_scale_m");
@@ -26,9 +37,34 @@ void FeatureScales::validate() const {
   requireInRange(static_clearance_scale_m, 1e-3, 1e3, "features", "static_clearance_scale_m");
 }
 
+double lookaheadContactGap(const Pose2& pose, double v0, double v_target, double omega,
+                           std::span<const ObstacleState> obstacles, double robot_radius_m,
+                           double a_max, double dt, int steps) {
+  double gap = std::numeric_limits<double>::infinity();
+  bool any = false;
+  for (const ObstacleState& o : obstacles) any = any || o.present;
+  if (!any) return gap;
+  Pose2 p = pose;
+  double v = v0;
+  const double dv = a_max * dt;
+  for (int k = 1; k <= steps; ++k) {
+    v = v < v_target ? std::min(v_target, v + dv) : std::max(v_target, v - dv);
+    p = integrateArc(p, {v, omega}, dt);
+    const Vec2 r(p.x, p.y);
+    for (const ObstacleState& o : obstacles) {
+      if (!o.present) continue;
+      gap = std::min(gap, (r - predictConstantVelocity(o, k * dt)).norm() - robot_radius_m -
+                              o.radius);
+    }
+  }
+  return gap;
+}
+
 FeatureVector computeFeatures(const OfmpcDiagnostics& diag, const ControlInput& input,
-                              const ReferencePath& path, const UnicycleLimits& limits,
-                              const OfmpcParams& params, const FeatureScales& scales) {
+                              const ReferencePath& path, const FeatureContext& context) {
+  const UnicycleLimits& limits = context.limits;
+  const OfmpcParams& params = context.ofmpc;
+  const FeatureOptions& scales = context.options;
   FeatureVector f;
   const Pose2& pose = input.pose;
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
@@ -83,6 +119,16 @@ FeatureVector computeFeatures(const OfmpcDiagnostics& diag, const ControlInput& 
   f(14) = std::isfinite(diag.static_clearance)
               ? clamp1(diag.static_clearance / scales.static_clearance_scale_m, 0.0, 1.0)
               : 1.0f;
+  if (scales.set == FeatureSet::Lookahead) {
+    const auto gapFeature = [&](double v_target) {
+      const double gap = lookaheadContactGap(pose, input.previous.v, v_target, diag.nominal.omega,
+                                             input.obstacles, context.robot_radius_m,
+                                             limits.a_max, context.dt, scales.lookahead_steps);
+      return std::isfinite(gap) ? clamp1(gap / scales.contact_gap_scale_m) : 1.0f;
+    };
+    f(0) = gapFeature(0.0);                // brake and wait
+    f(11) = gapFeature(diag.nominal.v);    // go at the nominal speed
+  }
   return f;
 }
 

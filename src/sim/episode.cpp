@@ -126,6 +126,7 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
   const ControllerStats stats = controller.stats();
   m.shield_checks = stats.shield_checks;
   m.shield_interventions = stats.shield_interventions;
+  m.shield_evasions = stats.shield_evasions;
   result.final_pose = pose;
   result.final_time_s = m.sim_time_s;
   if (keep_trace) {

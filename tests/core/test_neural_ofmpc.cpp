@@ -38,7 +38,10 @@ TEST(Features, HandWorkedSceneWithOneObstacle) {
   ofmpc.compute(input);
   const OfmpcDiagnostics& d = ofmpc.diagnostics();
   ASSERT_EQ(d.critical_obstacle, 0);
-  const FeatureVector f = computeFeatures(d, input, path, UnicycleLimits{}, ofmpc.params());
+  FeatureContext table;
+  table.ofmpc = ofmpc.params();
+  table.options.set = FeatureSet::Table;  // the definition of entries 0 and 11
+  const FeatureVector f = computeFeatures(d, input, path, table);
 
   // OFMPC's own quantities, normalised.
   EXPECT_EQ(f(0), d.imminent ? 1.0f : 0.0f);
@@ -63,6 +66,40 @@ TEST(Features, HandWorkedSceneWithOneObstacle) {
   EXPECT_FLOAT_EQ(f(14), static_cast<float>(std::clamp(d.static_clearance, 0.0, 1.0)));
 }
 
+TEST(Features, LookaheadGapsOfAHeadOnObstacle) {
+  // Robot on the path at (1, 0), yaw 0, v = 0.5 m/s; obstacle r = 0.25 at (2.4, 0) coming at
+  // (-0.5, 0). r_r + r_o = 0.37 m; a_max = 1 m/s^2, dt = 0.05 s: 0.05 m/s per step; 20 steps.
+  OpenPlane plane;
+  const ReferencePath path({{0.0, 0.0}, {10.0, 0.0}});
+  Ofmpc ofmpc(plane.field, UnicycleLimits{}, kRobotRadius, kDt);
+  ofmpc.reset(path);
+  const std::vector<ObstacleState> obstacles{{{2.4, 0.0}, {-0.5, 0.0}, 0.25, true}};
+  const ControlInput input{{1.0, 0.0, 0.0}, {0.5, 0.0}, obstacles};
+  ofmpc.compute(input);
+  const OfmpcDiagnostics& d = ofmpc.diagnostics();
+  ASSERT_NEAR(d.nominal.v, 1.0, 1e-12);  // straight path, 9 m to go: full speed
+  ASSERT_NEAR(d.nominal.omega, 0.0, 1e-12);
+  FeatureContext context;
+  context.ofmpc = ofmpc.params();
+  const FeatureVector f = computeFeatures(d, input, path, context);
+  // Stop: v = 0.45, 0.40, ..., 0 (10 steps), x = 1 + 0.05 * 2.25 = 1.1125, then stays; the
+  // obstacle keeps coming, so the gap is smallest at step 20: 2.4 - 0.025 * 20 = 1.9;
+  // 1.9 - 1.1125 - 0.37 = 0.4175 m; / 0.5 m = 0.835.
+  EXPECT_NEAR(f(0), 0.835f, 1e-5);
+  // Go: v = 0.55, ..., 1.0 (10 steps, 0.05 * 7.75 = 0.3875 m), then 0.05 m per step: at step 20
+  // x = 1.8875, obstacle 1.9: centre distance 0.0125, gap -0.3575 m (steps 19 and 21: -0.2825,
+  // -0.3075); / 0.5 m = -0.715.
+  EXPECT_NEAR(f(11), -0.715f, 1e-5);
+  EXPECT_NEAR(lookaheadContactGap(input.pose, 0.5, 1.0, 0.0, obstacles, kRobotRadius, 1.0, kDt, 20),
+              -0.3575, 1e-9);
+  // The other entries are the table's.
+  FeatureContext table = context;
+  table.options.set = FeatureSet::Table;
+  const FeatureVector t = computeFeatures(d, input, path, table);
+  for (int i = 1; i < 11; ++i) EXPECT_EQ(f(i), t(i)) << i;
+  for (int i = 12; i < kFeatureCount; ++i) EXPECT_EQ(f(i), t(i)) << i;
+}
+
 TEST(Features, NoObstacleGivesTheDocumentedNeutralValues) {
   OpenPlane plane;
   const ReferencePath path({{0.0, 0.0}, {10.0, 0.0}});
@@ -70,8 +107,16 @@ TEST(Features, NoObstacleGivesTheDocumentedNeutralValues) {
   ofmpc.reset(path);
   const ControlInput input{{9.5, -0.1, 0.0}, {0.2, 0.0}, {}};
   ofmpc.compute(input);
-  const FeatureVector f =
-      computeFeatures(ofmpc.diagnostics(), input, path, UnicycleLimits{}, ofmpc.params());
+  FeatureContext table;
+  table.ofmpc = ofmpc.params();
+  table.options.set = FeatureSet::Table;
+  const FeatureVector f = computeFeatures(ofmpc.diagnostics(), input, path, table);
+  // The lookahead gaps are 1 without obstacles (nothing to run into).
+  FeatureContext lookahead;
+  lookahead.ofmpc = ofmpc.params();
+  const FeatureVector g = computeFeatures(ofmpc.diagnostics(), input, path, lookahead);
+  EXPECT_EQ(g(0), 1.0f);
+  EXPECT_EQ(g(11), 1.0f);
   EXPECT_EQ(f(0), 0.0f);
   EXPECT_EQ(f(1), 0.0f);
   EXPECT_EQ(f(2), 1.0f);  // no approach
@@ -230,6 +275,43 @@ TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
   unshielded.reset(path);
   unshielded.compute({pose, {0.6, 0.0}, obs});
   EXPECT_EQ(unshielded.stats().shield_checks, 0u);
+}
+
+TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
+  // Robot (6, 6) heading +x at 0.5 m/s; an obstacle (r = 0.25) 0.6 m behind it, at (5.4, 6),
+  // also heading +x at 0.5 m/s. OFMPC sees the risk and slows (0.45 m/s), which lets it close
+  // in. The residual keeps OFMPC's nominal speed (base nominal, beta = 1): 0.55 m/s after the
+  // acceleration limit. d_safe(0.55) = 0.37 + 0.55 * 0.2 + 0.55^2 / 2 = 0.63125 m > 0.6 m, so
+  // the literal check (eq. 13) fails at once; but keeping ahead predicts a larger contact gap
+  // than slowing, with no contact over the horizon and the braking tail: the evasion rule
+  // accepts it.
+  OpenPlane plane;
+  NeuralOfmpcParams params;
+  params.base = ResidualBase::Nominal;
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
+                     std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
+  neural.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
+  const std::vector<ObstacleState> obs{{{5.4, 6.0}, {0.5, 0.0}, 0.25, true}};
+  const Pose2 pose{6.0, 6.0, 0.0};
+  const UnicycleCommand u = neural.compute({pose, {0.5, 0.0}, obs});
+  const auto& step = neural.lastStep();
+  EXPECT_NEAR(step.ofmpc.v, 0.45, 1e-12);
+  EXPECT_NEAR(step.residual.v, 0.55, 1e-12);
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  EXPECT_FALSE(shieldAccepts(step.residual, pose, obs, ctx, ShieldParams{}));
+  EXPECT_GT(predictSeparation(step.residual, pose, obs, ctx, ShieldParams{}).contact_gap_m, 0.0);
+  EXPECT_EQ(u.v, step.residual.v);
+  EXPECT_FALSE(step.shield_rejected);
+  EXPECT_EQ(neural.stats().shield_evasions, 1u);
+  EXPECT_EQ(neural.stats().shield_interventions, 0u);
+  // With the rule off the literal shield replaces it: by u_of if that passes, else a brake.
+  params.shield.allow_evasion = false;
+  NeuralOfmpc literal(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
+                      std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
+  literal.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
+  EXPECT_LT(literal.compute({pose, {0.5, 0.0}, obs}).v, 0.5);
+  EXPECT_TRUE(literal.lastStep().shield_rejected);
+  EXPECT_EQ(literal.stats().shield_interventions, 1u);
 }
 
 TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {

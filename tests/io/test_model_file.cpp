@@ -33,14 +33,17 @@ ResidualMlp randomModel(std::uint64_t seed) {
   m.delta_omega_max = 0.3;
   m.training_seed = 1234567890123ULL;
   m.commit = "0123abcd";
+  m.feature_set = FeatureSet::Table;  // not the default, so the round trip proves it is stored
   return m;
 }
 
-// Header layout: magic 8, version 4, layer count 4, shapes 32, feature count 4 -> 52 bytes,
-// then 2 x 15 floats (120), delta_omega_max 8, seed 8, commit length 4 + 8 bytes.
+// Header layout: magic 8, version 4, layer count 4, shapes 32, feature count 4, feature set 4
+// -> 56 bytes, then 2 x 15 floats (120), delta_omega_max 8, seed 8, commit length 4 + 8 bytes.
 constexpr std::size_t kVersionOffset = 8;
 constexpr std::size_t kShapeOffset = 16;
-constexpr std::size_t kWeightsOffset = 52 + 120 + 8 + 8 + 4 + 8;
+constexpr std::size_t kFeatureSetOffset = 52;
+constexpr std::size_t kMeanOffset = 56;
+constexpr std::size_t kWeightsOffset = kMeanOffset + 120 + 8 + 8 + 4 + 8;
 
 /// Rewrites the trailing checksum so a deliberate edit reaches the field checks behind it.
 void reseal(std::string& bytes) {
@@ -62,13 +65,14 @@ TEST(ModelFile, RoundTripIsExact) {
   EXPECT_EQ(back.commit, "0123abcd");
   EXPECT_EQ(back.training_seed, 1234567890123ULL);
   EXPECT_EQ(back.delta_omega_max, 0.3);
+  EXPECT_EQ(back.feature_set, FeatureSet::Table);
   Rng rng(9);
   for (int t = 0; t < 20; ++t) {
     FeatureVector x;
     for (int i = 0; i < kFeatureCount; ++i) x(i) = static_cast<float>(rng.uniform(-1, 1));
     EXPECT_EQ(back.forward(x), m.forward(x));
   }
-  // 52 + 120 + 8 + 8 + 4 + 8 header bytes, 15*64+64 + 64*64+64 + 64*32+32 + 32*2+2 = 7330
+  // 56 + 120 + 8 + 8 + 4 + 8 header bytes, 15*64+64 + 64*64+64 + 64*32+32 + 32*2+2 = 7330
   // floats, 8 checksum bytes.
   EXPECT_EQ(serializeResidualModel(m).size(), kWeightsOffset + 7330 * 4 + 8);
 }
@@ -96,10 +100,22 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"BadMagic", [](std::string& b) { b[0] = 'X'; }, "not an ofnav model file"},
         Corruption{"FutureVersion",
                    [](std::string& b) {
-                     b[kVersionOffset] = 2;
+                     b[kVersionOffset] = 3;
                      reseal(b);
                    },
-                   "field 'version': format version 2, this build reads version 1"},
+                   "field 'version': format version 3, this build reads version 2"},
+        Corruption{"VersionOneHasNoFeatureSet",
+                   [](std::string& b) {
+                     b[kVersionOffset] = 1;
+                     reseal(b);
+                   },
+                   "field 'version': format version 1, this build reads version 2"},
+        Corruption{"UnknownFeatureSet",
+                   [](std::string& b) {
+                     b[kFeatureSetOffset] = 7;
+                     reseal(b);
+                   },
+                   "field 'feature_set': expected 1 (table) or 2 (lookahead), got 7"},
         Corruption{"WrongShape",
                    [](std::string& b) {
                      b[kShapeOffset] = 32;  // first layer 32 x 15 instead of 64 x 15
@@ -122,7 +138,7 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"ZeroFeatureStdResealed",
                    [](std::string& b) {
                      const float zero = 0.0f;
-                     std::memcpy(b.data() + 52 + 60, &zero, 4);  // feature_std[0]
+                     std::memcpy(b.data() + kMeanOffset + 60, &zero, 4);  // feature_std[0]
                      reseal(b);
                    },
                    "feature_std must be positive"}),

@@ -24,8 +24,15 @@ TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
   EXPECT_DOUBLE_EQ(f.config.trainer.validation_fraction, 0.2);
   EXPECT_EQ(f.config.expert.alphas.size(), 9u);
   EXPECT_EQ(f.config.expert.omega_candidates, 11);
+  EXPECT_EQ(f.config.neural.features.set, FeatureSet::Lookahead);  // docs/neural_ofmpc.md
   ASSERT_EQ(f.scenarios.size(), 3u);
   for (const auto& s : f.scenarios) EXPECT_TRUE(std::filesystem::exists(s)) << s;
+}
+
+TEST(TrainingConfig, TheFeatureSetIsSelectable) {
+  TempDir dir;
+  const auto file = writeFile(dir / "t.yaml", "scenarios: [a.yaml]\nneural: {feature_set: table}\n");
+  EXPECT_EQ(loadTrainingConfig(file).config.neural.features.set, FeatureSet::Table);
 }
 
 TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
@@ -43,6 +50,9 @@ TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
               HasSubstr("field 'expert.alphas[1]' (line 2): '3' is outside [0, 2]"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nexpert: {screening: magic}\n"),
               HasSubstr("expected one of contact, dsafe, got 'magic'"));
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nneural: {feature_set: paper}\n"),
+              HasSubstr("field 'neural.feature_set' (line 2): expected one of lookahead, table, "
+                        "got 'paper'"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nplanner: rrt\n"),
               HasSubstr("field 'planner' (line 2): expected one of astar, sdm-astar"));
 }

@@ -23,6 +23,7 @@ struct ControlInput {
 struct ControllerStats {
   std::size_t shield_checks = 0;         ///< learned commands checked by a safety shield
   std::size_t shield_interventions = 0;  ///< of those, replaced by the fallback command
+  std::size_t shield_evasions = 0;  ///< of those, failing d >= d_safe but accepted as evasive
 };
 
 class Controller {

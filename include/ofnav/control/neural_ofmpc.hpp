@@ -12,8 +12,9 @@
 //      `cap_at_nominal`): v_nom is the fastest speed at which the path's curvature is reachable
 //      with omega_max = 20 deg/s, so going faster only leaves the path; the residual's job is to
 //      undo OFMPC's conservative slowing (alpha < 1) and to steer.
-//   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command or replaces it by
-//      u_of. If u_of fails the shield's braking check too (the policy was faster than OFMPC
+//   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
+//      under the evasion rule (an obstacle is closing in and the command keeps a strictly
+//      larger contact gap than u_of; counted as an evasion), or replaces it by u_of. If u_of fails the shield's braking check too (the policy was faster than OFMPC
 //      would have been, so OFMPC's own deceleration may come too late), the fallback is a full
 //      brake at a_max holding omega_of (ofnav's addition; documented in docs/neural_ofmpc.md).
 //      Interventions are counted (stats()).
@@ -38,7 +39,7 @@ struct NeuralOfmpcParams {
   bool shield_enabled = true;
   bool cap_at_nominal = true;  ///< v <= OFMPC's nominal (curvature-feasible) speed
   ShieldParams shield{};
-  FeatureScales features{};
+  FeatureOptions features{};
 
   void validate() const;
 };
@@ -75,6 +76,7 @@ class NeuralOfmpc final : public Controller {
   std::shared_ptr<const ResidualMlp> model_;
   NeuralOfmpcParams params_;
   ShieldContext shield_context_;
+  FeatureContext features_;
   ControllerStats stats_;
   StepInfo last_;
 };

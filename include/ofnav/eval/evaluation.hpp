@@ -87,6 +87,8 @@ struct ConfigSummary {
   /// Shield interventions / shield checks over every step of every run (NaN when the
   /// controller has no shield).
   double shield_intervention_rate = 0.0;
+  /// Shield checks passed only under the evasion rule (control/safety_shield.hpp) / checks.
+  double shield_evasion_rate = 0.0;
 };
 
 /// The paired view: means over only the runs that every configuration completed, so no

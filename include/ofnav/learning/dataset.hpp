@@ -61,6 +61,7 @@ class LabellingController final : public Controller {
   NeuralOfmpcParams neural_;
   ExpertParams expert_;
   ExpertContext context_;
+  FeatureContext features_;
   SampleWeights weights_;
   Driver driver_;
   std::vector<TrainingSample>& dataset_;

@@ -24,9 +24,22 @@
 // The "most critical obstacle" is the one with the smallest predicted clearance on the long
 // horizon (OfmpcDiagnostics::critical_obstacle). Entry 14 replaces the paper's "binary episode
 // outcome indicator", which is not known while an episode runs.
+//
+// FeatureSet::Lookahead (the default, chosen by measurement in docs/neural_ofmpc.md) replaces
+// the two flags that repeat other entries, 0 (imminent: OFMPC's stop, already implied by 3) and
+// 11 (goal proximity: a threshold on 10), with what the hybrid expert's go-or-wait decision
+// depends on and the critical-obstacle entries cannot show, because it involves every obstacle:
+//   0   stop gap: the smallest contact gap (distance - r_r - r_o) to any obstacle over
+//       lookahead_steps while the robot brakes at a_max from its current speed and stays
+//       stopped, / contact_gap_scale_m, clamped to [-1, 1]; 1 if none
+//   11  go gap: the same while the robot accelerates at a_max to OFMPC's nominal speed and
+//       holds it (turn rate: OFMPC's nominal), / contact_gap_scale_m, clamped; 1 if none
+// Obstacles are predicted at constant velocity, as everywhere in OFMPC.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <span>
 
 #include "ofnav/control/controller.hpp"
 #include "ofnav/control/ofmpc.hpp"
@@ -36,21 +49,47 @@ namespace ofnav {
 constexpr int kFeatureCount = 15;
 using FeatureVector = Eigen::Matrix<float, kFeatureCount, 1>;
 
-struct FeatureScales {
+/// Which definition of entries 0 and 11 (above). Stored in the model file, so a model is
+/// always fed the features it was trained on.
+enum class FeatureSet : std::uint8_t {
+  Table = 1,      ///< the issue's table: imminent flag, goal-proximity flag
+  Lookahead = 2,  ///< stop gap and go gap over lookahead_steps
+};
+
+struct FeatureOptions {
+  FeatureSet set = FeatureSet::Lookahead;
   double tca_scale_s = 5.0;               ///< feature 2 [s]
   double relative_speed_scale = 1.5;      ///< features 4-5 [m/s]: v_max + the fastest obstacles
   double lateral_scale_m = 0.5;           ///< feature 7 [m]
   double goal_scale_m = 10.0;             ///< feature 10 [m]
   double goal_proximity_m = 1.0;          ///< feature 11 [m]
   double static_clearance_scale_m = 1.0;  ///< feature 14 [m]
+  int lookahead_steps = 20;               ///< Lookahead 0, 11: the expert's horizon (1 s)
+  double contact_gap_scale_m = 0.5;       ///< Lookahead 0, 11 [m]: OFMPC's guard zone
 
   void validate() const;
+};
+
+/// What the features are computed against: the robot, its limits, OFMPC's parameters.
+struct FeatureContext {
+  UnicycleLimits limits{};
+  OfmpcParams ofmpc{};
+  double robot_radius_m = 0.12;
+  double dt = 0.05;  ///< control period [s]
+  FeatureOptions options{};
 };
 
 /// The features for the step OFMPC has just computed: `diag` is Ofmpc::diagnostics() after
 /// compute(input), `path` the reference it tracks. Deterministic and allocation-free.
 FeatureVector computeFeatures(const OfmpcDiagnostics& diag, const ControlInput& input,
-                              const ReferencePath& path, const UnicycleLimits& limits,
-                              const OfmpcParams& params, const FeatureScales& scales = {});
+                              const ReferencePath& path, const FeatureContext& context);
+
+/// Lookahead entries 0 and 11: the smallest contact gap (centre distance - r_r - r_o) to any
+/// present obstacle over `steps` steps of dt, the robot starting at `pose` with speed v0 and
+/// moving toward v_target at acceleration a_max (either way) with turn rate omega. +inf with no
+/// obstacles.
+double lookaheadContactGap(const Pose2& pose, double v0, double v_target, double omega,
+                           std::span<const ObstacleState> obstacles, double robot_radius_m,
+                           double a_max, double dt, int steps);
 
 }  // namespace ofnav

@@ -52,7 +52,7 @@ struct ExpertParams {
   double w_tracking = 1.0;
   double w_clearance = 1.0;
   double w_smoothness = 0.1;
-  double w_progress = 1.0;
+  double w_progress = 3.0;  ///< chosen on the training scenarios (docs/neural_ofmpc.md)
 
   void validate() const;
 };

@@ -32,6 +32,7 @@ struct ResidualMlp {
   FeatureVector feature_mean = FeatureVector::Zero();
   FeatureVector feature_std = FeatureVector::Ones();  ///< > 0
   double delta_omega_max = 0.3490658503988659;        ///< [rad/s], default omega_max
+  FeatureSet feature_set = FeatureSet::Lookahead;     ///< the features it was trained on
 
   // Provenance, kept in the model file.
   std::uint64_t training_seed = 0;

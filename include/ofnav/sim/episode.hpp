@@ -63,6 +63,7 @@ struct EpisodeMetrics {
   /// The controller's safety-shield counters (Neural-OFMPC; zero for the others).
   std::size_t shield_checks = 0;
   std::size_t shield_interventions = 0;
+  std::size_t shield_evasions = 0;  ///< accepted under the evasion rule (safety_shield.hpp)
 };
 
 struct EpisodeResult {
