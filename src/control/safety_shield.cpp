@@ -21,13 +21,10 @@ bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
   if (!(std::isfinite(command.v) && std::isfinite(command.omega))) return false;
   if (command.v < l.v_min - kTol || command.v > l.v_max + kTol) return false;
   if (std::abs(command.omega) > l.omega_max + kTol) return false;
-  Pose2 p = pose;
+  FixedTurnRollout rollout(pose, command.omega, context.dt);
   for (int k = 1; k <= params.horizon_steps; ++k) {
-    p = integrateArc(p, command, context.dt);
-    const Vec2 r(p.x, p.y);
-    if (context.field.obstacleDistance(r) - context.robot_radius_m < params.static_margin_m) {
-      return false;
-    }
+    const Vec2 r = rollout.step(command.v);
+    if (!context.field.isClear(r, context.robot_radius_m + params.static_margin_m)) return false;
     for (const ObstacleState& o : obstacles) {
       if (!o.present) continue;
       const double d_safe =
@@ -42,11 +39,8 @@ bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
   const double dv = l.a_max * context.dt;
   for (int k = params.horizon_steps + 1; u.v > 0.0; ++k) {
     u.v = std::max(0.0, u.v - dv);
-    p = integrateArc(p, u, context.dt);
-    const Vec2 r(p.x, p.y);
-    if (context.field.obstacleDistance(r) - context.robot_radius_m < params.static_margin_m) {
-      return false;
-    }
+    const Vec2 r = rollout.step(u.v);
+    if (!context.field.isClear(r, context.robot_radius_m + params.static_margin_m)) return false;
     for (const ObstacleState& o : obstacles) {
       if (!o.present) continue;
       if ((r - predictConstantVelocity(o, k * context.dt)).norm() <
@@ -62,15 +56,15 @@ PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose
                                       std::span<const ObstacleState> obstacles,
                                       const ShieldContext& context, const ShieldParams& params) {
   PredictedSeparation out;
-  Pose2 p = pose;
+  FixedTurnRollout rollout(pose, command.omega, context.dt);
   UnicycleCommand u = command;
   const double dv = context.limits.a_max * context.dt;
   // The horizon at constant command, then (if checked) the braking tail.
   for (int k = 1; k <= params.horizon_steps || (params.check_braking && u.v > 0.0); ++k) {
     if (k > params.horizon_steps) u.v = std::max(0.0, u.v - dv);
-    p = integrateArc(p, u, context.dt);
-    const Vec2 r(p.x, p.y);
-    if (context.field.obstacleDistance(r) - context.robot_radius_m < params.static_margin_m) {
+    const Vec2 r = rollout.step(u.v);
+    if (out.static_clear &&
+        !context.field.isClear(r, context.robot_radius_m + params.static_margin_m)) {
       out.static_clear = false;
     }
     for (const ObstacleState& o : obstacles) {

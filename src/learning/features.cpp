@@ -1,6 +1,7 @@
 #include "ofnav/learning/features.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -44,17 +45,28 @@ double lookaheadContactGap(const Pose2& pose, double v0, double v_target, double
   bool any = false;
   for (const ObstacleState& o : obstacles) any = any || o.present;
   if (!any) return gap;
-  Pose2 p = pose;
+  // The robot's positions once, then per obstacle the smallest squared distance and a single
+  // square root (sqrt is monotone, so this is exactly min_k |r_k - o_k| - r_r - r_o).
+  constexpr int kChunk = 64;
+  std::array<Vec2, kChunk> r;
+  FixedTurnRollout rollout(pose, omega, dt);
   double v = v0;
   const double dv = a_max * dt;
-  for (int k = 1; k <= steps; ++k) {
-    v = v < v_target ? std::min(v_target, v + dv) : std::max(v_target, v - dv);
-    p = integrateArc(p, {v, omega}, dt);
-    const Vec2 r(p.x, p.y);
+  for (int first = 1; first <= steps; first += kChunk) {
+    const int n = std::min(kChunk, steps - first + 1);
+    for (int j = 0; j < n; ++j) {
+      v = v < v_target ? std::min(v_target, v + dv) : std::max(v_target, v - dv);
+      r[static_cast<std::size_t>(j)] = rollout.step(v);
+    }
     for (const ObstacleState& o : obstacles) {
       if (!o.present) continue;
-      gap = std::min(gap, (r - predictConstantVelocity(o, k * dt)).norm() - robot_radius_m -
-                              o.radius);
+      double d2 = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < n; ++j) {
+        d2 = std::min(d2, (r[static_cast<std::size_t>(j)] -
+                           predictConstantVelocity(o, (first + j) * dt))
+                              .squaredNorm());
+      }
+      gap = std::min(gap, std::sqrt(d2) - robot_radius_m - o.radius);
     }
   }
   return gap;

@@ -63,15 +63,16 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       }
       ++best.safe_candidates;
       // Roll out once more for the cost terms (cheap: horizon x obstacles).
-      Pose2 pose = input.pose;
+      FixedTurnRollout rollout(input.pose, u.omega, ctx.dt);
+      Vec2 position(input.pose.x, input.pose.y);
       double clearance_penalty = 0.0;
       std::vector<double> min_gap(input.obstacles.size(), std::numeric_limits<double>::infinity());
       for (int k = 1; k <= p.horizon_steps; ++k) {
-        pose = integrateArc(pose, u, ctx.dt);
+        position = rollout.step(u.v);
         for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
           const ObstacleState& o = input.obstacles[i];
           if (!o.present) continue;
-          const double d = (Vec2(pose.x, pose.y) - predictConstantVelocity(o, k * ctx.dt)).norm() -
+          const double d = (position - predictConstantVelocity(o, k * ctx.dt)).norm() -
                            safeDistance(ctx.robot_radius_m, o.radius, u.v, ctx.ofmpc);
           min_gap[i] = std::min(min_gap[i], d);
         }
@@ -79,7 +80,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       for (double g : min_gap) {
         if (std::isfinite(g)) clearance_penalty += std::max(0.0, 1.0 - g / guard);
       }
-      const auto proj = path.project({pose.x, pose.y}, s0 - 0.25, s0 + 2.0 + l.v_max * horizon_s);
+      const auto proj = path.project(position, s0 - 0.25, s0 + 2.0 + l.v_max * horizon_s);
       const double progress = (proj.s - s0) / std::max(l.v_max * horizon_s, 1e-9);
       const double smooth = std::abs(u.v - input.previous.v) / l.v_max +
                             std::abs(u.omega - input.previous.omega) / l.omega_max;

@@ -40,6 +40,23 @@ Pose2 integrateArc(const Pose2& pose, const UnicycleCommand& command, double dt)
                wrapAngle(pose.yaw + turn)};
 }
 
+FixedTurnRollout::FixedTurnRollout(const Pose2& start, double omega, double dt)
+    : position_(start.x, start.y) {
+  const double turn = omega * dt;
+  const double mid = start.yaw + 0.5 * turn;
+  direction_ = Vec2(std::cos(mid), std::sin(mid));
+  cos_turn_ = std::cos(turn);
+  sin_turn_ = std::sin(turn);
+  chord_per_speed_ = dt * sinc(0.5 * turn);
+}
+
+Vec2 FixedTurnRollout::step(double v) {
+  position_ += (v * chord_per_speed_) * direction_;
+  direction_ = Vec2(cos_turn_ * direction_.x() - sin_turn_ * direction_.y(),
+                    sin_turn_ * direction_.x() + cos_turn_ * direction_.y());
+  return position_;
+}
+
 UnicycleCommand applyLimits(const UnicycleCommand& desired, const UnicycleCommand& previous,
                             const UnicycleLimits& limits, double dt) {
   UnicycleCommand out;

@@ -1,15 +1,18 @@
 // The unicycle: exact arc integration and the velocity/acceleration limits (eq. 8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ofnav/random/rng.hpp"
 #include "ofnav/sim/unicycle.hpp"
 
+using ofnav::FixedTurnRollout;
 using ofnav::integrateArc;
 using ofnav::Pose2;
 using ofnav::UnicycleCommand;
 using ofnav::UnicycleLimits;
+using ofnav::Vec2;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -65,6 +68,22 @@ TEST(Unicycle, TinyTurnRateIsContinuousAndTurningInPlaceStays) {
   EXPECT_NEAR(b.yaw, 0.5, 1e-15);
   // The heading stays wrapped to (-pi, pi].
   EXPECT_NEAR(integrateArc({0, 0, 3.0}, {0.0, 0.3}, 1.0).yaw, 3.3 - 2 * kPi, 1e-12);
+}
+
+TEST(Unicycle, FixedTurnRolloutMatchesRepeatedArcs) {
+  // 400 steps at a fixed turn rate with a speed that changes every step (accelerating, then
+  // braking, as the safety checks roll out): within 1e-12 m of integrateArc at every step.
+  for (double omega : {0.0, 0.349, -0.2, 1e-9}) {
+    Pose2 pose{1.0, -2.0, 2.5};
+    FixedTurnRollout rollout(pose, omega, 0.05);
+    for (int k = 1; k <= 400; ++k) {
+      const double v = k < 200 ? 0.005 * k : std::max(0.0, 1.0 - 0.01 * (k - 200));
+      pose = integrateArc(pose, {v, omega}, 0.05);
+      const Vec2 r = rollout.step(v);
+      ASSERT_NEAR(r.x(), pose.x, 1e-12) << "omega " << omega << " step " << k;
+      ASSERT_NEAR(r.y(), pose.y, 1e-12) << "omega " << omega << " step " << k;
+    }
+  }
 }
 
 TEST(UnicycleLimits, ClampsToTheBoxThenTheAccelerationLimit) {

@@ -37,6 +37,24 @@ struct UnicycleLimits {
 /// which stays accurate as omega -> 0.
 Pose2 integrateArc(const Pose2& pose, const UnicycleCommand& command, double dt);
 
+/// Positions along exact arcs at a fixed turn rate while the speed may change every step, as
+/// repeated integrateArc calls would give (to rounding: |difference| < 1e-12 m over hundreds of
+/// steps, tested) but without their per-step trigonometry: the chord direction is rotated by the
+/// fixed turn each step. For the forward simulations in the safety checks and the features,
+/// where a controller step runs dozens of them.
+class FixedTurnRollout {
+ public:
+  FixedTurnRollout(const Pose2& start, double omega, double dt);
+  /// Advances one step of dt at speed v; returns the new position.
+  Vec2 step(double v);
+
+ private:
+  Vec2 position_;
+  Vec2 direction_;  ///< unit chord direction of the next step (heading at its middle)
+  double cos_turn_, sin_turn_;
+  double chord_per_speed_;  ///< dt * sinc(omega dt / 2)
+};
+
 /// The command actually applied: `desired` clamped to [v_min, v_max] x [-omega_max, omega_max]
 /// and then moved no further from `previous` than the acceleration limits allow in `dt` (eq. 8).
 /// The acceleration limit wins over the box when both cannot hold (e.g. previous outside the
