@@ -157,8 +157,8 @@ if(OFNAV_BUILD_APPS)
   if(NOT _git_result EQUAL 0 OR OFNAV_GIT_COMMIT STREQUAL "")
     set(OFNAV_GIT_COMMIT unknown)
   endif()
-  set_source_files_properties(apps/ofnav/command_reproduce.cpp PROPERTIES
-    COMPILE_DEFINITIONS OFNAV_GIT_COMMIT="${OFNAV_GIT_COMMIT}")
+  set_source_files_properties(apps/ofnav/command_reproduce.cpp apps/ofnav/command_train.cpp
+    PROPERTIES COMPILE_DEFINITIONS OFNAV_GIT_COMMIT="${OFNAV_GIT_COMMIT}")
   if(OFNAV_HAVE_TORCH)
     target_link_libraries(ofnav PRIVATE ofnav_train)
     target_compile_definitions(ofnav PRIVATE OFNAV_HAVE_TORCH=1)

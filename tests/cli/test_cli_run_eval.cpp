@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
+#include "ofnav/io/model_file.hpp"
 
 namespace {
 
@@ -194,6 +195,11 @@ TEST_F(CliTest, TrainWritesTheModelStateDictAndLearningCurves) {
   }
   const std::string csv = readFile(out / "learning_curve.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header + 2 episodes
+  // Provenance: without --commit the model records the commit ofnav was built at.
+  const ofnav::ResidualMlp model = ofnav::io::loadResidualModel(out / "neural_ofmpc.ofnn");
+  EXPECT_FALSE(model.commit.empty());
+  EXPECT_EQ(model.training_seed, 3u);
+  EXPECT_EQ(model.feature_set, ofnav::FeatureSet::Lookahead);
   // The model it wrote drives the harness.
   const auto e = run("eval --scenario " + source("scenarios/s2.yaml") +
                      " --runs 2 --configs improved-astar+neural-ofmpc --model " +
