@@ -53,6 +53,8 @@ add_library(ofnav_core
   src/control/controller_factory.cpp
   src/control/safety_shield.cpp
   src/control/neural_ofmpc.cpp
+  src/control/dwa.cpp
+  src/control/regulated_pure_pursuit.cpp
   src/learning/features.cpp
   src/learning/residual_mlp.cpp
   src/learning/hybrid_expert.cpp

@@ -5,7 +5,7 @@
 namespace ofnav {
 
 const std::vector<std::string>& controllerNames() {
-  static const std::vector<std::string> names{"ofmpc", "neural-ofmpc"};
+  static const std::vector<std::string> names{"ofmpc", "neural-ofmpc", "dwa", "rpp"};
   return names;
 }
 
@@ -22,6 +22,15 @@ std::unique_ptr<Controller> makeController(std::string_view name, const Controll
     return std::make_unique<NeuralOfmpc>(context.field, context.limits, context.robot_radius_m,
                                          context.dt, settings.ofmpc, settings.model,
                                          settings.neural);
+  }
+  if (name == "dwa") {
+    return std::make_unique<Dwa>(context.field, context.limits, context.robot_radius_m,
+                                 context.dt, settings.dwa);
+  }
+  if (name == "rpp") {
+    return std::make_unique<RegulatedPurePursuit>(context.field, context.limits,
+                                                  context.robot_radius_m, context.dt,
+                                                  settings.rpp);
   }
   std::string known;
   for (const auto& n : controllerNames()) known += (known.empty() ? "" : ", ") + n;

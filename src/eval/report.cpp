@@ -59,6 +59,8 @@ std::string plannerDisplay(const std::string& p) {
 std::string controllerDisplay(const std::string& c) {
   if (c == "ofmpc") return "OFMPC";
   if (c == "neural-ofmpc") return "Neural-OFMPC";
+  if (c == "dwa") return "DWA";
+  if (c == "rpp") return "RPP";
   return c;
 }
 

@@ -100,9 +100,9 @@ TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
   const std::string small = (dir_ / "small.yaml").string();
   const fs::path out = dir_ / "never";
 
-  auto r = run("eval --scenario " + small + " --runs 2 --configs astar+dwa --out " + out.string());
+  auto r = run("eval --scenario " + small + " --runs 2 --configs astar+teb --out " + out.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("unknown controller 'dwa'"));
+  EXPECT_THAT(r.err, HasSubstr("unknown controller 'teb'"));
 
   r = run("run --scenario " + small + " --config bogus+ofmpc");
   EXPECT_EQ(r.code, 2);

@@ -73,7 +73,8 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   };
   EXPECT_NE(message("dijkstra+ofmpc").find("unknown planner 'dijkstra' (known: astar"),
             std::string::npos);
-  EXPECT_NE(message("astar+dwa").find("unknown controller 'dwa' (known: ofmpc, neural-ofmpc)"),
+  EXPECT_NE(message("astar+teb").find(
+                "unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp)"),
             std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);

@@ -7,8 +7,10 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/control/dwa.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/regulated_pure_pursuit.hpp"
 
 namespace ofnav {
 
@@ -16,6 +18,8 @@ namespace ofnav {
 struct ControllerSettings {
   OfmpcParams ofmpc{};
   NeuralOfmpcParams neural{};
+  DwaParams dwa{};
+  RegulatedPurePursuitParams rpp{};
   /// The residual network of "neural-ofmpc" (io::loadResidualModel); required for it.
   std::shared_ptr<const ResidualMlp> model;
 };
@@ -28,7 +32,7 @@ struct ControllerContext {
   double dt = 0.05;
 };
 
-/// "ofmpc", "neural-ofmpc".
+/// "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated Pure Pursuit, Nav2).
 const std::vector<std::string>& controllerNames();
 
 /// Throws std::invalid_argument for an unknown name (listing the known ones) or bad settings.

@@ -1,0 +1,98 @@
+// The Dynamic Window Approach (Fox, Burgard & Thrun, "The Dynamic Window Approach to Collision
+// Avoidance", IEEE Robotics & Automation Magazine 1997), a peer baseline for OFMPC in the same
+// harness.
+//
+// Each step:
+//   1. The dynamic window: the (v, omega) reachable within one control period from the previous
+//      command under the acceleration limits, intersected with the command limits, sampled on a
+//      v_samples x omega_samples grid (both ends included).
+//   2. Each sample is held for horizon_s and rolled out on exact arcs every rollout_dt until the
+//      robot disc (grown by safety_margin_m) first touches a static obstacle (exact distance field test) or an obstacle
+//      disc predicted at constant velocity. It is discarded when it is not admissible in Fox's
+//      sense: the robot could not brake to a stop (at a_max) before that contact,
+//      v > sqrt(2 a_max dist(v, omega)) with dist the arc length to it, or the contact comes
+//      within the first rollout step. A contact beyond the stopping distance does not discard
+//      the sample (Fox's rule; discarding every arc that meets a wall within 2.5 s leaves no
+//      forward motion in a narrow passage at 20 deg/s).
+//   3. The survivors are scored (Fox's G = alpha heading + beta dist + gamma velocity; as in
+//      Fox, each term is normalised to [0, 1] over the admissible samples, min to max, so a
+//      term that varies little inside the small window still counts):
+//        heading   = 1 - |angle between the heading at the end of the rollout and the direction
+//                    from there to the path point lookahead_m beyond its projection| / pi
+//        clearance = min(smallest gap to any static or dynamic obstacle along the rollout
+//                    before the contact, clearance_cap_m) / clearance_cap_m (static gaps from
+//                    the field's cheap bilinear clearance: scoring only)
+//        velocity  = v / v_max
+//      plus (ofnav's addition, weight w_path, default 0.5) 1 - min(distance of the rollout's end
+//      from the path, path_scale_m) / path_scale_m, which keeps the robot on the global plan in
+//      clutter (the ROS dwa_local_planner's path-distance term plays the same role).
+//   4. The best score wins; ties go to the first sample in (v, omega) order. With no admissible
+//      sample the robot brakes as hard as the limits allow, holding its turn rate (the arc the
+//      previous step's admissibility was checked on).
+// Inside goal_tolerance_m of the goal the command is zero.
+#pragma once
+
+#include <array>
+#include <string_view>
+#include <vector>
+
+#include "ofnav/control/controller.hpp"
+
+namespace ofnav {
+
+struct DwaParams {
+  int v_samples = 20;            ///< samples of v across the window (issue: about 20)
+  int omega_samples = 20;        ///< samples of omega across the window
+  double horizon_s = 2.5;        ///< rollout horizon [s] (issue: about 2-3 s)
+  double rollout_dt = 0.1;       ///< rollout step [s]
+  double lookahead_m = 1.0;      ///< heading target beyond the rollout's projection [m]
+  double clearance_cap_m = 1.0;  ///< clearances beyond it score the same [m]
+  double path_scale_m = 0.5;     ///< path-distance term scale [m]
+  double w_heading = 2.0;        ///< alpha
+  double w_clearance = 0.2;      ///< beta
+  double w_velocity = 1.0;       ///< gamma
+  double w_path = 0.5;           ///< ofnav's path-distance term
+  double goal_tolerance_m = 0.2; ///< [m]
+  /// "Contact" in step 2 means within this of the robot disc [m]: admissibility brakes the
+  /// robot to a stop right at the contact it predicts, so without a margin it ends touching.
+  double safety_margin_m = 0.05;
+
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
+  void validate() const;
+};
+
+class Dwa final : public Controller {
+ public:
+  /// `field` must outlive the controller. Throws std::invalid_argument on invalid parameters.
+  Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
+      DwaParams params = {});
+
+  std::string_view name() const override { return "dwa"; }
+  void reset(const ReferencePath& path) override;
+  UnicycleCommand compute(const ControlInput& input) override;
+
+  /// What the last step decided, for tests.
+  struct StepInfo {
+    int admissible = 0;  ///< samples that survived step 2
+    double score = 0.0;  ///< the winner's
+  };
+  const StepInfo& lastStep() const { return last_; }
+
+ private:
+  const DistanceField& field_;
+  UnicycleLimits limits_;
+  double robot_radius_;
+  double dt_;
+  DwaParams params_;
+  ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
+  double progress_s_ = 0.0;
+  bool has_progress_ = false;
+  StepInfo last_;
+  struct Candidate {
+    UnicycleCommand command{};
+    std::array<double, 4> terms{};  ///< heading, clearance, velocity, path
+  };
+  std::vector<Candidate> candidates_;  ///< v_samples x omega_samples, reused every step
+};
+
+}  // namespace ofnav

@@ -1,0 +1,175 @@
+#include "ofnav/control/dwa.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+namespace {
+
+constexpr const char* kGroup = "dwa";
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kProgressWindowM = 2.0;
+
+}  // namespace
+
+void DwaParams::validate() const {
+  requireInRange(v_samples, 1, 1000, kGroup, "v_samples");
+  requireInRange(omega_samples, 1, 1000, kGroup, "omega_samples");
+  requireInRange(horizon_s, 1e-3, 100.0, kGroup, "horizon_s");
+  requireInRange(rollout_dt, 1e-3, horizon_s, kGroup, "rollout_dt");
+  requireInRange(lookahead_m, 0.0, 100.0, kGroup, "lookahead_m");
+  requireInRange(clearance_cap_m, 1e-3, 100.0, kGroup, "clearance_cap_m");
+  requireInRange(path_scale_m, 1e-3, 100.0, kGroup, "path_scale_m");
+  requireInRange(w_heading, 0.0, 1e6, kGroup, "w_heading");
+  requireInRange(w_clearance, 0.0, 1e6, kGroup, "w_clearance");
+  requireInRange(w_velocity, 0.0, 1e6, kGroup, "w_velocity");
+  requireInRange(w_path, 0.0, 1e6, kGroup, "w_path");
+  requireInRange(goal_tolerance_m, 0.0, 100.0, kGroup, "goal_tolerance_m");
+  requireInRange(safety_margin_m, 0.0, 10.0, kGroup, "safety_margin_m");
+}
+
+Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
+         DwaParams params)
+    : field_(field), limits_(limits), robot_radius_(robot_radius), dt_(dt), params_(params) {
+  limits_.validate();
+  params_.validate();
+  requireInRange(robot_radius, 0.0, 100.0, kGroup, "robot_radius");
+  requireInRange(dt, 1e-6, 10.0, kGroup, "dt");
+  // Sized once: compute() does not allocate.
+  candidates_.resize(static_cast<std::size_t>(params_.v_samples) *
+                     static_cast<std::size_t>(params_.omega_samples));
+}
+
+void Dwa::reset(const ReferencePath& path) {
+  path_ = path;
+  progress_s_ = 0.0;
+  has_progress_ = false;
+  last_ = {};
+}
+
+UnicycleCommand Dwa::compute(const ControlInput& input) {
+  const Pose2& pose = input.pose;
+  const Vec2 p(pose.x, pose.y);
+  const auto proj = has_progress_
+                        ? path_.project(p, progress_s_ - 0.25, progress_s_ + kProgressWindowM)
+                        : path_.project(p);
+  progress_s_ = has_progress_ ? std::max(progress_s_, proj.s) : proj.s;
+  has_progress_ = true;
+  last_ = {};
+  const UnicycleLimits& l = limits_;
+  if ((path_.goal() - p).norm() < params_.goal_tolerance_m) {
+    return applyLimits({0.0, 0.0}, input.previous, l, dt_);
+  }
+
+  // 1. The dynamic window (eq. 8's reachable set) within the command limits.
+  const double v_lo = std::max(l.v_min, input.previous.v - l.a_max * dt_);
+  const double v_hi = std::max(v_lo, std::min(l.v_max, input.previous.v + l.a_max * dt_));
+  const double w_lo = std::max(-l.omega_max, input.previous.omega - l.alpha_max * dt_);
+  const double w_hi =
+      std::max(w_lo, std::min(l.omega_max, input.previous.omega + l.alpha_max * dt_));
+  const auto sample = [](double lo, double hi, int i, int n) {
+    return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
+  };
+  const int steps = static_cast<int>(std::ceil(params_.horizon_s / params_.rollout_dt - 1e-9));
+
+  for (int i = 0; i < params_.v_samples; ++i) {
+    const double v = sample(v_lo, v_hi, i, params_.v_samples);
+    for (int j = 0; j < params_.omega_samples; ++j) {
+      const double w = sample(w_lo, w_hi, j, params_.omega_samples);
+      // 2. Roll out to the first contact (static: the exact isClear test; dynamic: the discs
+      // predicted at constant velocity). The clearance term uses the field's cheap bilinear
+      // clearance (scoring only; safety is the exact test).
+      FixedTurnRollout rollout(pose, w, params_.rollout_dt);
+      double clearance = std::numeric_limits<double>::infinity();
+      Vec2 r = p;
+      int contact_step = 0;  // 0: none within the horizon
+      for (int k = 1; k <= steps; ++k) {
+        r = rollout.step(v);
+        bool contact = !field_.isClear(r, robot_radius_ + params_.safety_margin_m);
+        double c = field_.clearanceAt(r) - robot_radius_;
+        for (const ObstacleState& o : input.obstacles) {
+          if (!o.present) continue;
+          const double gap = (r - predictConstantVelocity(o, k * params_.rollout_dt)).norm() -
+                             robot_radius_ - o.radius;
+          contact = contact || gap <= params_.safety_margin_m;
+          c = std::min(c, gap);
+        }
+        if (contact) {
+          contact_step = k;
+          break;
+        }
+        clearance = std::min(clearance, c);
+      }
+      // Admissible (Fox): the robot can still stop before the first contact along the arc,
+      // v <= sqrt(2 a_max dist(v, omega)); a contact in the first step is never admissible.
+      if (contact_step > 0) {
+        // The discrete brake (v falls by a_max dt per control period) runs up to v dt farther
+        // than v^2 / (2 a_max).
+        const double dist = v * (contact_step - 1) * params_.rollout_dt - v * dt_;
+        if (contact_step == 1 || dist <= 0.0 || v > std::sqrt(2.0 * l.a_max * dist)) continue;
+      }
+      clearance = std::max(clearance, 0.0);
+      ++last_.admissible;
+      // 3. The score's terms, each in [0, 1] before the window normalisation below.
+      const int reached = contact_step > 0 ? contact_step : steps;
+      const double yaw_end = pose.yaw + w * params_.rollout_dt * reached;
+      const auto end_proj = path_.project(r, progress_s_ - 0.25,
+                                          progress_s_ + kProgressWindowM + v * params_.horizon_s);
+      const Vec2 target = path_.pointAt(end_proj.s + params_.lookahead_m);
+      const Vec2 to_target = target - r;
+      const double heading_error =
+          to_target.squaredNorm() > 1e-12
+              ? std::abs(wrapAngle(std::atan2(to_target.y(), to_target.x()) - yaw_end))
+              : 0.0;
+      Candidate& cand = candidates_[static_cast<std::size_t>(last_.admissible - 1)];
+      cand.command = {v, w};
+      cand.terms = {1.0 - heading_error / kPi,
+                    std::min(clearance, params_.clearance_cap_m) / params_.clearance_cap_m,
+                    l.v_max > 0.0 ? v / l.v_max : 0.0,
+                    1.0 - std::min(end_proj.distance, params_.path_scale_m) / params_.path_scale_m};
+    }
+  }
+  // Nothing admissible: brake as hard as the limits allow along the current arc (the arc the
+  // previous step's admissibility was checked on).
+  if (last_.admissible == 0) {
+    return applyLimits({l.v_min, input.previous.omega}, input.previous, l, dt_);
+  }
+  // Fox's normalisation: each term is rescaled to [0, 1] over the admissible samples, so a term
+  // that barely varies inside the small window (the speed, at 0.05 m/s per step) still counts.
+  const auto n = static_cast<std::size_t>(last_.admissible);
+  std::array<double, 4> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t c = 0; c < n; ++c) {
+    for (std::size_t t = 0; t < 4; ++t) {
+      lo[t] = std::min(lo[t], candidates_[c].terms[t]);
+      hi[t] = std::max(hi[t], candidates_[c].terms[t]);
+    }
+  }
+  const std::array<double, 4> weight{params_.w_heading, params_.w_clearance, params_.w_velocity,
+                                     params_.w_path};
+  double best_score = -std::numeric_limits<double>::infinity();
+  UnicycleCommand best{};
+  for (std::size_t c = 0; c < n; ++c) {
+    double score = 0.0;
+    for (std::size_t t = 0; t < 4; ++t) {
+      const double range = hi[t] - lo[t];
+      // A term equal over the window does not discriminate (and scores 0 for everyone).
+      if (range > 1e-12) score += weight[t] * (candidates_[c].terms[t] - lo[t]) / range;
+    }
+    if (score > best_score) {  // 4. strict: ties keep the first sample
+      best_score = score;
+      best = candidates_[c].command;
+    }
+  }
+  last_.score = best_score;
+  // The window already respects the limits; applyLimits only removes rounding.
+  return applyLimits(best, input.previous, l, dt_);
+}
+
+}  // namespace ofnav

@@ -1,0 +1,124 @@
+// The peer baselines: Regulated Pure Pursuit (Nav2) and the Dynamic Window Approach (Fox et al.
+// 1997), with hand-worked values. The shared checks (goal, limits, wall, determinism) are the
+// conformance suite in tests/eval.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ofnav/control/dwa.hpp"
+#include "ofnav/control/regulated_pure_pursuit.hpp"
+
+namespace ofnav {
+namespace {
+
+constexpr double kDt = 0.05;
+constexpr double kRadius = 0.12;
+
+struct OpenPlane {
+  OccupancyGrid grid{100, 60, 0.2};
+  DistanceField field{grid, {UnknownCells::Occupied, false}};
+};
+
+TEST(RegulatedPurePursuit, LookaheadCurvatureAndCurvatureRegulation) {
+  // Path along y = 6.3 from x = 2 to 18; robot at (5, 6) heading +x at v = 0.4 m/s.
+  // Look-ahead: clamp(0.4 * 1.5 = 0.6, 0.3, 0.9) = 0.6 m. Progress: the projection x = 5, so
+  // the carrot is (5.6, 6.3): (0.6, 0.3) in the robot frame. kappa = 2 * 0.3 / (0.36 + 0.09)
+  // = 1.3333 1/m, radius 0.75 m < 0.9 m: v = 1.0 * 0.75 / 0.9 = 0.8333 m/s; omega = v * kappa
+  // = 1.111 rad/s > 20 deg/s, so v = 0.349066 / 1.3333 = 0.261799 m/s (still >= the 0.25 m/s
+  // floor). Then the acceleration limit from 0.4 m/s: 0.4 - 0.05 = 0.35 m/s at most down, so
+  // v = max(0.261799, 0.35) = 0.35; omega: from 0, +0.05 rad/s.
+  OpenPlane plane;
+  RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt);
+  rpp.reset(ReferencePath({{2.0, 6.3}, {18.0, 6.3}}));
+  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 0.0}, {0.4, 0.0}, {}});
+  EXPECT_NEAR(rpp.lastStep().lookahead_m, 0.6, 1e-12);
+  EXPECT_NEAR(rpp.lastStep().carrot.x(), 5.6, 1e-9);
+  EXPECT_NEAR(rpp.lastStep().curvature, 4.0 / 3.0, 1e-9);
+  EXPECT_FALSE(rpp.lastStep().rotating_to_heading);
+  EXPECT_NEAR(u.v, 0.35, 1e-12);
+  EXPECT_NEAR(u.omega, 0.05, 1e-12);
+  // Without the acceleration limits the regulated command itself shows.
+  UnicycleLimits loose;
+  loose.a_max = loose.alpha_max = 100.0;
+  RegulatedPurePursuit free(plane.field, loose, kRadius, kDt);
+  free.reset(ReferencePath({{2.0, 6.3}, {18.0, 6.3}}));
+  const UnicycleCommand w = free.compute({{5.0, 6.0, 0.0}, {0.4, 0.0}, {}});
+  EXPECT_NEAR(w.v, 0.3490658503988659 / (4.0 / 3.0), 1e-9);
+  EXPECT_NEAR(w.omega, 0.3490658503988659, 1e-9);
+}
+
+TEST(RegulatedPurePursuit, RotatesToHeadingWhenTheCarrotIsBehind) {
+  // Robot heading -x, path toward +x: the carrot is at 180 deg > 0.785 rad, so it turns in place
+  // at min(1.8, omega_max) (the acceleration limit gives 0.05 rad/s in the first step).
+  OpenPlane plane;
+  RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt);
+  rpp.reset(ReferencePath({{5.0, 6.0}, {15.0, 6.0}}));
+  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 3.0}, {0.0, 0.0}, {}});
+  EXPECT_TRUE(rpp.lastStep().rotating_to_heading);
+  EXPECT_EQ(u.v, 0.0);
+  EXPECT_NEAR(std::abs(u.omega), 0.05, 1e-12);
+}
+
+TEST(RegulatedPurePursuit, StopsWhenTheProjectedCommandWouldCollide) {
+  // An obstacle standing 0.6 m ahead on the path: at 0.5 m/s the 1 s projection reaches it
+  // (contact at 0.12 + 0.25 = 0.37 m), so the robot brakes; without it the robot keeps going.
+  OpenPlane plane;
+  RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt);
+  rpp.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
+  const std::vector<ObstacleState> obs{{{5.6, 6.0}, {0.0, 0.0}, 0.25, true}};
+  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 0.0}, {0.5, 0.0}, obs});
+  EXPECT_TRUE(rpp.lastStep().collision_ahead);
+  EXPECT_NEAR(u.v, 0.45, 1e-12);  // braking at a_max
+  const UnicycleCommand free = rpp.compute({{5.0, 6.0, 0.0}, {0.5, 0.0}, {}});
+  EXPECT_FALSE(rpp.lastStep().collision_ahead);
+  EXPECT_NEAR(free.v, 0.55, 1e-12);
+}
+
+TEST(RegulatedPurePursuit, InvalidParametersNameTheField) {
+  OpenPlane plane;
+  RegulatedPurePursuitParams p;
+  p.max_lookahead_dist = 0.1;  // below min_lookahead_dist
+  try {
+    RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt, p);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rpp.max_lookahead_dist"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Dwa, SamplesOnlyTheDynamicWindow) {
+  // From (v, omega) = (0.5, 0.1) the window is [0.45, 0.55] x [0.05, 0.15] (a_max = alpha_max =
+  // 1, dt = 0.05): on an open plane the chosen command lies inside it, and all 400 samples are
+  // admissible.
+  OpenPlane plane;
+  Dwa dwa(plane.field, UnicycleLimits{}, kRadius, kDt);
+  dwa.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
+  const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {0.5, 0.1}, {}});
+  EXPECT_EQ(dwa.lastStep().admissible, 400);
+  EXPECT_GE(u.v, 0.45 - 1e-12);
+  EXPECT_LE(u.v, 0.55 + 1e-12);
+  EXPECT_GE(u.omega, 0.05 - 1e-12);
+  EXPECT_LE(u.omega, 0.15 + 1e-12);
+  // Heading +x on a path along +x with nothing around: speed up, and turn back toward the path
+  // heading (the smallest omega of the window).
+  EXPECT_NEAR(u.v, 0.55, 1e-12);
+  EXPECT_NEAR(u.omega, 0.05, 1e-12);
+}
+
+TEST(Dwa, DiscardsSamplesThatCannotStopBeforeAnObstacle) {
+  // A standing obstacle 0.9 m ahead: contact (within the 0.05 m margin) once the robot centre
+  // is 0.12 + 0.25 + 0.05 = 0.42 m from it, i.e. after 0.48 m. From 1 m/s braking needs 0.5 m
+  // (plus one period), so no sample of the window around 1 m/s is admissible on the straight
+  // arcs, and the fallback brakes: v = 0.95.
+  OpenPlane plane;
+  Dwa dwa(plane.field, UnicycleLimits{}, kRadius, kDt);
+  dwa.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
+  const std::vector<ObstacleState> obs{{{5.9, 6.0}, {0.0, 0.0}, 0.25, true}};
+  const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {1.0, 0.0}, obs});
+  EXPECT_LT(dwa.lastStep().admissible, 400);
+  EXPECT_LE(u.v, 0.95 + 1e-12);
+}
+
+}  // namespace
+}  // namespace ofnav

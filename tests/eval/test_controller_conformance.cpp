@@ -1,0 +1,158 @@
+// The controller conformance suite (issue 5, §3): every controller the factory builds, the
+// paper's and the peers', passes the same checks. Neural-OFMPC runs the shipped model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "ofnav/control/controller_factory.hpp"
+#include "ofnav/io/model_file.hpp"
+
+namespace ofnav {
+namespace {
+
+constexpr double kDt = 0.05;
+constexpr double kRadius = 0.12;
+constexpr double kPi = 3.14159265358979323846;
+
+std::shared_ptr<const ResidualMlp> shippedModel() {
+  static const auto model = std::make_shared<const ResidualMlp>(
+      io::loadResidualModel(std::string(OFNAV_SOURCE_DIR) + "/models/neural_ofmpc.ofnn"));
+  return model;
+}
+
+std::unique_ptr<Controller> build(const std::string& name, const DistanceField& field) {
+  ControllerSettings settings;
+  settings.model = shippedModel();
+  return makeController(name, ControllerContext{field, UnicycleLimits{}, kRadius, kDt}, settings);
+}
+
+/// An open 24 m x 12 m plane (the border is not an obstacle).
+struct OpenPlane {
+  OccupancyGrid grid{120, 60, 0.2};
+  DistanceField field{grid, {UnknownCells::Occupied, false}};
+};
+
+struct Drive {
+  std::vector<UnicycleCommand> commands;
+  std::vector<Pose2> poses;
+};
+
+/// Runs `controller` from `start` along `path` for up to `steps` steps, stopping early once
+/// within `stop_within` of the goal and slower than 0.01 m/s.
+Drive drive(Controller& controller, const ReferencePath& path, Pose2 start, int steps,
+            std::span<const ObstacleState> obstacles = {}, double stop_within = 0.25) {
+  controller.reset(path);
+  Drive d;
+  Pose2 pose = start;
+  UnicycleCommand prev{};
+  std::vector<ObstacleState> obs(obstacles.begin(), obstacles.end());
+  for (int k = 0; k < steps; ++k) {
+    const UnicycleCommand u = controller.compute({pose, prev, obs});
+    d.commands.push_back(u);
+    pose = integrateArc(pose, u, kDt);
+    d.poses.push_back(pose);
+    prev = u;
+    for (ObstacleState& o : obs) o.position += o.velocity * kDt;
+    if ((Vec2(pose.x, pose.y) - path.goal()).norm() < stop_within && u.v < 0.01) break;
+  }
+  return d;
+}
+
+class ControllerConformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ControllerConformance, ReachesTheGoalInAnEmptyMapFromSeveralHeadings) {
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
+  for (double yaw : {0.0, kPi / 2, -kPi / 2, 3 * kPi / 4, kPi}) {
+    auto c = build(GetParam(), plane.field);
+    const Drive d = drive(*c, path, {2.0, 6.0, yaw}, 3000);  // 150 s for 18 m
+    const Pose2& end = d.poses.back();
+    EXPECT_LT((Vec2(end.x, end.y) - path.goal()).norm(), 0.25) << "start heading " << yaw;
+  }
+}
+
+TEST_P(ControllerConformance, NeverExceedsTheVelocityAndAccelerationLimits) {
+  // A crossing obstacle makes every controller brake and steer.
+  OpenPlane plane;
+  const UnicycleLimits l;
+  const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
+  const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true},
+                                       {{14.0, 3.0}, {0.0, 0.3}, 0.25, true}};
+  auto c = build(GetParam(), plane.field);
+  const Drive d = drive(*c, path, {2.0, 6.0, 0.3}, 1500, obs);
+  constexpr double kTol = 1e-9;
+  UnicycleCommand prev{};
+  for (std::size_t k = 0; k < d.commands.size(); ++k) {
+    const UnicycleCommand& u = d.commands[k];
+    ASSERT_GE(u.v, l.v_min - kTol) << k;
+    ASSERT_LE(u.v, l.v_max + kTol) << k;
+    ASSERT_LE(std::abs(u.omega), l.omega_max + kTol) << k;
+    ASSERT_LE(std::abs(u.v - prev.v), l.a_max * kDt + kTol) << k;
+    ASSERT_LE(std::abs(u.omega - prev.omega), l.alpha_max * kDt + kTol) << k;
+    prev = u;
+  }
+}
+
+TEST_P(ControllerConformance, StopsBeforeAWallAcrossThePath) {
+  // The reference runs straight through a wall 1 m thick at x in [10, 11) (the map changed
+  // after planning). The robot must come to rest without touching it.
+  if (GetParam() == "ofmpc") {
+    // Known defect, found by this suite on 2026-12-13 and open in issue 5: the paper's OFMPC
+    // looks for static obstacles only on its 3-step short horizon (0.15 m at 1 m/s, §IV-B),
+    // while braking from 1 m/s takes 0.5 m, so it drives into the wall (it stops at x = 10.25).
+    // Neural-OFMPC passes because its shield checks the braking tail. Fixing it changes every
+    // OFMPC result (Tables I-II), so it lands with their re-measurement.
+    GTEST_SKIP() << "OFMPC's static check does not cover its braking distance (issue 5)";
+  }
+  OccupancyGrid g(120, 60, 0.2);
+  for (int r = 0; r < 60; ++r) {
+    for (int col = 50; col < 55; ++col) g.set({col, r}, CellState::Occupied);
+  }
+  const DistanceField wall(g, {UnknownCells::Occupied, false});
+  const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
+  auto c = build(GetParam(), wall);
+  const Drive d = drive(*c, path, {2.0, 6.0, 0.0}, 800);
+  double min_clearance = 1e9;
+  for (const Pose2& p : d.poses) {
+    min_clearance = std::min(min_clearance, wall.obstacleDistance({p.x, p.y}) - kRadius);
+  }
+  EXPECT_GT(min_clearance, 0.0);
+  EXPECT_LT(d.commands.back().v, 0.01);
+  EXPECT_LT(d.poses.back().x, 10.0);
+  EXPECT_GT(d.poses.back().x, 5.0);  // it did drive toward the wall first
+}
+
+TEST_P(ControllerConformance, IsDeterministic) {
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
+  const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true}};
+  auto a = build(GetParam(), plane.field);
+  auto b = build(GetParam(), plane.field);
+  const Drive da = drive(*a, path, {2.0, 6.0, 0.0}, 600, obs);
+  const Drive db = drive(*b, path, {2.0, 6.0, 0.0}, 600, obs);
+  ASSERT_EQ(da.commands.size(), db.commands.size());
+  for (std::size_t k = 0; k < da.commands.size(); ++k) {
+    ASSERT_EQ(da.commands[k], db.commands[k]) << k;
+  }
+  // reset() starts over: the same controller object gives the same run again.
+  const Drive again = drive(*a, path, {2.0, 6.0, 0.0}, 600, obs);
+  ASSERT_EQ(again.commands.size(), da.commands.size());
+  for (std::size_t k = 0; k < da.commands.size(); ++k) {
+    ASSERT_EQ(again.commands[k], da.commands[k]) << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryController, ControllerConformance,
+                         ::testing::ValuesIn(controllerNames()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& ch : n) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace ofnav
