@@ -43,6 +43,7 @@ add_library(ofnav_core
   src/planning/path_utils.cpp
   src/planning/path_metrics.cpp
   src/planning/planner_factory.cpp
+  src/planning/theta_star.cpp
   src/sim/unicycle.cpp
   src/sim/dynamic_obstacles.cpp
   src/sim/recorded_trajectories.cpp

@@ -1,19 +1,22 @@
-// Per-step cost of the local controllers (docs/benchmarks.md): OFMPC and Neural-OFMPC with 1,
-// 10 and 50 obstacles around the robot on a 512 x 512 map.
+// Per-step cost of the local controllers (docs/benchmarks.md): OFMPC, Neural-OFMPC and the peer
+// baselines RPP and DWA with 1, 10 and 50 obstacles around the robot on a 512 x 512 map.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <vector>
 
+#include "ofnav/control/dwa.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/regulated_pure_pursuit.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/random/rng.hpp"
 
 namespace {
 
-/// The benchmark scene: a 512 x 512 map at 10 % clutter, a straight reference through the
-/// middle with the robot on it, and n obstacles scattered within 4 m, moving at 0.2-0.5 m/s.
+/// The benchmark scene: a 512 x 512 map at 10 % clutter with a free 2 m band along a straight
+/// reference through the middle, the robot on it, and n obstacles scattered within 4 m, moving
+/// at 0.2-0.5 m/s.
 struct Scene {
   explicit Scene(int n_obstacles) {
     ofnav::Rng rng(42);
@@ -31,7 +34,14 @@ struct Scene {
     o.width_m = o.height_m = 512 * 0.2;
     o.density = 0.1;
     o.seed = 7;
-    return ofnav::generateMap(o);
+    ofnav::OccupancyGrid g = ofnav::generateMap(o);
+    // A free 2 m band along the reference (y in [49, 51)): the robot starts on free ground and
+    // the controllers do their normal work (until 2026-12-13 the robot sat inside a block, so
+    // every controller took its blocked/collision branch).
+    for (int r = 245; r < 255; ++r) {
+      for (int c = 0; c < g.width(); ++c) g.set({c, r}, ofnav::CellState::Free);
+    }
+    return g;
   }
   ofnav::OccupancyGrid grid = makeGrid();
   ofnav::DistanceField field{grid};
@@ -77,7 +87,36 @@ void BM_NeuralOfmpcStep(benchmark::State& state) {
   state.counters["obstacles"] = n_obstacles;
 }
 
+// The peers (docs/baselines.md) on the same scene, with their default parameters.
+template <class C>
+void BM_PeerStep(benchmark::State& state) {
+  const int n_obstacles = static_cast<int>(state.range(0));
+  const Scene scene(n_obstacles);
+  C ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05);
+  ctl.reset(scene.path);
+  const ofnav::ControlInput input = scene.input();
+  for (auto _ : state) {
+    auto u = ctl.compute(input);
+    benchmark::DoNotOptimize(u);
+  }
+  state.counters["obstacles"] = n_obstacles;
+}
+
 }  // namespace
+
+BENCHMARK(BM_PeerStep<ofnav::RegulatedPurePursuit>)
+    ->Name("control/rpp-step")
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
+
+BENCHMARK(BM_PeerStep<ofnav::Dwa>)
+    ->Name("control/dwa-step")
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_OfmpcStep)
     ->Name("control/ofmpc-step")

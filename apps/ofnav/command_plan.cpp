@@ -44,6 +44,7 @@ std::string displayName(std::string_view planner) {
   if (planner == "astar") return "A*";
   if (planner == "sdm-astar") return "SDM-A*";
   if (planner == "improved-astar") return "Improved A*";
+  if (planner == "theta-star") return "Theta*";
   return std::string(planner);
 }
 
@@ -343,8 +344,9 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   CLI::Option* planner_option =
       plan->add_option(
               "--planner", a->planner,
-              "astar | sdm-astar | improved-astar | all (with --scen the default is astar)")
-          ->check(CLI::IsMember({"astar", "sdm-astar", "improved-astar", "all"}))
+              "astar | sdm-astar | improved-astar | theta-star | all (with --scen the default is "
+              "astar)")
+          ->check(CLI::IsMember({"astar", "sdm-astar", "improved-astar", "theta-star", "all"}))
           ->capture_default_str();
   plan->add_flag("--json", a->json, "Print one JSON object instead of text");
   plan->add_option("--png", a->png, "Write the paper's Fig. 1 for the chosen planners to this PNG");

@@ -53,6 +53,7 @@ std::string plannerDisplay(const std::string& p) {
   if (p == "astar") return "A*";
   if (p == "sdm-astar") return "SDM-A*";
   if (p == "improved-astar") return "Improved A*";
+  if (p == "theta-star") return "Theta*";
   return p;
 }
 

@@ -2,15 +2,23 @@
 
 #include <stdexcept>
 
+#include "ofnav/planning/theta_star.hpp"
+
 namespace ofnav {
 
 const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> names{"astar", "sdm-astar", "improved-astar"};
+  static const std::vector<std::string> names{"astar", "sdm-astar", "improved-astar",
+                                              "theta-star"};
   return names;
 }
 
 std::unique_ptr<GlobalPlanner> makePlanner(std::string_view name, const PlanningMap& map,
                                            const PlannerSettings& settings) {
+  if (name == "theta-star") {
+    ThetaStarOptions t;
+    t.dense_spacing_m = settings.dense_spacing_m;
+    return std::make_unique<ThetaStar>(map, t);
+  }
   GridAStarOptions options;
   options.connectivity = settings.connectivity;
   options.dense_spacing_m = settings.dense_spacing_m;

@@ -119,9 +119,10 @@ TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
           " --start 1.5,1.5 --goal 28.5,18.5 --planner all --json --png " + png.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["planners"].size(), 3u);
+  ASSERT_EQ(j["planners"].size(), 4u);
   EXPECT_EQ(j["planners"][0]["planner"], "astar");
   EXPECT_EQ(j["planners"][2]["planner"], "improved-astar");
+  EXPECT_EQ(j["planners"][3]["planner"], "theta-star");
   for (const auto& p : j["planners"]) {
     EXPECT_EQ(p["status"], "Success");
     const auto& m = p["metrics"];

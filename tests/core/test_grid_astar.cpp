@@ -370,8 +370,12 @@ TEST(GridAStar, StartEqualsGoalCell) {
     ASSERT_TRUE(res.ok()) << name;
     EXPECT_EQ(res.stats.expansions, 0u) << name;
     EXPECT_EQ(res.stats.search_cost, 0.0) << name;
-    ASSERT_EQ(res.path.cells.size(), 1u) << name;
-    EXPECT_EQ(res.path.cells[0], Cell({4, 4}));
+    if (name == "theta-star") {
+      EXPECT_TRUE(res.path.cells.empty());  // any-angle: no cell path (planner.hpp)
+    } else {
+      ASSERT_EQ(res.path.cells.size(), 1u) << name;
+      EXPECT_EQ(res.path.cells[0], Cell({4, 4}));
+    }
     ASSERT_EQ(res.path.waypoints.size(), 2u) << name;
     EXPECT_EQ(res.path.waypoints.front(), r.start);
     EXPECT_EQ(res.path.waypoints.back(), r.goal);

@@ -49,7 +49,9 @@ struct PlanStats {
 struct Path {
   std::vector<Vec2> waypoints;  ///< the planner's vertices (key waypoints for improved-astar) [m]
   std::vector<Vec2> dense;      ///< waypoints resampled at PlannerOptions::dense_spacing_m [m]
-  std::vector<Cell> cells;      ///< the raw grid path for grid planners (empty for others)
+  /// The raw 8-connected cell path of the grid A* planners (empty for any-angle theta-star and
+  /// for sampling planners).
+  std::vector<Cell> cells;
 };
 
 struct PlanResult {

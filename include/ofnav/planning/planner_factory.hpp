@@ -18,7 +18,7 @@ struct PlannerSettings {
   double dense_spacing_m = 0.1;
 };
 
-/// "astar", "sdm-astar", "improved-astar".
+/// "astar", "sdm-astar", "improved-astar", "theta-star".
 const std::vector<std::string>& plannerNames();
 
 /// Throws std::invalid_argument for an unknown name, listing the known ones.
