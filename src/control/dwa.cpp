@@ -13,7 +13,6 @@ namespace {
 
 constexpr const char* kGroup = "dwa";
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kProgressWindowM = 2.0;
 
 }  // namespace
 
@@ -47,19 +46,15 @@ Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius,
 
 void Dwa::reset(const ReferencePath& path) {
   path_ = path;
-  progress_s_ = 0.0;
-  has_progress_ = false;
+  progress_.reset();
   last_ = {};
 }
 
 UnicycleCommand Dwa::compute(const ControlInput& input) {
   const Pose2& pose = input.pose;
   const Vec2 p(pose.x, pose.y);
-  const auto proj = has_progress_
-                        ? path_.project(p, progress_s_ - 0.25, progress_s_ + kProgressWindowM)
-                        : path_.project(p);
-  progress_s_ = has_progress_ ? std::max(progress_s_, proj.s) : proj.s;
-  has_progress_ = true;
+  progress_.update(path_, p);
+  const double progress_s = progress_.s();
   last_ = {};
   const UnicycleLimits& l = limits_;
   if ((path_.goal() - p).norm() < params_.goal_tolerance_m) {
@@ -118,8 +113,9 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
       // 3. The score's terms, each in [0, 1] before the window normalisation below.
       const int reached = contact_step > 0 ? contact_step : steps;
       const double yaw_end = pose.yaw + w * params_.rollout_dt * reached;
-      const auto end_proj = path_.project(r, progress_s_ - 0.25,
-                                          progress_s_ + kProgressWindowM + v * params_.horizon_s);
+      const auto end_proj =
+          path_.project(r, progress_s - PathProgress::kBehindM,
+                        progress_s + PathProgress::kAheadM + v * params_.horizon_s);
       const Vec2 target = path_.pointAt(end_proj.s + params_.lookahead_m);
       const Vec2 to_target = target - r;
       const double heading_error =

@@ -12,9 +12,6 @@ namespace ofnav {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// How far ahead of the last progress the projection looks [m]: far more than a robot moves in a
-// control period, far less than the length of a typical fold of the path.
-constexpr double kProgressWindowM = 2.0;
 
 void requireRange(double value, double lo, double hi, const char* field) {
   requireInRange(value, lo, hi, "ofmpc", field);
@@ -89,27 +86,19 @@ Ofmpc::Ofmpc(const DistanceField& field, UnicycleLimits limits, double robot_rad
 
 void Ofmpc::reset(const ReferencePath& path) {
   path_ = path;
-  progress_s_ = 0.0;
-  has_progress_ = false;
+  progress_.reset();
   diag_ = {};
 }
 
 UnicycleCommand Ofmpc::nominal(const Pose2& pose) {
   const Vec2 p(pose.x, pose.y);
-  // Progress along the path: the whole path on the first step after reset(), then a window
-  // ahead of the last progress, so a folded path is never short-cut and progress never runs
-  // backwards.
-  const auto proj = has_progress_
-                        ? path_.project(p, progress_s_ - 0.25, progress_s_ + kProgressWindowM)
-                        : path_.project(p);
-  progress_s_ = has_progress_ ? std::max(progress_s_, proj.s) : proj.s;
-  has_progress_ = true;
-  diag_.progress_s = progress_s_;
+  progress_.update(path_, p);
+  diag_.progress_s = progress_.s();
   const Vec2 goal = path_.goal();
   const double d_goal = (goal - p).norm();
   diag_.goal_distance = d_goal;
   if (d_goal <= params_.goal_tolerance_m) return {0.0, 0.0};
-  const Vec2 target = path_.pointAt(progress_s_ + params_.lookahead_m);
+  const Vec2 target = path_.pointAt(progress_.s() + params_.lookahead_m);
   const Vec2 to_target = target - p;
   const double dist = to_target.norm();
   if (dist < 1e-9) return {0.0, 0.0};

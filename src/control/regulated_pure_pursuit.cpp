@@ -12,8 +12,6 @@ namespace ofnav {
 namespace {
 
 constexpr const char* kGroup = "rpp";
-/// How far ahead of the last progress point the projection may jump in one step [m] (as OFMPC).
-constexpr double kProgressWindowM = 2.0;
 
 }  // namespace
 
@@ -54,8 +52,7 @@ RegulatedPurePursuit::RegulatedPurePursuit(const DistanceField& field, UnicycleL
 
 void RegulatedPurePursuit::reset(const ReferencePath& path) {
   path_ = path;
-  progress_s_ = 0.0;
-  has_progress_ = false;
+  progress_.reset();
   last_ = {};
 }
 
@@ -82,11 +79,8 @@ bool RegulatedPurePursuit::collisionAhead(const ControlInput& input,
 UnicycleCommand RegulatedPurePursuit::compute(const ControlInput& input) {
   const Pose2& pose = input.pose;
   const Vec2 p(pose.x, pose.y);
-  const auto proj = has_progress_
-                        ? path_.project(p, progress_s_ - 0.25, progress_s_ + kProgressWindowM)
-                        : path_.project(p);
-  progress_s_ = has_progress_ ? std::max(progress_s_, proj.s) : proj.s;
-  has_progress_ = true;
+  progress_.update(path_, p);
+  const double progress_s = progress_.s();
   last_ = {};
   const double d_goal = (path_.goal() - p).norm();
   if (d_goal < params_.goal_tolerance_m) {
@@ -99,7 +93,7 @@ UnicycleCommand RegulatedPurePursuit::compute(const ControlInput& input) {
           ? std::clamp(std::abs(input.previous.v) * params_.lookahead_time,
                        params_.min_lookahead_dist, params_.max_lookahead_dist)
           : params_.lookahead_dist;
-  const Vec2 carrot = path_.pointAt(progress_s_ + lookahead);
+  const Vec2 carrot = path_.pointAt(progress_s + lookahead);
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const Vec2 d = carrot - p;
   const double x = c * d.x() + s * d.y(), y = -s * d.x() + c * d.y();
@@ -139,7 +133,7 @@ UnicycleCommand RegulatedPurePursuit::compute(const ControlInput& input) {
       v = std::max(v, params_.regulated_linear_scaling_min_speed);
     }
     // Approach: remaining path length (Nav2 uses the distance along the transformed plan).
-    const double remaining = std::max(0.0, path_.length() - progress_s_);
+    const double remaining = std::max(0.0, path_.length() - progress_s);
     if (params_.approach_velocity_scaling_dist > 0.0 &&
         remaining < params_.approach_velocity_scaling_dist) {
       const double scaled = v * remaining / params_.approach_velocity_scaling_dist;

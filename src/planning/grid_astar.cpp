@@ -184,17 +184,10 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
 
   const OccupancyGrid& grid = map_.grid();
   const auto& limits = request.limits;
-  if (!(std::isfinite(request.start.x()) && std::isfinite(request.start.y()) &&
-        std::isfinite(request.goal.x()) && std::isfinite(request.goal.y())) ||
-      !(limits.max_time_s > 0.0)) {  // NaN, zero or negative budgets are requests, not timeouts
-    return finish(PlanStatus::InvalidRequest);
-  }
-  const auto start_cell = grid.worldToCell(request.start);
-  if (!start_cell) return finish(PlanStatus::StartOutOfBounds);
-  const auto goal_cell = grid.worldToCell(request.goal);
-  if (!goal_cell) return finish(PlanStatus::GoalOutOfBounds);
-  if (!map_.traversable(*start_cell)) return finish(PlanStatus::StartOccupied);
-  if (!map_.traversable(*goal_cell)) return finish(PlanStatus::GoalOccupied);
+  const GridEndpoints endpoints = gridEndpoints(map_, request);
+  if (endpoints.status != PlanStatus::Success) return finish(endpoints.status);
+  const Cell& start_cell = endpoints.start;
+  const Cell& goal_cell = endpoints.goal;
 
   const int W = padded_width_;
   const double res = grid.resolution();
@@ -208,8 +201,8 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   // Plain A* orders on exact F (plus the tie-break); accumulated SDM weights H (SdmOptions);
   // priority mode is the literal eq. (1), unweighted.
   const double hw = (1.0 + kTieBreak) * (accumulate ? options_.sdm->heuristic_weight : 1.0);
-  const int goal_col = goal_cell->col + 1;  // padded coordinates
-  const int goal_row = goal_cell->row + 1;
+  const int goal_col = goal_cell.col + 1;  // padded coordinates
+  const int goal_row = goal_cell.row + 1;
 
   // Octile distance for 8-connectivity, Manhattan for 4: both exact on an empty grid, hence
   // admissible and consistent.
@@ -230,15 +223,15 @@ PlanResult GridAStar::plan(const PlanRequest& request) {
   const std::uint32_t kClosed = kOpen + 1;
   heap_size_ = 0;
   auto padded = [&](Cell c) { return static_cast<std::uint32_t>((c.row + 1) * W + (c.col + 1)); };
-  const std::uint32_t start_idx = padded(*start_cell);
-  const std::uint32_t goal_idx = padded(*goal_cell);
+  const std::uint32_t start_idx = padded(start_cell);
+  const std::uint32_t goal_idx = padded(goal_cell);
   nodes_[start_idx] = NodeState{0.0, start_idx, kOpen};
   {
-    const double h0 = heuristic(start_cell->col + 1, start_cell->row + 1);
+    const double h0 = heuristic(start_cell.col + 1, start_cell.row + 1);
     heap_size_ = 1;
     heapSiftUp(0, HeapEntry{hw * h0 + f_penalty[cell_class_[start_idx]], start_idx,
-                            static_cast<std::uint16_t>(start_cell->col + 1),
-                            static_cast<std::uint16_t>(start_cell->row + 1)});
+                            static_cast<std::uint16_t>(start_cell.col + 1),
+                            static_cast<std::uint16_t>(start_cell.row + 1)});
   }
 
   // Neighbours: 4 orthogonal first, then 4 diagonal.

@@ -53,4 +53,26 @@ bool PlanningMap::segmentFree(const Vec2& a, const Vec2& b, double radius, doubl
   }
 }
 
+GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request) {
+  GridEndpoints e;
+  const auto refuse = [&](PlanStatus s) {
+    e.status = s;
+    return e;
+  };
+  if (!(std::isfinite(request.start.x()) && std::isfinite(request.start.y()) &&
+        std::isfinite(request.goal.x()) && std::isfinite(request.goal.y())) ||
+      !(request.limits.max_time_s > 0.0)) {  // NaN, zero or negative budgets are requests
+    return refuse(PlanStatus::InvalidRequest);
+  }
+  const auto start = map.grid().worldToCell(request.start);
+  if (!start) return refuse(PlanStatus::StartOutOfBounds);
+  const auto goal = map.grid().worldToCell(request.goal);
+  if (!goal) return refuse(PlanStatus::GoalOutOfBounds);
+  if (!map.traversable(*start)) return refuse(PlanStatus::StartOccupied);
+  if (!map.traversable(*goal)) return refuse(PlanStatus::GoalOccupied);
+  e.start = *start;
+  e.goal = *goal;
+  return e;
+}
+
 }  // namespace ofnav

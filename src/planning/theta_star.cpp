@@ -45,17 +45,10 @@ PlanResult ThetaStar::plan(const PlanRequest& request) {
   };
   const OccupancyGrid& grid = map_.grid();
   const PlanLimits& limits = request.limits;
-  if (!(std::isfinite(request.start.x()) && std::isfinite(request.start.y()) &&
-        std::isfinite(request.goal.x()) && std::isfinite(request.goal.y())) ||
-      !(limits.max_time_s > 0.0)) {
-    return finish(PlanStatus::InvalidRequest);
-  }
-  const auto start_cell = grid.worldToCell(request.start);
-  if (!start_cell) return finish(PlanStatus::StartOutOfBounds);
-  const auto goal_cell = grid.worldToCell(request.goal);
-  if (!goal_cell) return finish(PlanStatus::GoalOutOfBounds);
-  if (!map_.traversable(*start_cell)) return finish(PlanStatus::StartOccupied);
-  if (!map_.traversable(*goal_cell)) return finish(PlanStatus::GoalOccupied);
+  const GridEndpoints endpoints = gridEndpoints(map_, request);
+  if (endpoints.status != PlanStatus::Success) return finish(endpoints.status);
+  const Cell& start_cell = endpoints.start;
+  const Cell& goal_cell = endpoints.goal;
 
   if (stamp_ == 0xffffffffu) {
     std::fill(seen_.begin(), seen_.end(), 0u);
@@ -66,10 +59,10 @@ PlanResult ThetaStar::plan(const PlanRequest& request) {
   const int w = grid.width(), h = grid.height();
   const double res = grid.resolution();
   const auto index = [&](Cell c) { return static_cast<std::uint32_t>(c.row * w + c.col); };
-  const std::uint32_t start = index(*start_cell), goal = index(*goal_cell);
+  const std::uint32_t start = index(start_cell), goal = index(goal_cell);
   const auto heuristic = [&](std::uint32_t i) {
-    const double dx = static_cast<double>(static_cast<int>(i % w) - goal_cell->col);
-    const double dy = static_cast<double>(static_cast<int>(i / w) - goal_cell->row);
+    const double dx = static_cast<double>(static_cast<int>(i % w) - goal_cell.col);
+    const double dy = static_cast<double>(static_cast<int>(i / w) - goal_cell.row);
     return res * std::sqrt(dx * dx + dy * dy);
   };
   const auto distance = [&](std::uint32_t a, std::uint32_t b) {

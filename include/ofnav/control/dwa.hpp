@@ -85,8 +85,7 @@ class Dwa final : public Controller {
   double dt_;
   DwaParams params_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
-  double progress_s_ = 0.0;
-  bool has_progress_ = false;
+  PathProgress progress_;
   StepInfo last_;
   struct Candidate {
     UnicycleCommand command{};

@@ -101,8 +101,7 @@ class Ofmpc final : public Controller {
   double dt_;
   OfmpcParams params_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};  ///< a copy: callers may drop theirs
-  double progress_s_ = 0.0;
-  bool has_progress_ = false;
+  PathProgress progress_;
   OfmpcDiagnostics diag_;
 };
 

@@ -42,4 +42,34 @@ class ReferencePath {
   std::vector<double> cumulative_;  ///< arc length at each vertex
 };
 
+/// A controller's progress along its reference: the whole path is searched on the first update
+/// after reset(), then only a window from 0.25 m behind to 2 m ahead of the last progress, and
+/// the progress never runs backwards, so a path that folds back on itself is never short-cut.
+/// Shared by every local controller.
+class PathProgress {
+ public:
+  static constexpr double kBehindM = 0.25;  ///< window behind the last progress [m]
+  /// Window ahead of it [m]: far more than a robot moves in a control period, far less than the
+  /// length of a typical fold of the path.
+  static constexpr double kAheadM = 2.0;
+
+  void reset() {
+    s_ = 0.0;
+    started_ = false;
+  }
+  /// Projects p and advances the progress; returns the projection (its s may be behind s()).
+  ReferencePath::Projection update(const ReferencePath& path, const Vec2& p) {
+    const auto proj = started_ ? path.project(p, s_ - kBehindM, s_ + kAheadM) : path.project(p);
+    s_ = started_ ? (proj.s > s_ ? proj.s : s_) : proj.s;
+    started_ = true;
+    return proj;
+  }
+  /// The arc length reached so far [m].
+  double s() const { return s_; }
+
+ private:
+  double s_ = 0.0;
+  bool started_ = false;
+};
+
 }  // namespace ofnav

@@ -94,8 +94,7 @@ class RegulatedPurePursuit final : public Controller {
   double dt_;
   RegulatedPurePursuitParams params_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
-  double progress_s_ = 0.0;
-  bool has_progress_ = false;
+  PathProgress progress_;
   StepInfo last_;
 };
 

@@ -9,6 +9,7 @@
 
 #include "ofnav/map/distance_field.hpp"
 #include "ofnav/map/occupancy_grid.hpp"
+#include "ofnav/planning/planner.hpp"
 
 namespace ofnav {
 
@@ -49,5 +50,16 @@ class PlanningMap {
   DistanceField field_;
   std::vector<std::uint8_t> traversable_;
 };
+
+/// The cells of a request's endpoints, or why a grid planner must refuse it. Every grid planner
+/// makes these checks first, in this order: a non-finite point or a time budget that is not
+/// > 0 (InvalidRequest), the start or the goal outside the map, the start or the goal not
+/// traversable. `status` is Success when the cells are valid.
+struct GridEndpoints {
+  PlanStatus status = PlanStatus::Success;
+  Cell start{};
+  Cell goal{};
+};
+GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request);
 
 }  // namespace ofnav
