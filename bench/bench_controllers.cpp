@@ -50,10 +50,13 @@ struct Scene {
   ofnav::ControlInput input() const { return {{30.0, 50.0, 0.0}, {0.6, 0.0}, obstacles}; }
 };
 
-void BM_OfmpcStep(benchmark::State& state) {
+// One step of a controller built from (field, limits, radius, dt) with its default parameters:
+// OFMPC and the peers (docs/baselines.md) on the same scene.
+template <class C>
+void BM_ControllerStep(benchmark::State& state) {
   const int n_obstacles = static_cast<int>(state.range(0));
   const Scene scene(n_obstacles);
-  ofnav::Ofmpc ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05);
+  C ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05);
   ctl.reset(scene.path);
   const ofnav::ControlInput input = scene.input();
   for (auto _ : state) {
@@ -87,38 +90,23 @@ void BM_NeuralOfmpcStep(benchmark::State& state) {
   state.counters["obstacles"] = n_obstacles;
 }
 
-// The peers (docs/baselines.md) on the same scene, with their default parameters.
-template <class C>
-void BM_PeerStep(benchmark::State& state) {
-  const int n_obstacles = static_cast<int>(state.range(0));
-  const Scene scene(n_obstacles);
-  C ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05);
-  ctl.reset(scene.path);
-  const ofnav::ControlInput input = scene.input();
-  for (auto _ : state) {
-    auto u = ctl.compute(input);
-    benchmark::DoNotOptimize(u);
-  }
-  state.counters["obstacles"] = n_obstacles;
-}
-
 }  // namespace
 
-BENCHMARK(BM_PeerStep<ofnav::RegulatedPurePursuit>)
+BENCHMARK(BM_ControllerStep<ofnav::RegulatedPurePursuit>)
     ->Name("control/rpp-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
 
-BENCHMARK(BM_PeerStep<ofnav::Dwa>)
+BENCHMARK(BM_ControllerStep<ofnav::Dwa>)
     ->Name("control/dwa-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
 
-BENCHMARK(BM_OfmpcStep)
+BENCHMARK(BM_ControllerStep<ofnav::Ofmpc>)
     ->Name("control/ofmpc-step")
     ->Arg(1)
     ->Arg(10)
