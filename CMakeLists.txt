@@ -56,6 +56,8 @@ add_library(ofnav_core
   src/control/neural_ofmpc.cpp
   src/control/dwa.cpp
   src/control/regulated_pure_pursuit.cpp
+  src/control/mppi_critics.cpp
+  src/control/mppi.cpp
   src/learning/features.cpp
   src/learning/residual_mlp.cpp
   src/learning/hybrid_expert.cpp

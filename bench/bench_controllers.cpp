@@ -5,10 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "ofnav/control/dwa.hpp"
-#include "ofnav/control/neural_ofmpc.hpp"
-#include "ofnav/control/ofmpc.hpp"
-#include "ofnav/control/regulated_pure_pursuit.hpp"
+#include "ofnav/control/controller_factory.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/random/rng.hpp"
 
@@ -50,17 +47,17 @@ struct Scene {
   ofnav::ControlInput input() const { return {{30.0, 50.0, 0.0}, {0.6, 0.0}, obstacles}; }
 };
 
-// One step of a controller built from (field, limits, radius, dt) with its default parameters:
-// OFMPC and the peers (docs/baselines.md) on the same scene.
-template <class C>
-void BM_ControllerStep(benchmark::State& state) {
+// One step of a controller built by the factory with its default parameters: OFMPC and the
+// peers (docs/baselines.md) on the same scene.
+void BM_ControllerStep(benchmark::State& state, const char* name) {
   const int n_obstacles = static_cast<int>(state.range(0));
   const Scene scene(n_obstacles);
-  C ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05);
-  ctl.reset(scene.path);
+  const ofnav::ControllerContext context{scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05, 1};
+  auto ctl = ofnav::makeController(name, context);
+  ctl->reset(scene.path);
   const ofnav::ControlInput input = scene.input();
   for (auto _ : state) {
-    auto u = ctl.compute(input);
+    auto u = ctl->compute(input);
     benchmark::DoNotOptimize(u);
   }
   state.counters["obstacles"] = n_obstacles;
@@ -92,22 +89,29 @@ void BM_NeuralOfmpcStep(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_ControllerStep<ofnav::RegulatedPurePursuit>)
+BENCHMARK_CAPTURE(BM_ControllerStep, rpp, "rpp")
     ->Name("control/rpp-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
 
-BENCHMARK(BM_ControllerStep<ofnav::Dwa>)
+BENCHMARK_CAPTURE(BM_ControllerStep, dwa, "dwa")
     ->Name("control/dwa-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
 
-BENCHMARK(BM_ControllerStep<ofnav::Ofmpc>)
+BENCHMARK_CAPTURE(BM_ControllerStep, ofmpc, "ofmpc")
     ->Name("control/ofmpc-step")
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_CAPTURE(BM_ControllerStep, mppi, "mppi")
+    ->Name("control/mppi-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)

@@ -5,7 +5,8 @@
 namespace ofnav {
 
 const std::vector<std::string>& controllerNames() {
-  static const std::vector<std::string> names{"ofmpc", "neural-ofmpc", "dwa", "rpp"};
+  static const std::vector<std::string> names{"ofmpc", "neural-ofmpc", "dwa", "rpp",
+                                              "mppi"};
   return names;
 }
 
@@ -31,6 +32,10 @@ std::unique_ptr<Controller> makeController(std::string_view name, const Controll
     return std::make_unique<RegulatedPurePursuit>(context.field, context.limits,
                                                   context.robot_radius_m, context.dt,
                                                   settings.rpp);
+  }
+  if (name == "mppi") {
+    return std::make_unique<Mppi>(context.field, context.limits, context.robot_radius_m,
+                                  context.dt, context.seed, settings.mppi);
   }
   std::string known;
   for (const auto& n : controllerNames()) known += (known.empty() ? "" : ", ") + n;

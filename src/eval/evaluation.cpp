@@ -12,12 +12,15 @@
 #include <stdexcept>
 
 #include "ofnav/eval/statistics.hpp"
+#include "ofnav/random/rng.hpp"
 
 namespace ofnav::eval {
 
 namespace {
 
 constexpr double kPassiveSpeedMps = 0.01;
+// The stream of the run seed a sampling controller draws its noise from ("ctrl").
+constexpr std::uint64_t kControllerNoiseStream = 0x6374726cULL;
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -91,8 +94,11 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   }
   EpisodeInstance& inst = drawn.instance;
   auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
+  // A sampling controller's noise gets its own stream of the run seed (so its draws never
+  // repeat the scenario's), the same for every configuration of the run.
   const ControllerContext context{scenario.map().distanceField(), inst.config.limits,
-                                  inst.config.robot_radius_m, inst.config.dt};
+                                  inst.config.robot_radius_m, inst.config.dt,
+                                  Rng(run_seed).split(kControllerNoiseStream).next()};
   ControllerSettings settings;
   settings.ofmpc = scenario.spec().ofmpc;
   settings.neural = scenario.spec().neural;

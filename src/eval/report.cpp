@@ -62,6 +62,7 @@ std::string controllerDisplay(const std::string& c) {
   if (c == "neural-ofmpc") return "Neural-OFMPC";
   if (c == "dwa") return "DWA";
   if (c == "rpp") return "RPP";
+  if (c == "mppi") return "MPPI";
   return c;
 }
 

@@ -2,12 +2,14 @@
 // ("PLANNER+CONTROLLER", e.g. improved-astar+ofmpc).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ofnav/control/dwa.hpp"
+#include "ofnav/control/mppi.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
@@ -20,6 +22,7 @@ struct ControllerSettings {
   NeuralOfmpcParams neural{};
   DwaParams dwa{};
   RegulatedPurePursuitParams rpp{};
+  MppiParams mppi{};
   /// The residual network of "neural-ofmpc" (io::loadResidualModel); required for it.
   std::shared_ptr<const ResidualMlp> model;
 };
@@ -30,9 +33,12 @@ struct ControllerContext {
   UnicycleLimits limits{};
   double robot_radius_m = 0.12;
   double dt = 0.05;
+  /// Seeds a sampling controller's noise (mppi); the harness derives it from the run seed.
+  std::uint64_t seed = 0;
 };
 
-/// "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated Pure Pursuit, Nav2).
+/// "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated Pure Pursuit, Nav2),
+/// "mppi" (Williams et al. 2017, configured as Nav2's MPPI controller).
 const std::vector<std::string>& controllerNames();
 
 /// Throws std::invalid_argument for an unknown name (listing the known ones) or bad settings.

@@ -39,6 +39,8 @@ class DistanceField {
   int width() const { return width_; }
   int height() const { return height_; }
   double resolution() const { return resolution_; }
+  /// World [m] to continuous grid coordinates [cells] (cell (c, r) spans [c, c+1) x [r, r+1)).
+  Vec2 worldToGrid(const Vec2& world) const { return frame_.worldToGrid(world); }
   const DistanceFieldOptions& options() const { return options_; }
 
   bool isBlocked(Cell c) const { return blocked_[index(c)] != 0; }
