@@ -16,6 +16,31 @@ AtomicOutputGroup::~AtomicOutputGroup() {
     std::error_code ec;
     fs::remove(e.temporary, ec);
   }
+  for (auto it = created_folders_.rbegin(); it != created_folders_.rend(); ++it) {
+    std::error_code ec;
+    if (fs::is_empty(*it, ec) && !ec) fs::remove(*it, ec);
+  }
+}
+
+void AtomicOutputGroup::createFolder(const fs::path& folder) {
+  // Collect the missing ancestors first so that exactly those are removed on failure.
+  std::vector<fs::path> missing;
+  std::error_code ec;
+  for (fs::path p = folder; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (fs::create_directory(*it, ec)) {
+      created_folders_.push_back(*it);
+    } else if (!fs::is_directory(*it, ec)) {  // not made by someone else meanwhile either
+      throw std::runtime_error(it->string() + ": cannot create the output folder" +
+                               (ec ? ": " + ec.message() : std::string()));
+    }
+  }
+  if (!fs::is_directory(folder, ec)) {
+    throw std::runtime_error(folder.string() + ": exists and is not a folder");
+  }
 }
 
 fs::path AtomicOutputGroup::add(const fs::path& destination) {

@@ -71,3 +71,42 @@ TEST(AtomicOutputGroup, MissingFolderIsAnErrorNamingTheFile) {
   }
   EXPECT_TRUE(fs::is_empty(dir));
 }
+
+TEST(AtomicOutputGroup, CreatedFoldersAreRemovedWithAnAbandonedGroupAndKeptOnCommit) {
+  const fs::path dir = scratchDir("folders");
+  {
+    AtomicOutputGroup group;
+    group.createFolder(dir / "out" / "s1");
+    group.write(dir / "out" / "s1" / "table.md", "t");
+  }  // abandoned: the file and both new folders go
+  EXPECT_TRUE(fs::is_empty(dir));
+
+  fs::create_directory(dir / "out");  // an existing folder is the caller's: it stays
+  {
+    AtomicOutputGroup group;
+    group.createFolder(dir / "out" / "s1");
+  }
+  EXPECT_TRUE(fs::is_directory(dir / "out"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "s1"));
+
+  {
+    AtomicOutputGroup group;
+    group.createFolder(dir / "out" / "s2");
+    group.write(dir / "out" / "s2" / "table.md", "t");
+    group.commit();
+  }
+  EXPECT_EQ(readAll(dir / "out" / "s2" / "table.md"), "t");
+}
+
+TEST(AtomicOutputGroup, CreateFolderOverAFileIsAnErrorNamingIt) {
+  const fs::path dir = scratchDir("folder_file");
+  { std::ofstream(dir / "file") << "x"; }
+  AtomicOutputGroup group;
+  try {
+    group.createFolder(dir / "file" / "s1");
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("file"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(readAll(dir / "file"), "x");
+}

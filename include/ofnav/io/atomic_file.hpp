@@ -1,6 +1,7 @@
 // All-or-nothing output: files are written next to their destination under a temporary name
 // and renamed into place only when every file of the group was written. A failure (or an
-// exception before commit()) removes the temporaries, so no half-written output is left behind.
+// exception before commit()) removes the temporaries, and the folders the group created, so no
+// half-written output is left behind.
 #pragma once
 
 #include <filesystem>
@@ -14,8 +15,14 @@ class AtomicOutputGroup {
   AtomicOutputGroup() = default;
   AtomicOutputGroup(const AtomicOutputGroup&) = delete;
   AtomicOutputGroup& operator=(const AtomicOutputGroup&) = delete;
-  /// Removes the temporaries of an uncommitted group.
+  /// Removes the temporaries of an uncommitted group, then the folders it created (deepest
+  /// first, each only when empty: something else may have been put there meanwhile).
   ~AtomicOutputGroup();
+
+  /// Creates `folder` and its missing parents (for files of the group in new folders); an
+  /// uncommitted group removes them again. Throws std::runtime_error naming the folder when it
+  /// cannot be created (e.g. a file is in the way).
+  void createFolder(const std::filesystem::path& folder);
 
   /// Reserves `destination` and returns the temporary path to write it to. Throws
   /// std::runtime_error naming the file when its folder does not exist.
@@ -31,6 +38,7 @@ class AtomicOutputGroup {
     std::filesystem::path destination;
   };
   std::vector<Entry> entries_;
+  std::vector<std::filesystem::path> created_folders_;  ///< parents before children
   bool committed_ = false;
 };
 
