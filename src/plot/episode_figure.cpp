@@ -60,16 +60,6 @@ constexpr std::string_view kKind = "episode figure";
 constexpr std::array<Rgb, 9> kViridis = {hex(0x440154), hex(0x472C7A), hex(0x3B518B),
                                          hex(0x2C718E), hex(0x21908D), hex(0x27AD81),
                                          hex(0x5CC863), hex(0xAADC32), hex(0xFDE725)};
-constexpr Rgb kReferenceColour = hex(0x6E6E6E);  // neutral grey, dashed
-constexpr Rgb kTrailColour = hex(0x9C755F);      // muted brown: no viridis hue is near it
-constexpr Rgb kCollisionColour = hex(0xE31A1C);
-constexpr double kTrailAlpha = 0.8;
-constexpr double kMaxMarkersPerTrail = 100000;
-
-[[noreturn]] void invalid(const Target& target, const std::string& what) {
-  throw std::invalid_argument(target.file.string() + ": cannot render " + std::string(target.kind) +
-                              ": " + what);
-}
 
 /// viridis(t) for t in [0, 1] (clamped), rounded to 8 bits per channel so that strokes of the
 /// same colour can be merged and a pixel's colour is exactly this.
@@ -92,37 +82,6 @@ std::uint32_t pack(const Rgb& c) {
 
 Vec2 position(const Pose2& p) {
   return {p.x, p.y};
-}
-
-/// A point of a trail at a time; `present` is false while an obstacle is absent.
-struct TimedPoint {
-  double t = 0.0;
-  Vec2 p{0.0, 0.0};
-  bool present = true;
-};
-
-/// A time marker: where the trail is at t = k * interval (only where it is present).
-struct TimeMarker {
-  double t = 0.0;
-  Vec2 p{0.0, 0.0};
-};
-
-std::vector<TimeMarker> timeMarkers(const std::vector<TimedPoint>& pts, double interval) {
-  std::vector<TimeMarker> out;
-  if (interval <= 0.0 || pts.size() < 2) return out;
-  const double n = std::min(std::floor(pts.back().t / interval + 1e-9), kMaxMarkersPerTrail);
-  std::size_t i = 0;
-  for (double k = 1; k <= n; ++k) {
-    const double t = k * interval;
-    while (i + 2 < pts.size() && pts[i + 1].t < t) ++i;
-    const TimedPoint& a = pts[i];
-    const TimedPoint& b = pts[i + 1];
-    if (t < a.t - 1e-9 || t > b.t + 1e-9 || !a.present || !b.present) continue;
-    const double span = b.t - a.t;
-    const double f = span > 0.0 ? std::clamp((t - a.t) / span, 0.0, 1.0) : 1.0;
-    out.push_back({t, a.p + f * (b.p - a.p)});
-  }
-  return out;
 }
 
 std::string timeLabel(double t) {
@@ -150,49 +109,7 @@ std::string speedLabel(double v) {
   return fmt::format("{:g}", std::round(v * 1e6) / 1e6);
 }
 
-bool isCollision(EpisodeOutcome o) {
-  return o == EpisodeOutcome::CollisionDynamic || o == EpisodeOutcome::CollisionStatic;
-}
-
 // --- Drawing pieces --------------------------------------------------------------------------
-void polyline(cairo_t* cr, const std::vector<Vec2>& pts, const Frame& F) {
-  cairo_new_path(cr);
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    if (k == 0)
-      cairo_move_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
-    else
-      cairo_line_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
-  }
-}
-
-void setReferenceStyle(cairo_t* cr, const Layout& L) {
-  const std::array<double, 2> dash = {9.0 * L.s, 6.0 * L.s};
-  cairo_set_dash(cr, dash.data(), 2, 0.0);
-  setColour(cr, kReferenceColour, 0.9);
-  cairo_set_line_width(cr, 2.2 * L.s);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-}
-
-void setTrailStyle(cairo_t* cr, const Layout& L) {
-  cairo_set_dash(cr, nullptr, 0, 0.0);
-  setColour(cr, kTrailColour, kTrailAlpha);
-  cairo_set_line_width(cr, 1.6 * L.s);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-}
-
-double trailDotRadius(const Layout& L) {
-  return 3.5 * L.s;
-}
-
-void drawTrailDot(cairo_t* cr, double x, double y, const Layout& L) {
-  cairo_new_path(cr);
-  cairo_arc(cr, x, y, trailDotRadius(L), 0, 2 * kPi);
-  setColour(cr, kTrailColour);
-  cairo_fill(cr);
-}
-
 void drawRobotDot(cairo_t* cr, double x, double y, const Layout& L) {
   cairo_new_path(cr);
   cairo_arc(cr, x, y, trailDotRadius(L), 0, 2 * kPi);
@@ -218,22 +135,6 @@ void drawObstacleDisc(cairo_t* cr, double x, double y, double r, bool hit, const
 
 double collisionArm(double robot_px, const Layout& L) {
   return std::max(1.4 * robot_px, 12.0 * L.s);
-}
-
-void drawCollisionMarker(cairo_t* cr, double x, double y, double arm, const Layout& L) {
-  cairo_set_dash(cr, nullptr, 0, 0.0);
-  cairo_new_path(cr);
-  cairo_move_to(cr, x - arm, y - arm);
-  cairo_line_to(cr, x + arm, y + arm);
-  cairo_move_to(cr, x - arm, y + arm);
-  cairo_line_to(cr, x + arm, y - arm);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  cairo_set_source_rgba(cr, 1, 1, 1, 0.95);  // white halo: visible on dark cells and paths
-  cairo_set_line_width(cr, 7.5 * L.s);
-  cairo_stroke_preserve(cr);
-  setColour(cr, kCollisionColour);
-  cairo_set_line_width(cr, 4.5 * L.s);
-  cairo_stroke(cr);
 }
 
 void drawRobotFootprint(cairo_t* cr, const Pose2& pose, double r_px, const Frame& F,
@@ -401,16 +302,12 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
   // Legend.
   std::vector<std::string> legend_labels = {"reference", "executed path", "obstacle trail"};
   if (collision) legend_labels.push_back("collision");
-  const double legend_pad = 16.0 * L.s;
-  const double legend_row = L.font * 1.55;
-  const double sample_w = 60.0 * L.s;
-  const double sample_gap = 14.0 * L.s;
+  const LegendMetrics M = legendMetrics(L);
   setFont(mcr.get(), L.font);
   double label_w = 0.0;
   for (const auto& s : legend_labels) label_w = std::max(label_w, textWidth(mcr.get(), s));
-  const double legend_w = std::ceil(2 * legend_pad + sample_w + sample_gap + label_w);
-  const double legend_h =
-      std::ceil(2 * legend_pad + legend_labels.size() * legend_row - 0.35 * L.font);
+  const double legend_w = legendWidth(M, label_w);
+  const double legend_h = legendHeight(M, legend_labels.size(), L);
   const double legend_x = std::round(cb_right + 28.0 * L.s);
   const double legend_y = F.y0;
 
@@ -591,36 +488,28 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
 
   // Legend.
   {
-    cairo_new_path(cr);
-    cairo_rectangle(cr, std::round(legend_x) + 0.5, std::round(legend_y) + 0.5, legend_w, legend_h);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-    cairo_set_line_width(cr, 1.0);
-    cairo_stroke(cr);
-    const double sx = legend_x + legend_pad;
-    const double tx = sx + sample_w + sample_gap;
-    auto row_y = [&](std::size_t r) {
-      return legend_y + legend_pad + (r + 0.5) * legend_row - 0.2 * L.font;
-    };
+    drawLegendBox(cr, legend_x, legend_y, legend_w, legend_h);
+    const double sx = legend_x + M.pad;
+    const double tx = sx + M.sample_w + M.sample_gap;
+    auto row_y = [&](std::size_t r) { return legendRowY(M, legend_y, r, L); };
     // reference
     cairo_new_path(cr);
     cairo_move_to(cr, sx, row_y(0));
-    cairo_line_to(cr, sx + sample_w, row_y(0));
+    cairo_line_to(cr, sx + M.sample_w, row_y(0));
     setReferenceStyle(cr, L);
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0.0);
     // executed path
-    gradientLine(cr, sx, sx + sample_w, row_y(1), L.line_w);
+    gradientLine(cr, sx, sx + M.sample_w, row_y(1), L.line_w);
     // obstacle trail
     cairo_new_path(cr);
     cairo_move_to(cr, sx, row_y(2));
-    cairo_line_to(cr, sx + sample_w, row_y(2));
+    cairo_line_to(cr, sx + M.sample_w, row_y(2));
     setTrailStyle(cr, L);
     cairo_stroke(cr);
-    drawTrailDot(cr, sx + 0.5 * sample_w, row_y(2), L);
+    drawTrailDot(cr, sx + 0.5 * M.sample_w, row_y(2), L);
     if (collision) {
-      drawCollisionMarker(cr, sx + 0.5 * sample_w, row_y(3), 0.3 * L.font, L);
+      drawCollisionMarker(cr, sx + 0.5 * M.sample_w, row_y(3), 0.3 * L.font, L);
     }
     setFont(cr, L.font);
     for (std::size_t r = 0; r < legend_labels.size(); ++r) {

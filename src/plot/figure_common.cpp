@@ -16,6 +16,11 @@ void fail(const Target& target, const std::string& what) {
                            ": " + what);
 }
 
+void invalid(const Target& target, const std::string& what) {
+  throw std::invalid_argument(target.file.string() + ": cannot render " + std::string(target.kind) +
+                              ": " + what);
+}
+
 void setColour(cairo_t* cr, const Rgb& c, double alpha) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
@@ -102,6 +107,53 @@ Canvas makeCanvas(int width, int height, const Target& target) {
 }
 
 // --- Markers -------------------------------------------------------------------------------
+namespace {
+
+void polygonPath(cairo_t* cr, double cx, double cy, double r, int n, double phase) {
+  for (int i = 0; i < n; ++i) {
+    const double a = phase + 2.0 * kPi * i / n;
+    const double x = cx + r * std::cos(a);
+    const double y = cy - r * std::sin(a);
+    if (i == 0)
+      cairo_move_to(cr, x, y);
+    else
+      cairo_line_to(cr, x, y);
+  }
+  cairo_close_path(cr);
+}
+
+}  // namespace
+
+void markerPath(cairo_t* cr, Marker m, double cx, double cy, double r) {
+  cairo_new_sub_path(cr);
+  switch (m) {
+    case Marker::Circle:
+      cairo_arc(cr, cx, cy, r, 0, 2 * kPi);
+      cairo_close_path(cr);
+      break;
+    case Marker::Square: {
+      const double h = r * 0.88;  // equal visual area-ish with the circle
+      cairo_rectangle(cr, cx - h, cy - h, 2 * h, 2 * h);
+      break;
+    }
+    case Marker::TriangleUp:
+      polygonPath(cr, cx, cy + 0.15 * r, 1.3 * r, 3, kPi / 2);
+      break;
+    case Marker::TriangleDown:
+      polygonPath(cr, cx, cy - 0.15 * r, 1.3 * r, 3, -kPi / 2);
+      break;
+    case Marker::Diamond:
+      polygonPath(cr, cx, cy, 1.25 * r, 4, kPi / 2);
+      break;
+    case Marker::Pentagon:
+      polygonPath(cr, cx, cy, 1.12 * r, 5, kPi / 2);
+      break;
+    case Marker::Hexagon:
+      polygonPath(cr, cx, cy, 1.08 * r, 6, 0);
+      break;
+  }
+}
+
 void starPath(cairo_t* cr, double cx, double cy, double r) {
   const double inner = r * 0.42;
   for (int i = 0; i < 10; ++i) {
@@ -152,6 +204,112 @@ void drawStartAndGoal(cairo_t* cr, const Vec2& start, const Vec2& goal, const Fr
   };
   label("start", start, kStartMarkerRadius * L.s);
   label("goal", goal, kGoalMarkerRadius * L.s);
+}
+
+// --- Episode pieces ------------------------------------------------------------------------
+bool isCollision(EpisodeOutcome o) {
+  return o == EpisodeOutcome::CollisionDynamic || o == EpisodeOutcome::CollisionStatic;
+}
+
+void polyline(cairo_t* cr, const std::vector<Vec2>& pts, const Frame& F) {
+  cairo_new_path(cr);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (k == 0)
+      cairo_move_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
+    else
+      cairo_line_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
+  }
+}
+
+void setReferenceStyle(cairo_t* cr, const Layout& L) {
+  const std::array<double, 2> dash = {9.0 * L.s, 6.0 * L.s};
+  cairo_set_dash(cr, dash.data(), 2, 0.0);
+  setColour(cr, kReferenceColour, 0.9);
+  cairo_set_line_width(cr, 2.2 * L.s);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+}
+
+void setTrailStyle(cairo_t* cr, const Layout& L, double alpha) {
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+  setColour(cr, kTrailColour, alpha);
+  cairo_set_line_width(cr, 1.6 * L.s);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+}
+
+void drawCollisionMarker(cairo_t* cr, double x, double y, double arm, const Layout& L,
+                         const Rgb& colour) {
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+  cairo_new_path(cr);
+  cairo_move_to(cr, x - arm, y - arm);
+  cairo_line_to(cr, x + arm, y + arm);
+  cairo_move_to(cr, x - arm, y + arm);
+  cairo_line_to(cr, x + arm, y - arm);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.95);  // white halo: visible on dark cells and paths
+  cairo_set_line_width(cr, 7.5 * L.s);
+  cairo_stroke_preserve(cr);
+  setColour(cr, colour);
+  cairo_set_line_width(cr, 4.5 * L.s);
+  cairo_stroke(cr);
+}
+
+std::vector<TimeMarker> timeMarkers(const std::vector<TimedPoint>& pts, double interval) {
+  constexpr double kMaxMarkersPerTrail = 100000;
+  std::vector<TimeMarker> out;
+  if (interval <= 0.0 || pts.size() < 2) return out;
+  const double n = std::min(std::floor(pts.back().t / interval + 1e-9), kMaxMarkersPerTrail);
+  std::size_t i = 0;
+  for (double k = 1; k <= n; ++k) {
+    const double t = k * interval;
+    while (i + 2 < pts.size() && pts[i + 1].t < t) ++i;
+    const TimedPoint& a = pts[i];
+    const TimedPoint& b = pts[i + 1];
+    if (t < a.t - 1e-9 || t > b.t + 1e-9 || !a.present || !b.present) continue;
+    const double span = b.t - a.t;
+    const double f = span > 0.0 ? std::clamp((t - a.t) / span, 0.0, 1.0) : 1.0;
+    out.push_back({t, a.p + f * (b.p - a.p)});
+  }
+  return out;
+}
+
+double trailDotRadius(const Layout& L) {
+  return 3.5 * L.s;
+}
+
+void drawTrailDot(cairo_t* cr, double x, double y, const Layout& L, double alpha) {
+  cairo_new_path(cr);
+  cairo_arc(cr, x, y, trailDotRadius(L), 0, 2 * kPi);
+  setColour(cr, kTrailColour, alpha);
+  cairo_fill(cr);
+}
+
+// --- Legend --------------------------------------------------------------------------------
+LegendMetrics legendMetrics(const Layout& L) {
+  return {16.0 * L.s, L.font * 1.55, 60.0 * L.s, 14.0 * L.s};
+}
+
+double legendWidth(const LegendMetrics& M, double label_w) {
+  return std::ceil(2 * M.pad + M.sample_w + M.sample_gap + label_w);
+}
+
+double legendHeight(const LegendMetrics& M, std::size_t rows, const Layout& L) {
+  return std::ceil(2 * M.pad + rows * M.row - 0.35 * L.font);
+}
+
+double legendRowY(const LegendMetrics& M, double y, std::size_t r, const Layout& L) {
+  return y + M.pad + (r + 0.5) * M.row - 0.2 * L.font;
+}
+
+void drawLegendBox(cairo_t* cr, double x, double y, double w, double h) {
+  cairo_new_path(cr);
+  cairo_rectangle(cr, std::round(x) + 0.5, std::round(y) + 0.5, w, h);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
 }
 
 // --- Text ----------------------------------------------------------------------------------

@@ -1,6 +1,8 @@
-// Internal helpers shared by the cairo figures (path_figure.cpp, episode_figure.cpp): colours,
-// cairo RAII, the world->pixel frame and size factor, the map raster, start/goal markers, text,
-// the scale bar and the atomic PNG write. Not installed; not part of the API.
+// Internal helpers shared by the cairo figures (path_figure.cpp, episode_figure.cpp,
+// comparison_figure.cpp, line_chart.cpp): colours, the series palette and marker shapes, cairo
+// RAII, the world->pixel frame and size factor, the map raster, start/goal markers, episode
+// pieces (reference, obstacle trails, collision marker), the legend box, text, the scale bar
+// and the atomic PNG write. Not installed; not part of the API.
 #pragma once
 
 #include <cairo.h>
@@ -11,9 +13,11 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ofnav/geometry/types.hpp"
 #include "ofnav/map/occupancy_grid.hpp"
+#include "ofnav/sim/episode.hpp"
 
 namespace ofnav::plot::detail {
 
@@ -38,6 +42,17 @@ constexpr Rgb kStartColour = hex(0x009E73);
 constexpr Rgb kGoalColour = hex(0xD62728);
 constexpr Rgb kInk = hex(0x1A1A1A);
 
+// Series colours: Okabe–Ito (colour-blind safe). Bluish green comes last because the start
+// marker is green; yellow is left out (invisible on white).
+constexpr std::array<Rgb, 6> kPalette = {hex(0x0072B2), hex(0xD55E00), hex(0xCC79A7),
+                                         hex(0x56B4E9), hex(0xE69F00), hex(0x009E73)};
+
+// Episode pieces (episode and comparison figures).
+constexpr Rgb kReferenceColour = hex(0x6E6E6E);  // neutral grey, dashed
+constexpr Rgb kTrailColour = hex(0x9C755F);      // muted brown: no viridis hue is near it
+constexpr Rgb kCollisionColour = hex(0xE31A1C);
+constexpr double kTrailAlpha = 0.8;
+
 // --- RAII for cairo ------------------------------------------------------------------------
 struct SurfaceDeleter {
   void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
@@ -57,6 +72,8 @@ struct Target {
 
 /// Throws std::runtime_error "<file>: cannot render <kind>: <what>".
 [[noreturn]] void fail(const Target& target, const std::string& what);
+/// The same as std::invalid_argument: bad input rather than a failed write.
+[[noreturn]] void invalid(const Target& target, const std::string& what);
 
 void setColour(cairo_t* cr, const Rgb& c, double alpha = 1.0);
 
@@ -108,6 +125,14 @@ Canvas makeCanvas(int width, int height, const Target& target);
 void checkImageSize(double width, double height, const Target& target);
 
 // --- Markers -------------------------------------------------------------------------------
+/// Series marker shapes, so that series stay apart without colour too.
+enum class Marker { Circle, Square, TriangleUp, Diamond, TriangleDown, Pentagon, Hexagon };
+constexpr std::array<Marker, 7> kMarkers = {
+    Marker::Circle,       Marker::Square,   Marker::TriangleUp, Marker::Diamond,
+    Marker::TriangleDown, Marker::Pentagon, Marker::Hexagon};
+/// Adds the shape (radius about r, centred on (cx, cy)) to the path as a new sub-path.
+void markerPath(cairo_t* cr, Marker m, double cx, double cy, double r);
+
 void starPath(cairo_t* cr, double cx, double cy, double r);
 constexpr double kStartMarkerRadius = 11.0;  // times s
 constexpr double kGoalMarkerRadius = 17.0;   // times s
@@ -117,6 +142,52 @@ void drawGoalMarker(cairo_t* cr, double x, double y, const Layout& L);
 /// would leave the map's `map_w` px).
 void drawStartAndGoal(cairo_t* cr, const Vec2& start, const Vec2& goal, const Frame& F, int map_w,
                       const Layout& L);
+
+// --- Episode pieces ------------------------------------------------------------------------
+bool isCollision(EpisodeOutcome o);
+/// The polyline through `pts` as the current path (not stroked).
+void polyline(cairo_t* cr, const std::vector<Vec2>& pts, const Frame& F);
+/// Dashed grey, 2.2 s px: the planned (reference) path.
+void setReferenceStyle(cairo_t* cr, const Layout& L);
+/// Thin brown, round: an obstacle's trail, at `alpha`.
+void setTrailStyle(cairo_t* cr, const Layout& L, double alpha = kTrailAlpha);
+/// An X of half-width `arm` in `colour`, 4.5 s px wide over a white halo (visible on dark cells
+/// and paths).
+void drawCollisionMarker(cairo_t* cr, double x, double y, double arm, const Layout& L,
+                         const Rgb& colour = kCollisionColour);
+
+/// A point of a trail at a time; `present` is false while an obstacle is absent.
+struct TimedPoint {
+  double t = 0.0;
+  Vec2 p{0.0, 0.0};
+  bool present = true;
+};
+/// A time marker: where the trail is at t = k * interval (only where it is present).
+struct TimeMarker {
+  double t = 0.0;
+  Vec2 p{0.0, 0.0};
+};
+/// The markers at t = interval, 2 interval, ... up to the trail's last time (at most 100000;
+/// none when interval <= 0), linearly interpolated between the trail's points.
+std::vector<TimeMarker> timeMarkers(const std::vector<TimedPoint>& pts, double interval);
+double trailDotRadius(const Layout& L);
+/// A filled dot (radius trailDotRadius) in the trail colour at `alpha`.
+void drawTrailDot(cairo_t* cr, double x, double y, const Layout& L, double alpha = 1.0);
+
+// --- Legend --------------------------------------------------------------------------------
+/// The legend box of the map figures: inner padding, row pitch, the line sample's width and the
+/// gap to the text.
+struct LegendMetrics {
+  double pad = 0, row = 0, sample_w = 0, sample_gap = 0;
+};
+LegendMetrics legendMetrics(const Layout& L);
+/// The box's width for text `label_w` wide and its height for `rows` rows.
+double legendWidth(const LegendMetrics& M, double label_w);
+double legendHeight(const LegendMetrics& M, std::size_t rows, const Layout& L);
+/// The vertical centre of row r of a box whose top is at y.
+double legendRowY(const LegendMetrics& M, double y, std::size_t r, const Layout& L);
+/// The white, translucent, thinly framed box.
+void drawLegendBox(cairo_t* cr, double x, double y, double w, double h);
 
 // --- Text ----------------------------------------------------------------------------------
 void setFont(cairo_t* cr, double size, bool bold = false);

@@ -72,9 +72,6 @@ using namespace detail;
 
 constexpr std::string_view kKind = "line chart";
 
-// Okabe–Ito (colour-blind safe), as in the path figure; yellow is left out (invisible on white).
-constexpr std::array<Rgb, 6> kPalette = {hex(0x0072B2), hex(0xD55E00), hex(0xCC79A7),
-                                         hex(0x56B4E9), hex(0xE69F00), hex(0x009E73)};
 constexpr Rgb kGridColour = hex(0xE6E6E6);
 constexpr Rgb kLegendFrame = hex(0x595959);
 constexpr int kMinPanelWidth = 240;
@@ -82,14 +79,9 @@ constexpr int kMinPanelHeight = 180;
 constexpr std::size_t kMaxMarkersPerSeries = 60;
 constexpr double kPadding = 0.05;
 
-enum class Marker { Circle, Square, TriangleUp, Diamond };
-constexpr std::array<Marker, 4> kMarkers = {Marker::Circle, Marker::Square, Marker::TriangleUp,
-                                            Marker::Diamond};
-
-[[noreturn]] void invalid(const Target& target, const std::string& what) {
-  throw std::invalid_argument(target.file.string() + ": cannot render " + std::string(target.kind) +
-                              ": " + what);
-}
+// The first four shapes of the map figures' (figure_common.hpp), which stay legible this small.
+constexpr std::array<Marker, 4> kChartMarkers = {Marker::Circle, Marker::Square, Marker::TriangleUp,
+                                                 Marker::Diamond};
 
 std::string panelName(std::size_t i, const ChartPanel& p) {
   return p.title.empty() ? fmt::format("panel {}", i + 1)
@@ -297,43 +289,6 @@ Axes panelRanges(std::size_t i, const ChartPanel& p, const Target& target) {
 }
 
 // --- Drawing pieces ----------------------------------------------------------------------------
-void markerPath(cairo_t* cr, Marker m, double cx, double cy, double r) {
-  cairo_new_sub_path(cr);
-  switch (m) {
-    case Marker::Circle:
-      cairo_arc(cr, cx, cy, r, 0, 2 * kPi);
-      cairo_close_path(cr);
-      break;
-    case Marker::Square: {
-      const double h = 0.88 * r;
-      cairo_rectangle(cr, cx - h, cy - h, 2 * h, 2 * h);
-      break;
-    }
-    case Marker::TriangleUp: {
-      const double R = 1.3 * r;
-      const double y = cy + 0.15 * r;
-      for (int k = 0; k < 3; ++k) {
-        const double a = kPi / 2 + 2.0 * kPi * k / 3;
-        if (k == 0)
-          cairo_move_to(cr, cx + R * std::cos(a), y - R * std::sin(a));
-        else
-          cairo_line_to(cr, cx + R * std::cos(a), y - R * std::sin(a));
-      }
-      cairo_close_path(cr);
-      break;
-    }
-    case Marker::Diamond: {
-      const double R = 1.25 * r;
-      cairo_move_to(cr, cx, cy - R);
-      cairo_line_to(cr, cx + R, cy);
-      cairo_line_to(cr, cx, cy + R);
-      cairo_line_to(cr, cx - R, cy);
-      cairo_close_path(cr);
-      break;
-    }
-  }
-}
-
 /// Runs of consecutive drawable points of a series, in pixels.
 struct Pixel {
   double x, y;
@@ -435,7 +390,7 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
     for (const auto& run : runs) m += run.size();
     const std::size_t stride =
         m > kMaxMarkersPerSeries ? (m + kMaxMarkersPerSeries - 1) / kMaxMarkersPerSeries : 1;
-    const Marker shape = kMarkers[k % kMarkers.size()];
+    const Marker shape = kChartMarkers[k % kChartMarkers.size()];
     cairo_new_path(cr);
     std::size_t idx = 0;
     for (const auto& run : runs) {
@@ -553,7 +508,7 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       cairo_stroke(cr);
       cairo_new_path(cr);
-      markerPath(cr, kMarkers[k % kMarkers.size()], sx + 0.5 * sample_w, cy, st.marker_r);
+      markerPath(cr, kChartMarkers[k % kChartMarkers.size()], sx + 0.5 * sample_w, cy, st.marker_r);
       cairo_fill(cr);
       drawText(cr, p.series[k].label, tx, cy, false, s);
     }

@@ -36,60 +36,7 @@ namespace {
 
 using namespace detail;
 
-// Okabe–Ito (colour-blind safe). Bluish green comes last because the start marker is green;
-// yellow is left out (invisible on white).
-constexpr std::array<Rgb, 6> kPalette = {hex(0x0072B2), hex(0xD55E00), hex(0xCC79A7),
-                                         hex(0x56B4E9), hex(0xE69F00), hex(0x009E73)};
 constexpr double kLineAlpha = 0.85;
-
-enum class Marker { Circle, Square, TriangleUp, Diamond, TriangleDown, Pentagon, Hexagon };
-constexpr std::array<Marker, 7> kMarkers = {
-    Marker::Circle,       Marker::Square,   Marker::TriangleUp, Marker::Diamond,
-    Marker::TriangleDown, Marker::Pentagon, Marker::Hexagon};
-
-// --- Markers -------------------------------------------------------------------------------
-void polygonPath(cairo_t* cr, double cx, double cy, double r, int n, double phase) {
-  for (int i = 0; i < n; ++i) {
-    const double a = phase + 2.0 * kPi * i / n;
-    const double x = cx + r * std::cos(a);
-    const double y = cy - r * std::sin(a);
-    if (i == 0)
-      cairo_move_to(cr, x, y);
-    else
-      cairo_line_to(cr, x, y);
-  }
-  cairo_close_path(cr);
-}
-
-void markerPath(cairo_t* cr, Marker m, double cx, double cy, double r) {
-  cairo_new_sub_path(cr);
-  switch (m) {
-    case Marker::Circle:
-      cairo_arc(cr, cx, cy, r, 0, 2 * kPi);
-      cairo_close_path(cr);
-      break;
-    case Marker::Square: {
-      const double h = r * 0.88;  // equal visual area-ish with the circle
-      cairo_rectangle(cr, cx - h, cy - h, 2 * h, 2 * h);
-      break;
-    }
-    case Marker::TriangleUp:
-      polygonPath(cr, cx, cy + 0.15 * r, 1.3 * r, 3, kPi / 2);
-      break;
-    case Marker::TriangleDown:
-      polygonPath(cr, cx, cy - 0.15 * r, 1.3 * r, 3, -kPi / 2);
-      break;
-    case Marker::Diamond:
-      polygonPath(cr, cx, cy, 1.25 * r, 4, kPi / 2);
-      break;
-    case Marker::Pentagon:
-      polygonPath(cr, cx, cy, 1.12 * r, 5, kPi / 2);
-      break;
-    case Marker::Hexagon:
-      polygonPath(cr, cx, cy, 1.08 * r, 6, 0);
-      break;
-  }
-}
 
 void drawWaypointMarker(cairo_t* cr, Marker m, const Rgb& c, double x, double y, const Layout& L) {
   cairo_new_path(cr);
@@ -138,16 +85,13 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   const double title_w = titleWidth(mcr.get(), options.title, L);
 
   // Legend entries: each series, then start and goal.
-  const double legend_pad = 16.0 * L.s;
-  const double legend_row = L.font * 1.55;
-  const double sample_w = 60.0 * L.s;
-  const double sample_gap = 14.0 * L.s;
+  const LegendMetrics M = legendMetrics(L);
   setFont(mcr.get(), L.font);
   double label_w = std::max(textWidth(mcr.get(), "start"), textWidth(mcr.get(), "goal"));
   for (const auto& s : series) label_w = std::max(label_w, textWidth(mcr.get(), s.label));
   const std::size_t legend_rows = series.size() + 2;
-  const double legend_w = std::ceil(2 * legend_pad + sample_w + sample_gap + label_w);
-  const double legend_h = std::ceil(2 * legend_pad + legend_rows * legend_row - 0.35 * L.font);
+  const double legend_w = legendWidth(M, label_w);
+  const double legend_h = legendHeight(M, legend_rows, L);
   const double legend_gap = std::round(28.0 * L.s);
 
   // Scale bar below the map.
@@ -206,35 +150,27 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
 
   // Legend.
   {
-    cairo_new_path(cr);
-    cairo_rectangle(cr, std::round(legend_x) + 0.5, std::round(legend_y) + 0.5, legend_w, legend_h);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
-    cairo_set_line_width(cr, 1.0);
-    cairo_stroke(cr);
+    drawLegendBox(cr, legend_x, legend_y, legend_w, legend_h);
     setFont(cr, L.font);
-    const double sx = legend_x + legend_pad;
-    const double tx = sx + sample_w + sample_gap;
-    auto row_y = [&](std::size_t r) {
-      return legend_y + legend_pad + (r + 0.5) * legend_row - 0.2 * L.font;
-    };
+    const double sx = legend_x + M.pad;
+    const double tx = sx + M.sample_w + M.sample_gap;
+    auto row_y = [&](std::size_t r) { return legendRowY(M, legend_y, r, L); };
     for (std::size_t i = 0; i < series.size(); ++i) {
       const double y = row_y(i);
       const Rgb& c = kPalette[i % kPalette.size()];
       cairo_new_path(cr);
       cairo_move_to(cr, sx, y);
-      cairo_line_to(cr, sx + sample_w, y);
+      cairo_line_to(cr, sx + M.sample_w, y);
       setColour(cr, c, kLineAlpha);
       cairo_set_line_width(cr, L.line_w);
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       cairo_stroke(cr);
       if (options.show_waypoints) {
-        drawWaypointMarker(cr, kMarkers[i % kMarkers.size()], c, sx + 0.5 * sample_w, y, L);
+        drawWaypointMarker(cr, kMarkers[i % kMarkers.size()], c, sx + 0.5 * M.sample_w, y, L);
       }
       drawText(cr, series[i].label, tx, y, false, L.s);
     }
-    const double cx = sx + 0.5 * sample_w;
+    const double cx = sx + 0.5 * M.sample_w;
     drawStartMarker(cr, cx, row_y(series.size()), L);
     setFont(cr, L.font);
     drawText(cr, "start", tx, row_y(series.size()), false, L.s);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -44,6 +45,12 @@ class Png {
  private:
   cairo_surface_t* surface_;
 };
+
+/// A file's bytes (to compare two renders).
+inline std::string readBytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 inline ::testing::AssertionResult isWhite(const Rgb& c) {
   if (c.r >= 0xF5 && c.g >= 0xF5 && c.b >= 0xF5) return ::testing::AssertionSuccess();

@@ -530,10 +530,6 @@ TEST_F(EpisodeFigureTest, ReplacesAnExistingFileAndIsDeterministic) {
   renderEpisodeFigure(testMap(), testEpisode(EpisodeOutcome::CollisionDynamic), kStart, kGoal,
                       fixedScale(), again);
   EXPECT_TRUE(Png(file).ok());
-  auto bytes = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  EXPECT_EQ(bytes(file), bytes(again));
+  EXPECT_EQ(ofnav::plot::test::readBytes(file), ofnav::plot::test::readBytes(again));
   EXPECT_EQ(filesIn(dir_).size(), 2u);
 }

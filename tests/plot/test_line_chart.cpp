@@ -406,11 +406,7 @@ TEST_F(LineChartTest, RendersTheLearningCurveFigureDeterministically) {
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png.width(), 3 * 640);
   EXPECT_EQ(png.height(), 420 + 44);
-  auto bytes = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  EXPECT_EQ(bytes(file), bytes(again));
+  EXPECT_EQ(ofnav::plot::test::readBytes(file), ofnav::plot::test::readBytes(again));
   EXPECT_EQ(filesIn(dir_).size(), 2u);
 }
 
