@@ -137,6 +137,7 @@ if(OFNAV_BUILD_APPS)
     src/plot/line_chart.cpp
     src/plot/path_figure.cpp
     src/plot/episode_figure.cpp
+    src/plot/comparison_figure.cpp
   )
   add_library(ofnav::plot ALIAS ofnav_plot)
   target_link_libraries(ofnav_plot PUBLIC ofnav_core PRIVATE ofnav_io PkgConfig::CAIRO fmt::fmt)
