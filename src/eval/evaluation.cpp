@@ -4,10 +4,13 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <compare>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -70,6 +73,14 @@ std::vector<RunConfig> parseRunConfigs(std::string_view text) {
     if (comma == std::string_view::npos) break;
     begin = comma + 1;
   }
+  return out;
+}
+
+std::vector<RunConfig> comparisonConfigs() {
+  std::vector<RunConfig> out;
+  for (const std::string& c : controllerNames())
+    out.push_back(parseRunConfig("improved-astar+" + c));
+  out.push_back(parseRunConfig("astar+ofmpc"));
   return out;
 }
 
@@ -256,6 +267,43 @@ PairedSummary summarizePaired(const EvaluationResult& result) {
     c.mean_path_length_m /= n;
   }
   return p;
+}
+
+std::size_t showcaseRun(const EvaluationResult& result) {
+  const std::size_t nc = result.configs.size();
+  if (result.runs == 0 || nc == 0 || result.records.size() != result.runs * nc) {
+    throw std::invalid_argument("showcaseRun: the evaluation has no runs");
+  }
+  // Larger is better, compared lexicographically; the run index breaks ties (first wins).
+  struct Score {
+    std::size_t distinct = 0, successes = 0;
+    double closeness = 0.0;  // -min separation
+    auto operator<=>(const Score&) const = default;
+  };
+  std::size_t best = 0;
+  std::optional<Score> best_score;
+  for (std::size_t run = 0; run < result.runs; ++run) {
+    std::vector<EpisodeOutcome> outcomes;
+    Score score;
+    double min_sep = std::numeric_limits<double>::infinity();
+    bool planned = true;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const EpisodeMetrics& m = result.records[run * nc + c].metrics;
+      planned = planned && m.outcome != EpisodeOutcome::PlanningFailed;
+      if (std::find(outcomes.begin(), outcomes.end(), m.outcome) == outcomes.end())
+        outcomes.push_back(m.outcome);
+      if (m.outcome == EpisodeOutcome::Success) ++score.successes;
+      min_sep = std::min(min_sep, m.min_separation_m);
+    }
+    if (!planned) continue;
+    score.distinct = outcomes.size();
+    score.closeness = std::isfinite(min_sep) ? -min_sep : -std::numeric_limits<double>::max();
+    if (!best_score || *best_score < score) {
+      best_score = score;
+      best = run;
+    }
+  }
+  return best;
 }
 
 }  // namespace ofnav::eval

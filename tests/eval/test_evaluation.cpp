@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -73,13 +74,60 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   };
   EXPECT_NE(message("dijkstra+ofmpc").find("unknown planner 'dijkstra' (known: astar"),
             std::string::npos);
-  EXPECT_NE(message("astar+teb").find(
-                "unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp)"),
-            std::string::npos);
+  EXPECT_NE(
+      message("astar+teb").find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp)"),
+      std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc,astar+ofmpc").find("listed twice"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc,").find("configuration ''"), std::string::npos);
+}
+
+TEST(RunConfigs, ComparisonConfigsAreImprovedAStarWithEveryControllerThenAStarOfmpc) {
+  const std::vector<RunConfig> configs = comparisonConfigs();
+  ASSERT_EQ(configs.size(), controllerNames().size() + 1);
+  for (std::size_t i = 0; i < controllerNames().size(); ++i) {
+    EXPECT_EQ(configs[i].name, "improved-astar+" + controllerNames()[i]);
+    EXPECT_EQ(configs[i].planner, "improved-astar");
+    EXPECT_EQ(configs[i].controller, controllerNames()[i]);
+  }
+  EXPECT_EQ(configs.back().name, "astar+ofmpc");
+}
+
+/// A synthetic evaluation: outcomes[run][config], min separations alike.
+EvaluationResult syntheticResult(const std::vector<std::vector<EpisodeOutcome>>& outcomes,
+                                 const std::vector<std::vector<double>>& separations) {
+  EvaluationResult r;
+  r.runs = outcomes.size();
+  r.configs = parseRunConfigs("astar+ofmpc,improved-astar+ofmpc,improved-astar+rpp");
+  for (std::size_t run = 0; run < outcomes.size(); ++run) {
+    for (std::size_t c = 0; c < r.configs.size(); ++c) {
+      RunRecord rec;
+      rec.run = run;
+      rec.config = c;
+      rec.metrics.outcome = outcomes[run][c];
+      rec.metrics.min_separation_m = separations[run][c];
+      r.records.push_back(rec);
+    }
+  }
+  return r;
+}
+
+TEST(Evaluation, ShowcaseRunPrefersDifferingOutcomesThenSuccessesThenTheClosestEncounter) {
+  using O = EpisodeOutcome;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const O s = O::Success, cd = O::CollisionDynamic, t = O::Timeout, pf = O::PlanningFailed;
+  // Run 2 has three outcomes but a planning failure (no path to draw): not eligible. Runs 1
+  // and 3 have two outcomes and two successes; run 3 came closer to an obstacle.
+  EXPECT_EQ(showcaseRun(syntheticResult({{s, s, s}, {s, cd, s}, {pf, cd, t}, {s, s, t}},
+                                        {{1, 1, 1}, {0.5, 0, 0.4}, {inf, 0, 1}, {0.3, -0.1, 2}})),
+            3u);
+  // Ties go to the lowest index; obstacle-free runs (inf) rank below any encounter.
+  EXPECT_EQ(showcaseRun(syntheticResult({{s, s, s}, {s, s, s}}, {{inf, inf, inf}, {1, 2, 3}})), 1u);
+  EXPECT_EQ(showcaseRun(syntheticResult({{s, s, s}, {s, s, s}}, {{1, 2, 3}, {1, 2, 3}})), 0u);
+  // No run planned for every configuration: run 0.
+  EXPECT_EQ(showcaseRun(syntheticResult({{pf, s, s}, {s, pf, s}}, {{1, 1, 1}, {1, 1, 1}})), 0u);
+  EXPECT_THROW(showcaseRun(EvaluationResult{}), std::invalid_argument);
 }
 
 TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {

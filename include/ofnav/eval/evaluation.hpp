@@ -42,6 +42,11 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
                                  std::uint64_t run_seed, bool keep_trace = false,
                                  std::shared_ptr<const ResidualMlp> model = nullptr);
 
+/// The peer comparison's configurations (`ofnav compare`): the Improved A* global path with
+/// every registered controller, in controllerNames() order, then A*+OFMPC (the paper's
+/// baseline planner), so that a controller added to the factory is compared automatically.
+std::vector<RunConfig> comparisonConfigs();
+
 /// True when some configuration needs a Neural-OFMPC model.
 bool needsModel(const std::vector<RunConfig>& configs);
 
@@ -134,5 +139,13 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config);
 
 /// Means over the runs that every configuration completed.
 PairedSummary summarizePaired(const EvaluationResult& result);
+
+/// The run a comparison figure shows, chosen from the records alone (so it is the same for any
+/// thread count): among the runs in which every configuration planned a path, the one whose
+/// outcomes differ most (most distinct outcomes), then with the most successes (more paths to
+/// compare), then with the closest encounter (the smallest min_separation_m of any
+/// configuration: the most dynamic interaction), then the lowest run index. Run 0 when no run
+/// planned for every configuration. Throws std::invalid_argument when there are no runs.
+std::size_t showcaseRun(const EvaluationResult& result);
 
 }  // namespace ofnav::eval

@@ -40,5 +40,7 @@ std::string summaryJson(const EvaluationResult& result);
 
 /// The paper's display name of a configuration, e.g. "Improved A*-OFMPC".
 std::string displayName(const RunConfig& config);
+/// The planner's part of it, e.g. "Improved A*" (the name itself for a planner it does not know).
+std::string plannerDisplayName(const std::string& planner);
 
 }  // namespace ofnav::eval
