@@ -31,10 +31,10 @@ using namespace detail;
 constexpr std::string_view kKind = "comparison figure";
 constexpr Rgb kBlack = hex(0x000000);  // Okabe–Ito's eighth: the 7th run gets a colour of its own
 constexpr double kPathAlpha = 0.92;
-constexpr double kTrackAlpha = 0.5;         // an obstacle that came near a robot
+constexpr double kTrackAlpha = 0.5;          // an obstacle that came near a robot
 constexpr double kQuietTrackAlpha = 0.13;    // one that never did: context only
 constexpr double kInteractionRadiusM = 1.0;  // "near": its disc within this of the robot's centre
-constexpr double kAutoMarks = 8.0;    // time marks over the longest run that did not time out
+constexpr double kAutoMarks = 8.0;  // time marks over the longest run that did not time out
 
 Rgb runColour(std::size_t i) {
   return i < kPalette.size()    ? kPalette[i]
@@ -136,24 +136,6 @@ bool interacts(std::size_t j, const std::vector<ComparisonRun>& runs) {
     }
   }
   return false;
-}
-
-/// Strokes a trail, broken where the obstacle is absent.
-void strokeTrail(cairo_t* cr, const std::vector<TimedPoint>& trail, const Frame& F) {
-  cairo_new_path(cr);
-  bool pen_down = false;
-  for (const auto& q : trail) {
-    if (!q.present) {
-      pen_down = false;
-      continue;
-    }
-    if (pen_down)
-      cairo_line_to(cr, F.px(q.p.x()), F.py(q.p.y()));
-    else
-      cairo_move_to(cr, F.px(q.p.x()), F.py(q.p.y()));
-    pen_down = true;
-  }
-  cairo_stroke(cr);
 }
 
 /// A marker of shape `m` in colour `c` with a white rim (legible over other paths).
@@ -332,15 +314,11 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
   const double legend_y = F.y0;
 
   const double bar_len_m = niceLength((F.xmax - F.xmin) / 5.0);
-  const double img_w_d =
-      std::ceil(std::max(legend_x + legend_w + L.margin, F.x0 + title_w + L.margin));
-  const double img_h_d =
-      std::ceil(std::max(F.y0 + map_h + scaleBarTopGap(L) + scaleBarBlockHeight(L) + L.margin,
-                         legend_y + legend_h + L.margin));
-  checkImageSize(img_w_d, img_h_d, target);
+  const ImageSize size =
+      sideBoxFigureSize(F, map_h, L, legend_x + legend_w, legend_y + legend_h, title_w, target);
 
   // --- Draw --------------------------------------------------------------------------------------
-  const Canvas canvas = makeCanvas(static_cast<int>(img_w_d), static_cast<int>(img_h_d), target);
+  const Canvas canvas = makeCanvas(size.width, size.height, target);
   cairo_t* cr = canvas.context.get();
   SurfacePtr img = mapImage(grid, target);
   drawMap(cr, grid, img.get(), F);
@@ -354,7 +332,8 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
   for (std::size_t j = 0; j < tracks.size(); ++j) {
     const bool near = interacts(j, runs);
     setTrailStyle(cr, L, near ? kTrackAlpha : kQuietTrackAlpha);
-    strokeTrail(cr, tracks[j], F);
+    trailPath(cr, tracks[j], F);
+    cairo_stroke(cr);
     if (!near) continue;
     for (const auto& m : timeMarkers(tracks[j], interval))
       drawTrailDot(cr, F.px(m.p.x()), F.py(m.p.y()), L, 0.7);

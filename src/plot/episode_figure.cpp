@@ -342,19 +342,7 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
 
   // Obstacle trails, broken where an obstacle is absent.
   for (const auto& tr : trails) {
-    cairo_new_path(cr);
-    bool pen_down = false;
-    for (const auto& q : tr) {
-      if (!q.present) {
-        pen_down = false;
-        continue;
-      }
-      if (pen_down)
-        cairo_line_to(cr, F.px(q.p.x()), F.py(q.p.y()));
-      else
-        cairo_move_to(cr, F.px(q.p.x()), F.py(q.p.y()));
-      pen_down = true;
-    }
+    trailPath(cr, tr, F);
     setTrailStyle(cr, L);
     cairo_stroke(cr);
   }

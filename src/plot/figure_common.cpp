@@ -91,6 +91,15 @@ void checkImageSize(double width, double height, const Target& target) {
   }
 }
 
+ImageSize sideBoxFigureSize(const Frame& F, int map_h, const Layout& L, double box_right,
+                            double box_bottom, double title_w, const Target& target) {
+  const double w = std::ceil(std::max(box_right + L.margin, F.x0 + title_w + L.margin));
+  const double h = std::ceil(std::max(
+      F.y0 + map_h + scaleBarTopGap(L) + scaleBarBlockHeight(L) + L.margin, box_bottom + L.margin));
+  checkImageSize(w, h, target);
+  return {static_cast<int>(w), static_cast<int>(h)};
+}
+
 Canvas makeCanvas(int width, int height, const Target& target) {
   Canvas c;
   c.surface.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
@@ -272,6 +281,22 @@ std::vector<TimeMarker> timeMarkers(const std::vector<TimedPoint>& pts, double i
     out.push_back({t, a.p + f * (b.p - a.p)});
   }
   return out;
+}
+
+void trailPath(cairo_t* cr, const std::vector<TimedPoint>& trail, const Frame& F) {
+  cairo_new_path(cr);
+  bool pen_down = false;
+  for (const auto& q : trail) {
+    if (!q.present) {
+      pen_down = false;
+      continue;
+    }
+    if (pen_down)
+      cairo_line_to(cr, F.px(q.p.x()), F.py(q.p.y()));
+    else
+      cairo_move_to(cr, F.px(q.p.x()), F.py(q.p.y()));
+    pen_down = true;
+  }
 }
 
 double trailDotRadius(const Layout& L) {

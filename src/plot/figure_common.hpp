@@ -123,6 +123,14 @@ struct Canvas {
 Canvas makeCanvas(int width, int height, const Target& target);
 /// Throws (fail) when the figure's size exceeds cairo's limit.
 void checkImageSize(double width, double height, const Target& target);
+/// The size of a figure with the map (placed by F, map_h px tall) and its scale bar on the left
+/// and a box (the legend) right of it: as wide as the box's right edge or the title, as tall as
+/// the scale bar or the box's bottom, plus a margin; checked against cairo's limit.
+struct ImageSize {
+  int width = 0, height = 0;
+};
+ImageSize sideBoxFigureSize(const Frame& F, int map_h, const Layout& L, double box_right,
+                            double box_bottom, double title_w, const Target& target);
 
 // --- Markers -------------------------------------------------------------------------------
 /// Series marker shapes, so that series stay apart without colour too.
@@ -170,6 +178,8 @@ struct TimeMarker {
 /// The markers at t = interval, 2 interval, ... up to the trail's last time (at most 100000;
 /// none when interval <= 0), linearly interpolated between the trail's points.
 std::vector<TimeMarker> timeMarkers(const std::vector<TimedPoint>& pts, double interval);
+/// The trail as the current path (not stroked), broken where the obstacle is absent.
+void trailPath(cairo_t* cr, const std::vector<TimedPoint>& trail, const Frame& F);
 double trailDotRadius(const Layout& L);
 /// A filled dot (radius trailDotRadius) in the trail colour at `alpha`.
 void drawTrailDot(cairo_t* cr, double x, double y, const Layout& L, double alpha = 1.0);

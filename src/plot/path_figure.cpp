@@ -101,15 +101,11 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   F.y0 = L.margin + title_h;
   const double legend_x = F.x0 + map_w + legend_gap;
   const double legend_y = F.y0;
-  const double img_w_d =
-      std::ceil(std::max(legend_x + legend_w + L.margin, F.x0 + title_w + L.margin));
-  const double img_h_d =
-      std::ceil(std::max(F.y0 + map_h + scaleBarTopGap(L) + scaleBarBlockHeight(L) + L.margin,
-                         legend_y + legend_h + L.margin));
-  checkImageSize(img_w_d, img_h_d, target);
+  const ImageSize size =
+      sideBoxFigureSize(F, map_h, L, legend_x + legend_w, legend_y + legend_h, title_w, target);
 
   // --- Draw --------------------------------------------------------------------------------------
-  const Canvas canvas = makeCanvas(static_cast<int>(img_w_d), static_cast<int>(img_h_d), target);
+  const Canvas canvas = makeCanvas(size.width, size.height, target);
   cairo_t* cr = canvas.context.get();
 
   SurfacePtr img = mapImage(grid, target);
@@ -121,13 +117,7 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   for (std::size_t i = 0; i < series.size(); ++i) {
     const auto& pts = series[i].line.empty() ? series[i].waypoints : series[i].line;
     if (pts.size() < 2) continue;
-    cairo_new_path(cr);
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      if (k == 0)
-        cairo_move_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
-      else
-        cairo_line_to(cr, F.px(pts[k].x()), F.py(pts[k].y()));
-    }
+    polyline(cr, pts, F);
     setColour(cr, kPalette[i % kPalette.size()], kLineAlpha);
     cairo_set_line_width(cr, L.line_w);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
