@@ -152,6 +152,7 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/command_run.cpp
     apps/ofnav/command_train.cpp
     apps/ofnav/command_reproduce.cpp
+    apps/ofnav/command_compare.cpp
   )
   target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
   # The commit the reports name (configure time; "unknown" outside a git checkout).
@@ -161,7 +162,7 @@ if(OFNAV_BUILD_APPS)
   if(NOT _git_result EQUAL 0 OR OFNAV_GIT_COMMIT STREQUAL "")
     set(OFNAV_GIT_COMMIT unknown)
   endif()
-  set_source_files_properties(apps/ofnav/command_reproduce.cpp apps/ofnav/command_train.cpp
+  set_source_files_properties(apps/ofnav/cli_common.cpp
     PROPERTIES COMPILE_DEFINITIONS OFNAV_GIT_COMMIT="${OFNAV_GIT_COMMIT}")
   if(OFNAV_HAVE_TORCH)
     target_link_libraries(ofnav PRIVATE ofnav_train)

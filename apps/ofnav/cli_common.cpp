@@ -1,9 +1,23 @@
 #include "cli_common.hpp"
 
 #include <fmt/core.h>
+#include <sys/utsname.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <string_view>
+
+#include "ofnav/io/model_file.hpp"
+
+#ifndef OFNAV_GIT_COMMIT
+#define OFNAV_GIT_COMMIT "unknown"
+#endif
 
 namespace ofnav::cli {
 
@@ -17,6 +31,23 @@ bool parseDouble(const std::string& s, double& out) {
   if (begin == end) return false;
   const auto r = std::from_chars(begin, end, out);
   return r.ec == std::errc() && r.ptr == end && std::isfinite(out);
+}
+
+std::string& storedCommandLine() {
+  static std::string line;
+  return line;
+}
+
+/// POSIX shell quoting, only where needed, so that the logged command can be pasted back.
+std::string shellQuoted(const std::string& arg) {
+  const bool plain = !arg.empty() && std::all_of(arg.begin(), arg.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string_view("+-_./,:=@%").find(c) != std::string_view::npos;
+  });
+  if (plain) return arg;
+  std::string out = "'";
+  for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
 }
 
 }  // namespace
@@ -66,6 +97,79 @@ Cell parseCellPair(const std::string& text, const std::string& option) {
     throw InputError(option + ": expected two integers C,R, got '" + text + "'");
   }
   return Cell{static_cast<int>(v.x()), static_cast<int>(v.y())};
+}
+
+std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& configs,
+                                            const std::string& file) {
+  if (!eval::needsModel(configs)) return nullptr;
+  return std::make_shared<const ResidualMlp>(io::loadResidualModel(file));
+}
+
+std::filesystem::path resolveScenario(const std::string& name, const std::filesystem::path& root,
+                                      const std::string& option) {
+  namespace fs = std::filesystem;
+  const fs::path given = name;
+  const bool is_path = name.find('/') != std::string::npos || given.extension() == ".yaml" ||
+                       given.extension() == ".yml";
+  const fs::path file = is_path ? given : root / "scenarios" / (name + ".yaml");
+  std::error_code ec;
+  if (!name.empty() && fs::is_regular_file(file, ec)) return file;
+  std::vector<std::string> known;
+  for (const auto& e : fs::directory_iterator(root / "scenarios", ec)) {
+    if (e.path().extension() == ".yaml") known.push_back(e.path().stem().string());
+  }
+  std::sort(known.begin(), known.end());
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  throw InputError(fmt::format(
+      "{}: unknown scenario '{}': no file {}{}", option, name, file.string(),
+      known.empty() ? std::string()
+                    : " (scenarios under " + (root / "scenarios").string() + ": " + list + ")"));
+}
+
+void drawProgress(std::size_t done, std::size_t total) {
+  constexpr int kWidth = 40;
+  const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
+  fmt::print(stderr, "\r[{}{}] {}/{} episodes", std::string(filled, '#'),
+             std::string(kWidth - filled, '.'), done, total);
+  if (done == total) fmt::print(stderr, "\n");
+  std::fflush(stderr);
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+std::string machine() {
+  std::string cpu = "unknown CPU";
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  utsname u{};
+  uname(&u);
+  return fmt::format("{}, {} hardware threads, {} {}", cpu, sysconf(_SC_NPROCESSORS_ONLN),
+                     u.sysname, u.release);
+}
+
+std::string gitCommit() {
+  return OFNAV_GIT_COMMIT;
+}
+
+void setCommandLine(int argc, const char* const* argv) {
+  std::string line = "ofnav";  // not argv[0]: the build folder's path says nothing
+  for (int i = 1; i < argc; ++i) line += " " + shellQuoted(argv[i]);
+  storedCommandLine() = line;
+}
+
+const std::string& commandLine() {
+  return storedCommandLine();
 }
 
 }  // namespace ofnav::cli

@@ -2,10 +2,15 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
+#include <filesystem>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "ofnav/eval/evaluation.hpp"
 #include "ofnav/geometry/types.hpp"
 
 namespace ofnav::cli {
@@ -34,6 +39,32 @@ Vec2 parsePair(const std::string& text, const std::string& option);
 /// Parses "C,R" (two integers). Throws InputError naming the option and the value.
 Cell parseCellPair(const std::string& text, const std::string& option);
 
+/// The shipped Neural-OFMPC model, relative to the repository root.
+constexpr const char* kDefaultModel = "models/neural_ofmpc.ofnn";
+
+/// The Neural-OFMPC model from `file`, loaded only when a configuration needs it (nullptr
+/// otherwise). Throws io::FormatError naming the file when it is missing or malformed.
+std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& configs,
+                                            const std::string& file);
+
+/// A scenario given by name ("s1" -> ROOT/scenarios/s1.yaml) or by path (anything ending in
+/// .yaml/.yml or containing a '/', relative to the working folder). Throws InputError naming
+/// `option`, the value and the file looked for, and listing the scenarios under ROOT/scenarios.
+std::filesystem::path resolveScenario(const std::string& name, const std::filesystem::path& root,
+                                      const std::string& option);
+
+/// A one-line progress bar on stderr, redrawn in place (EvaluationOptions::progress).
+void drawProgress(std::size_t done, std::size_t total);
+
+/// For the reports' provenance lines: the UTC date and time ("2025-01-31 12:00 UTC"), the CPU,
+/// thread count and kernel, the commit this binary was configured at ("unknown" outside git),
+/// and the command line main() received (shell-quoted where needed).
+std::string today();
+std::string machine();
+std::string gitCommit();
+void setCommandLine(int argc, const char* const* argv);
+const std::string& commandLine();
+
 /// A subcommand's action: returns an exit code; may throw InputError, io::FormatError,
 /// std::invalid_argument (bad parameter values) — all mapped to kExitBadInput by main().
 using Action = std::function<int()>;
@@ -48,5 +79,7 @@ void registerRunCommands(CLI::App& app, Action& action);
 void registerTrainCommand(CLI::App& app, Action& action);
 /// Registers "reproduce" (Tables I-II, Figs. 1-5, REPORT.md).
 void registerReproduceCommand(CLI::App& app, Action& action);
+/// Registers "compare" (every configuration on identical episodes of several scenarios).
+void registerCompareCommand(CLI::App& app, Action& action);
 
 }  // namespace ofnav::cli

@@ -2,14 +2,9 @@
 // Figs. 1-5 and DIR/REPORT.md beside the paper's own numbers. With --train it first retrains
 // the Neural-OFMPC model from scratch (needs libtorch); otherwise it uses the shipped model.
 #include <fmt/core.h>
-#include <sys/utsname.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cli_common.hpp"
 #include "ofnav/eval/evaluation.hpp"
@@ -25,10 +20,6 @@
 #ifdef OFNAV_HAVE_TORCH
 #include "ofnav/train/learning_loop.hpp"
 #include "ofnav/train/trainer.hpp"
-#endif
-
-#ifndef OFNAV_GIT_COMMIT
-#define OFNAV_GIT_COMMIT "unknown"
 #endif
 
 namespace ofnav::cli {
@@ -52,28 +43,6 @@ struct ReproduceArgs {
   std::string model = "models/neural_ofmpc.ofnn";
   std::string root = ".";  ///< the repository: scenarios/, maps/, configs/, models/
 };
-
-std::string machine() {
-  std::string cpu = "unknown CPU";
-  std::ifstream info("/proc/cpuinfo");
-  for (std::string line; std::getline(info, line);) {
-    if (line.rfind("model name", 0) == 0) {
-      cpu = line.substr(line.find(':') + 2);
-      break;
-    }
-  }
-  utsname u{};
-  uname(&u);
-  return fmt::format("{}, {} hardware threads, {} {}", cpu, sysconf(_SC_NPROCESSORS_ONLN),
-                     u.sysname, u.release);
-}
-
-std::string today() {
-  const std::time_t t = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
-  return buf;
-}
 
 std::string pct(double v) {
   return std::isfinite(v) ? fmt::format("{:.1f}", 100.0 * v) : "–";
@@ -178,7 +147,7 @@ int reproduceCommand(const ReproduceArgs& a) {
     for (const auto& s : train_scenarios) ptrs.push_back(&s);
     fmt::print(stderr, "reproduce: training {} learning episodes\n", tc.config.episodes);
     train::LearningResult lr = train::runLearningLoop(ptrs, tc.config);
-    lr.model.commit = OFNAV_GIT_COMMIT;
+    lr.model.commit = gitCommit();
     outputs.write(out / "neural_ofmpc.ofnn", io::serializeResidualModel(lr.model));
     outputs.write(out / "learning_curve.csv", learningCurveCsv(lr));
     renderLearningCurvesFor(lr, outputs.add(out / "fig3_learning_curves.png"));
@@ -247,7 +216,7 @@ int reproduceCommand(const ReproduceArgs& a) {
       "- date: {}\n- ofnav commit: {}\n- machine: {}\n- runs per scenario: {}, base seed {} "
       "(run i uses runSeed({}, i)), threads {}\n- Neural-OFMPC model: {}\n- wall time: {:.1f} s\n"
       "- command: `ofnav reproduce --out {} --runs {} --seed {}{}`\n\n",
-      today(), OFNAV_GIT_COMMIT, machine(), a.runs, a.seed, a.seed,
+      today(), gitCommit(), machine(), a.runs, a.seed, a.seed,
       a.threads > 0 ? std::to_string(a.threads) : std::string("all"), training_note, seconds, a.out,
       a.runs, a.seed, a.train ? " --train" : "");
   md +=

@@ -11,7 +11,6 @@
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
 #include "ofnav/io/atomic_file.hpp"
-#include "ofnav/io/model_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/episode_figure.hpp"
 
@@ -76,15 +75,6 @@ std::string traceJson(const std::string& scenario, const eval::RunConfig& config
                 {"collided_obstacle", r.collided_obstacle}};
   return j.dump() + "\n";
 }
-
-/// The Neural-OFMPC model, loaded only when a configuration needs it.
-std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& configs,
-                                            const std::string& file) {
-  if (!eval::needsModel(configs)) return nullptr;
-  return std::make_shared<const ResidualMlp>(io::loadResidualModel(file));
-}
-
-constexpr const char* kDefaultModel = "models/neural_ofmpc.ofnn";
 
 struct RunArgs {
   std::string model = kDefaultModel;
@@ -163,16 +153,6 @@ struct EvalArgs {
   std::string out;
   bool quiet = false;
 };
-
-/// A one-line progress bar on stderr, redrawn in place.
-void drawProgress(std::size_t done, std::size_t total) {
-  constexpr int kWidth = 40;
-  const int filled = static_cast<int>(kWidth * done / std::max<std::size_t>(total, 1));
-  fmt::print(stderr, "\r[{}{}] {}/{} episodes", std::string(filled, '#'),
-             std::string(kWidth - filled, '.'), done, total);
-  if (done == total) fmt::print(stderr, "\n");
-  std::fflush(stderr);
-}
 
 int evalCommand(const EvalArgs& a) {
   const std::vector<eval::RunConfig> configs = eval::parseRunConfigs(a.configs);

@@ -17,10 +17,6 @@
 
 namespace ofnav::cli {
 
-#ifndef OFNAV_GIT_COMMIT
-#define OFNAV_GIT_COMMIT "unknown"
-#endif
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -121,7 +117,7 @@ int trainCommand(const TrainArgs& a) {
                    e.train_loss, e.validation_loss);
       });
   // Without --commit, the commit this binary was configured at.
-  result.model.commit = a.commit.empty() ? std::string(OFNAV_GIT_COMMIT) : a.commit;
+  result.model.commit = a.commit.empty() ? gitCommit() : a.commit;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fs::create_directories(a.out);
@@ -172,7 +168,9 @@ void registerTrainCommand(CLI::App& app, Action& action) {
   t->add_option("--out", a->out, "Output folder")->capture_default_str();
   t->add_option("--episodes", a->episodes, "Learning episodes (overrides the config's)")
       ->check(CLI::Range(1, 100000));
-  t->add_option("--commit", a->commit, "Project commit recorded in the model file (default: the commit ofnav was built at)");
+  t->add_option(
+      "--commit", a->commit,
+      "Project commit recorded in the model file (default: the commit ofnav was built at)");
   t->add_flag("--quiet", a->quiet, "No per-episode progress on stderr");
   t->callback([a, &action] { action = [a] { return trainCommand(*a); }; });
 }

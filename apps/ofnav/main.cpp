@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   registerRunCommands(app, action);
   registerTrainCommand(app, action);
   registerReproduceCommand(app, action);
+  registerCompareCommand(app, action);
+  setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,274 @@
+// `ofnav compare`: every configuration on identical episodes of several scenarios (issue 5,
+// the peer baselines): one Table I analogue and one overlay figure per scenario, a summary.json
+// and DIR/COMPARE.md. Paired like `ofnav eval`: run i of every configuration uses runSeed(seed,
+// i), so the configurations meet the same start, goal and obstacles.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "ofnav/eval/evaluation.hpp"
+#include "ofnav/eval/report.hpp"
+#include "ofnav/io/atomic_file.hpp"
+#include "ofnav/io/scenario_loader.hpp"
+#include "ofnav/plot/comparison_figure.hpp"
+
+namespace ofnav::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CompareArgs {
+  std::string scenarios = "s1,s2,s3";
+  std::size_t runs = 100;
+  std::uint64_t seed = 1;
+  std::string configs;  ///< empty: eval::comparisonConfigs()
+  int threads = 0;
+  std::string model;  ///< empty: ROOT/models/neural_ofmpc.ofnn
+  std::string root = ".";
+  std::string out;
+  bool quiet = false;
+  bool list_configs = false;
+};
+
+std::string joinedNames(const std::vector<eval::RunConfig>& configs) {
+  std::string s;
+  for (const auto& c : configs) s += (s.empty() ? "" : ",") + c.name;
+  return s;
+}
+
+/// A scenario to compare on: where it came from and the folder its outputs go to.
+struct ScenarioInput {
+  std::string given;  ///< as on the command line
+  fs::path file;
+  Scenario scenario;
+  std::string folder;  ///< the scenario's name: DIR/<folder>/
+};
+
+/// Resolves and loads every scenario of the comma list; the scenario names become folder
+/// names, so they must be distinct and usable as one.
+std::vector<ScenarioInput> loadScenarios(const std::string& list, const fs::path& root) {
+  std::vector<ScenarioInput> out;
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, comma - begin);
+    begin = comma + 1;
+    if (name.empty()) throw InputError("--scenarios: empty scenario name in '" + list + "'");
+    const fs::path file = resolveScenario(name, root, "--scenarios");
+    Scenario scenario = io::loadScenario(file);
+    const std::string folder = scenario.spec().name;
+    const bool usable = !folder.empty() && folder != "." && folder != ".." &&
+                        folder.find_first_of("/\\") == std::string::npos;
+    if (!usable) {
+      throw InputError(fmt::format("{}: scenario name '{}' cannot name an output folder",
+                                   file.string(), folder));
+    }
+    for (const auto& s : out) {
+      if (s.folder == folder) {
+        throw InputError(
+            fmt::format("--scenarios: '{}' and '{}' are both named '{}'", s.given, name, folder));
+      }
+    }
+    out.push_back({name, file, std::move(scenario), folder});
+  }
+  return out;
+}
+
+/// One scenario's comparison, in memory.
+struct ScenarioComparison {
+  eval::EvaluationResult result;
+  std::size_t shown_run = 0;  ///< the figure's run (eval::showcaseRun)
+  std::uint64_t shown_seed = 0;
+  std::string table;
+};
+
+/// Re-runs the shown run of every configuration with traces (the records keep none) and draws
+/// them over each other to `png`.
+void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
+                  const std::shared_ptr<const ResidualMlp>& model, const fs::path& png) {
+  const eval::EvaluationResult& r = c.result;
+  std::vector<plot::ComparisonRun> runs;
+  for (std::size_t k = 0; k < r.configs.size(); ++k) {
+    const eval::RunConfig& config = r.configs[k];
+    EpisodeResult episode =
+        eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true, model);
+    // Everything but the timings is deterministic, so the re-run is the recorded run; say so
+    // if not, since the figure would then show another episode than the table counts.
+    const EpisodeMetrics& recorded = r.records.at(c.shown_run * r.configs.size() + k).metrics;
+    if (episode.metrics.outcome != recorded.outcome || episode.metrics.steps != recorded.steps) {
+      fmt::print(stderr,
+                 "ofnav compare: warning: {} run {} of {} re-ran to {} in {} steps, recorded {} "
+                 "in {} steps\n",
+                 in.folder, c.shown_run, config.name, toString(episode.metrics.outcome),
+                 episode.metrics.steps, toString(recorded.outcome), recorded.steps);
+    }
+    runs.push_back(
+        {eval::displayName(config), eval::plannerDisplayName(config.planner), std::move(episode)});
+  }
+  const EpisodeConfig ec = in.scenario.instantiate(c.shown_seed).instance.config;
+  plot::ComparisonFigureOptions fo;
+  fo.title = fmt::format("{} · run {} (run seed {}) · every configuration on the same episode",
+                         in.folder, c.shown_run, c.shown_seed);
+  plot::renderComparisonFigure(in.scenario.map().grid(), runs, Vec2(ec.start.x, ec.start.y),
+                               ec.goal, fo, png);
+}
+
+std::string compareMarkdown(const CompareArgs& a, const std::vector<ScenarioInput>& inputs,
+                            const std::vector<ScenarioComparison>& comparisons,
+                            const std::vector<eval::RunConfig>& configs,
+                            const std::shared_ptr<const ResidualMlp>& model,
+                            const std::string& model_file, double seconds) {
+  std::string md = "# ofnav compare: peer baselines on identical episodes\n\n";
+  std::string config_list;
+  for (const auto& c : configs) {
+    config_list +=
+        fmt::format("{}{} (`{}`)", config_list.empty() ? "" : ", ", eval::displayName(c), c.name);
+  }
+  md += fmt::format(
+      "- date: {}\n- ofnav commit: {}\n- machine: {}\n- command: `{}`\n"
+      "- runs per scenario: {}, base seed {} (run i uses runSeed({}, i) for every configuration), "
+      "threads {}\n- configurations: {}\n- Neural-OFMPC model: {}\n- wall time: {:.1f} s\n\n",
+      today(), gitCommit(), machine(), commandLine(), a.runs, a.seed, a.seed,
+      a.threads > 0 ? std::to_string(a.threads) : std::string("all"), config_list,
+      model ? fmt::format("{} (trained at commit {}, seed {})", model_file,
+                          model->commit.empty() ? "unknown" : model->commit, model->training_seed)
+            : std::string("not used"),
+      seconds);
+  md +=
+      "Each figure shows one run of its scenario driven by every configuration: among the runs "
+      "in which every configuration planned a path, the one whose outcomes differ most, then "
+      "with the most successes, then with the closest encounter with an obstacle (the first on "
+      "ties). `ofnav run --seed <run seed>` replays a single configuration's run. "
+      "docs/baselines.md "
+      "describes the peer controllers.\n\n";
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const ScenarioInput& in = inputs[i];
+    const ScenarioComparison& c = comparisons[i];
+    md += fmt::format("## {} ({})\n\n{}\n", in.folder, in.file.string(), c.table);
+    md += fmt::format(
+        "Run {} (run seed {}) under every configuration:\n\n![{}: run {}]({}/paths.png)\n\n"
+        "Replay one of them: `ofnav run --scenario {} --seed {} --config {} --png run.png`\n\n",
+        c.shown_run, c.shown_seed, in.folder, c.shown_run, in.folder, in.file.string(),
+        c.shown_seed, configs.front().name);
+  }
+  return md;
+}
+
+int compareCommand(const CompareArgs& a) {
+  const std::vector<eval::RunConfig> configs =
+      a.configs.empty() ? eval::comparisonConfigs() : eval::parseRunConfigs(a.configs);
+  if (a.list_configs) {
+    for (const auto& c : configs) fmt::print("{}\t{}\n", c.name, eval::displayName(c));
+    return kExitOk;
+  }
+  // Everything that can be bad input is checked before anything is run or written.
+  if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
+  if (a.out.empty()) throw InputError("--out: required (the folder for the tables and figures)");
+  if (fs::exists(a.out) && !fs::is_directory(a.out)) {
+    throw InputError("--out: '" + a.out + "' exists and is not a folder");
+  }
+  const fs::path root = a.root;
+  const std::vector<ScenarioInput> inputs = loadScenarios(a.scenarios, root);
+  const std::string model_file =
+      a.model.empty() ? (root / kDefaultModel).lexically_normal().string() : a.model;
+  const std::shared_ptr<const ResidualMlp> model = modelFor(configs, model_file);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  eval::EvaluationOptions options;
+  options.runs = a.runs;
+  options.seed = a.seed;
+  options.threads = a.threads;
+  options.model = model;
+  if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
+
+  // All or nothing: every file, and the folders made for them, appear only when all succeeded.
+  io::AtomicOutputGroup outputs;
+  const fs::path out = a.out;
+  outputs.createFolder(out);
+  std::vector<ScenarioComparison> comparisons;
+  nlohmann::json summary = {{"command", commandLine()},
+                            {"commit", gitCommit()},
+                            {"runs", a.runs},
+                            {"seed", a.seed},
+                            {"configs", nlohmann::json::array()},
+                            {"scenarios", nlohmann::json::array()}};
+  for (const auto& c : configs) summary["configs"].push_back(c.name);
+  for (const ScenarioInput& in : inputs) {
+    if (!a.quiet) {
+      fmt::print(stderr, "ofnav compare: {}: {} configurations x {} runs\n", in.folder,
+                 configs.size(), a.runs);
+    }
+    ScenarioComparison c;
+    c.result = eval::evaluate(in.scenario, configs, options);
+    c.shown_run = eval::showcaseRun(c.result);
+    c.shown_seed = runSeed(a.seed, c.shown_run);
+    c.table = eval::tableMarkdown(c.result);
+    fmt::print("## {}\n\n{}\n", in.folder, c.table);
+
+    const fs::path dir = out / in.folder;
+    outputs.createFolder(dir);
+    const std::string scenario_summary = eval::summaryJson(c.result);
+    outputs.write(dir / "runs.csv", eval::runsCsv(c.result));
+    outputs.write(dir / "timings.csv", eval::timingsCsv(c.result));
+    outputs.write(dir / "table.md", c.table);
+    outputs.write(dir / "summary.json", scenario_summary);
+    renderFigure(in, c, model, outputs.add(dir / "paths.png"));
+    summary["scenarios"].push_back(nlohmann::json::parse(scenario_summary));
+    comparisons.push_back(std::move(c));
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  outputs.write(out / "summary.json", summary.dump(2) + "\n");
+  outputs.write(out / "COMPARE.md",
+                compareMarkdown(a, inputs, comparisons, configs, model, model_file, seconds));
+  outputs.commit();
+  fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n", (out / "COMPARE.md").string(),
+             seconds);
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerCompareCommand(CLI::App& app, Action& action) {
+  auto a = std::make_shared<CompareArgs>();
+  CLI::App* c = app.add_subcommand(
+      "compare",
+      "Run every configuration on identical episodes of several scenarios: one table and one "
+      "overlay figure per scenario, OUT/summary.json and OUT/COMPARE.md (docs/results.md).");
+  c->add_option("--scenarios", a->scenarios,
+                "Comma-separated scenario names (ROOT/scenarios/NAME.yaml) or .yaml paths")
+      ->capture_default_str();
+  c->add_option("--runs", a->runs, "Episodes per configuration and scenario")
+      ->capture_default_str()
+      ->check(notNegative());
+  c->add_option("--seed", a->seed, "Base seed; run i uses runSeed(seed, i)")
+      ->capture_default_str()
+      ->check(notNegative());
+  c->add_option("--configs", a->configs,
+                "Comma-separated PLANNER+CONTROLLER list (default: improved-astar with every "
+                "controller, then astar+ofmpc: " +
+                    joinedNames(eval::comparisonConfigs()) + ")");
+  c->add_flag("--list-configs", a->list_configs,
+              "Print the configurations that would run (name, display name) and exit");
+  c->add_option("--threads", a->threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  c->add_option("--model", a->model,
+                std::string("Neural-OFMPC model file (.ofnn; default ROOT/") + kDefaultModel + ")");
+  c->add_option("--root", a->root, "Repository root (scenarios/, models/)")
+      ->capture_default_str()
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--out", a->out,
+                "Output folder: COMPARE.md, summary.json and per scenario NAME/table.md, "
+                "runs.csv, timings.csv, summary.json, paths.png");
+  c->add_flag("--quiet", a->quiet, "No progress output on stderr");
+  c->callback([a, &action] { action = [a] { return compareCommand(*a); }; });
+}
+
+}  // namespace ofnav::cli

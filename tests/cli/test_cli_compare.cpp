@@ -1,0 +1,134 @@
+// `ofnav compare` end to end: the outputs and their schema (the same per scenario as
+// `ofnav eval`'s), scenario names under --root, the default configurations, and bad input
+// (exit 2, a message naming the value, no output folder).
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.hpp"
+#include "ofnav/control/controller_factory.hpp"
+
+namespace {
+
+constexpr const char* kConfigs = "improved-astar+ofmpc,improved-astar+rpp,astar+ofmpc";
+
+bool isPng(const fs::path& p) {
+  return readFile(p).rfind("\x89PNG\r\n\x1a\n", 0) == 0;
+}
+
+}  // namespace
+
+TEST_F(CliTest, CompareWritesATableSummaryAndFigurePerScenario) {
+  const fs::path out = dir_ / "cmp";
+  const auto r = run("compare --root " + source("") + " --scenarios small_traffic," +
+                     source("scenarios/s1.yaml") + " --runs 2 --seed 3 --configs " + kConfigs +
+                     " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"Improved A*-OFMPC", "Improved A*-RPP", "A*-OFMPC"}) {
+    EXPECT_THAT(r.out, HasSubstr(name));
+  }
+  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  EXPECT_EQ(summary["runs"], 2);
+  EXPECT_EQ(summary["seed"], 3);
+  EXPECT_EQ(summary["configs"],
+            nlohmann::json({"improved-astar+ofmpc", "improved-astar+rpp", "astar+ofmpc"}));
+  EXPECT_THAT(summary["command"].get<std::string>(), HasSubstr("compare --root"));
+  ASSERT_EQ(summary["scenarios"].size(), 2u);
+  const std::vector<std::string> names = {"small_traffic", "s1"};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const fs::path dir = out / names[i];
+    const auto& s = summary["scenarios"][i];
+    // The same object `ofnav eval` writes, also beside the scenario's table.
+    EXPECT_EQ(s, nlohmann::json::parse(readFile(dir / "summary.json")));
+    EXPECT_EQ(s["scenario"], names[i]);
+    EXPECT_EQ(s["runs"], 2);
+    EXPECT_EQ(s["seed"], 3);
+    ASSERT_EQ(s["configs"].size(), 3u);
+    EXPECT_EQ(s["configs"][1]["name"], "improved-astar+rpp");
+    EXPECT_EQ(s["configs"][2]["planner"], "astar");
+    EXPECT_TRUE(s["configs"][0].contains("step_time_us_p99"));
+    EXPECT_TRUE(s["paired"].contains("runs"));
+    const std::string table = readFile(dir / "table.md");
+    EXPECT_THAT(table, HasSubstr("| Metric | Improved A*-OFMPC | Improved A*-RPP | A*-OFMPC |"));
+    EXPECT_THAT(r.out, HasSubstr(table));
+    const std::string runs = readFile(dir / "runs.csv");
+    EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 7);  // header + 2 runs x 3 configs
+    EXPECT_TRUE(fs::exists(dir / "timings.csv"));
+    EXPECT_TRUE(isPng(dir / "paths.png"));
+  }
+  const std::string report = readFile(out / "COMPARE.md");
+  EXPECT_THAT(report, HasSubstr("## small_traffic"));
+  EXPECT_THAT(report, HasSubstr("## s1"));
+  EXPECT_THAT(report, HasSubstr("- command: `ofnav compare --root"));
+  EXPECT_THAT(report, HasSubstr("![small_traffic: run "));
+  EXPECT_THAT(report, HasSubstr("- ofnav commit: "));
+
+  // Identical episodes: the runs `ofnav eval` makes with the same seed and configurations.
+  const auto e =
+      run("eval --scenario " + source("scenarios/small_traffic.yaml") +
+          " --runs 2 --seed 3 --configs " + kConfigs + " --out " + (dir_ / "eval").string());
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_EQ(readFile(dir_ / "eval" / "runs.csv"), readFile(out / "small_traffic" / "runs.csv"));
+}
+
+TEST_F(CliTest, CompareDefaultsToImprovedAStarWithEveryControllerThenAStarOfmpc) {
+  const auto r = run("compare --list-configs");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::vector<std::string> names;
+  for (std::string line; std::getline(lines, line);)
+    names.push_back(line.substr(0, line.find('\t')));
+  ASSERT_EQ(names.size(), ofnav::controllerNames().size() + 1) << r.out;
+  for (std::size_t i = 0; i < ofnav::controllerNames().size(); ++i) {
+    EXPECT_EQ(names[i], "improved-astar+" + ofnav::controllerNames()[i]);
+  }
+  EXPECT_EQ(names.back(), "astar+ofmpc");
+  EXPECT_THAT(r.out, HasSubstr("improved-astar+ofmpc\tImproved A*-OFMPC\n"));
+  // --help states the same default.
+  const auto help = run("compare --help");
+  EXPECT_THAT(help.out, HasSubstr("improved-astar+ofmpc,improved-astar+neural-ofmpc"));
+}
+
+TEST_F(CliTest, CompareRejectsBadInputWithExitTwoAndNoOutput) {
+  const fs::path out = dir_ / "never";
+  const std::string base = "compare --root " + source("") + " --out " + out.string();
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {" --scenarios s1,s9 --configs improved-astar+rpp", "unknown scenario 's9'"},
+      {" --scenarios " + (dir_ / "nope.yaml").string(), "nope.yaml"},
+      {" --scenarios s1, --configs improved-astar+rpp", "empty scenario name"},
+      {" --scenarios s1,s1 --configs improved-astar+rpp", "both named 's1'"},
+      {" --scenarios s1 --configs improved-astar+teb", "unknown controller 'teb'"},
+      {" --scenarios s1 --configs improved-astar+rpp --runs 0",
+       "--runs: expected at least 1 run, got 0"},
+      {" --scenarios s1 --configs improved-astar+neural-ofmpc --model " +
+           (dir_ / "missing.ofnn").string(),
+       "missing.ofnn"},
+  };
+  for (const Case& c : cases) {
+    const auto r = run(base + c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(fs::exists(out)) << c.args << ": bad input must leave no output";
+  }
+  // The unknown-scenario message lists the known ones.
+  EXPECT_THAT(run(base + " --scenarios s9").err, HasSubstr("s1, s2, s3"));
+  const auto no_out = run("compare --root " + source("") + " --scenarios s1 --runs 1");
+  EXPECT_EQ(no_out.code, 2);
+  EXPECT_THAT(no_out.err, HasSubstr("--out"));
+}
+
+TEST_F(CliTest, CompareThatFailsHalfwayLeavesTheOutputFolderAsItWas) {
+  // A file where the second scenario's folder would go: the first scenario is evaluated and its
+  // files prepared, then the command fails; nothing of it may remain.
+  const fs::path out = dir_ / "cmp";
+  fs::create_directories(out);
+  { std::ofstream(out / "s1") << "x"; }
+  const auto r = run("compare --root " + source("") +
+                     " --scenarios small_traffic,s1 --runs 1 --configs improved-astar+rpp --out " +
+                     out.string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_THAT(r.err, HasSubstr((out / "s1").string()));
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
+  EXPECT_EQ(readFile(out / "s1"), "x");
+}
