@@ -114,6 +114,7 @@ std::filesystem::path resolveScenario(const std::string& name, const std::filesy
   const fs::path file = is_path ? given : root / "scenarios" / (name + ".yaml");
   std::error_code ec;
   if (!name.empty() && fs::is_regular_file(file, ec)) return file;
+  if (is_path) throw InputError(fmt::format("{}: no scenario file '{}'", option, name));
   std::vector<std::string> known;
   for (const auto& e : fs::directory_iterator(root / "scenarios", ec)) {
     if (e.path().extension() == ".yaml") known.push_back(e.path().stem().string());

@@ -49,7 +49,8 @@ std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& 
 
 /// A scenario given by name ("s1" -> ROOT/scenarios/s1.yaml) or by path (anything ending in
 /// .yaml/.yml or containing a '/', relative to the working folder). Throws InputError naming
-/// `option`, the value and the file looked for, and listing the scenarios under ROOT/scenarios.
+/// `option` and the value: for a name also the file looked for and the scenarios under
+/// ROOT/scenarios.
 std::filesystem::path resolveScenario(const std::string& name, const std::filesystem::path& root,
                                       const std::string& option);
 

@@ -95,7 +95,8 @@ TEST_F(CliTest, CompareRejectsBadInputWithExitTwoAndNoOutput) {
   };
   const std::vector<Case> cases = {
       {" --scenarios s1,s9 --configs improved-astar+rpp", "unknown scenario 's9'"},
-      {" --scenarios " + (dir_ / "nope.yaml").string(), "nope.yaml"},
+      {" --scenarios " + (dir_ / "nope.yaml").string(),
+       "no scenario file '" + (dir_ / "nope.yaml").string() + "'"},
       {" --scenarios s1, --configs improved-astar+rpp", "empty scenario name"},
       {" --scenarios s1,s1 --configs improved-astar+rpp", "both named 's1'"},
       {" --scenarios s1 --configs improved-astar+teb", "unknown controller 'teb'"},
