@@ -2,12 +2,33 @@
 // paper's and the peers', passes the same checks. Neural-OFMPC runs the shipped model.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <new>
 #include <vector>
 
 #include "ofnav/control/controller_factory.hpp"
 #include "ofnav/io/model_file.hpp"
+
+// Allocation counting for DoesNotAllocatePerStepAfterWarmUp: this test binary's global
+// operator new counts the allocations made while `counting` is set on the calling thread.
+namespace alloc_probe {
+thread_local bool counting = false;
+std::atomic<long> count{0};
+}  // namespace alloc_probe
+
+void* operator new(std::size_t n) {
+  if (alloc_probe::counting) ++alloc_probe::count;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return ::operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ofnav {
 namespace {
@@ -142,6 +163,42 @@ TEST_P(ControllerConformance, IsDeterministic) {
   for (std::size_t k = 0; k < da.commands.size(); ++k) {
     ASSERT_EQ(again.commands[k], da.commands[k]) << k;
   }
+}
+
+TEST(AllocationProbe, CountsTheAllocationsOfTheCallingThread) {
+  // The probe itself: without this, a silent probe would pass every controller.
+  alloc_probe::count = 0;
+  alloc_probe::counting = true;
+  auto a = std::make_unique<int>(1);
+  std::vector<double> v(100);
+  alloc_probe::counting = false;
+  auto b = std::make_unique<int>(2);  // not counted
+  EXPECT_EQ(alloc_probe::count.load(), 2);
+  EXPECT_EQ(*a + *b + static_cast<int>(v.size()), 103);
+}
+
+TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
+  // A crossing obstacle and a turn, so every branch that runs in a real episode runs here.
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {10.0, 6.0}, {14.0, 9.0}});
+  std::vector<ObstacleState> obs{{{6.0, 8.0}, {0.0, -0.4}, 0.25, true},
+                                 {{11.0, 4.0}, {0.0, 0.3}, 0.25, true}};
+  auto c = build(GetParam(), plane.field);
+  c->reset(path);
+  Pose2 pose{2.0, 6.0, 0.2};
+  UnicycleCommand prev{};
+  const auto step = [&] {
+    const UnicycleCommand u = c->compute({pose, prev, obs});
+    pose = integrateArc(pose, u, kDt);
+    prev = u;
+    for (ObstacleState& o : obs) o.position += o.velocity * kDt;
+  };
+  for (int k = 0; k < 5; ++k) step();  // warm-up
+  alloc_probe::count = 0;
+  alloc_probe::counting = true;
+  for (int k = 0; k < 200; ++k) step();
+  alloc_probe::counting = false;
+  EXPECT_EQ(alloc_probe::count.load(), 0) << "allocations in 200 steps";
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryController, ControllerConformance,
