@@ -183,7 +183,23 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
   UnicycleCommand desired{alpha * nom.v, nom.v > 0.0 ? alpha * nom.omega : nom.omega};
   if (diag_.imminent || diag_.blocked) desired = {0.0, diag_.blocked ? nom.omega : 0.0};
   // Eq. (8).
-  return applyLimits(desired, input.previous, limits_, dt_);
+  UnicycleCommand command = applyLimits(desired, input.previous, limits_, dt_);
+  // Step 5: room to brake.
+  if (params_.braking_check && command.v > 0.0 && !brakingTailClear(input.pose, command)) {
+    diag_.blocked = true;
+    command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
+  }
+  return command;
+}
+
+bool Ofmpc::brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const {
+  FixedTurnRollout rollout(pose, command.omega, dt_);
+  const double radius = robot_radius_ + params_.static_stop_margin_m;
+  const double dv = limits_.a_max * dt_;
+  for (double v = command.v; v > 0.0; v -= dv) {
+    if (!field_.isClear(rollout.step(v), radius)) return false;
+  }
+  return true;
 }
 
 }  // namespace ofnav

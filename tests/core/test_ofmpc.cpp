@@ -156,6 +156,37 @@ TEST(OfmpcOverrides, AWallAheadBlocksTheCorridor) {
   EXPECT_NEAR(u.v, 0.45, 1e-12);  // braking at a_max
 }
 
+TEST(OfmpcOverrides, AWallWithinTheBrakingDistanceBlocksTheCorridor) {
+  // The wall at x = 6; the robot at x = 5.4 doing 0.8 m/s, so the short horizon (3 steps at
+  // 0.85 m/s = 0.13 m, robot front at 5.65) sees nothing. The command 0.85 m/s then brakes by
+  // 0.05 m/s per step: the tail covers 0.05 * (0.85 + 0.80 + ... + 0.05) = 0.05 * 7.65 = 0.3825
+  // m, so the robot front would reach 5.4 + 0.3825 + 0.12 = 5.90 m. With a 0.1 m margin that is
+  // within 6.0 - 0.1: blocked, and it brakes now.
+  OccupancyGrid g(100, 20, 0.2);
+  for (int r = 0; r < 20; ++r) g.set({30, r}, ofnav::CellState::Occupied);
+  const DistanceField f(g);
+  OfmpcParams p;
+  p.static_stop_margin_m = 0.1;
+  Ofmpc ctl(f, UnicycleLimits{}, kRobotRadius, kDt, p);
+  ctl.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
+  UnicycleCommand u = ctl.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}});
+  EXPECT_TRUE(ctl.diagnostics().blocked);
+  EXPECT_NEAR(u.v, 0.75, 1e-12);
+  // Without the margin the tail (front at 5.90) stays clear of the wall: it accelerates.
+  Ofmpc no_margin(f, UnicycleLimits{}, kRobotRadius, kDt);
+  no_margin.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
+  u = no_margin.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}});
+  EXPECT_FALSE(no_margin.diagnostics().blocked);
+  EXPECT_NEAR(u.v, 0.85, 1e-12);
+  // The paper's check alone (braking_check off) does not see the wall even with the margin.
+  p.braking_check = false;
+  Ofmpc paper(f, UnicycleLimits{}, kRobotRadius, kDt, p);
+  paper.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
+  u = paper.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}});
+  EXPECT_FALSE(paper.diagnostics().blocked);
+  EXPECT_NEAR(u.v, 0.85, 1e-12);
+}
+
 namespace {
 
 struct EpisodeResult {

@@ -119,14 +119,6 @@ TEST_P(ControllerConformance, NeverExceedsTheVelocityAndAccelerationLimits) {
 TEST_P(ControllerConformance, StopsBeforeAWallAcrossThePath) {
   // The reference runs straight through a wall 1 m thick at x in [10, 11) (the map changed
   // after planning). The robot must come to rest without touching it.
-  if (GetParam() == "ofmpc") {
-    // Known defect, found by this suite on 2026-12-13 and open in issue 5: the paper's OFMPC
-    // looks for static obstacles only on its 3-step short horizon (0.15 m at 1 m/s, §IV-B),
-    // while braking from 1 m/s takes 0.5 m, so it drives into the wall (it stops at x = 10.25).
-    // Neural-OFMPC passes because its shield checks the braking tail. Fixing it changes every
-    // OFMPC result (Tables I-II), so it lands with their re-measurement.
-    GTEST_SKIP() << "OFMPC's static check does not cover its braking distance (issue 5)";
-  }
   OccupancyGrid g(120, 60, 0.2);
   for (int r = 0; r < 60; ++r) {
     for (int col = 50; col < 55; ++col) g.set({col, r}, CellState::Occupied);

@@ -148,6 +148,21 @@ TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {
   }
 }
 
+TEST(Evaluation, MppiNoiseIsSeededFromTheRunSoRunsCsvIsIdenticalForOneAndTwoThreads) {
+  // MPPI draws its sampling noise from a stream of the run seed (ControllerContext::seed), not
+  // from a shared generator: the same runs.csv at any thread count.
+  const Scenario scenario = io::loadScenario(scenarioPath("small_traffic.yaml"));
+  const auto configs = parseRunConfigs("improved-astar+mppi");
+  EvaluationOptions o;
+  o.runs = 3;
+  o.seed = 9;
+  o.threads = 1;
+  const EvaluationResult one = evaluate(scenario, configs, o);
+  o.threads = 2;
+  const EvaluationResult two = evaluate(scenario, configs, o);
+  EXPECT_EQ(runsCsv(one), runsCsv(two));
+}
+
 TEST(Evaluation, RecordsArePairedAndSummariesCountEveryOutcome) {
   const Scenario scenario = io::loadScenario(scenarioPath("s2.yaml"));
   const auto configs = parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");

@@ -143,7 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
                      "short_horizon_steps, long_horizon_steps, reaction_time_s, emergency_decel, "
                      "safe_margin_m, guard_zone_m, alpha_at_risk_edge, tca_horizon_s, "
-                     "alpha_min_tca, static_stop_margin_m)"}},
+                     "alpha_min_tca, static_stop_margin_m, braking_check)"}},
 
         // --- Wrong types.
         BadSpecCase{"TextForNumber", kHead + "dt: fast\n",

@@ -14,6 +14,14 @@
 //  4. Stop overrides: an imminent collision on the short horizon, or a blocked corridor (the
 //     predicted short-horizon motion comes within the robot radius of a static obstacle), force
 //     a full stop. Finally the acceleration limits (eq. 8).
+//  5. Braking check (ofnav's addition, `braking_check`): the command of step 4 must leave room
+//     to brake. Its braking tail (the command, then the speed falling by a_max dt per step to
+//     rest, along its arc) is tested against the static obstacles; if the robot disc would come
+//     within static_stop_margin_m of one, the corridor counts as blocked and the robot brakes.
+//     The paper's static check covers only the short horizon (0.15 m at 1 m/s) while braking
+//     from 1 m/s takes 0.5 m, so without it OFMPC drives into a wall placed across its path
+//     (found by the controller conformance suite, 2026-12-13). Each accepted command's tail was
+//     clear, so braking is always safe on the next step (the DWA admissibility argument).
 #pragma once
 
 #include <limits>
@@ -42,6 +50,7 @@ struct OfmpcParams {
   double tca_horizon_s = 3.0;         ///< approaches closer in time than this slow further [s]
   double alpha_min_tca = 0.3;         ///< the time factor never goes below this
   double static_stop_margin_m = 0.0;  ///< stop when predicted static clearance < r_r + margin [m]
+  bool braking_check = true;          ///< step 5: the command's braking tail must be clear
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
@@ -95,6 +104,7 @@ class Ofmpc final : public Controller {
   UnicycleCommand nominal(const Pose2& pose);
 
  private:
+  bool brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const;
   const DistanceField& field_;
   UnicycleLimits limits_;
   double robot_radius_;
