@@ -44,6 +44,7 @@ add_library(ofnav_core
   src/planning/path_metrics.cpp
   src/planning/planner_factory.cpp
   src/planning/theta_star.cpp
+  src/planning/rrt_star_options.cpp
   src/sim/unicycle.cpp
   src/sim/dynamic_obstacles.cpp
   src/sim/recorded_trajectories.cpp

@@ -5,6 +5,7 @@ include(GoogleTest)
 file(GLOB OFNAV_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(ofnav_core_tests ${OFNAV_CORE_TEST_SOURCES})
 target_link_libraries(ofnav_core_tests PRIVATE ofnav::core GTest::gtest GTest::gtest_main)
+target_include_directories(ofnav_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # shared suites
 gtest_discover_tests(ofnav_core_tests DISCOVERY_TIMEOUT 120)
 
 if(OFNAV_BUILD_APPS)

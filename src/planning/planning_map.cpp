@@ -75,4 +75,41 @@ GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request) 
   return e;
 }
 
+std::vector<std::int32_t> traversableComponents(const PlanningMap& map) {
+  const OccupancyGrid& g = map.grid();
+  const int w = g.width(), h = g.height();
+  std::vector<std::int32_t> label(g.cellCount(), -1);
+  std::vector<std::size_t> stack;
+  std::int32_t next = 0;
+  for (std::size_t seed = 0; seed < label.size(); ++seed) {
+    if (label[seed] >= 0 || !map.traversable(seed)) continue;
+    label[seed] = next;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      const int c = static_cast<int>(i % static_cast<std::size_t>(w));
+      const int r = static_cast<int>(i / static_cast<std::size_t>(w));
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (dc == 0 && dr == 0) continue;
+          const Cell n{c + dc, r + dr};
+          if (n.col < 0 || n.row < 0 || n.col >= w || n.row >= h || !map.traversable(n)) continue;
+          if (dc != 0 && dr != 0 &&
+              !(map.traversable(Cell{c + dc, r}) && map.traversable(Cell{c, r + dr}))) {
+            continue;
+          }
+          const std::size_t ni = g.index(n);
+          if (label[ni] < 0) {
+            label[ni] = next;
+            stack.push_back(ni);
+          }
+        }
+      }
+    }
+    ++next;
+  }
+  return label;
+}
+
 }  // namespace ofnav

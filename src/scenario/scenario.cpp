@@ -140,6 +140,7 @@ void ScenarioSpec::validate() const {
   perception.validate();
   planner.sdm.validate();
   planner.key_turning_nodes.validate();
+  planner.rrt_star.validate();
   requireInRange(planner.dense_spacing_m, 1e-3, 100.0, "planner", "dense_spacing_m");
   if (!(std::isinf(plan_limits.max_time_s) && plan_limits.max_time_s > 0)) {  // +inf: no limit
     requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
@@ -199,6 +200,9 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
   c.plan_limits = spec_.plan_limits;
   c.perception = spec_.perception;
   c.perception_seed = root.split(2).next();
+  // A stream of its own, so seeding the planner changes none of the other draws (and the grid
+  // planners' runs stay bit-identical).
+  c.plan_seed = root.split(3).next();
 
   if (spec_.start_goal.mode == StartGoalMode::Fixed) {
     c.start = spec_.start_goal.start;

@@ -42,7 +42,8 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
   EpisodeMetrics& m = result.metrics;
 
   // Plan once, timed.
-  PlanRequest request{Vec2(config.start.x, config.start.y), config.goal, config.plan_limits};
+  PlanRequest request{Vec2(config.start.x, config.start.y), config.goal, config.plan_limits,
+                      config.plan_seed};
   const PlanResult plan = planner.plan(request);
   m.plan_status = plan.status;
   m.planning_time_s = plan.stats.time_s;

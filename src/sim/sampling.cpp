@@ -8,49 +8,6 @@
 
 namespace ofnav {
 
-namespace {
-
-// Labels the 8-connected components of the traversable cells with no corner cutting (the
-// planner's own move rule), so "same label" means "a path exists".
-std::vector<std::int32_t> componentLabels(const PlanningMap& map) {
-  const OccupancyGrid& g = map.grid();
-  const int w = g.width(), h = g.height();
-  std::vector<std::int32_t> label(g.cellCount(), -1);
-  std::vector<std::size_t> stack;
-  std::int32_t next = 0;
-  for (std::size_t seed = 0; seed < label.size(); ++seed) {
-    if (label[seed] >= 0 || !map.traversable(seed)) continue;
-    label[seed] = next;
-    stack.push_back(seed);
-    while (!stack.empty()) {
-      const std::size_t i = stack.back();
-      stack.pop_back();
-      const int c = static_cast<int>(i % static_cast<std::size_t>(w));
-      const int r = static_cast<int>(i / static_cast<std::size_t>(w));
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          if (dc == 0 && dr == 0) continue;
-          const Cell n{c + dc, r + dr};
-          if (n.col < 0 || n.row < 0 || n.col >= w || n.row >= h || !map.traversable(n)) continue;
-          if (dc != 0 && dr != 0 &&
-              !(map.traversable(Cell{c + dc, r}) && map.traversable(Cell{c, r + dr}))) {
-            continue;
-          }
-          const std::size_t ni = g.index(n);
-          if (label[ni] < 0) {
-            label[ni] = next;
-            stack.push_back(ni);
-          }
-        }
-      }
-    }
-    ++next;
-  }
-  return label;
-}
-
-}  // namespace
-
 void StartGoalSampling::validate() const {
   requireInRange(min_clearance_m, 0.0, 100.0, "start_goal", "min_clearance_m");
   requireInRange(min_distance_m, 0.0, 1e5, "start_goal", "min_distance_m");
@@ -61,7 +18,7 @@ std::optional<std::pair<Pose2, Vec2>> sampleStartGoal(const PlanningMap& map,
                                                       const StartGoalSampling& options, Rng& rng) {
   options.validate();
   const OccupancyGrid& g = map.grid();
-  const auto labels = componentLabels(map);
+  const auto labels = traversableComponents(map);
   auto drawCell = [&]() -> std::optional<std::size_t> {
     const auto i =
         static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(g.cellCount()) - 1));

@@ -1,10 +1,12 @@
 // The one global-planner interface: a request in, a typed result out.
 //
-// Every planner (astar, sdm-astar, improved-astar, and later theta-star, rrt-star) implements
+// Every planner (astar, sdm-astar, improved-astar, theta-star, and rrt-star from the optional
+// OMPL adapter, include/ofnav/ompl/rrt_star.hpp) implements
 // GlobalPlanner::plan(). Failures are a PlanStatus, never a bool; statistics travel with the path.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -20,8 +22,10 @@ enum class PlanStatus {
   StartOccupied,  ///< start cell blocked, or closer to an obstacle than the inflation radius
   GoalOccupied,
   NoPath,          ///< the search space was exhausted
-  IterationLimit,  ///< PlanLimits::max_expansions was reached
-  TimeLimit,       ///< PlanLimits::max_time_s was reached
+  IterationLimit,  ///< PlanLimits::max_expansions (or the sampling planner's iteration budget)
+                   ///< was reached without a path
+  TimeLimit,       ///< PlanLimits::max_time_s (or the sampling planner's time cap) was reached
+                   ///< without a path
 };
 
 std::string_view toString(PlanStatus status);
@@ -36,11 +40,16 @@ struct PlanRequest {
   Vec2 start{0.0, 0.0};  ///< world [m]
   Vec2 goal{0.0, 0.0};   ///< world [m]
   PlanLimits limits{};
+  /// Seeds the randomised planners (rrt-star): the same (map, request, seed) gives the same
+  /// path, on any thread. The grid planners ignore it. The harness passes a stream of the run
+  /// seed (Scenario::instantiate, EpisodeConfig::plan_seed).
+  std::uint64_t seed = 0;
 };
 
 struct PlanStats {
-  std::size_t expansions = 0;  ///< nodes taken off the open list and expanded
-  std::size_t generated = 0;   ///< successors pushed onto the open list
+  std::size_t expansions = 0;  ///< nodes taken off the open list and expanded; sampling:
+                               ///< iterations
+  std::size_t generated = 0;   ///< successors pushed onto the open list; sampling: tree vertices
   double time_s = 0.0;         ///< wall-clock time of plan() [s]
   double search_cost = 0.0;    ///< cost of the returned path under the search's own cost [m]
 };

@@ -1,12 +1,22 @@
 // Builds planners by the names the CLI and the scenario files use.
+//
+// The built-in planners (astar, sdm-astar, improved-astar, theta-star) are core's own. Planners
+// that need a framework core must not link (rrt-star needs OMPL) are added at run time by their
+// adapter through registerPlanner(), explicitly: the program's composition root calls the
+// adapter's registration (ofnav::ompl::registerPlanners() in the CLI's main and in the
+// evaluation harness), and from then on plannerNames() lists them and makePlanner() builds them.
+// There is deliberately no static-initialiser self-registration: a linker drops an object file of
+// a static library that nothing references, and the registration with it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ofnav/planning/grid_astar.hpp"
+#include "ofnav/planning/rrt_star_options.hpp"
 
 namespace ofnav {
 
@@ -15,14 +25,29 @@ struct PlannerSettings {
   Connectivity connectivity = Connectivity::Eight;
   SdmOptions sdm{};
   KeyTurningNodeOptions key_turning_nodes{};
+  /// Used by rrt-star (when the OMPL adapter is registered); its dense_spacing_m is replaced by
+  /// the one below.
+  RrtStarOptions rrt_star{};
   double dense_spacing_m = 0.1;
 };
 
-/// "astar", "sdm-astar", "improved-astar", "theta-star".
-const std::vector<std::string>& plannerNames();
+/// The built-in names ("astar", "sdm-astar", "improved-astar", "theta-star"), then the
+/// registered ones in the order they were registered. A copy: safe while another thread
+/// registers.
+std::vector<std::string> plannerNames();
 
 /// Throws std::invalid_argument for an unknown name, listing the known ones.
 std::unique_ptr<GlobalPlanner> makePlanner(std::string_view name, const PlanningMap& map,
                                            const PlannerSettings& settings = {});
+
+/// Builds one planner; must return one whose name() is the name it was registered under.
+using PlannerBuilder =
+    std::function<std::unique_ptr<GlobalPlanner>(const PlanningMap&, const PlannerSettings&)>;
+
+/// Adds a planner to the factory (thread-safe). Throws std::invalid_argument when the name is
+/// empty, "all" (the CLI's word for every planner), contains '+' or ',' (the separators of the
+/// harness's "PLANNER+CONTROLLER,..." lists), is already known, or the builder is empty.
+/// Adapters make their own registration idempotent (std::call_once).
+void registerPlanner(std::string name, PlannerBuilder builder);
 
 }  // namespace ofnav

@@ -62,4 +62,9 @@ struct GridEndpoints {
 };
 GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request);
 
+/// Labels of the 8-connected components of the traversable cells under the grid planners' move
+/// rule (no corner cutting), -1 on cells that are not traversable: two cells have the same label
+/// exactly when the grid planners find a path between them. O(cells).
+std::vector<std::int32_t> traversableComponents(const PlanningMap& map);
+
 }  // namespace ofnav

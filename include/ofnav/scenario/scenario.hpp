@@ -6,7 +6,8 @@
 // controller under test — so every configuration evaluated on a run seed meets the same start,
 // goal and obstacle motion. Each random quantity draws from its own stream of Rng(run_seed):
 //   stream 0: start/goal, stream 1: obstacle placement and initial motion, stream 2: perception
-//   noise, stream 1000 + i: the motion of obstacle i (random walks).
+//   noise, stream 3: the global planner's seed (PlanRequest::seed, for rrt-star), stream
+//   1000 + i: the motion of obstacle i (random walks).
 // Adding an obstacle group therefore does not change the start/goal of a run seed.
 //
 // The file format (YAML) is read by io::loadScenario and documented in docs/scenarios.md.

@@ -29,6 +29,7 @@ struct EpisodeConfig {
   Pose2 start{};
   Vec2 goal{0.0, 0.0};
   PlanLimits plan_limits{};
+  std::uint64_t plan_seed = 0;  ///< PlanRequest::seed of the one plan (randomised planners)
   PerceptionNoise perception{};       ///< none by default: the paper assumes perfect perception
   std::uint64_t perception_seed = 0;  ///< seeds the perception noise stream
 

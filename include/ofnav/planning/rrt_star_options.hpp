@@ -1,0 +1,60 @@
+// Parameters of the `rrt-star` planner (OMPL's RRT*, include/ofnav/ompl/rrt_star.hpp).
+//
+// The planner itself lives in the optional ofnav::ompl adapter; its parameters live here, in
+// core, so that PlannerSettings (and through it the scenario files, the CLI and the harness) can
+// carry them to the planner factory without core knowing OMPL.
+//
+// Termination (the determinism rule, docs/baselines.md): RRT* stops after `iterations` samples,
+// or when the planning thread has used `max_time_s` of CPU time, or when the request's
+// wall-clock budget PlanLimits::max_time_s has passed, whichever comes first.
+//  - With the defaults the iteration budget ends the search (measured, below), so the path is a
+//    function of (map, request, seed) alone, at any thread count and machine load.
+//  - The time cap is on the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not the wall clock:
+//    measured here, a wall-clock cap of 0.2 s cut 1500-iteration searches short when four
+//    planning threads shared the 2 cores with other builds, and so made the harness's runs.csv
+//    depend on its thread count. CPU time does not grow while the thread waits for a core. It
+//    only guards against a pathological map or a much slower machine; when it (or the wall-clock
+//    budget) ends the search, the result depends on the machine: PlanStats::expansions below the
+//    iteration budget tells.
+//  - PlanLimits::max_expansions tightens the iteration budget (the smaller wins).
+#pragma once
+
+#include <cstddef>
+
+namespace ofnav {
+
+struct RrtStarOptions {
+  /// RRT*'s steering range [m]: a new vertex is at most this far from its nearest tree vertex.
+  /// 0 keeps OMPL's own default, 20 % of the map's diagonal (tools::SelfConfig::
+  /// configurePlannerRange; 7.2 m on the bundled 30 m x 20 m cluttered map).
+  double range_m = 0.0;
+  /// Probability of sampling the goal instead of a uniform state. 0.05 is OMPL's default
+  /// (RRTstar::goalBias_), the value its documentation recommends keeping.
+  double goal_bias = 0.05;
+  /// Scales the k-nearest rewiring neighbourhood k = rewire_factor * e (1 + 1/d) log n
+  /// (Karaman & Frazzoli 2011, with d = 2). OMPL's default 1.1; >= 1 keeps RRT* asymptotically
+  /// optimal.
+  double rewire_factor = 1.1;
+  /// Iteration (sample) budget: the deterministic stop. Measured on this 2-core VM with other
+  /// builds running (docs/baselines.md, 2026-12-13, 20 seeds): 1500 iterations took a median
+  /// of 46 ms (at most 51) on the bundled cluttered map and 48 ms (at most 87) on the office
+  /// map, so the default ends well inside the 0.2 s cap; 3000 took 121 and 154 ms (at most
+  /// 234), too close to it. More iterations barely shorten the simplified path (cluttered:
+  /// median 15.634 m at 1500, 15.632 m at 3000) but find the office's doors more often (17 and
+  /// 18 of 20 seeds).
+  std::size_t iterations = 1500;
+  /// Cap [s] on the planning thread's CPU time (issue 5: "time-bounded, default around 0.2 s";
+  /// CPU rather than wall-clock time, see above).
+  double max_time_s = 0.2;
+  /// Run OMPL's PathSimplifier on the RRT* path (vertex reduction, shortcutting, collapsing
+  /// close vertices), with its random choices seeded from the request too.
+  bool simplify = true;
+  /// Spacing of Path::dense [m]. The factory sets it from PlannerSettings::dense_spacing_m, as
+  /// for every planner.
+  double dense_spacing_m = 0.1;
+
+  /// Throws std::invalid_argument naming the field, its value and the allowed range.
+  void validate() const;
+};
+
+}  // namespace ofnav
