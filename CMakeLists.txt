@@ -10,6 +10,7 @@ option(OFNAV_BUILD_APPS "Build the adapters (io, plot) and the ofnav CLI" ON)
 option(OFNAV_INSTALL "Generate install rules" ${OFNAV_IS_TOP_LEVEL})
 option(OFNAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(OFNAV_WITH_TORCH "Build Neural-OFMPC training (ofnav train) when libtorch is found" ON)
+option(OFNAV_WITH_OMPL "Build the rrt-star planner (ofnav::ompl: OMPL's RRT*) if OMPL is found" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -72,6 +73,31 @@ target_include_directories(ofnav_core PUBLIC
 target_link_libraries(ofnav_core PUBLIC Eigen3::Eigen)
 target_compile_features(ofnav_core PUBLIC cxx_std_20)
 target_compile_options(ofnav_core PRIVATE -Wall -Wextra -Wpedantic)
+
+# ofnav::ompl — the rrt-star planner on OMPL's RRT* (optional, like libtorch; core stays
+# framework-free and learns of rrt-star only through ofnav::ompl::registerPlanners()). OMPL is
+# used rather than a hand-written RRT* because it is the reference implementation (the one
+# MoveIt plans with), tested by its authors, with its path simplifier. OMPL 1.5's CMake config
+# sets variables (OMPL_INCLUDE_DIR, OMPL_LIBRARIES, which name Boost serialization/filesystem/
+# system and ODE), not a target; its ompl.pc is not used because it forces -std=c++14. The public
+# header hides every OMPL type, so OMPL is linked PRIVATE.
+set(OFNAV_HAVE_OMPL OFF)
+if(OFNAV_WITH_OMPL)
+  find_package(ompl QUIET)
+  if(ompl_FOUND OR OMPL_FOUND)
+    set(OFNAV_HAVE_OMPL ON)
+    add_library(ofnav_ompl src/ompl/rrt_star.cpp)
+    add_library(ofnav::ompl ALIAS ofnav_ompl)
+    set_target_properties(ofnav_ompl PROPERTIES EXPORT_NAME ompl OUTPUT_NAME ofnav_ompl)
+    target_include_directories(ofnav_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+    target_link_libraries(ofnav_ompl PUBLIC ofnav_core PRIVATE ${OMPL_LIBRARIES})
+    target_compile_options(ofnav_ompl PRIVATE -Wall -Wextra)
+    message(STATUS "ofnav: OMPL ${OMPL_VERSION} found, building the rrt-star planner (ofnav::ompl)")
+  else()
+    message(STATUS "ofnav: OMPL not found, the rrt-star planner is disabled "
+                   "(apt install libompl-dev)")
+  endif()
+endif()
 
 if(OFNAV_BUILD_APPS)
   find_package(PkgConfig REQUIRED)
@@ -192,7 +218,8 @@ if(OFNAV_INSTALL)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ofnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           FILES_MATCHING PATTERN "*.hpp"
-          PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE PATTERN "eval" EXCLUDE)
+          PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE PATTERN "eval" EXCLUDE
+          PATTERN "ompl" EXCLUDE)
   install(EXPORT ofnavTargets NAMESPACE ofnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
   configure_package_config_file(cmake/ofnavConfig.cmake.in
     ${PROJECT_BINARY_DIR}/ofnavConfig.cmake

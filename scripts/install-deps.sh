@@ -15,6 +15,9 @@ packages=(
   # training only (ofnav train; inference does not need it): libtorch and its BLAS, and
   # Debian's Python torch to check that the saved state dict loads in Python
   libtorch-dev libopenblas0-pthread python3-torch
+  # the rrt-star planner (ofnav::ompl, optional: OFNAV_WITH_OMPL): OMPL 1.5 and the Boost
+  # libraries its CMake config links
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
   # fonts for figures (cairo toy text API falls back to DejaVu)

@@ -8,6 +8,15 @@ target_link_libraries(ofnav_core_tests PRIVATE ofnav::core GTest::gtest GTest::g
 target_include_directories(ofnav_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # shared suites
 gtest_discover_tests(ofnav_core_tests DISCOVERY_TIMEOUT 120)
 
+# The OMPL adapter (rrt-star), with its instance of the planner conformance suite.
+if(OFNAV_HAVE_OMPL)
+  file(GLOB OFNAV_OMPL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ompl/*.cpp)
+  add_executable(ofnav_ompl_tests ${OFNAV_OMPL_TEST_SOURCES})
+  target_link_libraries(ofnav_ompl_tests PRIVATE ofnav::ompl ofnav::core GTest::gtest GTest::gtest_main)
+  target_include_directories(ofnav_ompl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(ofnav_ompl_tests DISCOVERY_TIMEOUT 120)
+endif()
+
 if(OFNAV_BUILD_APPS)
   file(GLOB OFNAV_IO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
   add_executable(ofnav_io_tests ${OFNAV_IO_TEST_SOURCES})
