@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "ofnav/eval/report.hpp"
 #include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/format_error.hpp"
 #include "ofnav/io/map_loader.hpp"
@@ -38,15 +39,8 @@ struct PlanArgs {
   PlannerSettings settings;
   std::string sdm_mode = "accumulated";
   PlanLimits limits;
+  std::uint64_t seed = 0;
 };
-
-std::string displayName(std::string_view planner) {
-  if (planner == "astar") return "A*";
-  if (planner == "sdm-astar") return "SDM-A*";
-  if (planner == "improved-astar") return "Improved A*";
-  if (planner == "theta-star") return "Theta*";
-  return std::string(planner);
-}
 
 /// Builds the per-map context and the list of planners from the arguments.
 struct Setup {
@@ -68,6 +62,7 @@ Setup makeSetup(const PlanArgs& a) {
   s.settings.key_turning_nodes.robot_radius_m = a.robot_radius;
   s.settings.sdm.validate();
   s.settings.key_turning_nodes.validate();
+  s.settings.rrt_star.validate();
   if (a.planner == "all") {
     s.planners = plannerNames();
   } else {
@@ -155,7 +150,7 @@ int runSingle(const PlanArgs& a) {
   const Vec2 goal =
       a.goal.empty() ? cellToWorld(a.goal_cell, "--goal-cell") : parsePair(a.goal, "--goal");
 
-  PlanRequest request{start, goal, a.limits};
+  PlanRequest request{start, goal, a.limits, a.seed};
   nlohmann::ordered_json out;
   out["map"] = a.map;
   out["start"] = {start.x(), start.y()};
@@ -204,7 +199,9 @@ int runSingle(const PlanArgs& a) {
         o.name, toString(r.status), m.length_m, m.waypoints, m.turns, m.total_heading_change_rad,
         m.max_heading_change_rad, m.min_clearance_m, m.mean_clearance_m, m.expansions,
         1e3 * m.planning_time_s);
-    if (r.ok()) series.push_back({displayName(o.name), r.path.waypoints, r.path.dense});
+    if (r.ok()) {
+      series.push_back({eval::plannerDisplayName(o.name), r.path.waypoints, r.path.dense});
+    }
   }
   if (!a.png.empty()) {
     plot::renderPathFigure(grid, series, start, goal, {}, a.png);
@@ -265,7 +262,7 @@ int runBatch(PlanArgs a) {
     const auto& q = queries[i];
     PlanRequest request{grid.cellCenter(io::movingAiCell(q.start_x, q.start_y, grid.height())),
                         grid.cellCenter(io::movingAiCell(q.goal_x, q.goal_y, grid.height())),
-                        a.limits};
+                        a.limits, a.seed};
     const PlanResult r = planner->plan(request);
     // The benchmark's length is that of the grid path (1 per straight step, sqrt(2) per diagonal).
     std::optional<double> length;
@@ -341,12 +338,14 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--goal", a->goal, "Goal X,Y in world coordinates [m]");
   plan->add_option("--start-cell", a->start_cell, "Start cell C,R (column, row from the bottom)");
   plan->add_option("--goal-cell", a->goal_cell, "Goal cell C,R (column, row from the bottom)");
+  // Every planner of this build (rrt-star only with OMPL; main() registers it first).
+  std::vector<std::string> choices = plannerNames();
+  std::string listed;
+  for (const auto& n : choices) listed += n + " | ";
+  choices.push_back("all");
   CLI::Option* planner_option =
-      plan->add_option(
-              "--planner", a->planner,
-              "astar | sdm-astar | improved-astar | theta-star | all (with --scen the default is "
-              "astar)")
-          ->check(CLI::IsMember({"astar", "sdm-astar", "improved-astar", "theta-star", "all"}))
+      plan->add_option("--planner", a->planner, listed + "all (with --scen the default is astar)")
+          ->check(CLI::IsMember(choices))
           ->capture_default_str();
   plan->add_flag("--json", a->json, "Print one JSON object instead of text");
   plan->add_option("--png", a->png, "Write the paper's Fig. 1 for the chosen planners to this PNG");
@@ -391,7 +390,20 @@ void registerPlanCommand(CLI::App& app, Action& action) {
       ->check(finiteNumber(0.0, false))
       ->capture_default_str();
   plan->add_option("--max-expansions", a->limits.max_expansions,
-                   "Expansion bound per query (IterationLimit when hit)")
+                   "Expansion bound per query (IterationLimit when hit; rrt-star: iterations)")
+      ->capture_default_str();
+  plan->add_option("--seed", a->seed, "Seed of the randomised planners (rrt-star)")
+      ->capture_default_str();
+  plan->add_option("--rrt-iterations", a->settings.rrt_star.iterations,
+                   "rrt-star: iteration budget, the deterministic stop")
+      ->capture_default_str();
+  plan->add_option("--rrt-max-time-s", a->settings.rrt_star.max_time_s,
+                   "rrt-star: cap on the planning thread's CPU time [s]")
+      ->check(finiteNumber(0.0, false))
+      ->capture_default_str();
+  plan->add_option("--rrt-range", a->settings.rrt_star.range_m,
+                   "rrt-star: steering range [m] (0: OMPL's default, 20 % of the map diagonal)")
+      ->check(finiteNumber(0.0))
       ->capture_default_str();
   plan->add_option("--max-time-s", a->limits.max_time_s,
                    "Time bound per query [s] (TimeLimit when hit)")
@@ -401,7 +413,7 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   for (const char* name : {"--sdm-heuristic-weight", "--max-time-s"}) {
     plan->get_option(name)->check(finiteNumber());
   }
-  for (const char* name : {"--limit", "--max-expansions"}) {
+  for (const char* name : {"--limit", "--max-expansions", "--seed", "--rrt-iterations"}) {
     plan->get_option(name)->check(notNegative());
   }
   plan->callback([&action, a, planner_option] {

@@ -224,8 +224,7 @@ int reproduceCommand(const ReproduceArgs& a) {
       auto planner = makePlanner(p, map);
       const PlanResult pr = planner->plan({start, goal, {}});
       if (pr.ok()) {
-        const std::string label = p == "astar" ? "A*" : p == "sdm-astar" ? "SDM-A*" : "Improved A*";
-        series.push_back({label, pr.path.waypoints, pr.path.dense});
+        series.push_back({eval::plannerDisplayName(p), pr.path.waypoints, pr.path.dense});
       }
     }
     plot::renderPathFigure(grid, series, start, goal, {"Fig. 1: office map"},

@@ -6,6 +6,9 @@
 
 #include "cli_common.hpp"
 #include "ofnav/io/format_error.hpp"
+#ifdef OFNAV_HAVE_OMPL
+#include "ofnav/ompl/rrt_star.hpp"
+#endif
 
 int main(int argc, char** argv) {
   using namespace ofnav::cli;
@@ -14,6 +17,10 @@ int main(int argc, char** argv) {
       "Improved A* global planning (Safety Distance Matrix + key turning nodes) on ROS\n"
       "map_server and Moving AI maps. Units: metres, seconds, radians unless stated.\n"
       "Exit status: 0 success, 1 valid request that failed (no path, mismatch), 2 bad input."};
+  // The adapters' planners first: the commands list plannerNames() in their help and checks.
+#ifdef OFNAV_HAVE_OMPL
+  ofnav::ompl::registerPlanners();
+#endif
   app.require_subcommand(1);
   app.set_version_flag("--version", "ofnav 0.1.0");
   Action action;

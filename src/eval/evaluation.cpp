@@ -12,6 +12,9 @@
 #include <stdexcept>
 
 #include "ofnav/eval/statistics.hpp"
+#ifdef OFNAV_HAVE_OMPL
+#include "ofnav/ompl/rrt_star.hpp"
+#endif
 
 namespace ofnav::eval {
 
@@ -25,6 +28,14 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
+/// The harness accepts every planner of this build, the OMPL adapter's (rrt-star) included,
+/// whoever calls it: registration is explicit (planner_factory.hpp) and idempotent.
+void registerAdapterPlanners() {
+#ifdef OFNAV_HAVE_OMPL
+  ofnav::ompl::registerPlanners();
+#endif
+}
+
 bool contains(const std::vector<std::string>& names, std::string_view name) {
   for (const auto& n : names) {
     if (n == name) return true;
@@ -35,6 +46,7 @@ bool contains(const std::vector<std::string>& names, std::string_view name) {
 }  // namespace
 
 RunConfig parseRunConfig(std::string_view text) {
+  registerAdapterPlanners();
   const auto plus = text.find('+');
   std::string quoted;
   quoted.append("'").append(text).append("'");
@@ -44,9 +56,10 @@ RunConfig parseRunConfig(std::string_view text) {
   }
   RunConfig c{std::string(text), std::string(text.substr(0, plus)),
               std::string(text.substr(plus + 1))};
-  if (!contains(plannerNames(), c.planner)) {
+  const std::vector<std::string> planners = plannerNames();
+  if (!contains(planners, c.planner)) {
     throw std::invalid_argument("configuration " + quoted + ": unknown planner '" + c.planner +
-                                "' (known: " + joined(plannerNames()) + ")");
+                                "' (known: " + joined(planners) + ")");
   }
   if (!contains(controllerNames(), c.controller)) {
     throw std::invalid_argument("configuration " + quoted + ": unknown controller '" +
@@ -83,6 +96,7 @@ bool needsModel(const std::vector<RunConfig>& configs) {
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
                                  std::uint64_t run_seed, bool keep_trace,
                                  std::shared_ptr<const ResidualMlp> model) {
+  registerAdapterPlanners();
   InstanceResult drawn = scenario.instantiate(run_seed);
   if (!drawn.ok()) {
     throw std::runtime_error("scenario '" + scenario.spec().name + "', run seed " +

@@ -49,14 +49,6 @@ nlohmann::json finiteOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-std::string plannerDisplay(const std::string& p) {
-  if (p == "astar") return "A*";
-  if (p == "sdm-astar") return "SDM-A*";
-  if (p == "improved-astar") return "Improved A*";
-  if (p == "theta-star") return "Theta*";
-  return p;
-}
-
 std::string controllerDisplay(const std::string& c) {
   if (c == "ofmpc") return "OFMPC";
   if (c == "neural-ofmpc") return "Neural-OFMPC";
@@ -67,8 +59,17 @@ std::string controllerDisplay(const std::string& c) {
 
 }  // namespace
 
+std::string plannerDisplayName(std::string_view p) {
+  if (p == "astar") return "A*";
+  if (p == "sdm-astar") return "SDM-A*";
+  if (p == "improved-astar") return "Improved A*";
+  if (p == "theta-star") return "Theta*";
+  if (p == "rrt-star") return "RRT*";
+  return std::string(p);
+}
+
 std::string displayName(const RunConfig& config) {
-  return plannerDisplay(config.planner) + "-" + controllerDisplay(config.controller);
+  return plannerDisplayName(config.planner) + "-" + controllerDisplay(config.controller);
 }
 
 std::string runsCsv(const EvaluationResult& result) {

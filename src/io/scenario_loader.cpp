@@ -251,7 +251,7 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "planner";
   r.checkKeys(node, p,
               {"connectivity", "dense_spacing_m", "max_time_s", "max_expansions", "sdm",
-               "key_turning_nodes"});
+               "key_turning_nodes", "rrt_star"});
   if (!node.IsDefined()) return;
   PlannerSettings& o = s.planner;
   const auto connectivity = r.integer(node, p, "connectivity", 8, 4, 8);
@@ -286,6 +286,21 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
         r.number(ktn, q, "margin_m", o.key_turning_nodes.margin_m, 0, 100);
     o.key_turning_nodes.sample_step_m =
         r.number(ktn, q, "sample_step_m", o.key_turning_nodes.sample_step_m, 0, 100);
+  }
+  const YAML::Node rrt = node["rrt_star"];
+  r.checkKeys(rrt, p + ".rrt_star",
+              {"range_m", "goal_bias", "rewire_factor", "iterations", "max_time_s", "simplify"});
+  if (rrt.IsDefined()) {
+    const std::string q = p + ".rrt_star";
+    RrtStarOptions& t = o.rrt_star;
+    t.range_m = r.number(rrt, q, "range_m", t.range_m, 0, 1e6);
+    t.goal_bias = r.number(rrt, q, "goal_bias", t.goal_bias, 0, 1);
+    t.rewire_factor = r.number(rrt, q, "rewire_factor", t.rewire_factor, 1, 100);
+    t.iterations = static_cast<std::size_t>(r.integer(
+        rrt, q, "iterations", static_cast<std::int64_t>(t.iterations), 1, 1'000'000'000));
+    t.max_time_s = r.number(rrt, q, "max_time_s", t.max_time_s, 1e-6, 3600);
+    t.simplify =
+        r.choice(rrt, q, "simplify", t.simplify ? "true" : "false", {"true", "false"}) == "true";
   }
 }
 

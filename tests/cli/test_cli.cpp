@@ -119,7 +119,12 @@ TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
           " --start 1.5,1.5 --goal 28.5,18.5 --planner all --json --png " + png.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+#ifdef OFNAV_HAVE_OMPL
+  ASSERT_EQ(j["planners"].size(), 5u);
+  EXPECT_EQ(j["planners"][4]["planner"], "rrt-star");
+#else
   ASSERT_EQ(j["planners"].size(), 4u);
+#endif
   EXPECT_EQ(j["planners"][0]["planner"], "astar");
   EXPECT_EQ(j["planners"][2]["planner"], "improved-astar");
   EXPECT_EQ(j["planners"][3]["planner"], "theta-star");

@@ -6,6 +6,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
@@ -82,22 +84,46 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   EXPECT_NE(message("astar+ofmpc,").find("configuration ''"), std::string::npos);
 }
 
-TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {
-  const Scenario scenario = io::loadScenario(scenarioPath("s3.yaml"));
-  const auto configs = parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");
+/// The same evaluation on one thread and on two.
+std::pair<EvaluationResult, EvaluationResult> onOneAndTwoThreads(const std::string& scenario_file,
+                                                                 const std::string& configs,
+                                                                 std::size_t runs,
+                                                                 std::uint64_t seed) {
+  const Scenario scenario = io::loadScenario(scenarioPath(scenario_file));
   EvaluationOptions o;
-  o.runs = 12;
-  o.seed = 5;
+  o.runs = runs;
+  o.seed = seed;
   o.threads = 1;
-  const EvaluationResult one = evaluate(scenario, configs, o);
+  EvaluationResult one = evaluate(scenario, parseRunConfigs(configs), o);
   o.threads = 2;
-  const EvaluationResult two = evaluate(scenario, configs, o);
+  return {std::move(one), evaluate(scenario, parseRunConfigs(configs), o)};
+}
+
+TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {
+  const auto [one, two] = onOneAndTwoThreads("s3.yaml", "astar+ofmpc,improved-astar+ofmpc", 12, 5);
   EXPECT_EQ(runsCsv(one), runsCsv(two));
   ASSERT_EQ(one.summaries.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(one.summaries[i].successes, two.summaries[i].successes);
     EXPECT_EQ(one.summaries[i].mean_tracking_error_m, two.summaries[i].mean_tracking_error_m);
   }
+}
+
+TEST(Evaluation, RrtStarNeedsNoRegistrationAndIsDeterministicAcrossThreads) {
+#ifndef OFNAV_HAVE_OMPL
+  GTEST_SKIP() << "built without OMPL: no rrt-star";
+#else
+  // The harness registers the OMPL adapter's planners itself: this test program never does.
+  EXPECT_EQ(displayName(parseRunConfig("rrt-star+ofmpc")), "RRT*-OFMPC");
+  const auto [one, two] =
+      onOneAndTwoThreads("small_traffic.yaml", "improved-astar+ofmpc,rrt-star+ofmpc", 3, 2);
+  // Bit-identical: rrt-star's plan is a function of the run seed (PlanRequest::seed from the
+  // scenario's planner stream), not of the thread that ran it.
+  EXPECT_EQ(runsCsv(one), runsCsv(two));
+  for (const RunRecord& r : one.records) {
+    EXPECT_EQ(r.metrics.plan_status, PlanStatus::Success) << r.run << " " << r.config;
+  }
+#endif
 }
 
 TEST(Evaluation, RecordsArePairedAndSummariesCountEveryOutcome) {

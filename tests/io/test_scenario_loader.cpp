@@ -120,7 +120,8 @@ INSTANTIATE_TEST_SUITE_P(
                      "velocity_std_mps)"}},
         BadSpecCase{"UnknownPlannerKey", kHead + "planner:\n  conectivity: 8\n",
                     {"line 4: unknown key 'conectivity' in 'planner' (known: connectivity, "
-                     "dense_spacing_m, max_time_s, max_expansions, sdm, key_turning_nodes)"}},
+                     "dense_spacing_m, max_time_s, max_expansions, sdm, key_turning_nodes, "
+                     "rrt_star)"}},
         BadSpecCase{"UnknownPlannerSdmKey", kHead + "planner:\n  sdm:\n    wieght: 1\n",
                     {"line 5: unknown key 'wieght' in 'planner.sdm' (known: safety_distance_m, "
                      "weight, mode, heuristic_weight)"}},
@@ -128,6 +129,13 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "planner:\n  key_turning_nodes:\n    margin: 0.1\n",
                     {"line 5: unknown key 'margin' in 'planner.key_turning_nodes' (known: "
                      "margin_m, sample_step_m)"}},
+        BadSpecCase{"UnknownRrtStarKey", kHead + "planner:\n  rrt_star:\n    iters: 10\n",
+                    {"line 5: unknown key 'iters' in 'planner.rrt_star' (known: range_m, "
+                     "goal_bias, rewire_factor, iterations, max_time_s, simplify)"}},
+        BadSpecCase{"RrtStarGoalBiasOutOfRange",
+                    kHead + "planner:\n  rrt_star:\n    goal_bias: 2\n",
+                    {"field 'planner.rrt_star.goal_bias' (line 5): '2' is outside the allowed "
+                     "range [0, 1]"}},
         BadSpecCase{"UnknownControllerKey", kHead + "controller:\n  mpc: {}\n",
                     {"line 4: unknown key 'mpc' in 'controller' (known: ofmpc, neural_ofmpc)"}},
         BadSpecCase{"UnknownNeuralOfmpcKey",
@@ -667,6 +675,13 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
                                   "  key_turning_nodes:\n"
                                   "    margin_m: 0.1\n"
                                   "    sample_step_m: 0.05\n"
+                                  "  rrt_star:\n"
+                                  "    range_m: 2.5\n"
+                                  "    goal_bias: 0.1\n"
+                                  "    rewire_factor: 1.5\n"
+                                  "    iterations: 800\n"
+                                  "    max_time_s: 0.5\n"
+                                  "    simplify: false\n"
                                   "controller:\n"
                                   "  ofmpc:\n"
                                   "    lookahead_m: 0.8\n"
@@ -794,6 +809,12 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(s.planner.sdm.heuristic_weight, 2.0);
   EXPECT_EQ(s.planner.key_turning_nodes.margin_m, 0.1);
   EXPECT_EQ(s.planner.key_turning_nodes.sample_step_m, 0.05);
+  EXPECT_EQ(s.planner.rrt_star.range_m, 2.5);
+  EXPECT_EQ(s.planner.rrt_star.goal_bias, 0.1);
+  EXPECT_EQ(s.planner.rrt_star.rewire_factor, 1.5);
+  EXPECT_EQ(s.planner.rrt_star.iterations, 800u);
+  EXPECT_EQ(s.planner.rrt_star.max_time_s, 0.5);
+  EXPECT_FALSE(s.planner.rrt_star.simplify);
 
   const OfmpcParams& c = s.ofmpc;
   EXPECT_EQ(c.lookahead_m, 0.8);

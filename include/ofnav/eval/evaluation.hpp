@@ -29,7 +29,9 @@ struct RunConfig {
 };
 
 /// Parses "PLANNER+CONTROLLER". Throws std::invalid_argument naming the text and listing the
-/// known planners and controllers when either part is unknown.
+/// known planners and controllers when either part is unknown. The known planners are
+/// plannerNames() after the harness has registered the adapters of this build (rrt-star when
+/// built with OMPL), so "rrt-star+ofmpc" needs no registration by the caller.
 RunConfig parseRunConfig(std::string_view text);
 
 /// Parses a comma-separated list of configurations (no duplicates).

@@ -38,6 +38,10 @@ std::string tableMarkdown(const EvaluationResult& result);
 /// "mean_path_length_m"}]}}. NaN and infinities (no successful run, no obstacle) are null.
 std::string summaryJson(const EvaluationResult& result);
 
+/// The display name of a planner ("Improved A*", "Theta*", "RRT*"; unknown names unchanged),
+/// shared by the reports, `ofnav plan` and the figures.
+std::string plannerDisplayName(std::string_view planner);
+
 /// The paper's display name of a configuration, e.g. "Improved A*-OFMPC".
 std::string displayName(const RunConfig& config);
 
