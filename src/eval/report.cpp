@@ -60,12 +60,13 @@ std::string controllerDisplay(const std::string& c) {
 
 }  // namespace
 
-std::string plannerDisplayName(const std::string& p) {
+std::string plannerDisplayName(std::string_view p) {
   if (p == "astar") return "A*";
   if (p == "sdm-astar") return "SDM-A*";
   if (p == "improved-astar") return "Improved A*";
   if (p == "theta-star") return "Theta*";
-  return p;
+  if (p == "rrt-star") return "RRT*";
+  return std::string(p);
 }
 
 std::string displayName(const RunConfig& config) {

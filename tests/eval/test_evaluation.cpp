@@ -7,6 +7,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
@@ -75,7 +77,7 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   EXPECT_NE(message("dijkstra+ofmpc").find("unknown planner 'dijkstra' (known: astar"),
             std::string::npos);
   EXPECT_NE(
-      message("astar+teb").find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp)"),
+      message("astar+teb").find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi)"),
       std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);
@@ -130,16 +132,23 @@ TEST(Evaluation, ShowcaseRunPrefersDifferingOutcomesThenSuccessesThenTheClosestE
   EXPECT_THROW(showcaseRun(EvaluationResult{}), std::invalid_argument);
 }
 
-TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {
-  const Scenario scenario = io::loadScenario(scenarioPath("s3.yaml"));
-  const auto configs = parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");
+/// The same evaluation on one thread and on two.
+std::pair<EvaluationResult, EvaluationResult> onOneAndTwoThreads(const std::string& scenario_file,
+                                                                 const std::string& configs,
+                                                                 std::size_t runs,
+                                                                 std::uint64_t seed) {
+  const Scenario scenario = io::loadScenario(scenarioPath(scenario_file));
   EvaluationOptions o;
-  o.runs = 12;
-  o.seed = 5;
+  o.runs = runs;
+  o.seed = seed;
   o.threads = 1;
-  const EvaluationResult one = evaluate(scenario, configs, o);
+  EvaluationResult one = evaluate(scenario, parseRunConfigs(configs), o);
   o.threads = 2;
-  const EvaluationResult two = evaluate(scenario, configs, o);
+  return {std::move(one), evaluate(scenario, parseRunConfigs(configs), o)};
+}
+
+TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {
+  const auto [one, two] = onOneAndTwoThreads("s3.yaml", "astar+ofmpc,improved-astar+ofmpc", 12, 5);
   EXPECT_EQ(runsCsv(one), runsCsv(two));
   ASSERT_EQ(one.summaries.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
@@ -151,16 +160,25 @@ TEST(Evaluation, RunsCsvIsIdenticalForOneAndTwoThreads) {
 TEST(Evaluation, MppiNoiseIsSeededFromTheRunSoRunsCsvIsIdenticalForOneAndTwoThreads) {
   // MPPI draws its sampling noise from a stream of the run seed (ControllerContext::seed), not
   // from a shared generator: the same runs.csv at any thread count.
-  const Scenario scenario = io::loadScenario(scenarioPath("small_traffic.yaml"));
-  const auto configs = parseRunConfigs("improved-astar+mppi");
-  EvaluationOptions o;
-  o.runs = 3;
-  o.seed = 9;
-  o.threads = 1;
-  const EvaluationResult one = evaluate(scenario, configs, o);
-  o.threads = 2;
-  const EvaluationResult two = evaluate(scenario, configs, o);
+  const auto [one, two] = onOneAndTwoThreads("small_traffic.yaml", "improved-astar+mppi", 3, 9);
   EXPECT_EQ(runsCsv(one), runsCsv(two));
+}
+
+TEST(Evaluation, RrtStarNeedsNoRegistrationAndIsDeterministicAcrossThreads) {
+#ifndef OFNAV_HAVE_OMPL
+  GTEST_SKIP() << "built without OMPL: no rrt-star";
+#else
+  // The harness registers the OMPL adapter's planners itself: this test program never does.
+  EXPECT_EQ(displayName(parseRunConfig("rrt-star+ofmpc")), "RRT*-OFMPC");
+  const auto [one, two] =
+      onOneAndTwoThreads("small_traffic.yaml", "improved-astar+ofmpc,rrt-star+ofmpc", 3, 2);
+  // Bit-identical: rrt-star's plan is a function of the run seed (PlanRequest::seed from the
+  // scenario's planner stream), not of the thread that ran it.
+  EXPECT_EQ(runsCsv(one), runsCsv(two));
+  for (const RunRecord& r : one.records) {
+    EXPECT_EQ(r.metrics.plan_status, PlanStatus::Success) << r.run << " " << r.config;
+  }
+#endif
 }
 
 TEST(Evaluation, RecordsArePairedAndSummariesCountEveryOutcome) {
