@@ -236,7 +236,7 @@ TEST(MppiCritics, StaticGapsNearWallsAreExact) {
   EXPECT_NEAR(costs(1), 200000.0f, 1e-1);
 }
 
-TEST(MppiCritics, PreferForwardPenalisesReversing) {
+TEST(MppiCritics, PreferForwardPenalisesReversingAndPowerRaisesTheWeightedCost) {
   Fixture f(1);
   Trajectories t = standing({0.0f}, {0.0f}, 2);
   t.vx << -0.2f, 0.3f;
@@ -244,19 +244,11 @@ TEST(MppiCritics, PreferForwardPenalisesReversing) {
   CriticData d = f.data(t, p);
   Eigen::ArrayXf costs = Eigen::ArrayXf::Zero(1);
   mppi::preferForwardCritic({}, d, costs);
-  EXPECT_NEAR(costs(0), 5.0f * 0.2f * 0.05f, 1e-6);  // weight 5 * |-0.2| * dt
-}
-
-TEST(MppiCritics, PowerRaisesTheWeightedCost) {
-  Fixture f(1);
-  Trajectories t = standing({0.0f}, {0.0f}, 2);
-  t.vx << -0.2f, 0.3f;
-  const LocalPath p = straightPath(3);
-  CriticData d = f.data(t, p);
-  Eigen::ArrayXf costs = Eigen::ArrayXf::Zero(1);
-  mppi::PreferForwardCriticParams params;
-  params.power = 2;
-  mppi::preferForwardCritic(params, d, costs);
+  EXPECT_NEAR(costs(0), 5.0f * 0.2f * 0.05f, 1e-6);  // weight 5 * |-0.2| * dt = 0.05
+  costs.setZero();
+  mppi::PreferForwardCriticParams squared;
+  squared.power = 2;
+  mppi::preferForwardCritic(squared, d, costs);
   EXPECT_NEAR(costs(0), 0.05f * 0.05f, 1e-7);  // (5 * 0.2 * 0.05)^2
 }
 

@@ -195,7 +195,7 @@ struct PathAngleCriticParams {
   /// deg/s a final turn of more than about 1 rad does not fit in the 2.8 s horizon, so without a
   /// heading term the robot stops short of the goal: on four paths ending in a turn (1 m, 0.3 m,
   /// -2 m and 0.6 m to the side) it stalled 0.25-0.69 m from the goal in all four with 0.5, and
-  /// in two of the four (0.25 and 0.35 m) with 0.
+  /// in two of the four (0.25 and 0.34 m) with 0.
   double threshold_to_consider = 0.0;
   double max_angle_to_furthest = 1.0;  ///< [rad] on only when the target is this far off
   void validate() const;
