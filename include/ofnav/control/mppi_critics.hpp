@@ -14,7 +14,7 @@
 //     inflated costmap's cost inverted to a distance.
 //   - Path points are "invalid" (Nav2: in collision in the costmap) when the robot disc at that
 //     point overlaps an obstacle disc at its current position.
-// Nav2's goal-angle, twirling and cost critics are not implemented: the scenarios have no goal
+// Nav2's goal-angle, twirling and cost critics are left out: the scenarios have no goal
 // heading, and the obstacles critic covers the costmap. The path-angle critic is (it is in
 // Nav2's default critic list, and without it a robot that starts facing away from its path
 // never turns: turning left and turning right score the same and the softmax averages them to
