@@ -3,6 +3,7 @@
 // field, and the controller's determinism, validation and behaviour.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -62,16 +63,21 @@ struct Fixture {
 
 TEST(MppiClearanceGrid, MatchesTheFieldsBilinearClearanceInAndAroundTheMap) {
   Rng rng(11);
-  const OccupancyGrid g = test::randomGrid(rng, 40, 30, 0.2, 0.15);
-  for (bool border : {true, false}) {
-    const DistanceField field(g, {UnknownCells::Occupied, border});
-    const mppi::ClearanceGrid fast(field);
-    for (int i = 0; i < 5000; ++i) {
-      // Inside, on the rim and far outside the 8 m x 6 m map.
-      const Vec2 p(rng.uniform(-2.0, 10.0), rng.uniform(-2.0, 8.0));
-      ASSERT_NEAR(fast.at(static_cast<float>(p.x()), static_cast<float>(p.y())),
-                  field.clearanceAt(p), 2e-5)
-          << p.transpose() << " border " << border;
+  OccupancyGrid g = test::randomGrid(rng, 40, 30, 0.2, 0.15);
+  // The same cells with a shifted, rotated origin (ROS map_server allows a yaw).
+  OccupancyGrid rotated(40, 30, 0.2, Pose2{1.5, -0.5, 0.4});
+  std::copy(g.cells().begin(), g.cells().end(), rotated.cells().begin());
+  for (const OccupancyGrid* grid : {&g, &rotated}) {
+    for (bool border : {true, false}) {
+      const DistanceField field(*grid, {UnknownCells::Occupied, border});
+      const mppi::ClearanceGrid fast(field);
+      for (int i = 0; i < 5000; ++i) {
+        // Inside, on the rim and far outside the 8 m x 6 m map.
+        const Vec2 p(rng.uniform(-3.0, 11.0), rng.uniform(-3.0, 10.0));
+        ASSERT_NEAR(fast.at(static_cast<float>(p.x()), static_cast<float>(p.y())),
+                    field.clearanceAt(p), 2e-5)
+            << p.transpose() << " border " << border << " yaw " << grid->origin().yaw;
+      }
     }
   }
 }
