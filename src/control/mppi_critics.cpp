@@ -266,10 +266,20 @@ void obstaclesCritic(const ObstaclesCriticParams& p, CriticData& data, Eigen::Ar
       gap(b) = static_cast<float>(g);
     }
     // Dynamic gaps: each obstacle disc predicted at constant velocity at this point's time.
+    // An obstacle farther from the batch's bounding box at this time than the repulsion (and
+    // margin) zone cannot change any cost, so it is skipped: the costs are the same.
     const double time = static_cast<double>(t + 1) * data.model_dt;
+    const float x_lo = tr.x.col(t).minCoeff(), x_hi = tr.x.col(t).maxCoeff();
+    const float y_lo = tr.y.col(t).minCoeff(), y_hi = tr.y.col(t).maxCoeff();
+    const float zone = std::max(repulsion_gap, margin) + 1e-3f;  // slack for float rounding
     for (const ObstacleState& o : data.obstacles) {
       if (!o.present) continue;
       const Vec2 c = predictConstantVelocity(o, time);
+      const float ox = std::max({x_lo - static_cast<float>(c.x()), 0.0f,
+                                 static_cast<float>(c.x()) - x_hi});
+      const float oy = std::max({y_lo - static_cast<float>(c.y()), 0.0f,
+                                 static_cast<float>(c.y()) - y_hi});
+      if (std::sqrt(ox * ox + oy * oy) - static_cast<float>(r + o.radius) >= zone) continue;
       const auto cx = static_cast<float>(c.x()), cy = static_cast<float>(c.y());
       const auto reach = static_cast<float>(r + o.radius);
       gap = gap.min(((tr.x.col(t) - cx).square() + (tr.y.col(t) - cy).square()).sqrt() - reach);
