@@ -206,6 +206,29 @@ TEST(MppiCritics, ObstaclesScoreMarginRepulsionAndCollision) {
   EXPECT_TRUE(d2.fail);
 }
 
+TEST(MppiCritics, ObstaclesAtTheEdgeOfTheRepulsionZoneStillCount) {
+  // The critic skips an obstacle beyond the repulsion zone of the batch's bounding box; one
+  // just inside it for one sample must still count. Obstacle at (0.79, 0): sample 0 at the
+  // origin has gap 0.79 - 0.37 = 0.42 < 0.55 - 0.12 = 0.43, so repulsion 0.55 - 0.42 = 0.13;
+  // sample 1 at (0, -0.5) has gap 0.935 - 0.37 = 0.565: none. One step, weight 1.5:
+  // cost 0 = 1.5 * (0.13 - 0) = 0.195. Far away (x = 5) the obstacle changes nothing.
+  Fixture f(2);
+  const Trajectories t = standing({0.0f, 0.0f}, {0.0f, -0.5f}, 1);
+  const LocalPath p = straightPath(3);
+  const std::vector<ObstacleState> edge{{{0.79, 0.0}, {0.0, 0.0}, 0.25, true}};
+  CriticData d = f.data(t, p, edge);
+  Eigen::ArrayXf costs = Eigen::ArrayXf::Zero(2);
+  mppi::obstaclesCritic({}, d, costs);
+  EXPECT_NEAR(costs(0), 0.195f, 1e-4);
+  EXPECT_NEAR(costs(1), 0.0f, 1e-6);
+  const std::vector<ObstacleState> far{{{5.0, 0.0}, {0.0, 0.0}, 0.25, true}};
+  CriticData d2 = f.data(t, p, far);
+  costs.setZero();
+  mppi::obstaclesCritic({}, d2, costs);
+  EXPECT_EQ(costs(0), 0.0f);
+  EXPECT_EQ(costs(1), 0.0f);
+}
+
 TEST(MppiCritics, ObstaclesPredictTheDiscsAtEachPointsTime) {
   Fixture f(1);
   // The obstacle starts 2 m away and closes at 10 m/s: at the second point (t = 0.1 s) it is at
