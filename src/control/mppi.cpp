@@ -99,7 +99,8 @@ Mppi::Mppi(const DistanceField& field, UnicycleLimits limits, double robot_radiu
   weights_.setZero(batch);
   work_.resize(batch);
   const auto capacity =
-      static_cast<Eigen::Index>(std::ceil(params_.local_path_length_m / params_.path_spacing_m)) + 2;
+      static_cast<Eigen::Index>(std::ceil(params_.local_path_length_m / params_.path_spacing_m)) +
+      2;
   local_path_.x.setZero(capacity);
   local_path_.y.setZero(capacity);
   local_path_.arc.setZero(capacity);
@@ -284,6 +285,13 @@ void Mppi::updateSequence(const UnicycleCommand& previous) {
   constrainSequence(previous);
 }
 
+UnicycleCommand Mppi::send(const UnicycleCommand& command) {
+  // The Savitzky-Golay filter's history: the last four commands sent.
+  history_v_ = {history_v_[1], history_v_[2], history_v_[3], static_cast<float>(command.v)};
+  history_w_ = {history_w_[1], history_w_[2], history_w_[3], static_cast<float>(command.omega)};
+  return command;
+}
+
 UnicycleCommand Mppi::compute(const ControlInput& input) {
   const Pose2& pose = input.pose;
   const Vec2 p(pose.x, pose.y);
@@ -313,17 +321,11 @@ UnicycleCommand Mppi::compute(const ControlInput& input) {
     // No valid sequence: brake as hard as the limits allow along the current arc.
     last_.braking = true;
     resetSequence();
-    const UnicycleCommand brake =
-        applyLimits({limits_.v_min, input.previous.omega}, input.previous, limits_, dt_);
-    history_v_ = {history_v_[1], history_v_[2], history_v_[3], static_cast<float>(brake.v)};
-    history_w_ = {history_w_[1], history_w_[2], history_w_[3], static_cast<float>(brake.omega)};
-    return brake;
+    return send(applyLimits({limits_.v_min, input.previous.omega}, input.previous, limits_, dt_));
   }
 
   const UnicycleCommand command =
-      applyLimits({seq_v_(0), seq_w_(0)}, input.previous, limits_, dt_);
-  history_v_ = {history_v_[1], history_v_[2], history_v_[3], static_cast<float>(command.v)};
-  history_w_ = {history_w_[1], history_w_[2], history_w_[3], static_cast<float>(command.omega)};
+      send(applyLimits({seq_v_(0), seq_w_(0)}, input.previous, limits_, dt_));
   // Warm start: the next cycle starts from this sequence shifted by one step (the last entry
   // repeated).
   const Eigen::Index n = seq_v_.size();

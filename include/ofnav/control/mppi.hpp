@@ -122,6 +122,7 @@ class Mppi final : public Controller {
   void constrainSequence(const UnicycleCommand& previous);
   void buildLocalPath(std::span<const ObstacleState> obstacles);
   void resetSequence();
+  UnicycleCommand send(const UnicycleCommand& command);  ///< records it in the history
 
   const DistanceField& field_;
   UnicycleLimits limits_;

@@ -130,7 +130,8 @@ struct GoalCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 5.0;
-  double threshold_to_consider = 1.4;  ///< [m] goal distance or remaining path below which it scores
+  /// [m] It scores when the goal distance or the remaining path is below this.
+  double threshold_to_consider = 1.4;
   void validate() const;
 };
 /// Near the goal, or with less than the threshold of path left: weight * mean_t |p_t - goal|.
