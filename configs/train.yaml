@@ -14,6 +14,7 @@ expert:                      # the hybrid expert (paper §VI-A, eq. 15-16)
   horizon_steps: 20          # 1 s at 20 Hz
   screening: contact         # multi-step collision check (contact | dsafe)
   contact_margin_m: 0.1
+  dwell_steps: 0             # stand-still check after the stop; measured no gain (docs/neural_ofmpc.md)
   lateral_scale_m: 0.5
   w_tracking: 1.0
   w_clearance: 1.0

@@ -21,8 +21,10 @@ NeuralOfmpc::NeuralOfmpc(const DistanceField& field, UnicycleLimits limits, doub
       shield_context_{field, limits, robot_radius, dt, ofmpc} {
   if (!model_) throw std::invalid_argument("neural-ofmpc: no model");
   model_->validate();
-  // The model says which features it was trained on; it is fed exactly those.
+  // The model says which features (and, from format version 3, which base) it was trained
+  // on; it is fed exactly those.
   params_.features.set = model_->feature_set;
+  if (model_->residual_base) params_.base = *model_->residual_base;
   params_.validate();
   features_ = FeatureContext{limits, ofmpc, robot_radius, dt, params_.features};
 }

@@ -10,6 +10,7 @@ namespace ofnav {
 void ShieldParams::validate() const {
   requireInRange(horizon_steps, 1, 100, "shield", "horizon_steps");
   requireInRange(static_margin_m, 0.0, 10.0, "shield", "static_margin_m");
+  requireInRange(dwell_steps, 0, 1000, "shield", "dwell_steps");
 }
 
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
@@ -59,21 +60,28 @@ PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose
   FixedTurnRollout rollout(pose, command.omega, context.dt);
   UnicycleCommand u = command;
   const double dv = context.limits.a_max * context.dt;
+  const auto gapAt = [&](const Vec2& r, int k, double& gap) {
+    for (const ObstacleState& o : obstacles) {
+      if (!o.present) continue;
+      gap = std::min(gap, (r - predictConstantVelocity(o, k * context.dt)).norm() -
+                              context.robot_radius_m - o.radius);
+    }
+  };
+  Vec2 r(pose.x, pose.y);
+  int k = 1;
   // The horizon at constant command, then (if checked) the braking tail.
-  for (int k = 1; k <= params.horizon_steps || (params.check_braking && u.v > 0.0); ++k) {
+  for (; k <= params.horizon_steps || (params.check_braking && u.v > 0.0); ++k) {
     if (k > params.horizon_steps) u.v = std::max(0.0, u.v - dv);
-    const Vec2 r = rollout.step(u.v);
+    r = rollout.step(u.v);
     if (out.static_clear &&
         !context.field.isClear(r, context.robot_radius_m + params.static_margin_m)) {
       out.static_clear = false;
     }
-    for (const ObstacleState& o : obstacles) {
-      if (!o.present) continue;
-      out.contact_gap_m =
-          std::min(out.contact_gap_m, (r - predictConstantVelocity(o, k * context.dt)).norm() -
-                                          context.robot_radius_m - o.radius);
-    }
+    gapAt(r, k, out.contact_gap_m);
   }
+  // Standing at the stop while the obstacles keep their constant velocity (dwell_steps).
+  if (u.v > 0.0) return out;
+  for (const int end = k + params.dwell_steps; k < end; ++k) gapAt(r, k, out.standing_gap_m);
   return out;
 }
 
@@ -90,7 +98,7 @@ bool shieldAcceptsEvasion(const UnicycleCommand& command, const UnicycleCommand&
   const PredictedSeparation a = predictSeparation(command, pose, obstacles, context, params);
   if (!a.static_clear || !(a.contact_gap_m > 0.0)) return false;
   const PredictedSeparation b = predictSeparation(fallback, pose, obstacles, context, params);
-  return a.contact_gap_m > b.contact_gap_m + 1e-6;
+  return a.overallGap() > b.overallGap() + 1e-6;
 }
 
 }  // namespace ofnav

@@ -104,6 +104,10 @@ std::string serializeResidualModel(const ResidualMlp& m) {
   }
   w.put<std::uint32_t>(kFeatureCount);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(m.feature_set));
+  if (!m.residual_base) {
+    throw std::invalid_argument("model without a residual base: set ResidualMlp::residual_base");
+  }
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(*m.residual_base));
   w.matrix(m.feature_mean);
   w.matrix(m.feature_std);
   w.put<double>(m.delta_omega_max);
@@ -133,8 +137,9 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
   r.setEnd(bytes.size() - 8);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) r.get<char>("magic");
   const auto version = r.get<std::uint32_t>("version");
-  if (version != kModelFormatVersion) {
-    r.fail("version", "format version " + std::to_string(version) + ", this build reads version " +
+  if (version != kModelFormatVersion && version != 2) {
+    r.fail("version", "format version " + std::to_string(version) +
+                          ", this build reads versions 2 and " +
                           std::to_string(kModelFormatVersion));
   }
   const auto layers = r.get<std::uint32_t>("layer_count");
@@ -161,6 +166,13 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
     r.fail("feature_set", "expected 1 (table) or 2 (lookahead), got " + std::to_string(set));
   }
   m.feature_set = static_cast<FeatureSet>(set);
+  if (version >= 3) {
+    const auto base = r.get<std::uint32_t>("residual_base");
+    if (base > static_cast<std::uint32_t>(ResidualBase::Nominal)) {
+      r.fail("residual_base", "expected 0 (ofmpc) or 1 (nominal), got " + std::to_string(base));
+    }
+    m.residual_base = static_cast<ResidualBase>(base);
+  }
   r.matrix(m.feature_mean, "feature_mean");
   r.matrix(m.feature_std, "feature_std");
   m.delta_omega_max = r.get<double>("delta_omega_max");

@@ -15,8 +15,8 @@ using Reader = detail::YamlReader;
 void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
   const std::string p = "expert";
   r.checkKeys(n, p,
-              {"alphas", "omega_candidates", "horizon_steps", "screening", "contact_margin_m",
-               "lateral_scale_m", "w_tracking", "w_clearance", "w_smoothness", "w_progress"});
+              {"alphas", "omega_candidates", "horizon_steps", "dwell_steps", "screening",
+               "contact_margin_m", "lateral_scale_m", "w_tracking", "w_clearance", "w_smoothness", "w_progress"});
   if (!n.IsDefined()) return;
   if (n["alphas"].IsDefined()) {
     const YAML::Node a = n["alphas"];
@@ -35,6 +35,7 @@ void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
   e.omega_candidates =
       static_cast<int>(r.integer(n, p, "omega_candidates", e.omega_candidates, 1, 1001));
   e.horizon_steps = static_cast<int>(r.integer(n, p, "horizon_steps", e.horizon_steps, 1, 200));
+  e.dwell_steps = static_cast<int>(r.integer(n, p, "dwell_steps", e.dwell_steps, 0, 1000));
   e.screening = r.choice(n, p, "screening", "contact", {"contact", "dsafe"}) == "dsafe"
                     ? ExpertScreening::DSafe
                     : ExpertScreening::Contact;

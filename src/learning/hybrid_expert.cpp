@@ -16,6 +16,7 @@ void ExpertParams::validate() const {
   requireInRange(delta_omega_max, 0.0, 100.0, "expert", "delta_omega_max");
   requireInRange(horizon_steps, 1, 200, "expert", "horizon_steps");
   requireInRange(contact_margin_m, 0.0, 10.0, "expert", "contact_margin_m");
+  requireInRange(dwell_steps, 0, 1000, "expert", "dwell_steps");
   requireInRange(lateral_scale_m, 1e-3, 100.0, "expert", "lateral_scale_m");
   requireInRange(w_tracking, 0.0, 1e6, "expert", "w_tracking");
   requireInRange(w_clearance, 0.0, 1e6, "expert", "w_clearance");
@@ -33,6 +34,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
   const ShieldContext shield{ctx.field, l, ctx.robot_radius_m, ctx.dt, ctx.ofmpc};
   ShieldParams sp;
   sp.horizon_steps = p.horizon_steps;
+  sp.dwell_steps = p.dwell_steps;
   const double s0 = diag.progress_s;
   const double horizon_s = p.horizon_steps * ctx.dt;
   const double guard = std::max(ctx.ofmpc.guard_zone_m, 1e-6);
@@ -56,10 +58,15 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       const UnicycleCommand u = candidate(alpha, dw);
       if (p.screening == ExpertScreening::DSafe) {
         if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
+        if (p.dwell_steps > 0 &&
+            !(predictSeparation(u, input.pose, input.obstacles, shield, sp).standing_gap_m >
+              0.0)) {
+          continue;
+        }
       } else {
         const PredictedSeparation sep =
             predictSeparation(u, input.pose, input.obstacles, shield, sp);
-        if (!sep.static_clear || !(sep.contact_gap_m >= p.contact_margin_m)) continue;
+        if (!sep.static_clear || !(sep.overallGap() >= p.contact_margin_m)) continue;
       }
       ++best.safe_candidates;
       // Roll out once more for the cost terms (cheap: horizon x obstacles).
@@ -107,7 +114,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
     ShieldParams tail = sp;
     tail.allow_evasion = true;
     const double gap_of =
-        predictSeparation(u_of, input.pose, input.obstacles, shield, tail).contact_gap_m;
+        predictSeparation(u_of, input.pose, input.obstacles, shield, tail).overallGap();
     double best_gap = gap_of + 1e-6;
     for (double alpha : p.alphas) {
       for (int j = 0; j < p.omega_candidates; ++j) {
@@ -116,14 +123,14 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
         const PredictedSeparation s =
             predictSeparation(u, input.pose, input.obstacles, shield, tail);
         if (!s.static_clear || !(s.contact_gap_m > 0.0)) continue;
-        if (s.contact_gap_m > best_gap + 1e-9) {
-          best_gap = s.contact_gap_m;
+        if (s.overallGap() > best_gap + 1e-9) {
+          best_gap = s.overallGap();
           best.found = true;
           best.evasive = true;
           best.beta = alpha;
           best.delta_omega = dw;
           best.command = u;
-          best.cost = -s.contact_gap_m;
+          best.cost = -s.overallGap();
         }
       }
     }

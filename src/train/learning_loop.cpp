@@ -67,6 +67,7 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
       rec.validation_loss = result.last_training.back().validation;
       result.model.training_seed = config.seed;
       result.model.feature_set = config.neural.features.set;
+      result.model.residual_base = config.neural.base;
       policy = std::make_shared<const ResidualMlp>(result.model);
     }
     result.episodes.push_back(rec);

@@ -188,6 +188,38 @@ TEST(SafetyShield, RejectsASteerIntoAnObstacleAndAcceptsTheSafeOne) {
   EXPECT_TRUE(shieldAccepts({0.5, 0.349}, pose, absent, ctx, p));
 }
 
+TEST(SafetyShield, TheDwellChecksTheStopAgainstAnObstacleWalkingIntoIt) {
+  // A standing robot at (6, 6) keeps standing (command (0, 0)); an obstacle (r = 0.25) at
+  // (7, 6) walks toward it at 0.5 m/s along -x. Contact distance 0.12 + 0.25 = 0.37 m.
+  // Horizon 3 steps: the obstacle reaches x = 7 - 0.5 * 0.15 = 6.925, gap 0.925 - 0.37 = 0.555.
+  // The robot is at rest from the start, so the wait begins at step 4:
+  //   dwell 20 (steps 4..23, t <= 1.15 s): x = 7 - 0.575 = 6.425, gap 0.055;
+  //   dwell 40 (steps 4..43): at step 40 (t = 2 s) the obstacle stands on the robot, -0.37.
+  OpenPlane plane;
+  const std::vector<ObstacleState> obstacles{{{7.0, 6.0}, {-0.5, 0.0}, 0.25, true}};
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  const Pose2 pose{6.0, 6.0, 0.0};
+  ShieldParams p;
+  const PredictedSeparation none = predictSeparation({0.0, 0.0}, pose, obstacles, ctx, p);
+  EXPECT_NEAR(none.contact_gap_m, 0.555, 1e-9);
+  EXPECT_TRUE(std::isinf(none.standing_gap_m));
+  EXPECT_NEAR(none.overallGap(), 0.555, 1e-9);
+  p.dwell_steps = 20;
+  const PredictedSeparation short_wait = predictSeparation({0.0, 0.0}, pose, obstacles, ctx, p);
+  EXPECT_NEAR(short_wait.contact_gap_m, 0.555, 1e-9);
+  EXPECT_NEAR(short_wait.standing_gap_m, 0.055, 1e-9);
+  p.dwell_steps = 40;
+  const PredictedSeparation long_wait = predictSeparation({0.0, 0.0}, pose, obstacles, ctx, p);
+  EXPECT_NEAR(long_wait.standing_gap_m, -0.37, 1e-9);
+  EXPECT_NEAR(long_wait.overallGap(), -0.37, 1e-9);
+  // A robot still moving at the end of the horizon (braking tail not checked) never waits.
+  p.check_braking = false;
+  EXPECT_TRUE(std::isinf(predictSeparation({0.5, 0.0}, pose, obstacles, ctx, p).standing_gap_m));
+  ShieldParams bad;
+  bad.dwell_steps = -1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(SafetyShield, EnforcesTheCommandLimitsAndStaticClearance) {
   OpenPlane plane;
   const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
@@ -335,6 +367,13 @@ TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
   // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
   // a_max * dt = 0.05 m/s.
   EXPECT_NEAR(b.compute(in).v, 0.05, 1e-12);
+  // A model that records its base (model file version 3) drives on that base whatever the
+  // configuration says: a policy trained on v_nom would stand still on v_of.
+  auto recorded = std::make_shared<ResidualMlp>(*model);
+  recorded->residual_base = ResidualBase::Nominal;
+  NeuralOfmpc c(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, recorded, paper);
+  c.reset(path);
+  EXPECT_NEAR(c.compute(in).v, 0.05, 1e-12);
 }
 
 }  // namespace
@@ -394,6 +433,41 @@ TEST(HybridExpert, OnAnOpenStraightPathItAsksForSpeedAndNoTurn) {
   EXPECT_DOUBLE_EQ(label.delta_omega, 0.0);
   EXPECT_DOUBLE_EQ(label.target_v, 1.0);
   EXPECT_DOUBLE_EQ(label.command.v, 1.0);
+}
+
+TEST(HybridExpert, WithADwellAStopInAnObstaclesWayIsNoPlaceToWait) {
+  // Robot (5, 5) heading +x at 0.5 m/s; the limits do not bind, so each candidate is executed
+  // exactly and brakes to rest in one step. Candidates alpha in {0, 2} on v_of = 0.5, no turn:
+  // alpha = 0 stands at (5, 5), alpha = 2 drives 1 m/s for 1 s to (6, 5). An obstacle crosses
+  // x = 5 along +y at 0.5 m/s from (5, 3.5): it reaches the standing robot at t = 3 s.
+  // Over the 1 s horizon both keep > 0.9 m of contact gap, so both pass the screening.
+  // Cost (w_progress = 0): alpha = 0 keeps d - d_safe(0) >= 1.0 - 0.37 = 0.63 > guard 0.5, no
+  // clearance penalty; alpha = 2 comes within d = 1.342 m (step 12) of the obstacle with
+  // d_safe(1) = 0.37 + 0.2 + 0.5 = 1.07, penalty 1 - 0.272 / 0.5 = 0.456: alpha = 0 wins.
+  // With a 3 s dwell (60 steps) the obstacle walks into the stopped alpha = 0 robot (step 60),
+  // while it passes 1 m behind the alpha = 2 robot: only alpha = 2 survives.
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
+  const std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
+  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
+  OfmpcDiagnostics diag;
+  diag.progress_s = 3.0;
+  diag.nominal = {1.0, 0.0};
+  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  ExpertParams p;
+  p.alphas = {0.0, 2.0};
+  p.omega_candidates = 1;
+  p.w_progress = 0.0;
+  const ExpertLabel wait = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  ASSERT_TRUE(wait.found);
+  EXPECT_EQ(wait.safe_candidates, 2);
+  EXPECT_DOUBLE_EQ(wait.beta, 0.0);
+  p.dwell_steps = 60;
+  const ExpertLabel go = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  ASSERT_TRUE(go.found);
+  EXPECT_EQ(go.safe_candidates, 1);
+  EXPECT_DOUBLE_EQ(go.beta, 2.0);
+  EXPECT_DOUBLE_EQ(go.command.v, 1.0);
 }
 
 TEST(HybridExpert, WithNothingSafeTheLabelFollowsOfmpc) {

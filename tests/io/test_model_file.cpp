@@ -34,15 +34,18 @@ ResidualMlp randomModel(std::uint64_t seed) {
   m.training_seed = 1234567890123ULL;
   m.commit = "0123abcd";
   m.feature_set = FeatureSet::Table;  // not the default, so the round trip proves it is stored
+  m.residual_base = ResidualBase::Nominal;  // idem
   return m;
 }
 
-// Header layout: magic 8, version 4, layer count 4, shapes 32, feature count 4, feature set 4
-// -> 56 bytes, then 2 x 15 floats (120), delta_omega_max 8, seed 8, commit length 4 + 8 bytes.
+// Header layout: magic 8, version 4, layer count 4, shapes 32, feature count 4, feature set 4,
+// residual base 4 -> 60 bytes, then 2 x 15 floats (120), delta_omega_max 8, seed 8, commit
+// length 4 + 8 bytes.
 constexpr std::size_t kVersionOffset = 8;
 constexpr std::size_t kShapeOffset = 16;
 constexpr std::size_t kFeatureSetOffset = 52;
-constexpr std::size_t kMeanOffset = 56;
+constexpr std::size_t kBaseOffset = 56;
+constexpr std::size_t kMeanOffset = 60;
 constexpr std::size_t kWeightsOffset = kMeanOffset + 120 + 8 + 8 + 4 + 8;
 
 /// Rewrites the trailing checksum so a deliberate edit reaches the field checks behind it.
@@ -66,13 +69,14 @@ TEST(ModelFile, RoundTripIsExact) {
   EXPECT_EQ(back.training_seed, 1234567890123ULL);
   EXPECT_EQ(back.delta_omega_max, 0.3);
   EXPECT_EQ(back.feature_set, FeatureSet::Table);
+  EXPECT_EQ(back.residual_base, ResidualBase::Nominal);
   Rng rng(9);
   for (int t = 0; t < 20; ++t) {
     FeatureVector x;
     for (int i = 0; i < kFeatureCount; ++i) x(i) = static_cast<float>(rng.uniform(-1, 1));
     EXPECT_EQ(back.forward(x), m.forward(x));
   }
-  // 56 + 120 + 8 + 8 + 4 + 8 header bytes, 15*64+64 + 64*64+64 + 64*32+32 + 32*2+2 = 7330
+  // 60 + 120 + 8 + 8 + 4 + 8 header bytes, 15*64+64 + 64*64+64 + 64*32+32 + 32*2+2 = 7330
   // floats, 8 checksum bytes.
   EXPECT_EQ(serializeResidualModel(m).size(), kWeightsOffset + 7330 * 4 + 8);
 }
@@ -100,16 +104,22 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"BadMagic", [](std::string& b) { b[0] = 'X'; }, "not an ofnav model file"},
         Corruption{"FutureVersion",
                    [](std::string& b) {
-                     b[kVersionOffset] = 3;
+                     b[kVersionOffset] = 4;
                      reseal(b);
                    },
-                   "field 'version': format version 3, this build reads version 2"},
+                   "field 'version': format version 4, this build reads versions 2 and 3"},
         Corruption{"VersionOneHasNoFeatureSet",
                    [](std::string& b) {
                      b[kVersionOffset] = 1;
                      reseal(b);
                    },
-                   "field 'version': format version 1, this build reads version 2"},
+                   "field 'version': format version 1, this build reads versions 2 and 3"},
+        Corruption{"UnknownResidualBase",
+                   [](std::string& b) {
+                     b[kBaseOffset] = 5;
+                     reseal(b);
+                   },
+                   "field 'residual_base': expected 0 (ofmpc) or 1 (nominal), got 5"},
         Corruption{"UnknownFeatureSet",
                    [](std::string& b) {
                      b[kFeatureSetOffset] = 7;
@@ -153,6 +163,21 @@ TEST(ModelFile, RefusesToWriteAnInvalidModel) {
   ResidualMlp m = randomModel(2);
   m.commit = std::string(300, 'a');
   EXPECT_THROW(serializeResidualModel(m), std::invalid_argument);
+  ResidualMlp no_base = randomModel(2);
+  no_base.residual_base.reset();  // a model must say what its speed factor scales
+  EXPECT_THROW(serializeResidualModel(no_base), std::invalid_argument);
+}
+
+TEST(ModelFile, VersionTwoStillLoadsWithoutARecordedBase) {
+  // A version-2 image: the version-3 bytes without the residual base field, resealed.
+  std::string bytes = serializeResidualModel(randomModel(3));
+  bytes[kVersionOffset] = 2;
+  bytes.erase(kBaseOffset, 4);
+  reseal(bytes);
+  const ResidualMlp m = parseResidualModel(bytes, "old.ofnn");
+  EXPECT_FALSE(m.residual_base.has_value());
+  EXPECT_EQ(m.feature_set, FeatureSet::Table);
+  EXPECT_EQ(m.w4, randomModel(3).w4);
 }
 
 }  // namespace

@@ -35,6 +35,16 @@ TEST(TrainingConfig, TheFeatureSetIsSelectable) {
   EXPECT_EQ(loadTrainingConfig(file).config.neural.features.set, FeatureSet::Table);
 }
 
+TEST(TrainingConfig, TheExpertsDwellIsReadAndChecked) {
+  TempDir dir;
+  const auto file = writeFile(dir / "t.yaml", "scenarios: [a.yaml]\nexpert: {dwell_steps: 30}\n");
+  EXPECT_EQ(loadTrainingConfig(file).config.expert.dwell_steps, 30);
+  const auto negative =
+      writeFile(dir / "n.yaml", "scenarios: [a.yaml]\nexpert: {dwell_steps: -1}\n");
+  EXPECT_THAT(formatErrorOf([&] { loadTrainingConfig(negative); }),
+              HasSubstr("field 'expert.dwell_steps' (line 2): '-1' is outside the allowed range"));
+}
+
 TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
   TempDir dir;
   const auto bad = [&](const std::string& text) {

@@ -29,11 +29,6 @@
 
 namespace ofnav {
 
-enum class ResidualBase : std::uint8_t {
-  Ofmpc,    ///< v = beta_v * v_of (paper eq. 10)
-  Nominal,  ///< v = beta_v * v_nom, OFMPC's speed before its safety modulation
-};
-
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;

@@ -26,6 +26,9 @@ struct ShieldParams {
   double static_margin_m = 0.0;  ///< extra clearance from static obstacles [m]
   bool check_braking = true;     ///< also require a collision-free stop after the horizon
   bool allow_evasion = true;     ///< accept evasive commands that beat the fallback (below)
+  /// predictSeparation only: after the braking tail the robot stands still for this many
+  /// steps while the obstacles keep moving (0 = not checked). See PredictedSeparation.
+  int dwell_steps = 0;
 
   void validate() const;
 };
@@ -49,6 +52,15 @@ struct PredictedSeparation {
   /// min over steps and present obstacles of (distance - r_r - r_o): > 0 means no contact
   /// predicted; +inf without obstacles.
   double contact_gap_m = std::numeric_limits<double>::infinity();
+  /// The same minimum over the `dwell_steps` after the robot has come to rest at the end of
+  /// the braking tail (+inf when not checked, or when the robot is still moving there). A stop
+  /// is only a safe place to wait if no obstacle walks into it: obstacles here do not react.
+  double standing_gap_m = std::numeric_limits<double>::infinity();
+
+  /// The smaller of the two gaps: how close the command, its stop and the wait come.
+  double overallGap() const {
+    return contact_gap_m < standing_gap_m ? contact_gap_m : standing_gap_m;
+  }
 };
 PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose2& pose,
                                       std::span<const ObstacleState> obstacles,
@@ -58,7 +70,8 @@ PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose
 /// already closing in, every command, stopping included, violates d >= d_safe, and the
 /// literal shield would fall back to a stop that the obstacle then walks into. A command that
 /// fails the literal check is still accepted when it stays clear of static obstacles, predicts
-/// no contact, and keeps a strictly larger contact gap than the fallback command.
+/// no contact before it stops, and keeps a strictly larger overall gap (contact, then standing
+/// for `dwell_steps`) than the fallback command.
 bool shieldAcceptsEvasion(const UnicycleCommand& command, const UnicycleCommand& fallback,
                           const Pose2& pose, std::span<const ObstacleState> obstacles,
                           const ShieldContext& context, const ShieldParams& params);

@@ -1,15 +1,16 @@
-// The Neural-OFMPC model file (`.ofnn`), version 2: a little-endian binary file that carries
+// The Neural-OFMPC model file (`.ofnn`), version 3: a little-endian binary file that carries
 // the residual MLP's weights, its input standardisation and output scaling, and its
 // provenance, guarded by a checksum.
 //
 //   offset  size            field
 //   0       8               magic "OFNAVMLP"
-//   8       4   u32         format version (2; version 1 had no feature_set field)
+//   8       4   u32         format version (3; 2 had no residual_base, 1 no feature_set)
 //   12      4   u32         layer count (4)
 //   16      4 x (4 + 4)     layer shapes (outputs, inputs): (64,15) (64,64) (32,64) (2,32)
 //   48      4   u32         feature count (15)
 //   52      4   u32         feature set (1 table, 2 lookahead; learning/features.hpp)
-//   56      15 x 4  f32     feature mean
+//   56      4   u32         residual base (0 ofmpc, 1 nominal; learning/residual_mlp.hpp)
+//   60      15 x 4  f32     feature mean
 //           15 x 4  f32     feature standard deviation (> 0)
 //           8   f64         delta_omega_max [rad/s]
 //           8   u64         training seed
@@ -19,6 +20,7 @@
 //
 // Loading checks all of it: a wrong magic, version, shape or length, a truncated or padded
 // file, a checksum mismatch or non-finite values are errors naming the file and the field.
+// Version 2 files (no residual base field) are still read; their base is left unset.
 #pragma once
 
 #include <filesystem>
@@ -28,7 +30,7 @@
 
 namespace ofnav::io {
 
-constexpr std::uint32_t kModelFormatVersion = 2;
+constexpr std::uint32_t kModelFormatVersion = 3;
 
 /// The file's bytes for `model`.
 std::string serializeResidualModel(const ResidualMlp& model);

@@ -5,9 +5,9 @@
 // (v_base = v_of, or OFMPC's pre-modulation nominal speed with ResidualBase::Nominal), clamps
 // each to the command limits and applies the acceleration limits from the previous command, as
 // the policy's own output would be. Each candidate is forward-simulated at constant command over
-// `horizon_steps`, then braking to a stop, and discarded when it collides: ExpertScreening::Contact
-// (default) requires contact_margin_m to every obstacle disc predicted at constant velocity and
-// clearance from static obstacles; DSafe uses the shield's literal d >= d_safe instead. Among
+// `horizon_steps`, then braking to a stop (then, with `dwell_steps`, standing there), and
+// discarded when it collides: ExpertScreening::Contact (default) requires contact_margin_m to
+// every obstacle disc predicted at constant velocity and clearance from static obstacles; DSafe uses the shield's literal d >= d_safe instead. Among
 // the survivors the lowest cost wins:
 //   cost = w_tracking * lateral / lateral_scale        (distance to the path at the horizon)
 //        + w_clearance * sum_o max(0, 1 - c_o / guard)  (c_o: min over the horizon of d - d_safe)
@@ -46,6 +46,9 @@ struct ExpertParams {
   int horizon_steps = 20;  ///< forward-simulation horizon (docs/neural_ofmpc.md)
   ExpertScreening screening = ExpertScreening::Contact;
   double contact_margin_m = 0.1;  ///< Contact screening: required gap to obstacle discs [m]
+  /// Steps the robot must be able to stand at the end of the braking tail without an obstacle
+  /// (constant velocity) walking into it; 0 = not checked (docs/neural_ofmpc.md, "Dwell").
+  int dwell_steps = 0;
   ResidualBase base = ResidualBase::Ofmpc;
   bool cap_at_nominal = true;  ///< candidates' v <= OFMPC's nominal speed, as the policy's
   double lateral_scale_m = 0.5;

@@ -10,11 +10,19 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "ofnav/learning/features.hpp"
 
 namespace ofnav {
+
+/// What the speed factor beta_v scales (control/neural_ofmpc.hpp). A property of the model: a
+/// policy trained on one base drives wrongly on the other, so the model file records it.
+enum class ResidualBase : std::uint8_t {
+  Ofmpc,    ///< v = beta_v * v_of (paper eq. 10)
+  Nominal,  ///< v = beta_v * v_nom, OFMPC's speed before its safety modulation
+};
 
 struct ResidualMlp {
   static constexpr int kInputs = kFeatureCount, kHidden1 = 64, kHidden2 = 64, kHidden3 = 32,
@@ -33,6 +41,9 @@ struct ResidualMlp {
   FeatureVector feature_std = FeatureVector::Ones();  ///< > 0
   double delta_omega_max = 0.3490658503988659;        ///< [rad/s], default omega_max
   FeatureSet feature_set = FeatureSet::Lookahead;     ///< the features it was trained on
+  /// The base it was trained on; empty for version-2 files, which did not record it (the
+  /// controller then uses its configured base).
+  std::optional<ResidualBase> residual_base;
 
   // Provenance, kept in the model file.
   std::uint64_t training_seed = 0;

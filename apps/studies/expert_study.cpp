@@ -1,0 +1,154 @@
+// Drives episodes with the hybrid expert itself (the labelling controller with the expert as
+// driver), or with a trained policy, on any scenario: the measurements behind the expert's
+// documented parameters (docs/neural_ofmpc.md, "Hybrid expert and the choices measured").
+//
+//   build/ofnav_expert_study --scenario scenarios/s2.yaml --runs 100 --seed 1
+//       [--config configs/train.yaml] [--dwell N] [--horizon N] [--base ofmpc|nominal|...]
+//       [--w-progress W] [--model FILE] [--threads N]
+//
+// Run i uses runSeed(seed, i), as `ofnav eval` does, so the numbers pair with its runs.csv.
+// Prints success, collision (standing / moving) and timeout counts and the mean steps of the
+// successful runs. Deterministic at any thread count: every run is independent.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <vector>
+
+#include "ofnav/io/model_file.hpp"
+#include "ofnav/io/scenario_loader.hpp"
+#include "ofnav/io/training_config.hpp"
+#include "ofnav/learning/dataset.hpp"
+#include "ofnav/planning/planner_factory.hpp"
+#include "ofnav/sim/episode.hpp"
+
+namespace {
+
+using namespace ofnav;
+
+struct RunOutcome {
+  EpisodeOutcome outcome = EpisodeOutcome::Timeout;
+  int steps = 0;
+  bool standing = false;
+  std::string detail;  ///< --diagnose: how a dynamic collision came about
+};
+
+// For a dynamic collision: how long the robot had stood, and where the obstacle came from in
+// the robot frame (x ahead, y left) when the robot stopped and at the end.
+std::string describeCollision(const EpisodeResult& ep) {
+  const auto& tr = ep.trace;
+  if (tr.empty() || ep.collided_obstacle < 0) return {};
+  std::size_t stop = tr.size() - 1;
+  while (stop > 0 && tr[stop - 1].command.v < 0.01) --stop;
+  const auto rel = [&](std::size_t k) {
+    const TraceStep& s = tr[k];
+    const ObstacleState& o = s.obstacles[static_cast<std::size_t>(ep.collided_obstacle)];
+    const double c = std::cos(s.pose.yaw), sn = std::sin(s.pose.yaw);
+    const double dx = o.position.x() - s.pose.x, dy = o.position.y() - s.pose.y;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "obs at (%+.2f, %+.2f) vel (%+.2f, %+.2f)",
+                  c * dx + sn * dy, -sn * dx + c * dy, c * o.velocity.x() + sn * o.velocity.y(),
+                  -sn * o.velocity.x() + c * o.velocity.y());
+    return std::string(buf);
+  };
+  char buf[400];
+  std::snprintf(buf, sizeof buf, "stood %.2f s; at stop: %s; at hit: %s",
+                (tr.size() - 1 - stop) * 0.05, rel(stop).c_str(), rel(tr.size() - 1).c_str());
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Drive scenario episodes with the hybrid expert (or a policy) and count outcomes");
+  std::string scenario_file, config_file = "configs/train.yaml", base, model_file;
+  int runs = 40, threads = 2, dwell = -1, horizon = -1;
+  double w_progress = -1.0, margin = -1.0;
+  bool diagnose = false;
+  std::uint64_t seed = 1;
+  app.add_option("--scenario", scenario_file, "Scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("--config", config_file, "Training config (expert parameters)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--runs", runs, "Runs")->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "Base seed (run i: runSeed(seed, i))");
+  app.add_option("--threads", threads, "Threads")->check(CLI::Range(1, 256));
+  app.add_option("--dwell", dwell, "Override expert.dwell_steps")->check(CLI::Range(0, 1000));
+  app.add_option("--horizon", horizon, "Override expert.horizon_steps")->check(CLI::Range(1, 200));
+  app.add_option("--w-progress", w_progress, "Override expert.w_progress")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--margin", margin, "Override expert.contact_margin_m")->check(CLI::Range(0.0, 10.0));
+  app.add_option("--base", base, "Override the residual base")
+      ->check(CLI::IsMember({"ofmpc", "nominal"}));
+  app.add_option("--model", model_file, "Drive with this policy (.ofnn) instead of the expert")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--diagnose", diagnose, "Describe every dynamic collision");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    io::TrainingConfigFile cfg = io::loadTrainingConfig(config_file);
+    LearningConfig& c = cfg.config;
+    if (dwell >= 0) c.expert.dwell_steps = dwell;
+    if (horizon > 0) c.expert.horizon_steps = horizon;
+    if (w_progress >= 0) c.expert.w_progress = w_progress;
+    if (margin >= 0) c.expert.contact_margin_m = margin;
+    if (!base.empty()) {
+      c.expert.base = base == "nominal" ? ResidualBase::Nominal : ResidualBase::Ofmpc;
+      c.neural.base = c.expert.base;
+    }
+    c.validate();
+    std::shared_ptr<const ResidualMlp> model;
+    if (!model_file.empty()) model = std::make_shared<const ResidualMlp>(io::loadResidualModel(model_file));
+    const Scenario scenario = io::loadScenario(scenario_file);
+    std::vector<RunOutcome> out(static_cast<std::size_t>(runs));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    tbb::parallel_for(0, runs, [&](int i) {
+      InstanceResult drawn = scenario.instantiate(runSeed(seed, static_cast<std::uint64_t>(i)));
+      if (!drawn.ok()) return;
+      EpisodeInstance& inst = drawn.instance;
+      ExpertParams expert = c.expert;
+      expert.delta_omega_max = inst.config.limits.omega_max;
+      std::vector<TrainingSample> sink;
+      LabellingController controller(scenario.map().distanceField(), inst.config.limits,
+                                     inst.config.robot_radius_m, inst.config.dt,
+                                     scenario.spec().ofmpc, c.neural, expert, c.weights,
+                                     model ? Driver::Policy : Driver::Expert, model, sink);
+      auto planner = makePlanner(c.planner, scenario.map(), scenario.plannerSettings());
+      const EpisodeResult ep =
+          runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, diagnose);
+      out[static_cast<std::size_t>(i)] = {ep.metrics.outcome, ep.metrics.steps,
+                                          ep.metrics.collision_speed_mps < 0.01,
+                                          diagnose ? describeCollision(ep) : std::string()};
+    });
+    int success = 0, standing = 0, moving = 0, stat = 0, timeout = 0, other = 0;
+    double steps = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const RunOutcome& r = out[i];
+      if (!r.detail.empty()) std::printf("run %zu: %s\n", i, r.detail.c_str());
+      switch (r.outcome) {
+        case EpisodeOutcome::Success:
+          ++success;
+          steps += r.steps;
+          break;
+        case EpisodeOutcome::CollisionDynamic:
+          ++(r.standing ? standing : moving);
+          break;
+        case EpisodeOutcome::CollisionStatic: ++stat; break;
+        case EpisodeOutcome::Timeout: ++timeout; break;
+        default: ++other;
+      }
+    }
+    std::printf("%s: %s, %d runs, seed %llu, dwell %d, horizon %d, w_progress %g, margin %g\n",
+                scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
+                static_cast<unsigned long long>(seed), c.expert.dwell_steps,
+                c.expert.horizon_steps, c.expert.w_progress, c.expert.contact_margin_m);
+    std::printf("  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"
+                "  mean steps %.1f\n",
+                success, standing, moving, stat, timeout, other,
+                success > 0 ? steps / success : 0.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
