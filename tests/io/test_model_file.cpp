@@ -168,6 +168,17 @@ TEST(ModelFile, RefusesToWriteAnInvalidModel) {
   EXPECT_THROW(serializeResidualModel(no_base), std::invalid_argument);
 }
 
+TEST(ModelFile, TheShippedModelRecordsWhatItWasTrainedOn) {
+  // models/neural_ofmpc.ofnn: `ofnav train --config configs/train.yaml --seed 1` at a2c8c55,
+  // re-serialised as version 3 with its base recorded (docs/neural_ofmpc.md).
+  const ResidualMlp m =
+      loadResidualModel(std::string(OFNAV_SOURCE_DIR) + "/models/neural_ofmpc.ofnn");
+  EXPECT_EQ(m.residual_base, ResidualBase::Ofmpc);
+  EXPECT_EQ(m.feature_set, FeatureSet::Lookahead);
+  EXPECT_EQ(m.training_seed, 1u);
+  EXPECT_EQ(m.commit, "a2c8c55");
+}
+
 TEST(ModelFile, VersionTwoStillLoadsWithoutARecordedBase) {
   // A version-2 image: the version-3 bytes without the residual base field, resealed.
   std::string bytes = serializeResidualModel(randomModel(3));
