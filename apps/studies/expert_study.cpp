@@ -9,12 +9,13 @@
 // Run i uses runSeed(seed, i), as `ofnav eval` does, so the numbers pair with its runs.csv.
 // Prints success, collision (standing / moving) and timeout counts and the mean steps of the
 // successful runs. Deterministic at any thread count: every run is independent.
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <oneapi/tbb/global_control.h>
-#include <oneapi/tbb/parallel_for.h>
 #include <vector>
 
 #include "ofnav/io/model_file.hpp"
@@ -48,8 +49,8 @@ std::string describeCollision(const EpisodeResult& ep) {
     const double c = std::cos(s.pose.yaw), sn = std::sin(s.pose.yaw);
     const double dx = o.position.x() - s.pose.x, dy = o.position.y() - s.pose.y;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "obs at (%+.2f, %+.2f) vel (%+.2f, %+.2f)",
-                  c * dx + sn * dy, -sn * dx + c * dy, c * o.velocity.x() + sn * o.velocity.y(),
+    std::snprintf(buf, sizeof buf, "obs at (%+.2f, %+.2f) vel (%+.2f, %+.2f)", c * dx + sn * dy,
+                  -sn * dx + c * dy, c * o.velocity.x() + sn * o.velocity.y(),
                   -sn * o.velocity.x() + c * o.velocity.y());
     return std::string(buf);
   };
@@ -68,7 +69,9 @@ int main(int argc, char** argv) {
   double w_progress = -1.0, margin = -1.0;
   bool diagnose = false;
   std::uint64_t seed = 1;
-  app.add_option("--scenario", scenario_file, "Scenario file")->required()->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_file, "Scenario file")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--config", config_file, "Training config (expert parameters)")
       ->check(CLI::ExistingFile);
   app.add_option("--runs", runs, "Runs")->check(CLI::Range(1, 100000));
@@ -78,7 +81,8 @@ int main(int argc, char** argv) {
   app.add_option("--horizon", horizon, "Override expert.horizon_steps")->check(CLI::Range(1, 200));
   app.add_option("--w-progress", w_progress, "Override expert.w_progress")
       ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--margin", margin, "Override expert.contact_margin_m")->check(CLI::Range(0.0, 10.0));
+  app.add_option("--margin", margin, "Override expert.contact_margin_m")
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--base", base, "Override the residual base")
       ->check(CLI::IsMember({"ofmpc", "nominal"}));
   app.add_option("--model", model_file, "Drive with this policy (.ofnn) instead of the expert")
@@ -98,7 +102,8 @@ int main(int argc, char** argv) {
     }
     c.validate();
     std::shared_ptr<const ResidualMlp> model;
-    if (!model_file.empty()) model = std::make_shared<const ResidualMlp>(io::loadResidualModel(model_file));
+    if (!model_file.empty())
+      model = std::make_shared<const ResidualMlp>(io::loadResidualModel(model_file));
     const Scenario scenario = io::loadScenario(scenario_file);
     std::vector<RunOutcome> out(static_cast<std::size_t>(runs));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -133,19 +138,24 @@ int main(int argc, char** argv) {
         case EpisodeOutcome::CollisionDynamic:
           ++(r.standing ? standing : moving);
           break;
-        case EpisodeOutcome::CollisionStatic: ++stat; break;
-        case EpisodeOutcome::Timeout: ++timeout; break;
-        default: ++other;
+        case EpisodeOutcome::CollisionStatic:
+          ++stat;
+          break;
+        case EpisodeOutcome::Timeout:
+          ++timeout;
+          break;
+        default:
+          ++other;
       }
     }
     std::printf("%s: %s, %d runs, seed %llu, dwell %d, horizon %d, w_progress %g, margin %g\n",
                 scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
-                static_cast<unsigned long long>(seed), c.expert.dwell_steps,
-                c.expert.horizon_steps, c.expert.w_progress, c.expert.contact_margin_m);
-    std::printf("  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"
-                "  mean steps %.1f\n",
-                success, standing, moving, stat, timeout, other,
-                success > 0 ? steps / success : 0.0);
+                static_cast<unsigned long long>(seed), c.expert.dwell_steps, c.expert.horizon_steps,
+                c.expert.w_progress, c.expert.contact_margin_m);
+    std::printf(
+        "  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"
+        "  mean steps %.1f\n",
+        success, standing, moving, stat, timeout, other, success > 0 ? steps / success : 0.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -16,7 +16,8 @@ void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
   const std::string p = "expert";
   r.checkKeys(n, p,
               {"alphas", "omega_candidates", "horizon_steps", "dwell_steps", "screening",
-               "contact_margin_m", "lateral_scale_m", "w_tracking", "w_clearance", "w_smoothness", "w_progress"});
+               "contact_margin_m", "lateral_scale_m", "w_tracking", "w_clearance", "w_smoothness",
+               "w_progress"});
   if (!n.IsDefined()) return;
   if (n["alphas"].IsDefined()) {
     const YAML::Node a = n["alphas"];

@@ -59,8 +59,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       if (p.screening == ExpertScreening::DSafe) {
         if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
         if (p.dwell_steps > 0 &&
-            !(predictSeparation(u, input.pose, input.obstacles, shield, sp).standing_gap_m >
-              0.0)) {
+            !(predictSeparation(u, input.pose, input.obstacles, shield, sp).standing_gap_m > 0.0)) {
           continue;
         }
       } else {

@@ -31,7 +31,8 @@ TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
 
 TEST(TrainingConfig, TheFeatureSetIsSelectable) {
   TempDir dir;
-  const auto file = writeFile(dir / "t.yaml", "scenarios: [a.yaml]\nneural: {feature_set: table}\n");
+  const auto file =
+      writeFile(dir / "t.yaml", "scenarios: [a.yaml]\nneural: {feature_set: table}\n");
   EXPECT_EQ(loadTrainingConfig(file).config.neural.features.set, FeatureSet::Table);
 }
 

@@ -7,8 +7,8 @@
 // the policy's own output would be. Each candidate is forward-simulated at constant command over
 // `horizon_steps`, then braking to a stop (then, with `dwell_steps`, standing there), and
 // discarded when it collides: ExpertScreening::Contact (default) requires contact_margin_m to
-// every obstacle disc predicted at constant velocity and clearance from static obstacles; DSafe uses the shield's literal d >= d_safe instead. Among
-// the survivors the lowest cost wins:
+// every obstacle disc predicted at constant velocity and clearance from static obstacles; DSafe
+// uses the shield's literal d >= d_safe instead. Among the survivors the lowest cost wins:
 //   cost = w_tracking * lateral / lateral_scale        (distance to the path at the horizon)
 //        + w_clearance * sum_o max(0, 1 - c_o / guard)  (c_o: min over the horizon of d - d_safe)
 //        + w_smoothness * (|dv| / v_max + |domega| / omega_max)
