@@ -38,7 +38,7 @@ struct RunOutcome {
 
 // For a dynamic collision: how long the robot had stood, and where the obstacle came from in
 // the robot frame (x ahead, y left) when the robot stopped and at the end.
-std::string describeCollision(const EpisodeResult& ep) {
+std::string describeCollision(const EpisodeResult& ep, double dt) {
   const auto& tr = ep.trace;
   if (tr.empty() || ep.collided_obstacle < 0) return {};
   std::size_t stop = tr.size() - 1;
@@ -56,7 +56,7 @@ std::string describeCollision(const EpisodeResult& ep) {
   };
   char buf[400];
   std::snprintf(buf, sizeof buf, "stood %.2f s; at stop: %s; at hit: %s",
-                (tr.size() - 1 - stop) * 0.05, rel(stop).c_str(), rel(tr.size() - 1).c_str());
+                (tr.size() - 1 - stop) * dt, rel(stop).c_str(), rel(tr.size() - 1).c_str());
   return buf;
 }
 
@@ -121,9 +121,9 @@ int main(int argc, char** argv) {
       auto planner = makePlanner(c.planner, scenario.map(), scenario.plannerSettings());
       const EpisodeResult ep =
           runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, diagnose);
-      out[static_cast<std::size_t>(i)] = {ep.metrics.outcome, ep.metrics.steps,
-                                          ep.metrics.collision_speed_mps < 0.01,
-                                          diagnose ? describeCollision(ep) : std::string()};
+      out[static_cast<std::size_t>(i)] = {
+          ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
+          diagnose ? describeCollision(ep, inst.config.dt) : std::string()};
     });
     int success = 0, standing = 0, moving = 0, stat = 0, timeout = 0, other = 0;
     double steps = 0;
