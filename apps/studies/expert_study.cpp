@@ -3,12 +3,13 @@
 // documented parameters (docs/neural_ofmpc.md, "Hybrid expert and the choices measured").
 //
 //   build/ofnav_expert_study --scenario scenarios/s2.yaml --runs 100 --seed 1
-//       [--config configs/train.yaml] [--dwell N] [--horizon N] [--base ofmpc|nominal|...]
-//       [--w-progress W] [--model FILE] [--threads N]
+//       [--config configs/train.yaml] [--dwell N] [--horizon N] [--margin M]
+//       [--base ofmpc|nominal] [--w-progress W] [--model FILE] [--threads N] [--diagnose]
 //
 // Run i uses runSeed(seed, i), as `ofnav eval` does, so the numbers pair with its runs.csv.
-// Prints success, collision (standing / moving) and timeout counts and the mean steps of the
-// successful runs. Deterministic at any thread count: every run is independent.
+// Prints success, collision (standing / moving), timeout and undrawable-episode counts and the
+// mean steps of the successful runs; --diagnose describes each dynamic collision. Deterministic at
+// any thread count: every run is independent.
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/parallel_for.h>
 
@@ -30,6 +31,7 @@ namespace {
 using namespace ofnav;
 
 struct RunOutcome {
+  bool drawn = false;  ///< the scenario produced this run's episode
   EpisodeOutcome outcome = EpisodeOutcome::Timeout;
   int steps = 0;
   bool standing = false;
@@ -122,13 +124,17 @@ int main(int argc, char** argv) {
       const EpisodeResult ep =
           runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, diagnose);
       out[static_cast<std::size_t>(i)] = {
-          ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
+          true, ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
           diagnose ? describeCollision(ep, inst.config.dt) : std::string()};
     });
-    int success = 0, standing = 0, moving = 0, stat = 0, timeout = 0, other = 0;
+    int success = 0, standing = 0, moving = 0, stat = 0, timeout = 0, other = 0, undrawn = 0;
     double steps = 0;
     for (std::size_t i = 0; i < out.size(); ++i) {
       const RunOutcome& r = out[i];
+      if (!r.drawn) {
+        ++undrawn;
+        continue;
+      }
       if (!r.detail.empty()) std::printf("run %zu: %s\n", i, r.detail.c_str());
       switch (r.outcome) {
         case EpisodeOutcome::Success:
@@ -148,14 +154,17 @@ int main(int argc, char** argv) {
           ++other;
       }
     }
-    std::printf("%s: %s, %d runs, seed %llu, dwell %d, horizon %d, w_progress %g, margin %g\n",
-                scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
-                static_cast<unsigned long long>(seed), c.expert.dwell_steps, c.expert.horizon_steps,
-                c.expert.w_progress, c.expert.contact_margin_m);
+    std::printf(
+        "%s: %s, %d runs, seed %llu, base %s, dwell %d, horizon %d, w_progress %g, margin %g\n",
+        scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
+        static_cast<unsigned long long>(seed),
+        c.neural.base == ResidualBase::Nominal ? "nominal" : "ofmpc", c.expert.dwell_steps,
+        c.expert.horizon_steps, c.expert.w_progress, c.expert.contact_margin_m);
     std::printf(
         "  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"
-        "  mean steps %.1f\n",
-        success, standing, moving, stat, timeout, other, success > 0 ? steps / success : 0.0);
+        "  undrawn %d  mean steps %.1f\n",
+        success, standing, moving, stat, timeout, other, undrawn,
+        success > 0 ? steps / success : 0.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

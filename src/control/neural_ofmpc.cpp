@@ -58,7 +58,7 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
   }
   last_.emergency_brake = false;
   // The evasion rule (safety_shield.hpp): an obstacle is already closing in and the residual
-  // keeps a strictly larger contact gap than u_of, clear of static obstacles.
+  // keeps a strictly larger overall gap than u_of, clear of static obstacles.
   if (shieldAcceptsEvasion(last_.residual, u_of, input.pose, input.obstacles, shield_context_,
                            params_.shield)) {
     ++stats_.shield_evasions;

@@ -80,7 +80,7 @@ PredictedSeparation predictSeparation(const UnicycleCommand& command, const Pose
     gapAt(r, k, out.contact_gap_m);
   }
   // Standing at the stop while the obstacles keep their constant velocity (dwell_steps).
-  if (u.v > 0.0) return out;
+  if (u.v != 0.0) return out;  // still moving (or reversing: no braking tail ran)
   for (const int end = k + params.dwell_steps; k < end; ++k) gapAt(r, k, out.standing_gap_m);
   return out;
 }

@@ -14,6 +14,10 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
   config.validate();
   if (scenarios.empty()) throw std::invalid_argument("train: no training scenarios");
   LearningResult result;
+  // What the model is trained on, recorded even if no retraining happens.
+  result.model.residual_base = config.neural.base;
+  result.model.feature_set = config.neural.features.set;
+  result.model.training_seed = config.seed;
   std::vector<TrainingSample> dataset;
   std::shared_ptr<const ResidualMlp> policy;
   std::size_t successes = 0, collisions = 0;
@@ -65,9 +69,7 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
       result.last_training = trainResidualMlp(dataset, t, e == 0, result.model);
       rec.train_loss = result.last_training.back().train;
       rec.validation_loss = result.last_training.back().validation;
-      result.model.training_seed = config.seed;
-      result.model.feature_set = config.neural.features.set;
-      result.model.residual_base = config.neural.base;
+      result.model.training_seed = config.seed;  // the trainer wrote its per-episode seed
       policy = std::make_shared<const ResidualMlp>(result.model);
     }
     result.episodes.push_back(rec);

@@ -220,6 +220,51 @@ TEST(SafetyShield, TheDwellChecksTheStopAgainstAnObstacleWalkingIntoIt) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+TEST(SafetyShield, TheWaitBeginsTheStepAfterTheBrakingTail) {
+  // Limits that stop the robot in one step (a_max = 100 m/s^2). Command (0.5, 0) from (6, 6):
+  // the 3-step horizon ends at x = 6.075, the braking tail is step 4 (v = 0, no motion), so the
+  // wait begins at step 5 (t = 0.25 s). An obstacle on the x axis moving -x at 1 m/s from
+  // x = 6.325 stands on the robot at exactly t = 0.25 s: with a 1-step dwell the standing gap is
+  // 0 - 0.37 = -0.37 (at step 4 it would have been 0.05 - 0.37 = -0.32).
+  OpenPlane plane;
+  UnicycleLimits stiff;
+  stiff.a_max = 100.0;
+  const ShieldContext ctx{plane.field, stiff, kRobotRadius, kDt, OfmpcParams{}};
+  const std::vector<ObstacleState> obstacles{{{6.325, 6.0}, {-1.0, 0.0}, 0.25, true}};
+  ShieldParams p;
+  p.dwell_steps = 1;
+  const PredictedSeparation s = predictSeparation({0.5, 0.0}, {6.0, 6.0, 0.0}, obstacles, ctx, p);
+  EXPECT_NEAR(s.standing_gap_m, -0.37, 1e-9);
+  EXPECT_NEAR(s.contact_gap_m, -0.32, 1e-9);  // step 4, the tail
+}
+
+TEST(SafetyShield, WithADwellTheEvasionRuleSeesThatTheStopWillBeWalkedInto) {
+  // Robot (6, 6) heading +x; an obstacle (r = 0.25) at (6.05, 5.45) crosses upward at 0.5 m/s
+  // and passes through (6.05, 6) at t = 1.1 s. No braking tail (check_braking off), 3 steps.
+  // Candidate (0.5, 0): at step 1 the distance is 0.5256 < d_safe(0.5) = 0.595, so the literal
+  // check fails; its smallest contact gap is at step 3, hypot(0.025, 0.475) - 0.37 = 0.1057.
+  // Fallback stop (0, 0): hypot(0.05, 0.475) - 0.37 = 0.1076 over the horizon, larger, so
+  // without a dwell the evasion rule keeps the stop. With a 30-step dwell the stopped robot is
+  // walked into (standing gap hypot(0.05, 0) - 0.37 = -0.32 at t = 1.1 s), while the candidate
+  // is still moving at the horizon's end (no wait): the rule accepts the candidate.
+  OpenPlane plane;
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  const std::vector<ObstacleState> obstacles{{{6.05, 5.45}, {0.0, 0.5}, 0.25, true}};
+  const Pose2 pose{6.0, 6.0, 0.0};
+  ShieldParams p;
+  p.check_braking = false;
+  EXPECT_FALSE(shieldAccepts({0.5, 0.0}, pose, obstacles, ctx, p));
+  EXPECT_NEAR(predictSeparation({0.5, 0.0}, pose, obstacles, ctx, p).contact_gap_m,
+              std::hypot(0.025, 0.475) - 0.37, 1e-9);
+  EXPECT_NEAR(predictSeparation({0.0, 0.0}, pose, obstacles, ctx, p).contact_gap_m,
+              std::hypot(0.05, 0.475) - 0.37, 1e-9);
+  EXPECT_FALSE(shieldAcceptsEvasion({0.5, 0.0}, {0.0, 0.0}, pose, obstacles, ctx, p));
+  p.dwell_steps = 30;
+  EXPECT_NEAR(predictSeparation({0.0, 0.0}, pose, obstacles, ctx, p).standing_gap_m, 0.05 - 0.37,
+              1e-9);
+  EXPECT_TRUE(shieldAcceptsEvasion({0.5, 0.0}, {0.0, 0.0}, pose, obstacles, ctx, p));
+}
+
 TEST(SafetyShield, EnforcesTheCommandLimitsAndStaticClearance) {
   OpenPlane plane;
   const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};

@@ -135,6 +135,8 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"TruncatedInTheWeights", [](std::string& b) { b.resize(b.size() - 100); },
                    "truncated"},
         Corruption{"TruncatedInTheHeader", [](std::string& b) { b.resize(30); }, "truncated"},
+        Corruption{"TruncatedInTheResidualBase",
+                   [](std::string& b) { b.resize(kBaseOffset + 2 + 8); }, "truncated"},
         Corruption{"TrailingBytes", [](std::string& b) { b += "junk"; }, "unexpected bytes"},
         Corruption{"FlippedWeightByte", [](std::string& b) { b[kWeightsOffset + 1001] ^= 0x40; },
                    "field 'checksum': mismatch: the file is corrupted"},

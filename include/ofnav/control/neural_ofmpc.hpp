@@ -14,7 +14,8 @@
 //      undo OFMPC's conservative slowing (alpha < 1) and to steer.
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
 //      under the evasion rule (an obstacle is closing in and the command keeps a strictly
-//      larger contact gap than u_of; counted as an evasion), or replaces it by u_of. If u_of fails the shield's braking check too (the policy was faster than OFMPC
+//      larger overall gap than u_of; counted as an evasion), or replaces it by u_of. If u_of
+//      fails the shield's braking check too (the policy was faster than OFMPC
 //      would have been, so OFMPC's own deceleration may come too late), the fallback is a full
 //      brake at a_max holding omega_of (ofnav's addition; documented in docs/neural_ofmpc.md).
 //      Interventions are counted (stats()).

@@ -27,7 +27,8 @@ struct ShieldParams {
   bool check_braking = true;     ///< also require a collision-free stop after the horizon
   bool allow_evasion = true;     ///< accept evasive commands that beat the fallback (below)
   /// predictSeparation only: after the braking tail the robot stands still for this many
-  /// steps while the obstacles keep moving (0 = not checked). See PredictedSeparation.
+  /// steps while the obstacles keep moving (0 = not checked). See PredictedSeparation. The
+  /// hybrid expert sets it from ExpertParams::dwell_steps; Neural-OFMPC's own shield keeps 0.
   int dwell_steps = 0;
 
   void validate() const;

@@ -48,6 +48,8 @@ struct ExpertParams {
   double contact_margin_m = 0.1;  ///< Contact screening: required gap to obstacle discs [m]
   /// Steps the robot must be able to stand at the end of the braking tail without an obstacle
   /// (constant velocity) walking into it; 0 = not checked (docs/neural_ofmpc.md, "Dwell").
+  /// Contact screening requires contact_margin_m while standing too; DSafe screening, which
+  /// has no margin, requires no contact (standing gap > 0).
   int dwell_steps = 0;
   ResidualBase base = ResidualBase::Ofmpc;
   bool cap_at_nominal = true;  ///< candidates' v <= OFMPC's nominal speed, as the policy's
