@@ -214,7 +214,13 @@ ResidualMlp loadResidualModel(const std::filesystem::path& file) {
 }
 
 void saveResidualModel(const ResidualMlp& model, const std::filesystem::path& file) {
-  writeFileAtomically(file, serializeResidualModel(model));
+  std::string bytes;
+  try {
+    bytes = serializeResidualModel(model);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(file.string() + ": not written: " + e.what());
+  }
+  writeFileAtomically(file, bytes);
 }
 
 }  // namespace ofnav::io

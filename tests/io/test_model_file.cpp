@@ -168,6 +168,14 @@ TEST(ModelFile, RefusesToWriteAnInvalidModel) {
   ResidualMlp no_base = randomModel(2);
   no_base.residual_base.reset();  // a model must say what its speed factor scales
   EXPECT_THROW(serializeResidualModel(no_base), std::invalid_argument);
+  TempDir dir;
+  try {
+    saveResidualModel(no_base, dir / "m.ofnn");
+    ADD_FAILURE() << "saved a model without a residual base";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("m.ofnn: not written: model without a residual base"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.ofnn"));
 }
 
 TEST(ModelFile, TheShippedModelRecordsWhatItWasTrainedOn) {

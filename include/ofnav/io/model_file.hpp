@@ -40,7 +40,9 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
 
 /// Reads and validates a model file. Throws FormatError.
 ResidualMlp loadResidualModel(const std::filesystem::path& file);
-/// Writes atomically (temporary file, then rename). Throws std::runtime_error naming the file.
+/// Writes atomically (temporary file, then rename). Throws std::runtime_error naming the file,
+/// or std::invalid_argument naming it for a model serializeResidualModel refuses (nothing is
+/// written then).
 void saveResidualModel(const ResidualMlp& model, const std::filesystem::path& file);
 
 }  // namespace ofnav::io
