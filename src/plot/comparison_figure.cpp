@@ -266,16 +266,13 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
   });
 
   // --- Geometry ------------------------------------------------------------------------------
-  const MapFrame mf = mapFrame(grid, options.pixels_per_metre, target);
-  Frame F = mf.frame;
-  const int map_w = mf.map_w;
-  const int map_h = mf.map_h;
-  const Layout L = makeLayout(map_w, map_h);
-  const ContextPtr mcr = measuringContext(target);
-  const double title_h = titleHeight(options.title, L);
-  const double title_w = titleWidth(mcr.get(), options.title, L);
-  F.x0 = L.margin;
-  F.y0 = L.margin + title_h;
+  MapFigureSetup setup = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
+  Frame F = setup.frame;
+  const int map_w = setup.map_w;
+  const int map_h = setup.map_h;
+  const Layout L = setup.layout;
+  const ContextPtr mcr = std::move(setup.measure);
+  const double title_w = setup.title_w;
 
   // Legend rows: the runs (label in bold, outcome below it in the regular face), then the key.
   struct KeyRow {

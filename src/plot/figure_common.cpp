@@ -380,6 +380,22 @@ double titleWidth(cairo_t* measure, const std::string& title, const Layout& L) {
   return textWidth(measure, title);
 }
 
+MapFigureSetup mapFigureSetup(const OccupancyGrid& grid, double pixels_per_metre,
+                              const std::string& title, const Target& target) {
+  const MapFrame mf = mapFrame(grid, pixels_per_metre, target);
+  MapFigureSetup g;
+  g.frame = mf.frame;
+  g.map_w = mf.map_w;
+  g.map_h = mf.map_h;
+  g.layout = makeLayout(mf.map_w, mf.map_h);
+  g.measure = measuringContext(target);
+  g.title_h = titleHeight(title, g.layout);
+  g.title_w = titleWidth(g.measure.get(), title, g.layout);
+  g.frame.x0 = g.layout.margin;
+  g.frame.y0 = g.layout.margin + g.title_h;
+  return g;
+}
+
 void drawTitle(cairo_t* cr, const std::string& title, double title_w, const Frame& F, int map_w,
                const Layout& L) {
   if (title.empty()) return;

@@ -209,6 +209,19 @@ void drawText(cairo_t* cr, const std::string& text, double x, double cy, bool ha
 double titleHeight(const std::string& title, const Layout& L);
 /// The title's width in its bold font (0 without a title).
 double titleWidth(cairo_t* measure, const std::string& title, const Layout& L);
+
+/// What every map figure starts from: the map's frame placed at the margin under the title,
+/// its size in pixels, the layout, a context to measure text with, and the title's size.
+struct MapFigureSetup {
+  Frame frame;  ///< x0 = margin, y0 = margin + title_h
+  int map_w = 0, map_h = 0;
+  Layout layout;
+  ContextPtr measure;
+  double title_h = 0, title_w = 0;  ///< the title's height and width (0 without one)
+};
+MapFigureSetup mapFigureSetup(const OccupancyGrid& grid, double pixels_per_metre,
+                              const std::string& title, const Target& target);
+
 /// Draws the title centred over the map (not left of the margin).
 void drawTitle(cairo_t* cr, const std::string& title, double title_w, const Frame& F, int map_w,
                const Layout& L);

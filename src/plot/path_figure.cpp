@@ -72,17 +72,14 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   }
 
   // --- World bounding box of the map and the scale ---------------------------------------------
-  const MapFrame mf = mapFrame(grid, options.pixels_per_metre, target);
-  Frame F = mf.frame;
-  const int map_w = mf.map_w;
-  const int map_h = mf.map_h;
+  MapFigureSetup setup = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
+  Frame F = setup.frame;
+  const int map_w = setup.map_w;
+  const int map_h = setup.map_h;
+  const Layout L = setup.layout;
+  const ContextPtr mcr = std::move(setup.measure);
+  const double title_w = setup.title_w;
   const double world_w = F.xmax - F.xmin;
-  const Layout L = makeLayout(map_w, map_h);
-
-  // A scratch context to measure text.
-  const ContextPtr mcr = measuringContext(target);
-  const double title_h = titleHeight(options.title, L);
-  const double title_w = titleWidth(mcr.get(), options.title, L);
 
   // Legend entries: each series, then start and goal.
   const LegendMetrics M = legendMetrics(L);
@@ -97,8 +94,6 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   // Scale bar below the map.
   const double bar_len_m = niceLength(world_w / 5.0);
 
-  F.x0 = L.margin;
-  F.y0 = L.margin + title_h;
   const double legend_x = F.x0 + map_w + legend_gap;
   const double legend_y = F.y0;
   const ImageSize size =
