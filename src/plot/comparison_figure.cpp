@@ -266,13 +266,8 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
   });
 
   // --- Geometry ------------------------------------------------------------------------------
-  MapFigureSetup setup = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
-  Frame F = setup.frame;
-  const int map_w = setup.map_w;
-  const int map_h = setup.map_h;
-  const Layout L = setup.layout;
-  const ContextPtr mcr = std::move(setup.measure);
-  const double title_w = setup.title_w;
+  auto [F, map_w, map_h, L, mcr, title_h, title_w] =
+      mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
 
   // Legend rows: the runs (label in bold, outcome below it in the regular face), then the key.
   struct KeyRow {

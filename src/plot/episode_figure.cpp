@@ -269,13 +269,8 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
       result.reference.dense.empty() ? result.reference.waypoints : result.reference.dense;
 
   // --- Geometry ------------------------------------------------------------------------------
-  MapFigureSetup setup = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
-  Frame F = setup.frame;
-  const int map_w = setup.map_w;
-  const int map_h = setup.map_h;
-  const Layout L = setup.layout;
-  const ContextPtr mcr = std::move(setup.measure);
-  const double title_w = setup.title_w;
+  auto [F, map_w, map_h, L, mcr, title_h, title_w] =
+      mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
 
   // Colour bar.
   const double cb_x = F.x0 + map_w + std::round(28.0 * L.s);

@@ -212,6 +212,7 @@ double titleWidth(cairo_t* measure, const std::string& title, const Layout& L);
 
 /// What every map figure starts from: the map's frame placed at the margin under the title,
 /// its size in pixels, the layout, a context to measure text with, and the title's size.
+/// Callers unpack it with a structured binding, so the member order is part of the interface.
 struct MapFigureSetup {
   Frame frame;  ///< x0 = margin, y0 = margin + title_h
   int map_w = 0, map_h = 0;

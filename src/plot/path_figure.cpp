@@ -72,13 +72,8 @@ void renderPathFigure(const OccupancyGrid& grid, const std::vector<PathSeries>& 
   }
 
   // --- World bounding box of the map and the scale ---------------------------------------------
-  MapFigureSetup setup = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
-  Frame F = setup.frame;
-  const int map_w = setup.map_w;
-  const int map_h = setup.map_h;
-  const Layout L = setup.layout;
-  const ContextPtr mcr = std::move(setup.measure);
-  const double title_w = setup.title_w;
+  auto [F, map_w, map_h, L, mcr, title_h, title_w] =
+      mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
   const double world_w = F.xmax - F.xmin;
 
   // Legend entries: each series, then start and goal.
