@@ -42,12 +42,14 @@ Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius,
   // Sized once: compute() does not allocate.
   candidates_.resize(static_cast<std::size_t>(params_.v_samples) *
                      static_cast<std::size_t>(params_.omega_samples));
+  obstacle_margin_.reserve(64);
 }
 
 void Dwa::reset(const ReferencePath& path) {
   path_ = path;
   progress_.reset();
   last_ = {};
+  escape_turn_ = 0;
 }
 
 UnicycleCommand Dwa::compute(const ControlInput& input) {
@@ -71,6 +73,22 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
     return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
   };
   const int steps = static_cast<int>(std::ceil(params_.horizon_s / params_.rollout_dt - 1e-9));
+  // The margin the robot still has: once it is already inside safety_margin_m of something
+  // (it brakes to a stop right at the contact it predicts, and obstacles move), a full margin
+  // would call every sample, turning on the spot included, a contact in the first step, and
+  // the robot would never move again (measured: 62 % timeouts on S1, most within a metre of
+  // the start). Each contact test uses the smaller of the margin and the gap the robot has now
+  // (less 1 nm for rounding): samples that keep or widen that gap stay admissible, and none may
+  // close it. (With 0.1 mm instead, a robot creeping at 3 mm/s along a wall ratcheted its gap
+  // down a tenth of a millimetre a step until it touched.)
+  const auto marginFor = [&](double gap_now) {
+    return std::min(params_.safety_margin_m, std::max(0.0, gap_now - 1e-9));
+  };
+  const double static_margin = marginFor(field_.obstacleDistance(p) - robot_radius_);
+  obstacle_margin_.clear();  // capacity kept: no allocation once it has seen this many
+  for (const ObstacleState& o : input.obstacles) {
+    obstacle_margin_.push_back(marginFor((p - o.position).norm() - robot_radius_ - o.radius));
+  }
 
   for (int i = 0; i < params_.v_samples; ++i) {
     const double v = sample(v_lo, v_hi, i, params_.v_samples);
@@ -85,13 +103,14 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
       int contact_step = 0;  // 0: none within the horizon
       for (int k = 1; k <= steps; ++k) {
         r = rollout.step(v);
-        bool contact = !field_.isClear(r, robot_radius_ + params_.safety_margin_m);
+        bool contact = !field_.isClear(r, robot_radius_ + static_margin);
         double c = field_.clearanceAt(r) - robot_radius_;
-        for (const ObstacleState& o : input.obstacles) {
+        for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
+          const ObstacleState& o = input.obstacles[i];
           if (!o.present) continue;
           const double gap = (r - predictConstantVelocity(o, k * params_.rollout_dt)).norm() -
                              robot_radius_ - o.radius;
-          contact = contact || gap <= params_.safety_margin_m;
+          contact = contact || gap <= obstacle_margin_[i];
           c = std::min(c, gap);
         }
         if (contact) {
@@ -110,6 +129,7 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
       }
       clearance = std::max(clearance, 0.0);
       ++last_.admissible;
+      if (v != 0.0) ++last_.admissible_moving;
       // 3. The score's terms, each in [0, 1] before the window normalisation below.
       const int reached = contact_step > 0 ? contact_step : steps;
       const double yaw_end = pose.yaw + w * params_.rollout_dt * reached;
@@ -164,8 +184,49 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
     }
   }
   last_.score = best_score;
+  // 5. Escape (ofnav's addition): the robot is at rest, every sample that moves is
+  // inadmissible, and the scores keep it facing the wall it stopped at (the heading term aims
+  // at the path ahead, often across a corner). Nothing in steps 1-4 can change that, so it
+  // would stand until the run times out (measured: 62 % timeouts on S1 before this rule).
+  // It turns on the spot, at the edge of the window, toward the nearer heading from which
+  // the robot can drive forward again, and keeps that direction until a moving sample wins
+  // (PythonRobotics' dynamic_window_approach.py turns at full rate when stuck for the same
+  // reason; Nav2 leaves it to its recovery behaviours). Turning on the spot keeps the disc
+  // where it is, so it is as safe as standing.
+  constexpr double kAtRest = 1e-9;  // [m/s]
+  if (std::abs(best.v) <= kAtRest && std::abs(input.previous.v) <= kAtRest &&
+      last_.admissible_moving == 0 && l.omega_max > 0.0) {
+    if (escape_turn_ == 0) escape_turn_ = escapeDirection(pose, static_margin, progress_s);
+    last_.escaping = true;
+    best = {v_lo, escape_turn_ > 0 ? w_hi : w_lo};
+  } else if (std::abs(best.v) > kAtRest) {
+    escape_turn_ = 0;
+  }
   // The window already respects the limits; applyLimits only removes rounding.
   return applyLimits(best, input.previous, l, dt_);
+}
+
+int Dwa::escapeDirection(const Pose2& pose, double static_margin, double progress_s) const {
+  // The heading nearest the current one (5 deg steps, either way, up to 180 deg) from which a
+  // short forward move, one cell, widens the robot's static gap or keeps it above the margin.
+  const Vec2 p(pose.x, pose.y);
+  const double gap_now = field_.obstacleDistance(p) - robot_radius_;
+  const double probe = field_.resolution();
+  const auto opens = [&](double yaw) {
+    const Vec2 q = p + probe * Vec2(std::cos(yaw), std::sin(yaw));
+    const double gap = field_.obstacleDistance(q) - robot_radius_;
+    return gap > static_margin && (gap >= params_.safety_margin_m || gap > gap_now);
+  };
+  // Ties, and no opening at all, go to the side of the path ahead.
+  const Vec2 target = path_.pointAt(progress_s + params_.lookahead_m) - p;
+  const double toward = wrapAngle(std::atan2(target.y(), target.x()) - pose.yaw);
+  const int preferred = toward >= 0.0 ? 1 : -1;
+  constexpr double kStep = 5.0 * kPi / 180.0;
+  for (int k = 1; k <= 36; ++k) {
+    if (opens(pose.yaw + preferred * k * kStep)) return preferred;
+    if (opens(pose.yaw - preferred * k * kStep)) return -preferred;
+  }
+  return preferred;
 }
 
 }  // namespace ofnav

@@ -8,6 +8,7 @@
 
 #include "ofnav/control/dwa.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
+#include "ofnav/sim/unicycle.hpp"
 
 namespace ofnav {
 namespace {
@@ -118,6 +119,75 @@ TEST(Dwa, DiscardsSamplesThatCannotStopBeforeAnObstacle) {
   const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {1.0, 0.0}, obs});
   EXPECT_LT(dwa.lastStep().admissible, 400);
   EXPECT_LE(u.v, 0.95 + 1e-12);
+}
+
+// A wall of cells across x in [6.0, 6.2] m from y = 0 up to (not including) `top_m`.
+struct WallAhead {
+  OccupancyGrid grid{100, 60, 0.2};
+  DistanceField field;
+  explicit WallAhead(double top_m) : field(makeField(grid, top_m)) {}
+  static DistanceField makeField(OccupancyGrid& grid, double top_m) {
+    for (int y = 0; y * 0.2 < top_m - 1e-9; ++y) grid.set({30, y}, CellState::Occupied);
+    return DistanceField(grid, {UnknownCells::Occupied, false});
+  }
+};
+
+TEST(Dwa, TurnsOnTheSpotWhenItHasBrakedInsideTheMargin) {
+  // Robot at rest 0.04 m from the wall (centre x = 6.0 - 0.12 - 0.04 = 5.84), facing it, the
+  // path ahead through the wall (the heading term keeps aiming at it). Every sample that moves
+  // closes the 0.04 m gap, so none is admissible; turning on the spot keeps the gap and is (the
+  // contact margin is min(0.05, 0.04) here, not 0.05, or it too would be a first-step contact).
+  // Step 5 turns at the window's edge from rest, alpha_max dt = 0.05 rad/s; the headings that
+  // open the gap again are beyond 90 deg either way, so the tie goes to the path's side
+  // (straight ahead: left).
+  WallAhead scene(12.0);
+  Dwa dwa(scene.field, UnicycleLimits{}, kRadius, kDt);
+  dwa.reset(ReferencePath({{5.84, 6.0}, {10.0, 6.0}}));
+  ASSERT_NEAR(scene.field.obstacleDistance({5.84, 6.0}) - kRadius, 0.04, 1e-9);
+  const UnicycleCommand u = dwa.compute({{5.84, 6.0, 0.0}, {0.0, 0.0}, {}});
+  EXPECT_GT(dwa.lastStep().admissible, 0);
+  EXPECT_EQ(dwa.lastStep().admissible_moving, 0);
+  EXPECT_TRUE(dwa.lastStep().escaping);
+  EXPECT_EQ(u.v, 0.0);
+  EXPECT_NEAR(u.omega, 0.05, 1e-12);
+  // Closed loop: it keeps turning the same way until it can drive, then drives, and never
+  // touches the wall or closes the gap it started with.
+  Pose2 pose{5.84, 6.0, 0.0};
+  UnicycleCommand previous = u;
+  bool moved = false;
+  for (int k = 0; k < 400 && !moved; ++k) {
+    pose = integrateArc(pose, previous, kDt);
+    ASSERT_GE(scene.field.obstacleDistance({pose.x, pose.y}) - kRadius, 0.04 - 1e-9) << k;
+    previous = dwa.compute({pose, previous, {}});
+    if (!dwa.lastStep().escaping) {
+      moved = previous.v > 0.0;
+    } else {
+      EXPECT_GT(previous.omega, 0.0) << k;  // one direction while it lasts
+    }
+  }
+  EXPECT_TRUE(moved);
+}
+
+TEST(Dwa, RecoversFromACornerItBrakedInto) {
+  // The S1 failure in miniature: the wall ends at y = 7 and the path runs up beside it and round
+  // its end to (9, 8). The robot has braked 0.04 m from the wall, facing it. Before the margin
+  // was taken relative to the gap it has, no sample at all was admissible here and the robot
+  // stood until the run timed out; now it turns, drives round the end and reaches the goal
+  // without touching anything.
+  WallAhead scene(7.0);
+  Dwa dwa(scene.field, UnicycleLimits{}, kRadius, kDt);
+  const ReferencePath path({{4.0, 6.0}, {5.6, 6.0}, {5.6, 8.0}, {9.0, 8.0}});
+  dwa.reset(path);
+  Pose2 pose{5.84, 6.0, 0.0};
+  UnicycleCommand previous{};
+  bool reached = false;
+  for (int k = 0; k < 1200 && !reached; ++k) {  // 60 s
+    previous = dwa.compute({pose, previous, {}});
+    pose = integrateArc(pose, previous, kDt);
+    ASSERT_GE(scene.field.obstacleDistance({pose.x, pose.y}), kRadius) << k;
+    reached = (Vec2(pose.x, pose.y) - path.goal()).norm() < 0.2;
+  }
+  EXPECT_TRUE(reached) << pose.x << ", " << pose.y;
 }
 
 }  // namespace

@@ -29,6 +29,13 @@
 //   4. The best score wins; ties go to the first sample in (v, omega) order. With no admissible
 //      sample the robot brakes as hard as the limits allow, holding its turn rate (the arc the
 //      previous step's admissibility was checked on).
+//   5. Escape (ofnav's addition): when the robot is at rest and no sample that moves is
+//      admissible, it turns on the spot at the window's edge toward the nearer heading from
+//      which it can drive forward again, until a moving sample wins. Without it the robot stood
+//      nose to the wall it had braked at until the run timed out (62 % of S1's runs).
+// Contact tests use the smaller of safety_margin_m and the gap the robot has now, so a robot
+// already inside the margin may keep or widen its gap (otherwise turning on the spot would be
+// a "contact in the first step" too).
 // Inside goal_tolerance_m of the goal the command is zero.
 #pragma once
 
@@ -73,12 +80,17 @@ class Dwa final : public Controller {
 
   /// What the last step decided, for tests.
   struct StepInfo {
-    int admissible = 0;  ///< samples that survived step 2
-    double score = 0.0;  ///< the winner's
+    int admissible = 0;         ///< samples that survived step 2
+    int admissible_moving = 0;  ///< of those, samples with v > 0
+    double score = 0.0;         ///< the winner's
+    bool escaping = false;      ///< step 5 turned the robot on the spot
   };
   const StepInfo& lastStep() const { return last_; }
 
  private:
+  /// Step 5's direction: +1 (left) or -1 (right).
+  int escapeDirection(const Pose2& pose, double static_margin, double progress_s) const;
+
   const DistanceField& field_;
   UnicycleLimits limits_;
   double robot_radius_;
@@ -87,10 +99,12 @@ class Dwa final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   PathProgress progress_;
   StepInfo last_;
+  int escape_turn_ = 0;  ///< step 5's turn direction while it lasts (+1 left, -1 right, 0 none)
   struct Candidate {
     UnicycleCommand command{};
     std::array<double, 4> terms{};  ///< heading, clearance, velocity, path
   };
+  std::vector<double> obstacle_margin_;  ///< per obstacle: the contact margin this step
   std::vector<Candidate> candidates_;  ///< v_samples x omega_samples, reused every step
 };
 
