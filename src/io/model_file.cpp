@@ -59,8 +59,7 @@ class Reader {
   template <class T>
   T get(const char* field) {
     if (pos_ + sizeof(T) > end_) {
-      throw FormatError(file_, std::string("field '") + field + "'",
-                        "truncated: the file ends at byte " + std::to_string(b_.size()));
+      fail(field, "truncated: the file ends at byte " + std::to_string(b_.size()));
     }
     T v;
     std::memcpy(&v, b_.data() + pos_, sizeof(T));
@@ -77,7 +76,12 @@ class Reader {
   std::size_t pos() const { return pos_; }
   const std::string& bytes() const { return b_; }
   [[noreturn]] void fail(const std::string& field, const std::string& message) const {
-    throw FormatError(file_, "field '" + field + "'", message);
+    throw FormatError(file_, "field '" + field + "'", message + note_);
+  }
+  /// Appended to every later error: a field that fails its check in a file whose checksum
+  /// does not match either is damage, not a model from another build.
+  void noteBrokenSeal() {
+    note_ = " (and the checksum does not match: the file is corrupted or cut short)";
   }
 
  private:
@@ -85,6 +89,7 @@ class Reader {
   const std::filesystem::path& file_;
   std::size_t pos_ = 0;
   std::size_t end_ = 0;
+  std::string note_;
 };
 
 }  // namespace
@@ -141,6 +146,14 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
     r.fail("version", "format version " + std::to_string(version) +
                           ", this build reads versions 2 and " +
                           std::to_string(kModelFormatVersion));
+  }
+  // The fields are checked in order below, so a damaged file would otherwise report the first
+  // field the damage made implausible (a wrong layer shape, say) as if the file were intact.
+  // Checked only once the version is known: another version may seal its files differently.
+  {
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+    if (stored != fnv1a64(bytes.data(), bytes.size() - 8)) r.noteBrokenSeal();
   }
   const auto layers = r.get<std::uint32_t>("layer_count");
   if (layers != kLayers) {

@@ -138,6 +138,13 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"TruncatedInTheResidualBase",
                    [](std::string& b) { b.resize(kBaseOffset + 2 + 8); }, "truncated"},
         Corruption{"TrailingBytes", [](std::string& b) { b += "junk"; }, "unexpected bytes"},
+        // A damaged header field, not resealed: the field that fails names the damage too.
+        Corruption{"FlippedShapeByte", [](std::string& b) { b[kShapeOffset] ^= 0x01; },
+                   "field 'layer_shape[0]': expected 64 x 15, got 65 x 15 (and the checksum does "
+                   "not match: the file is corrupted or cut short)"},
+        Corruption{"TruncatedNamesTheBrokenSeal",
+                   [](std::string& b) { b.resize(b.size() - 100); },
+                   "(and the checksum does not match: the file is corrupted or cut short)"},
         Corruption{"FlippedWeightByte", [](std::string& b) { b[kWeightsOffset + 1001] ^= 0x40; },
                    "field 'checksum': mismatch: the file is corrupted"},
         Corruption{"NaNWeightResealed",

@@ -20,6 +20,8 @@
 //
 // Loading checks all of it: a wrong magic, version, shape or length, a truncated or padded
 // file, a checksum mismatch or non-finite values are errors naming the file and the field.
+// Fields are checked in order; when one fails in a file whose checksum does not match either,
+// the error says so, since the field is then most likely damaged, not from another build.
 // Version 2 files (no residual base field) are still read; their base is left unset.
 #pragma once
 
