@@ -30,6 +30,9 @@ void DwaParams::validate() const {
   requireInRange(w_path, 0.0, 1e6, kGroup, "w_path");
   requireInRange(goal_tolerance_m, 0.0, 100.0, kGroup, "goal_tolerance_m");
   requireInRange(safety_margin_m, 0.0, 10.0, kGroup, "safety_margin_m");
+  requireInRange(oscillation_reset_dist_m, 0.0, 100.0, kGroup, "oscillation_reset_dist_m");
+  requireInRange(oscillation_reset_angle_rad, 0.0, 2.0 * kPi, kGroup,
+                 "oscillation_reset_angle_rad");
 }
 
 Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
@@ -50,6 +53,8 @@ void Dwa::reset(const ReferencePath& path) {
   progress_.reset();
   last_ = {};
   escape_turn_ = 0;
+  turn_sign_ = 0;
+  turn_flipped_ = false;
 }
 
 UnicycleCommand Dwa::compute(const ControlInput& input) {
@@ -90,10 +95,20 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
     obstacle_margin_.push_back(marginFor((p - o.position).norm() - robot_radius_ - o.radius));
   }
 
+  // Oscillation (Nav2 DWB's OscillationCritic, on the turn rate): after the turn direction
+  // flipped, flipping it back is not allowed until the robot has moved or turned enough.
+  if (turn_flipped_ &&
+      ((p - turn_anchor_).norm() >= params_.oscillation_reset_dist_m ||
+       std::abs(wrapAngle(pose.yaw - turn_anchor_yaw_)) >= params_.oscillation_reset_angle_rad)) {
+    turn_flipped_ = false;
+  }
+  const bool turn_locked = turn_flipped_;
+  last_.turn_locked = turn_locked;
   for (int i = 0; i < params_.v_samples; ++i) {
     const double v = sample(v_lo, v_hi, i, params_.v_samples);
     for (int j = 0; j < params_.omega_samples; ++j) {
       const double w = sample(w_lo, w_hi, j, params_.omega_samples);
+      if (turn_locked && w * turn_sign_ < -1e-3) continue;  // oscillation: no turning back yet
       // 2. Roll out to the first contact (static: the exact isClear test; dynamic: the discs
       // predicted at constant velocity). The clearance term uses the field's cheap bilinear
       // clearance (scoring only; safety is the exact test).
@@ -201,6 +216,15 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
     best = {v_lo, escape_turn_ > 0 ? w_hi : w_lo};
   } else if (std::abs(best.v) > kAtRest) {
     escape_turn_ = 0;
+  }
+  const int sign = best.omega > 1e-3 ? 1 : (best.omega < -1e-3 ? -1 : 0);
+  if (sign != 0) {
+    if (turn_sign_ != 0 && sign != turn_sign_) {
+      turn_flipped_ = true;
+      turn_anchor_ = p;
+      turn_anchor_yaw_ = pose.yaw;
+    }
+    turn_sign_ = sign;
   }
   // The window already respects the limits; applyLimits only removes rounding.
   return applyLimits(best, input.previous, l, dt_);

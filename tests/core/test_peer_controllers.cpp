@@ -121,6 +121,26 @@ TEST(Dwa, DiscardsSamplesThatCannotStopBeforeAnObstacle) {
   EXPECT_LE(u.v, 0.95 + 1e-12);
 }
 
+TEST(Dwa, DoesNotTurnBackRightAfterTheTurnFlipped) {
+  // Path along y = 6; the window around (0.5, 0) spans omega in [-0.05, 0.05], sampled at
+  // -0.05 + 0.1 j / 19. Heading +0.05 (left of the path): it turns right (omega < 0). Heading
+  // -0.05: it turns left, a flip. Back at +0.05 (turned 0.1 < 0.2 rad, moved 0 < 0.05 m since
+  // the flip) the samples turning right are skipped, so the smallest allowed is j = 10,
+  // -0.05 + 0.1 * 10 / 19 = +0.00263 rad/s. Moved 0.06 m, the rule
+  // lets go and it turns right again.
+  OpenPlane plane;
+  Dwa dwa(plane.field, UnicycleLimits{}, kRadius, kDt);
+  dwa.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
+  EXPECT_LT(dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).omega, 0.0);
+  EXPECT_GT(dwa.compute({{5.0, 6.0, -0.05}, {0.5, 0.0}, {}}).omega, 0.0);
+  const UnicycleCommand held = dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}});
+  EXPECT_TRUE(dwa.lastStep().turn_locked);
+  EXPECT_NEAR(held.omega, -0.05 + 0.1 * 10 / 19.0, 1e-12);
+  const UnicycleCommand free = dwa.compute({{5.06, 6.0, 0.05}, {0.5, 0.0}, {}});
+  EXPECT_FALSE(dwa.lastStep().turn_locked);
+  EXPECT_LT(free.omega, 0.0);
+}
+
 // A wall of cells across x in [6.0, 6.2] m from y = 0 up to (not including) `top_m`.
 struct WallAhead {
   OccupancyGrid grid{100, 60, 0.2};

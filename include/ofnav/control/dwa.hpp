@@ -29,6 +29,11 @@
 //   4. The best score wins; ties go to the first sample in (v, omega) order. With no admissible
 //      sample the robot brakes as hard as the limits allow, holding its turn rate (the arc the
 //      previous step's admissibility was checked on).
+//   Oscillation (Nav2 DWB's OscillationCritic, applied to the turn rate): once the chosen turn
+//      direction has flipped, samples turning back the other way are skipped until the robot
+//      has moved oscillation_reset_dist_m or turned oscillation_reset_angle_rad since the flip.
+//      Without it the robot, at rest with the path behind it, alternated between turning left
+//      and right and never came round (S1: 27 % timeouts; with it 16 %, success 57 -> 66 %).
 //   5. Escape (ofnav's addition): when the robot is at rest and no sample that moves is
 //      admissible, it turns on the spot at the window's edge toward the nearer heading from
 //      which it can drive forward again, until a moving sample wins. Without it the robot stood
@@ -63,6 +68,9 @@ struct DwaParams {
   /// "Contact" in step 2 means within this of the robot disc [m]: admissibility brakes the
   /// robot to a stop right at the contact it predicts, so without a margin it ends touching.
   double safety_margin_m = 0.05;
+  /// The oscillation rule (DWB's OscillationCritic defaults: 0.05 m, 0.2 rad).
+  double oscillation_reset_dist_m = 0.05;
+  double oscillation_reset_angle_rad = 0.2;
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
@@ -84,6 +92,7 @@ class Dwa final : public Controller {
     int admissible_moving = 0;  ///< of those, samples with v > 0
     double score = 0.0;         ///< the winner's
     bool escaping = false;      ///< step 5 turned the robot on the spot
+    bool turn_locked = false;   ///< the oscillation rule kept the turn direction
   };
   const StepInfo& lastStep() const { return last_; }
 
@@ -99,7 +108,11 @@ class Dwa final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   PathProgress progress_;
   StepInfo last_;
-  int escape_turn_ = 0;  ///< step 5's turn direction while it lasts (+1 left, -1 right, 0 none)
+  int escape_turn_ = 0;
+  int turn_sign_ = 0;            ///< the last chosen turn direction (+1, -1; 0 before any)
+  bool turn_flipped_ = false;    ///< it flipped, and the robot has not moved or turned enough since
+  Vec2 turn_anchor_{0.0, 0.0};   ///< where it flipped
+  double turn_anchor_yaw_ = 0.0;  ///< step 5's turn direction while it lasts (+1 left, -1 right, 0 none)
   struct Candidate {
     UnicycleCommand command{};
     std::array<double, 4> terms{};  ///< heading, clearance, velocity, path
