@@ -365,6 +365,7 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--sdm-distance", a->settings.sdm.safety_distance_m,
                    "Safety distance L of the SDM window, eq. (2) [m]")
       ->check(finiteNumber(0.0))
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   plan->add_option("--sdm-weight", a->settings.sdm.weight,
                    "SDM weight a of eq. (1) [m of path per penalised cell]")
@@ -388,6 +389,7 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--dense-spacing", a->settings.dense_spacing_m,
                    "Spacing of the dense reference polyline [m]")
       ->check(finiteNumber(0.0, false))
+      ->check(CLI::Range(1e-3, 100.0))
       ->capture_default_str();
   plan->add_option("--max-expansions", a->limits.max_expansions,
                    "Expansion bound per query (IterationLimit when hit; rrt-star: iterations)")

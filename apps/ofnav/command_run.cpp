@@ -86,6 +86,15 @@ struct RunArgs {
 };
 
 int runCommand(const RunArgs& a) {
+  // Checked before the episode runs, as `ofnav plan` does.
+  if (!a.png.empty() && fs::path(a.png).extension() != ".png") {
+    throw InputError("--png: expected a path ending in .png, got '" + a.png + "'");
+  }
+  if (!a.png.empty() && !a.trace.empty() &&
+      fs::absolute(a.png).lexically_normal() == fs::absolute(a.trace).lexically_normal()) {
+    throw InputError("--png and --trace name the same file '" + a.png +
+                     "': one would overwrite the other");
+  }
   const eval::RunConfig config = eval::parseRunConfig(a.config);
   const Scenario scenario = io::loadScenario(a.scenario);
   const bool keep_trace = !a.png.empty() || !a.trace.empty();

@@ -120,10 +120,12 @@ int trainCommand(const TrainArgs& a) {
   result.model.commit = a.commit.empty() ? gitCommit() : a.commit;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Serialised before the folder is made: a model the format refuses leaves nothing behind.
+  const std::string model_bytes = io::serializeResidualModel(result.model);
   fs::create_directories(a.out);
   const fs::path dir = a.out;
   io::AtomicOutputGroup outputs;
-  outputs.write(dir / "neural_ofmpc.ofnn", io::serializeResidualModel(result.model));
+  outputs.write(dir / "neural_ofmpc.ofnn", model_bytes);
   const std::vector<char> state = train::torchStateDict(result.model);
   outputs.write(dir / "neural_ofmpc.pt", std::string(state.begin(), state.end()));
   outputs.write(dir / "learning_curve.csv", learningCurveCsv(result));
@@ -170,7 +172,14 @@ void registerTrainCommand(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 100000));
   t->add_option(
       "--commit", a->commit,
-      "Project commit recorded in the model file (default: the commit ofnav was built at)");
+      "Project commit recorded in the model file (default: the commit ofnav was built at)")
+      // Checked before training, not after it: the model file holds at most 256 bytes.
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v.size() <= 256 ? std::string()
+                                   : "at most 256 characters, got " + std::to_string(v.size());
+          },
+          "TEXT (<= 256 chars)"));
   t->add_flag("--quiet", a->quiet, "No per-episode progress on stderr");
   t->callback([a, &action] { action = [a] { return trainCommand(*a); }; });
 }

@@ -1,6 +1,9 @@
 // ofnav: command-line front end of the ofnav navigation library.
 #include <fmt/core.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 
@@ -38,7 +41,16 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   try {
-    return action ? action() : kExitBadInput;
+    const int status = action ? action() : kExitBadInput;
+    // Tables and JSON go to stdout: a full disk or closed file there is a failed command, not
+    // a success with the output lost.
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      fmt::print(stderr, "ofnav: error: writing to standard output failed: {}\n",
+                 std::strerror(errno));
+      return kExitBadInput;
+    }
+    return status;
   } catch (const InputError& e) {
     fmt::print(stderr, "ofnav: error: {}\n", e.what());
   } catch (const ofnav::io::FormatError& e) {

@@ -66,8 +66,16 @@ std::vector<RecordedTrack> loadRecordedTrajectories(const std::filesystem::path&
   for (const Row& r : rows) first = std::min(first, r.frame);
   std::map<int, std::vector<std::pair<TrajectorySample, int>>> by_track;
   for (const Row& r : rows) {
-    by_track[r.track].push_back(
-        {TrajectorySample{(r.frame - first) * seconds_per_frame_id, transform.apply(r.p)}, r.line});
+    const TrajectorySample sample{(r.frame - first) * seconds_per_frame_id, transform.apply(r.p)};
+    // Finite rows can still overflow once scaled, rotated and offset (1e308 + an offset).
+    if (!(std::isfinite(sample.t) && std::abs(sample.position.x()) <= 1e9 &&
+          std::abs(sample.position.y()) <= 1e9)) {
+      throw FormatError(file, fmt::format("line {}", r.line),
+                        fmt::format("the row maps to t = {} s, (x, y) = ({}, {}) m in the map "
+                                    "frame: expected finite, within 1e9 m",
+                                    sample.t, sample.position.x(), sample.position.y()));
+    }
+    by_track[r.track].push_back({sample, r.line});
   }
   std::vector<RecordedTrack> tracks;
   for (auto& [id, samples] : by_track) {

@@ -110,6 +110,10 @@ class YamlReader {
     p.x = finiteNumber(key, node[0]);
     p.y = finiteNumber(key, node[1]);
     p.yaw = finiteNumber(key, node[2]);
+    // 1e308 overflowed every world coordinate computed from it.
+    if (!(std::abs(p.x) <= 1e9 && std::abs(p.y) <= 1e9)) {
+      fail(key, node.Mark(), "x and y must be within 1e9 m, got " + describe(node));
+    }
     return p;
   }
 
@@ -166,8 +170,11 @@ RosMapMetadata parseMetadata(const fs::path& yaml_file, const YAML::Node& doc) {
   meta.image = reader.image(fields.at("image"));
   const YAML::Node& res = fields.at("resolution");
   meta.resolution = reader.finiteNumber("resolution", res);
-  if (!(meta.resolution > 0.0)) {
-    reader.fail("resolution", res.Mark(), "must be > 0 [m/cell], got " + describe(res));
+  // Upper bound: 1e308 m/cell made the map's extent infinite (accepted, then every plan on it
+  // failed with a message naming nothing). No real map has cells larger than a kilometre.
+  if (!(meta.resolution > 0.0 && meta.resolution <= 1000.0)) {
+    reader.fail("resolution", res.Mark(),
+                "must be in (0, 1000] [m/cell], got " + describe(res));
   }
   meta.origin = reader.origin(fields.at("origin"));
   meta.negate = reader.negate(fields.at("negate"));

@@ -35,8 +35,10 @@ std::string_view toString(PlanStatus status) {
 }
 
 void SdmOptions::validate() const {
-  if (!(std::isfinite(safety_distance_m) && safety_distance_m >= 0.0)) {
-    throw std::invalid_argument("sdm.safety_distance_m must be finite and >= 0, got " +
+  // 100 m, as in scenario files: a window wider than any map means the same at any size.
+  if (!(std::isfinite(safety_distance_m) && safety_distance_m >= 0.0 &&
+        safety_distance_m <= 100.0)) {
+    throw std::invalid_argument("sdm.safety_distance_m must be in [0, 100], got " +
                                 std::to_string(safety_distance_m));
   }
   if (!(std::isfinite(weight) && weight >= 0.0)) {
@@ -52,8 +54,10 @@ void SdmOptions::validate() const {
 void GridAStarOptions::validate() const {
   if (sdm) sdm->validate();
   if (key_turning_nodes) key_turning_nodes->validate();
-  if (!(std::isfinite(dense_spacing_m) && dense_spacing_m > 0.0)) {
-    throw std::invalid_argument("dense_spacing_m must be positive and finite, got " +
+  // [1 mm, 100 m], as in scenario files: finer spacings only multiply points (1e-8 m asked for
+  // billions of them).
+  if (!(std::isfinite(dense_spacing_m) && dense_spacing_m >= 1e-3 && dense_spacing_m <= 100.0)) {
+    throw std::invalid_argument("dense_spacing_m must be in [0.001, 100], got " +
                                 std::to_string(dense_spacing_m));
   }
 }

@@ -24,6 +24,14 @@ std::vector<Vec2> densify(const std::vector<Vec2>& points, double spacing) {
     const Vec2 a = points[i - 1];
     const Vec2 b = points[i];
     const double len = (b - a).norm();
+    // Bounded before the cast: an out-of-range double-to-int conversion is undefined, and 1e-300
+    // m gave a silently wrong path.
+    constexpr double kMaxPointsPerSegment = 1e7;
+    if (!(len / spacing <= kMaxPointsPerSegment)) {
+      throw std::invalid_argument("densify: a segment of " + std::to_string(len) +
+                                  " m at spacing " + std::to_string(spacing) +
+                                  " m needs more than 1e7 points");
+    }
     const int n = std::max(1, static_cast<int>(std::ceil(len / spacing - 1e-9)));
     for (int k = 1; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
     out.push_back(b);

@@ -10,7 +10,7 @@ void RrtStarOptions::validate() const {
   requireInRange(rewire_factor, 1.0, 100.0, "rrt-star", "rewire_factor");
   requireInRange(static_cast<double>(iterations), 1.0, 1e9, "rrt-star", "iterations");
   requireInRange(max_time_s, 1e-6, 3600.0, "rrt-star", "max_time_s");
-  requireInRange(dense_spacing_m, 1e-6, 1e6, "rrt-star", "dense_spacing_m");
+  requireInRange(dense_spacing_m, 1e-3, 100.0, "rrt-star", "dense_spacing_m");
 }
 
 }  // namespace ofnav

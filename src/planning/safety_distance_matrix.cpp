@@ -14,7 +14,10 @@ SafetyDistanceMatrix::SafetyDistanceMatrix(const DistanceField& field, double sa
   }
   // Eq. (2): d = 2*round(L/res) + 1 cells. A ratio within rounding error below a half rounds
   // up, as in exact arithmetic: 0.3 / 0.2 is 1.4999999999999998 in floating point, not 1.5.
-  const double cells = safety_distance_m / field.resolution();
+  // A window wider than the map means the same as one just as wide (it reaches the border
+  // everywhere); capping it keeps c +- half_ in int range whatever the caller asks for.
+  const double cells = std::min(safety_distance_m / field.resolution(),
+                                static_cast<double>(std::max(field.width(), field.height())));
   half_ = static_cast<int>(std::lround(cells + 1e-9 * std::max(1.0, cells)));
   const int w = field.width();
   const int h = field.height();

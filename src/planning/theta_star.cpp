@@ -13,7 +13,7 @@
 namespace ofnav {
 
 void ThetaStarOptions::validate() const {
-  requireInRange(dense_spacing_m, 1e-6, 1e6, "theta-star", "dense_spacing_m");
+  requireInRange(dense_spacing_m, 1e-3, 100.0, "theta-star", "dense_spacing_m");
 }
 
 ThetaStar::ThetaStar(const PlanningMap& map, ThetaStarOptions options)

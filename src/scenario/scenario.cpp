@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include "ofnav/common/validation.hpp"
@@ -10,6 +11,14 @@
 namespace ofnav {
 
 namespace {
+
+/// 0.2, 1e+05: the form requireInRange's messages use.
+std::string shortNumber(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSpawnAttempts = 20000;
@@ -112,6 +121,18 @@ void ObstacleGroupSpec::validate() const {
       throw std::invalid_argument(g + ".waypoints: a route needs at least 2 points, got " +
                                   std::to_string(waypoints.size()));
     }
+    bool moves = false;
+    for (std::size_t k = 0; k < waypoints.size(); ++k) {
+      const Vec2& w = waypoints[k];
+      if (!(std::abs(w.x()) <= 1e9 && std::abs(w.y()) <= 1e9)) {
+        throw std::invalid_argument(g + ".waypoints[" + std::to_string(k) +
+                                    "]: coordinates must be finite and within 1e9 m");
+      }
+      moves = moves || (w - waypoints.front()).norm() > 1e-9;
+    }
+    if (!moves) {
+      throw std::invalid_argument(g + ".waypoints: every point is the same; a route must move");
+    }
     requireInRange(speed_min_mps, 1e-3, 20.0, g, "speed_min_mps");
   }
   if (model == MotionModel::Recorded) {
@@ -173,6 +194,39 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
   mo.inflation_radius_m = spec_.robot_radius_m;
   map_ = std::make_unique<PlanningMap>(std::move(grid), mo);
   world_ = std::make_unique<StaticWorld>(map_->distanceField());
+  // What only the map can check. A fixed start or goal in a wall, or a route off the map, is a
+  // mistake in the file, not an outcome to report run after run as a planning failure.
+  const OccupancyGrid& g = map_->grid();
+  const auto where = [](const Vec2& p) {
+    return "(" + shortNumber(p.x()) + ", " + shortNumber(p.y()) + ")";
+  };
+  if (spec_.start_goal.mode == StartGoalMode::Fixed) {
+    const std::pair<const char*, Vec2> ends[] = {
+        {"start", Vec2(spec_.start_goal.start.x, spec_.start_goal.start.y)},
+        {"goal", spec_.start_goal.goal}};
+    for (const auto& [name, p] : ends) {
+      if (!g.worldToCell(p)) {
+        throw std::invalid_argument(std::string("start_goal.") + name + ": " + where(p) +
+                                    " is outside the map");
+      }
+      if (!map_->distanceField().isClear(p, spec_.robot_radius_m)) {
+        throw std::invalid_argument(std::string("start_goal.") + name + ": " + where(p) +
+                                    " is within the robot radius (" +
+                                    shortNumber(spec_.robot_radius_m) + " m) of an obstacle");
+      }
+    }
+  }
+  for (std::size_t i = 0; i < spec_.obstacles.size(); ++i) {
+    const ObstacleGroupSpec& group = spec_.obstacles[i];
+    if (group.model != MotionModel::Waypoints) continue;
+    for (std::size_t k = 0; k < group.waypoints.size(); ++k) {
+      if (!g.worldToCell(group.waypoints[k])) {
+        throw std::invalid_argument("obstacles[" + std::to_string(i) + "].waypoints[" +
+                                    std::to_string(k) + "]: " + where(group.waypoints[k]) +
+                                    " is outside the map");
+      }
+    }
+  }
 }
 
 const std::vector<RecordedTrack>& Scenario::recordedTracks(std::size_t group) const {

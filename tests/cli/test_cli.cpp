@@ -38,6 +38,56 @@ TEST_F(CliTest, UnknownCommandOrOptionIsBadInput) {
   EXPECT_EQ(run("").code, 2);  // a subcommand is required
 }
 
+TEST_F(CliTest, AFailedWriteToStandardOutputIsAnError) {
+  // /dev/full accepts the open and fails every write with ENOSPC.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const std::string cmd = std::string(OFNAV_CLI) + " map info '" + source("maps/office.yaml") +
+                          "' > /dev/full 2> '" + (dir_ / "err.txt").string() + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_THAT(readFile(dir_ / "err.txt"),
+              HasSubstr("writing to standard output failed: No space left on device"));
+  // The same command to a file succeeds.
+  EXPECT_EQ(run("map info '" + source("maps/office.yaml") + "'").code, 0);
+}
+
+TEST_F(CliTest, PlanBoundsTheSdmWindowAndTheDenseSpacing) {
+  // 5e8 m once overflowed the SDM window's int half-width (a segfault); 1e-300 m the densifier's
+  // point count (exit 0 with wrong metrics). Both are now outside the flags' ranges, the ranges
+  // scenario files use.
+  const std::string plan =
+      "plan --map '" + source("maps/office.yaml") + "' --start 1.5,1.5 --goal 28.5,18.5 ";
+  RunResult r = run(plan + "--sdm-distance 5e8");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--sdm-distance: Value 5e8 not in range"));
+  r = run(plan + "--dense-spacing 1e-300");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--dense-spacing: Value 1e-300 not in range"));
+  r = run(plan + "--sdm-distance nan");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST_F(CliTest, BadOutputNamesAreRefusedBeforeAnyWork) {
+  // A 300-character --commit (the model file holds 256) used to be refused after the whole
+  // training, leaving an empty --out folder; --png and --trace on one path kept only the PNG.
+  RunResult r = run("train --config '" + source("configs/train.yaml") + "' --episodes 1 --quiet "
+                    "--commit " + std::string(300, 'a') + " --out '" + (dir_ / "t").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--commit: at most 256 characters, got 300"));
+  EXPECT_FALSE(fs::exists(dir_ / "t"));
+  const std::string episode = "run --scenario '" + source("scenarios/s1.yaml") + "' --seed 1 ";
+  r = run(episode + "--png '" + (dir_ / "x").string() + "' --trace '" + (dir_ / "x").string() +
+          "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--png: expected a path ending in .png"));
+  r = run(episode + "--png '" + (dir_ / "x.png").string() + "' --trace '" +
+          (dir_ / "." / "x.png").string() + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--png and --trace name the same file"));
+  EXPECT_EQ(fileCount(), 0u);
+}
+
 TEST_F(CliTest, GenerateIsDeterministicPerSeed) {
   for (const char* kind : {"random", "rooms", "maze", "corridors"}) {
     const std::string base =

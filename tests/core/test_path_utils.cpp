@@ -54,6 +54,14 @@ TEST(Densify, ExactMultipleAddsNoExtraPart) {
   EXPECT_EQ(ofnav::densify({{0, 0}, {0, 1}}, 5.0), (Points{{0, 0}, {0, 1}}));
 }
 
+TEST(Densify, RefusesMoreThanTenMillionPointsPerSegment) {
+  // 1 m at 1e-300 m once overflowed the int point count (a silently wrong path); at 0.99e-7 m
+  // it asks for just over the 1e7 allowed.
+  EXPECT_THROW(ofnav::densify({{0, 0}, {1, 0}}, 1e-300), std::invalid_argument);
+  EXPECT_THROW(ofnav::densify({{0, 0}, {1, 0}}, 0.99e-7), std::invalid_argument);
+  EXPECT_EQ(ofnav::densify({{0, 0}, {1, 0}}, 0.5).size(), 3u);
+}
+
 TEST(Densify, KeepsVerticesAndHandlesDegenerateInput) {
   EXPECT_TRUE(ofnav::densify({}, 0.1).empty());
   EXPECT_EQ(ofnav::densify({{2, 3}}, 0.1), (Points{{2, 3}}));

@@ -54,6 +54,23 @@ TEST(SafetyDistanceMatrix, WindowSizeIsTwiceRoundedHalfWidthPlusOne) {
   EXPECT_EQ(SafetyDistanceMatrix(f, 1.0).windowSize(), 11);  // round(5)              = 5 -> 11
 }
 
+TEST(SafetyDistanceMatrix, AWindowWiderThanTheMapIsCappedAtTheMapsSide) {
+  // 5e8 m / 0.2 m once overflowed the int half-width (a segfault in `ofnav plan`). Any window
+  // at least as wide as the map's longer side (12 cells here) reaches the border from every
+  // cell, so it is capped there: the same S as a window of exactly that half-width, which with
+  // a blocked border flags every cell, and without one flags every cell while a single cell
+  // is blocked.
+  OccupancyGrid g(12, 7, 0.2);
+  g.set({3, 2}, CellState::Occupied);
+  for (const bool border : {true, false}) {
+    const DistanceField f(g, {UnknownCells::Occupied, border});
+    const SafetyDistanceMatrix huge(f, 5e8);
+    EXPECT_EQ(huge.halfWidth(), 12);
+    EXPECT_EQ(huge.values(), SafetyDistanceMatrix(f, 12 * 0.2).values());
+    for (std::uint8_t v : huge.values()) EXPECT_EQ(v, 1);
+  }
+}
+
 TEST(SafetyDistanceMatrix, WindowSizeRoundsExactHalvesUp) {
   // L / res that are exact halves in decimal but land just below .5 in binary must still round
   // half up, as d = 2*round(L/res) + 1 does in exact arithmetic:

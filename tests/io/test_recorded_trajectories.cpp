@@ -43,6 +43,16 @@ TEST(RecordedTrajectories, TransformApplies) {
   EXPECT_DOUBLE_EQ(tracks[0].samples[1].position.x(), 11.0);  // 10 + 0.5 * 2
 }
 
+TEST(RecordedTrajectories, ARowTheTransformTakesOutOfRangeIsNamed) {
+  // Each row is finite, but offset 1e308 + 1e308 overflows to inf in the map frame.
+  TempDir dir;
+  const auto file = writeFile(dir / "t.txt", "0 1 -1e308 5\n10 1 1e308 5\n");
+  const ofnav::RecordedTransform tr{{1e308, 0.0}, 0.0, 1.0};
+  const std::string msg = formatErrorOf([&] { loadRecordedTrajectories(file, 0.1, tr); });
+  EXPECT_THAT(msg, HasSubstr(file.string() + ": line 2: the row maps to t = 1 s, (x, y) = (inf, "
+                                             "5) m in the map frame"));
+}
+
 TEST(RecordedTrajectories, BadInputNamesFileLineAndField) {
   TempDir dir;
   auto msg = formatErrorOf([&] {

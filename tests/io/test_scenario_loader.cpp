@@ -532,6 +532,45 @@ TEST(ScenarioLoaderErrors, EmptyRecordedFile) {
                 ": no trajectory rows");
 }
 
+// Checks that need the map: a fixed start or goal off the map or in a wall, and a waypoint route
+// off the map, are errors in the file, not a planning failure in every run.
+TEST(ScenarioLoaderErrors, FixedEndsMustBeOnTheMapAndClearOfObstacles) {
+  TempDir dir;
+  const auto load = [&](const std::string& start_goal) {
+    return formatErrorOf([&] {
+      loadScenario(writeFile(dir / "s.yaml", kHead + "start_goal:\n  mode: fixed\n" + start_goal));
+    });
+  };
+  const std::string file = (dir / "s.yaml").string();
+  // kHead's map is 10 x 10 m with the map's edge as a wall.
+  EXPECT_EQ(load("  start: [1, 1]\n  goal: [50, 5]\n"),
+            file + ": start_goal.goal: (50, 5) is outside the map");
+  EXPECT_EQ(load("  start: [0.05, 0.05]\n  goal: [5, 5]\n"),
+            file + ": start_goal.start: (0.05, 0.05) is within the robot radius (0.12 m) of an "
+                   "obstacle");
+}
+
+TEST(ScenarioLoaderErrors, WaypointRoutesMustMoveAndStayOnTheMap) {
+  TempDir dir;
+  const auto load = [&](const std::string& route) {
+    return formatErrorOf([&] {
+      loadScenario(writeFile(dir / "s.yaml", kHead +
+                                                 "obstacles:\n  - model: waypoints\n"
+                                                 "    speed_mps: [0.3, 0.3]\n    waypoints: " +
+                                                 route + "\n"));
+    });
+  };
+  const std::string file = (dir / "s.yaml").string();
+  EXPECT_THAT(load("[[2, 2], [2, 2]]"),
+              HasSubstr(file + ": field 'obstacles[0]' (line 4): obstacles[group0].waypoints: "
+                               "every point is the same"));
+  EXPECT_THAT(load("[[2, 2], [1e308, 2]]"),
+              HasSubstr(file + ": field 'obstacles[0]' (line 4): obstacles[group0].waypoints[1]: "
+                               "coordinates must be finite and within 1e9 m"));
+  EXPECT_EQ(load("[[2, 2], [300, 2]]"),
+            file + ": obstacles[0].waypoints[1]: (300, 2) is outside the map");
+}
+
 // `model: waypoints` with no `waypoints` key at all is a FormatError at the group's line.
 TEST(ScenarioLoaderErrors, WaypointsModelWithoutWaypointsIsAFormatError) {
   TempDir dir;

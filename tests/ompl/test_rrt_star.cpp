@@ -216,7 +216,7 @@ TEST(RrtStarOptions, InvalidValuesAreRejectedByName) {
   EXPECT_EQ(message([](RrtStarOptions& o) { o.max_time_s = std::nan(""); }),
             "rrt-star.max_time_s = nan is outside the allowed range [1e-06, 3600]");
   EXPECT_EQ(message([](RrtStarOptions& o) { o.dense_spacing_m = 0.0; }),
-            "rrt-star.dense_spacing_m = 0 is outside the allowed range [1e-06, 1e+06]");
+            "rrt-star.dense_spacing_m = 0 is outside the allowed range [0.001, 100]");
   EXPECT_EQ(message([](RrtStarOptions&) {}), "accepted");
   const PlanningMap map{wallGrid()};
   RrtStarOptions bad;
