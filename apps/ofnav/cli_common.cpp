@@ -75,6 +75,16 @@ CLI::Validator notNegative() {
         if (first != std::string::npos && value[first] == '-') {
           return "expected a non-negative integer, got '" + value + "'";
         }
+        // CLI11 would clamp a value beyond 2^64 - 1 to it, and read '' as 0, without a word.
+        const auto last = value.find_last_not_of(' ');
+        std::uint64_t parsed = 0;
+        const char* begin = first == std::string::npos ? value.data() : value.data() + first;
+        const char* end = first == std::string::npos ? begin : value.data() + last + 1;
+        const auto [ptr, ec] = std::from_chars(begin, end, parsed);
+        if (begin == end || ec != std::errc() || ptr != end) {
+          return "expected a non-negative integer up to 18446744073709551615, got '" + value +
+                 "'";
+        }
         return {};
       },
       "NONNEGATIVE");

@@ -246,7 +246,8 @@ void registerCompareCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--runs", a->runs, "Episodes per configuration and scenario")
       ->capture_default_str()
-      ->check(notNegative());
+      ->check(notNegative())
+      ->check(CLI::Range(0, 1'000'000));
   c->add_option("--seed", a->seed, "Base seed; run i uses runSeed(seed, i)")
       ->capture_default_str()
       ->check(notNegative());

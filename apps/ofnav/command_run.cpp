@@ -227,7 +227,8 @@ void registerRunCommands(CLI::App& app, Action& action) {
       ->check(CLI::ExistingFile);
   ev->add_option("--runs", eval_args->runs, "Episodes per configuration")
       ->capture_default_str()
-      ->check(notNegative());
+      ->check(notNegative())
+      ->check(CLI::Range(0, 1'000'000));
   ev->add_option("--seed", eval_args->seed, "Base seed; run i uses runSeed(seed, i)")
       ->capture_default_str()
       ->check(notNegative());

@@ -88,6 +88,21 @@ TEST_F(CliTest, BadOutputNamesAreRefusedBeforeAnyWork) {
   EXPECT_EQ(fileCount(), 0u);
 }
 
+TEST_F(CliTest, UnsignedFlagsRejectOverflowAndEmptyValues) {
+  // CLI11 alone clamps 10^23 to 2^64 - 1 and reads '' as 0, so both ran as some other seed.
+  const std::string episode = "run --scenario '" + source("scenarios/s1.yaml") + "' --seed ";
+  RunResult r = run(episode + "99999999999999999999999");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--seed: expected a non-negative integer up to "
+                               "18446744073709551615, got '99999999999999999999999'"));
+  r = run(episode + "''");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("got ''"));
+  r = run("eval --scenario '" + source("scenarios/s1.yaml") + "' --runs 2000000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--runs: Value 2000000 not in range 0 to 1000000"));
+}
+
 TEST_F(CliTest, GenerateIsDeterministicPerSeed) {
   for (const char* kind : {"random", "rooms", "maze", "corridors"}) {
     const std::string base =
