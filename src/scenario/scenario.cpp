@@ -188,6 +188,14 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
       throw std::invalid_argument("Scenario: recorded group '" + spec_.obstacles[g].name +
                                   "' has no tracks");
     }
+    // Asking for more tracks than the file has ran with fewer obstacles than the file says.
+    const int count = spec_.obstacles[g].count;
+    if (is_recorded && count > static_cast<int>(recorded_[g].size())) {
+      throw std::invalid_argument(
+          "obstacles[" + std::to_string(g) + "].count: " + std::to_string(count) +
+          " tracks asked for, but the recorded file has " + std::to_string(recorded_[g].size()) +
+          " (count 0 takes every track)");
+    }
   }
   PlanningMapOptions mo;
   mo.unknown = spec_.map.unknown;

@@ -1088,6 +1088,15 @@ TEST(ScenarioLoaderRecorded, CountOneReplaysOneTrack) {
   }
 }
 
+TEST(ScenarioLoaderRecorded, CountBeyondTheFilesTracksIsAnError) {
+  TempDir dir;
+  writeFile(dir / "people.txt", kTwoTracks);
+  const fs::path file = writeFile(dir / "s.yaml", recordedScenario("    count: 5\n"));
+  EXPECT_EQ(formatErrorOf([&] { loadScenario(file); }),
+            file.string() + ": obstacles[0].count: 5 tracks asked for, but the recorded file "
+                            "has 2 (count 0 takes every track)");
+}
+
 TEST(ScenarioLoaderRecorded, TransformIsAppliedToTheTracks) {
   TempDir dir;
   writeFile(dir / "people.txt", kTwoTracks);
