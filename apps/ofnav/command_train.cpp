@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "ofnav/io/atomic_file.hpp"
+#include "ofnav/io/format_error.hpp"
 #include "ofnav/io/model_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/io/training_config.hpp"
@@ -102,7 +103,14 @@ int trainCommand(const TrainArgs& a) {
     throw InputError("--out: '" + a.out + "' exists and is not a folder");
   }
   std::vector<Scenario> scenarios;
-  for (const auto& s : file.scenarios) scenarios.push_back(io::loadScenario(s));
+  for (std::size_t i = 0; i < file.scenarios.size(); ++i) {
+    // The scenario's own error, behind the config file and the entry that names it.
+    try {
+      scenarios.push_back(io::loadScenario(file.scenarios[i]));
+    } catch (const io::FormatError& e) {
+      throw io::FormatError(a.config, "field 'scenarios[" + std::to_string(i) + "]'", e.what());
+    }
+  }
   std::vector<const Scenario*> pointers;
   for (const auto& s : scenarios) pointers.push_back(&s);
   const auto t0 = std::chrono::steady_clock::now();

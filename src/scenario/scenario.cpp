@@ -274,7 +274,11 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
     const auto pair = sampleStartGoal(*map_, spec_.start_goal.sampling, rng);
     if (!pair) {
       out.status = InstanceStatus::NoStartGoal;
-      out.detail = "no start/goal pair satisfies start_goal.min_clearance_m and min_distance_m";
+      const StartGoalSampling& sg = spec_.start_goal.sampling;
+      out.detail = "no start/goal pair satisfies start_goal.min_clearance_m = " +
+                   shortNumber(sg.min_clearance_m) + " and min_distance_m = " +
+                   shortNumber(sg.min_distance_m) + " in " + std::to_string(sg.max_attempts) +
+                   " attempts (max_attempts)";
       return out;
     }
     c.start = pair->first;

@@ -211,7 +211,9 @@ TEST_F(CliTest, TrainWritesTheModelStateDictAndLearningCurves) {
   const auto b =
       run("train --config " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "never").string());
   EXPECT_EQ(b.code, 2);
-  EXPECT_THAT(b.err, HasSubstr("nowhere.yaml"));
+  // The config file and its entry come first, then the scenario's own error.
+  EXPECT_THAT(b.err, HasSubstr((dir_ / "bad.yaml").string() + ": field 'scenarios[0]': "));
+  EXPECT_THAT(b.err, HasSubstr("nowhere.yaml: cannot open scenario: file does not exist"));
   EXPECT_FALSE(fs::exists(dir_ / "never"));
 #endif
 }

@@ -146,7 +146,11 @@ TEST(Scenario, ImpossibleSpawnIsReportedNotLooped) {
   ScenarioSpec far = baseSpec();
   far.start_goal.sampling.min_distance_m = 500.0;  // longer than the map's diagonal
   far.start_goal.sampling.max_attempts = 200;
-  EXPECT_EQ(build(far).instantiate(1).status, InstanceStatus::NoStartGoal);
+  const InstanceResult no_pair = build(far).instantiate(1);
+  EXPECT_EQ(no_pair.status, InstanceStatus::NoStartGoal);
+  EXPECT_NE(no_pair.detail.find("min_clearance_m = 0.5 and min_distance_m = 500 in 200 attempts"),
+            std::string::npos)
+      << no_pair.detail;
 }
 
 TEST(Scenario, FixedStartGoalIsUsedVerbatim) {
