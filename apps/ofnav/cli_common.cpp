@@ -81,9 +81,11 @@ CLI::Validator notNegative() {
         const char* begin = first == std::string::npos ? value.data() : value.data() + first;
         const char* end = first == std::string::npos ? begin : value.data() + last + 1;
         const auto [ptr, ec] = std::from_chars(begin, end, parsed);
-        if (begin == end || ec != std::errc() || ptr != end) {
-          return "expected a non-negative integer up to 18446744073709551615, got '" + value +
-                 "'";
+        // A leading 0 too: CLI11 reads 010 as octal (8), so it would run another seed.
+        if (begin == end || ec != std::errc() || ptr != end || (end - begin > 1 && *begin == '0')) {
+          return "expected a non-negative decimal integer up to 18446744073709551615 (no "
+                 "leading zeros), got '" +
+                 value + "'";
         }
         return {};
       },

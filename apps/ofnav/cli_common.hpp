@@ -19,7 +19,7 @@ namespace ofnav::cli {
 enum ExitCode : int {
   kExitOk = 0,
   kExitFailure = 1,   ///< the request was valid but did not succeed (no path, a mismatch)
-  kExitBadInput = 2,  ///< bad files, options or values: nothing was written
+  kExitBadInput = 2,  ///< bad files, options or values (nothing written), or stdout failed
 };
 
 /// Bad input detected by a command; main() prints it and exits with kExitBadInput.

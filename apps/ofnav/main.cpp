@@ -44,10 +44,14 @@ int main(int argc, char** argv) {
     const int status = action ? action() : kExitBadInput;
     // Tables and JSON go to stdout: a full disk or closed file there is a failed command, not
     // a success with the output lost.
+    errno = 0;
     std::cout.flush();
-    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      fmt::print(stderr, "ofnav: error: writing to standard output failed: {}\n",
-                 std::strerror(errno));
+    const bool stream_failed = !std::cout;
+    const int flush_failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+    if (stream_failed || flush_failed) {
+      const int err = errno;
+      fmt::print(stderr, "ofnav: error: writing to standard output failed{}\n",
+                 err != 0 ? std::string(": ") + std::strerror(err) : std::string());
       return kExitBadInput;
     }
     return status;

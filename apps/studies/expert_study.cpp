@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   app.add_option("--margin", margin, "Override expert.contact_margin_m")
       ->check(CLI::Range(0.0, 10.0));
   app.add_option("--base", base, "Override the residual base")
-      ->check(CLI::IsMember({"ofmpc", "nominal"}));
+      ->check(CLI::IsMember({"ofmpc", "nominal", "stop_nominal"}));
   app.add_option("--model", model_file, "Drive with this policy (.ofnn) instead of the expert")
       ->check(CLI::ExistingFile);
   app.add_flag("--diagnose", diagnose, "Describe every dynamic collision");
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
     if (w_progress >= 0) c.expert.w_progress = w_progress;
     if (margin >= 0) c.expert.contact_margin_m = margin;
     if (!base.empty()) {
-      c.expert.base = base == "nominal" ? ResidualBase::Nominal : ResidualBase::Ofmpc;
+      c.expert.base = parseResidualBase(base);
       c.neural.base = c.expert.base;
     }
     c.validate();
@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
         "%s: %s, %d runs, seed %llu, base %s, dwell %d, horizon %d, w_progress %g, margin %g\n",
         scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
         static_cast<unsigned long long>(seed),
-        c.neural.base == ResidualBase::Nominal ? "nominal" : "ofmpc", c.expert.dwell_steps,
+        toString(c.neural.base), c.expert.dwell_steps,
         c.expert.horizon_steps, c.expert.w_progress, c.expert.contact_margin_m);
     std::printf(
         "  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"

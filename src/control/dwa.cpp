@@ -31,7 +31,7 @@ void DwaParams::validate() const {
   requireInRange(goal_tolerance_m, 0.0, 100.0, kGroup, "goal_tolerance_m");
   requireInRange(safety_margin_m, 0.0, 10.0, kGroup, "safety_margin_m");
   requireInRange(oscillation_reset_dist_m, 0.0, 100.0, kGroup, "oscillation_reset_dist_m");
-  requireInRange(oscillation_reset_angle_rad, 0.0, 2.0 * kPi, kGroup,
+  requireInRange(oscillation_reset_angle_rad, 0.0, kPi, kGroup,
                  "oscillation_reset_angle_rad");
 }
 
@@ -42,7 +42,8 @@ Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius,
   params_.validate();
   requireInRange(robot_radius, 0.0, 100.0, kGroup, "robot_radius");
   requireInRange(dt, 1e-6, 10.0, kGroup, "dt");
-  // Sized once: compute() does not allocate.
+  // Sized once: compute() does not allocate (obstacle_margin_ grows only past 64 obstacles,
+  // once).
   candidates_.resize(static_cast<std::size_t>(params_.v_samples) *
                      static_cast<std::size_t>(params_.omega_samples));
   obstacle_margin_.reserve(64);
@@ -81,7 +82,7 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
   // The margin the robot still has: once it is already inside safety_margin_m of something
   // (it brakes to a stop right at the contact it predicts, and obstacles move), a full margin
   // would call every sample, turning on the spot included, a contact in the first step, and
-  // the robot would never move again (measured: 62 % timeouts on S1, most within a metre of
+  // the robot would never move again (measured: 58 % timeouts on 100 S1 runs, many within a metre of
   // the start). Each contact test uses the smaller of the margin and the gap the robot has now
   // (less 1 nm for rounding): samples that keep or widen that gap stay admissible, and none may
   // close it. (With 0.1 mm instead, a robot creeping at 3 mm/s along a wall ratcheted its gap
@@ -165,10 +166,12 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
                     1.0 - std::min(end_proj.distance, params_.path_scale_m) / params_.path_scale_m};
     }
   }
-  // Nothing admissible: brake as hard as the limits allow along the current arc (the arc the
-  // previous step's admissibility was checked on).
+  // Nothing admissible: brake toward a stop as hard as the limits allow along the current arc
+  // (the arc the previous step's admissibility was checked on). Toward 0, not v_min: a robot
+  // allowed to reverse would otherwise back into whatever made every sample inadmissible.
   if (last_.admissible == 0) {
-    return applyLimits({l.v_min, input.previous.omega}, input.previous, l, dt_);
+    return applyLimits({std::clamp(0.0, l.v_min, l.v_max), input.previous.omega}, input.previous,
+                       l, dt_);
   }
   // Fox's normalisation: each term is rescaled to [0, 1] over the admissible samples, so a term
   // that barely varies inside the small window (the speed, at 0.05 m/s per step) still counts.
@@ -202,18 +205,22 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
   // 5. Escape (ofnav's addition): the robot is at rest, every sample that moves is
   // inadmissible, and the scores keep it facing the wall it stopped at (the heading term aims
   // at the path ahead, often across a corner). Nothing in steps 1-4 can change that, so it
-  // would stand until the run times out (measured: 62 % timeouts on S1 before this rule).
+  // would stand until the run times out (58 % timeouts on 100 S1 runs before this rule).
   // It turns on the spot, at the edge of the window, toward the nearer heading from which
   // the robot can drive forward again, and keeps that direction until a moving sample wins
   // (PythonRobotics' dynamic_window_approach.py turns at full rate when stuck for the same
   // reason; Nav2 leaves it to its recovery behaviours). Turning on the spot keeps the disc
-  // where it is, so it is as safe as standing.
+  // where it is, so it is as safe as standing: v = 0 exactly, also for a robot allowed to
+  // reverse (v_lo < 0 there, and every reversing sample was just found inadmissible). While
+  // the oscillation rule holds the turn direction, the escape turns that way too.
   constexpr double kAtRest = 1e-9;  // [m/s]
   if (std::abs(best.v) <= kAtRest && std::abs(input.previous.v) <= kAtRest &&
       last_.admissible_moving == 0 && l.omega_max > 0.0) {
-    if (escape_turn_ == 0) escape_turn_ = escapeDirection(pose, static_margin, progress_s);
+    if (escape_turn_ == 0) {
+      escape_turn_ = turn_locked ? turn_sign_ : escapeDirection(pose, static_margin, progress_s);
+    }
     last_.escaping = true;
-    best = {v_lo, escape_turn_ > 0 ? w_hi : w_lo};
+    best = {std::clamp(0.0, v_lo, v_hi), escape_turn_ > 0 ? w_hi : w_lo};
   } else if (std::abs(best.v) > kAtRest) {
     escape_turn_ = 0;
   }

@@ -45,7 +45,7 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
   // Eq. (10)-(11): beta_v = 1 + o_1, delta_omega = o_2 * delta_omega_max.
   const double beta_v = 1.0 + static_cast<double>(o(0));
   const double delta_omega = static_cast<double>(o(1)) * model_->delta_omega_max;
-  const double v_base = params_.base == ResidualBase::Ofmpc ? u_of.v : diag.nominal.v;
+  const double v_base = residualBaseSpeed(params_.base, u_of, diag);
   const UnicycleCommand desired{
       std::clamp(beta_v * v_base, limits_.v_min, limits_.v_max),
       std::clamp(u_of.omega + delta_omega, -limits_.omega_max, limits_.omega_max)};

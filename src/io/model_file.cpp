@@ -76,7 +76,8 @@ class Reader {
   std::size_t pos() const { return pos_; }
   const std::string& bytes() const { return b_; }
   [[noreturn]] void fail(const std::string& field, const std::string& message) const {
-    throw FormatError(file_, "field '" + field + "'", message + note_);
+    // The checksum field's own errors already say what is wrong with it.
+    throw FormatError(file_, "field '" + field + "'", field == "checksum" ? message : message + note_);
   }
   /// Appended to every later error: a field that fails its check in a file whose checksum
   /// does not match either is damage, not a model from another build.
@@ -181,8 +182,9 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
   m.feature_set = static_cast<FeatureSet>(set);
   if (version >= 3) {
     const auto base = r.get<std::uint32_t>("residual_base");
-    if (base > static_cast<std::uint32_t>(ResidualBase::Nominal)) {
-      r.fail("residual_base", "expected 0 (ofmpc) or 1 (nominal), got " + std::to_string(base));
+    if (base > static_cast<std::uint32_t>(ResidualBase::StopNominal)) {
+      r.fail("residual_base", "expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got " +
+                                  std::to_string(base));
     }
     m.residual_base = static_cast<ResidualBase>(base);
   }

@@ -313,9 +313,8 @@ void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   r.checkKeys(nn, qn, {"base", "shield", "shield_horizon_steps", "shield_static_margin_m"});
   if (nn.IsDefined()) {
     NeuralOfmpcParams& o = s.neural;
-    o.base = r.choice(nn, qn, "base", "ofmpc", {"ofmpc", "nominal"}) == "nominal"
-                 ? ResidualBase::Nominal
-                 : ResidualBase::Ofmpc;
+    o.base = parseResidualBase(
+        r.choice(nn, qn, "base", "ofmpc", {"ofmpc", "nominal", "stop_nominal"}));
     o.shield_enabled = r.choice(nn, qn, "shield", "on", {"on", "off"}) == "on";
     o.shield.horizon_steps =
         static_cast<int>(r.integer(nn, qn, "shield_horizon_steps", o.shield.horizon_steps, 1, 100));

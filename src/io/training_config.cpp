@@ -112,9 +112,8 @@ TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
   const YAML::Node nn = doc["neural"];
   r.checkKeys(nn, "neural", {"base", "shield_horizon_steps", "feature_set"});
   if (nn.IsDefined()) {
-    c.neural.base = r.choice(nn, "neural", "base", "ofmpc", {"ofmpc", "nominal"}) == "nominal"
-                        ? ResidualBase::Nominal
-                        : ResidualBase::Ofmpc;
+    c.neural.base = parseResidualBase(
+        r.choice(nn, "neural", "base", "ofmpc", {"ofmpc", "nominal", "stop_nominal"}));
     c.neural.shield.horizon_steps = static_cast<int>(
         r.integer(nn, "neural", "shield_horizon_steps", c.neural.shield.horizon_steps, 1, 100));
     c.neural.features.set =

@@ -28,7 +28,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
                         const OfmpcDiagnostics& diag, const ReferencePath& path,
                         const ExpertContext& ctx, const ExpertParams& p) {
   const UnicycleLimits& l = ctx.limits;
-  const double v_base = p.base == ResidualBase::Ofmpc ? u_of.v : diag.nominal.v;
+  const double v_base = residualBaseSpeed(p.base, u_of, diag);
   const double v_cap =
       std::max(l.v_min, p.cap_at_nominal ? std::min(l.v_max, diag.nominal.v) : l.v_max);
   const ShieldContext shield{ctx.field, l, ctx.robot_radius_m, ctx.dt, ctx.ofmpc};

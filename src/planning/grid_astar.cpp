@@ -1,5 +1,7 @@
 #include "ofnav/planning/grid_astar.hpp"
 
+#include "ofnav/common/validation.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,11 +38,7 @@ std::string_view toString(PlanStatus status) {
 
 void SdmOptions::validate() const {
   // 100 m, as in scenario files: a window wider than any map means the same at any size.
-  if (!(std::isfinite(safety_distance_m) && safety_distance_m >= 0.0 &&
-        safety_distance_m <= 100.0)) {
-    throw std::invalid_argument("sdm.safety_distance_m must be in [0, 100], got " +
-                                std::to_string(safety_distance_m));
-  }
+  requireInRange(safety_distance_m, 0.0, 100.0, "sdm", "safety_distance_m");
   if (!(std::isfinite(weight) && weight >= 0.0)) {
     throw std::invalid_argument("sdm.weight must be finite and >= 0, got " +
                                 std::to_string(weight));
@@ -56,10 +54,7 @@ void GridAStarOptions::validate() const {
   if (key_turning_nodes) key_turning_nodes->validate();
   // [1 mm, 100 m], as in scenario files: finer spacings only multiply points (1e-8 m asked for
   // billions of them).
-  if (!(std::isfinite(dense_spacing_m) && dense_spacing_m >= 1e-3 && dense_spacing_m <= 100.0)) {
-    throw std::invalid_argument("dense_spacing_m must be in [0.001, 100], got " +
-                                std::to_string(dense_spacing_m));
-  }
+  requireInRange(dense_spacing_m, 1e-3, 100.0, "", "dense_spacing_m");
 }
 
 GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::string name)

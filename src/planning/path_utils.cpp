@@ -1,6 +1,7 @@
 #include "ofnav/planning/path_utils.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -28,9 +29,11 @@ std::vector<Vec2> densify(const std::vector<Vec2>& points, double spacing) {
     // m gave a silently wrong path.
     constexpr double kMaxPointsPerSegment = 1e7;
     if (!(len / spacing <= kMaxPointsPerSegment)) {
-      throw std::invalid_argument("densify: a segment of " + std::to_string(len) +
-                                  " m at spacing " + std::to_string(spacing) +
-                                  " m needs more than 1e7 points");
+      std::ostringstream msg;
+      msg.precision(6);
+      msg << "densify: a segment of " << len << " m at spacing " << spacing
+          << " m needs more than 1e7 points";
+      throw std::invalid_argument(msg.str());
     }
     const int n = std::max(1, static_cast<int>(std::ceil(len / spacing - 1e-9)));
     for (int k = 1; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));

@@ -125,8 +125,9 @@ void ObstacleGroupSpec::validate() const {
     for (std::size_t k = 0; k < waypoints.size(); ++k) {
       const Vec2& w = waypoints[k];
       if (!(std::abs(w.x()) <= 1e9 && std::abs(w.y()) <= 1e9)) {
-        throw std::invalid_argument(g + ".waypoints[" + std::to_string(k) +
-                                    "]: coordinates must be finite and within 1e9 m");
+        throw std::invalid_argument(g + ".waypoints[" + std::to_string(k) + "]: (" +
+                                    shortNumber(w.x()) + ", " + shortNumber(w.y()) +
+                                    "): coordinates must be finite and within 1e9 m");
       }
       moves = moves || (w - waypoints.front()).norm() > 1e-9;
     }
@@ -193,8 +194,8 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
     if (is_recorded && count > static_cast<int>(recorded_[g].size())) {
       throw std::invalid_argument(
           "obstacles[" + std::to_string(g) + "].count: " + std::to_string(count) +
-          " tracks asked for, but the recorded file has " + std::to_string(recorded_[g].size()) +
-          " (count 0 takes every track)");
+          " tracks asked for, but the recorded file " + spec_.obstacles[g].recorded.file +
+          " has " + std::to_string(recorded_[g].size()) + " (count 0 takes every track)");
     }
   }
   PlanningMapOptions mo;

@@ -93,11 +93,17 @@ TEST_F(CliTest, UnsignedFlagsRejectOverflowAndEmptyValues) {
   const std::string episode = "run --scenario '" + source("scenarios/s1.yaml") + "' --seed ";
   RunResult r = run(episode + "99999999999999999999999");
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--seed: expected a non-negative integer up to "
-                               "18446744073709551615, got '99999999999999999999999'"));
+  EXPECT_THAT(r.err, HasSubstr("--seed: expected a non-negative decimal integer up to "
+                               "18446744073709551615 (no leading zeros), got "
+                               "'99999999999999999999999'"));
   r = run(episode + "''");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("got ''"));
+  // CLI11 reads 010 as octal 8.
+  r = run(episode + "010");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("(no leading zeros), got '010'"));
+  EXPECT_EQ(run(episode + "0 --json").code, 0);
   r = run("eval --scenario '" + source("scenarios/s1.yaml") + "' --runs 2000000");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--runs: Value 2000000 not in range 0 to 1000000"));

@@ -412,6 +412,21 @@ TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
   // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
   // a_max * dt = 0.05 m/s.
   EXPECT_NEAR(b.compute(in).v, 0.05, 1e-12);
+  // ResidualBase::StopNominal: the nominal speed while OFMPC's stop override holds (here:
+  // imminent), so the same 0.05 m/s; with nothing in the way it scales v_of like the paper's
+  // base. OFMPC from rest on the open path: v_of = a_max dt = 0.05, beta 0.5 -> 0.025.
+  NeuralOfmpcParams on_stop = paper;
+  on_stop.base = ResidualBase::StopNominal;
+  NeuralOfmpc d(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, on_stop);
+  d.reset(path);
+  EXPECT_NEAR(d.compute(in).v, 0.05, 1e-12);
+  d.reset(path);
+  const ControlInput open{{6.0, 6.0, 0.0}, {0.0, 0.0}, {}};
+  const UnicycleCommand free = d.compute(open);
+  EXPECT_NEAR(d.lastStep().ofmpc.v, 0.05, 1e-12);
+  EXPECT_NEAR(free.v, 0.025, 1e-9);
+  a.reset(path);
+  EXPECT_EQ(a.compute(open).v, free.v);
   // A model that records its base (model file version 3) drives on that base whatever the
   // configuration says: a policy trained on v_nom would stand still on v_of.
   auto recorded = std::make_shared<ResidualMlp>(*model);

@@ -188,6 +188,65 @@ TEST(Dwa, TurnsOnTheSpotWhenItHasBrakedInsideTheMargin) {
   EXPECT_TRUE(moved);
 }
 
+TEST(Dwa, TheEscapeNeverReverses) {
+  // A robot allowed to reverse (v_min = -0.5) in a slot of a 0.05 m grid: walls at x >= 6.0
+  // and x < 5.70, centre 5.85, so 0.03 m ahead and behind, both inside the margin. Forward
+  // closes the one gap and reversing the other, so nothing that moves is admissible. The
+  // window from rest reaches v = -0.05; 21 v samples put one at v = 0 exactly, so turning on
+  // the spot is admissible and the escape turns with v = 0. With 20 (none at 0) nothing is
+  // admissible, and the brake must stop, not reverse, too.
+  OccupancyGrid grid(400, 240, 0.05);
+  for (int y = 0; y < 240; ++y) {
+    for (int x = 0; x < 400; ++x) {
+      if (x >= 120 || x < 114) grid.set({x, y}, CellState::Occupied);
+    }
+  }
+  const DistanceField field(grid, {UnknownCells::Occupied, false});
+  ASSERT_NEAR(field.obstacleDistance({5.85, 6.0}) - kRadius, 0.03, 1e-9);
+  UnicycleLimits reverse;
+  reverse.v_min = -0.5;
+  DwaParams params;
+  params.v_samples = 21;
+  Dwa dwa(field, reverse, kRadius, kDt, params);
+  dwa.reset(ReferencePath({{5.85, 6.0}, {5.85, 9.0}}));
+  const UnicycleCommand u = dwa.compute({{5.85, 6.0, 0.0}, {0.0, 0.0}, {}});
+  EXPECT_GT(dwa.lastStep().admissible, 0);
+  EXPECT_EQ(dwa.lastStep().admissible_moving, 0);
+  EXPECT_TRUE(dwa.lastStep().escaping);
+  EXPECT_EQ(u.v, 0.0);
+  EXPECT_NEAR(std::abs(u.omega), 0.05, 1e-12);
+  Dwa coarse(field, reverse, kRadius, kDt);
+  coarse.reset(ReferencePath({{5.85, 6.0}, {5.85, 9.0}}));
+  EXPECT_EQ(coarse.compute({{5.85, 6.0, 0.0}, {0.0, 0.0}, {}}).v, 0.0);
+  EXPECT_EQ(coarse.lastStep().admissible, 0);
+}
+
+TEST(Dwa, AnEscapeWhileTheTurnIsLockedTurnsTheLockedWay) {
+  // The oscillation rule's reset distance and angle set out of reach, so the lock lasts. Two
+  // steps in the open (gap 0.76 m) flip the turn from right to left. Then, at rest at heading
+  // -0.05 rad facing the wall 0.04 m away, a fresh escape turns right: the headings that open
+  // the gap lie beyond 90 deg, reached at 18 steps of 5 deg turning right (-0.05 - 18 * 0.0873
+  // = -1.62 rad) and at 19 turning left. The lock holds left: omega = +alpha_max dt = +0.05.
+  WallAhead scene(12.0);
+  DwaParams params;
+  params.oscillation_reset_dist_m = 100.0;
+  params.oscillation_reset_angle_rad = 3.14;
+  const ReferencePath path({{2.0, 6.0}, {5.84, 6.0}, {10.0, 6.0}});
+  Dwa dwa(scene.field, UnicycleLimits{}, kRadius, kDt, params);
+  dwa.reset(path);
+  EXPECT_LT(dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).omega, 0.0);
+  EXPECT_GT(dwa.compute({{5.0, 6.0, -0.05}, {0.5, 0.0}, {}}).omega, 0.0);
+  const UnicycleCommand u = dwa.compute({{5.84, 6.0, -0.05}, {0.0, 0.0}, {}});
+  EXPECT_TRUE(dwa.lastStep().turn_locked);
+  EXPECT_TRUE(dwa.lastStep().escaping);
+  EXPECT_NEAR(u.omega, 0.05, 1e-12);
+  Dwa fresh(scene.field, UnicycleLimits{}, kRadius, kDt, params);
+  fresh.reset(path);
+  EXPECT_NEAR(fresh.compute({{5.84, 6.0, -0.05}, {0.0, 0.0}, {}}).omega, -0.05, 1e-12);
+  EXPECT_TRUE(fresh.lastStep().escaping);
+  EXPECT_FALSE(fresh.lastStep().turn_locked);
+}
+
 TEST(Dwa, RecoversFromACornerItBrakedInto) {
   // The S1 failure in miniature: the wall ends at y = 7 and the path runs up beside it and round
   // its end to (9, 8). The robot has braked 0.04 m from the wall, facing it. Before the margin

@@ -119,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
                      b[kBaseOffset] = 5;
                      reseal(b);
                    },
-                   "field 'residual_base': expected 0 (ofmpc) or 1 (nominal), got 5"},
+                   "field 'residual_base': expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got 5"},
         Corruption{"UnknownFeatureSet",
                    [](std::string& b) {
                      b[kFeatureSetOffset] = 7;
@@ -137,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"TruncatedInTheHeader", [](std::string& b) { b.resize(30); }, "truncated"},
         Corruption{"TruncatedInTheResidualBase",
                    [](std::string& b) { b.resize(kBaseOffset + 2 + 8); }, "truncated"},
-        Corruption{"TrailingBytes", [](std::string& b) { b += "junk"; }, "unexpected bytes"},
+        Corruption{"TrailingBytes", [](std::string& b) { b += "junk"; },
+                   "4 unexpected bytes after the checksum (expected 29536 bytes in all)"},
         // A damaged header field, not resealed: the field that fails names the damage too.
         Corruption{"FlippedShapeByte", [](std::string& b) { b[kShapeOffset] ^= 0x01; },
                    "field 'layer_shape[0]': expected 64 x 15, got 65 x 15 (and the checksum does "
@@ -162,6 +163,16 @@ INSTANTIATE_TEST_SUITE_P(
                    },
                    "feature_std must be positive"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ModelFile, ThePaddedFileIsNotCalledCorrupted) {
+  // 4 bytes appended: the fields all read back, and the error is about the padding alone, not
+  // the broken-seal note (the last 8 bytes are no longer the checksum).
+  std::string bytes = serializeResidualModel(randomModel(1));
+  bytes += "junk";
+  const std::string msg = formatErrorOf([&] { parseResidualModel(bytes, "model.ofnn"); });
+  EXPECT_THAT(msg, HasSubstr("unexpected bytes after the checksum"));
+  EXPECT_THAT(msg, ::testing::Not(HasSubstr("checksum does not match")));
+}
 
 TEST(ModelFile, MissingFileIsNamed) {
   TempDir dir;

@@ -145,7 +145,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"NeuralBaseUnknown",
                     kHead + "controller:\n  neural_ofmpc:\n    base: fast\n",
                     {"field 'controller.neural_ofmpc.base' (line 5): expected one of ofmpc, "
-                     "nominal, got 'fast'"}},
+                     "nominal, stop_nominal, got 'fast'"}},
         BadSpecCase{"UnknownOfmpcKey", kHead + "controller:\n  ofmpc:\n    lookahead: 1\n",
                     {"line 5: unknown key 'lookahead' in 'controller.ofmpc' (known: lookahead_m, "
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
@@ -566,7 +566,7 @@ TEST(ScenarioLoaderErrors, WaypointRoutesMustMoveAndStayOnTheMap) {
                                "every point is the same"));
   EXPECT_THAT(load("[[2, 2], [1e308, 2]]"),
               HasSubstr(file + ": field 'obstacles[0]' (line 4): obstacles[group0].waypoints[1]: "
-                               "coordinates must be finite and within 1e9 m"));
+                               "(1e+308, 2): coordinates must be finite and within 1e9 m"));
   EXPECT_EQ(load("[[2, 2], [300, 2]]"),
             file + ": obstacles[0].waypoints[1]: (300, 2) is outside the map");
 }
@@ -1093,8 +1093,8 @@ TEST(ScenarioLoaderRecorded, CountBeyondTheFilesTracksIsAnError) {
   writeFile(dir / "people.txt", kTwoTracks);
   const fs::path file = writeFile(dir / "s.yaml", recordedScenario("    count: 5\n"));
   EXPECT_EQ(formatErrorOf([&] { loadScenario(file); }),
-            file.string() + ": obstacles[0].count: 5 tracks asked for, but the recorded file "
-                            "has 2 (count 0 takes every track)");
+            file.string() + ": obstacles[0].count: 5 tracks asked for, but the recorded file " +
+                (dir.path() / "people.txt").string() + " has 2 (count 0 takes every track)");
 }
 
 TEST(ScenarioLoaderRecorded, TransformIsAppliedToTheTracks) {

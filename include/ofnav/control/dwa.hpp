@@ -37,7 +37,7 @@
 //   5. Escape (ofnav's addition): when the robot is at rest and no sample that moves is
 //      admissible, it turns on the spot at the window's edge toward the nearer heading from
 //      which it can drive forward again, until a moving sample wins. Without it the robot stood
-//      nose to the wall it had braked at until the run timed out (62 % of S1's runs).
+//      nose to the wall it had braked at until the run timed out (58 % of 100 S1 runs).
 // Contact tests use the smaller of safety_margin_m and the gap the robot has now, so a robot
 // already inside the margin may keep or widen its gap (otherwise turning on the spot would be
 // a "contact in the first step" too).
@@ -68,7 +68,8 @@ struct DwaParams {
   /// "Contact" in step 2 means within this of the robot disc [m]: admissibility brakes the
   /// robot to a stop right at the contact it predicts, so without a margin it ends touching.
   double safety_margin_m = 0.05;
-  /// The oscillation rule (DWB's OscillationCritic defaults: 0.05 m, 0.2 rad).
+  /// The oscillation rule (DWB's OscillationCritic defaults: 0.05 m, 0.2 rad; the angle at
+  /// most pi, since the heading change is measured wrapped).
   double oscillation_reset_dist_m = 0.05;
   double oscillation_reset_angle_rad = 0.2;
 
@@ -89,7 +90,7 @@ class Dwa final : public Controller {
   /// What the last step decided, for tests.
   struct StepInfo {
     int admissible = 0;         ///< samples that survived step 2
-    int admissible_moving = 0;  ///< of those, samples with v > 0
+    int admissible_moving = 0;  ///< of those, samples with v != 0
     double score = 0.0;         ///< the winner's
     bool escaping = false;      ///< step 5 turned the robot on the spot
     bool turn_locked = false;   ///< the oscillation rule kept the turn direction
@@ -108,11 +109,11 @@ class Dwa final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   PathProgress progress_;
   StepInfo last_;
-  int escape_turn_ = 0;
-  int turn_sign_ = 0;            ///< the last chosen turn direction (+1, -1; 0 before any)
-  bool turn_flipped_ = false;    ///< it flipped, and the robot has not moved or turned enough since
-  Vec2 turn_anchor_{0.0, 0.0};   ///< where it flipped
-  double turn_anchor_yaw_ = 0.0;  ///< step 5's turn direction while it lasts (+1 left, -1 right, 0 none)
+  int escape_turn_ = 0;  ///< step 5's turn direction while it lasts (+1 left, -1 right, 0 none)
+  int turn_sign_ = 0;    ///< the last chosen turn direction (+1, -1; 0 before any)
+  bool turn_flipped_ = false;     ///< it flipped, and the robot has not moved or turned enough
+  Vec2 turn_anchor_{0.0, 0.0};    ///< where it flipped
+  double turn_anchor_yaw_ = 0.0;  ///< the heading it flipped at
   struct Candidate {
     UnicycleCommand command{};
     std::array<double, 4> terms{};  ///< heading, clearance, velocity, path

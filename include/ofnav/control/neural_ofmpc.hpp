@@ -7,7 +7,8 @@
 //      (eq. 9-12); the command is v = clamp(beta_v * v_base), omega = clamp(omega_of +
 //      delta_omega), then the acceleration limits (eq. 8). v_base is v_of by default, the
 //      paper's choice; ResidualBase::Nominal scales OFMPC's pre-modulation nominal speed
-//      instead, so the policy can move when OFMPC has stopped (docs/neural_ofmpc.md).
+//      instead, so the policy can move when OFMPC has stopped, and ResidualBase::StopNominal
+//      does so only while a stop override holds (docs/neural_ofmpc.md).
 //      The speed is also capped at OFMPC's nominal pure-pursuit speed v_nom (ofnav's choice,
 //      `cap_at_nominal`): v_nom is the fastest speed at which the path's curvature is reachable
 //      with omega_max = 20 deg/s, so going faster only leaves the path; the residual's job is to
@@ -29,6 +30,22 @@
 #include "ofnav/learning/residual_mlp.hpp"
 
 namespace ofnav {
+
+/// The speed beta_v scales (ResidualBase): v_of, v_nom, or v_nom only while OFMPC's stop
+/// override (imminent collision or blocked corridor) holds. Shared by the controller and the
+/// hybrid expert, whose labels must use the same base.
+inline double residualBaseSpeed(ResidualBase base, const UnicycleCommand& u_of,
+                                const OfmpcDiagnostics& diag) {
+  switch (base) {
+    case ResidualBase::Nominal:
+      return diag.nominal.v;
+    case ResidualBase::StopNominal:
+      return diag.imminent || diag.blocked ? diag.nominal.v : u_of.v;
+    case ResidualBase::Ofmpc:
+      break;
+  }
+  return u_of.v;
+}
 
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <string>
 
 #include "ofnav/learning/features.hpp"
@@ -22,7 +23,16 @@ namespace ofnav {
 enum class ResidualBase : std::uint8_t {
   Ofmpc,    ///< v = beta_v * v_of (paper eq. 10)
   Nominal,  ///< v = beta_v * v_nom, OFMPC's speed before its safety modulation
+  /// v_of, but v_nom while one of OFMPC's stop overrides holds (imminent collision or blocked
+  /// corridor): the paper's base wherever it can move the robot, the nominal one where no
+  /// beta could (issue 4's stop case, applied only to the stop).
+  StopNominal,
 };
+
+/// "ofmpc", "nominal", "stop_nominal": the names configuration files use.
+std::string_view toString(ResidualBase base);
+/// The inverse of toString. Throws std::invalid_argument naming the value.
+ResidualBase parseResidualBase(std::string_view name);
 
 struct ResidualMlp {
   static constexpr int kInputs = kFeatureCount, kHidden1 = 64, kHidden2 = 64, kHidden3 = 32,
