@@ -9,7 +9,7 @@
 //   16      4 x (4 + 4)     layer shapes (outputs, inputs): (64,15) (64,64) (32,64) (2,32)
 //   48      4   u32         feature count (15)
 //   52      4   u32         feature set (1 table, 2 lookahead; learning/features.hpp)
-//   56      4   u32         residual base (0 ofmpc, 1 nominal; learning/residual_mlp.hpp)
+//   56      4   u32         residual base (0 ofmpc, 1 nominal, 2 stop_nominal; residual_mlp.hpp)
 //   60      15 x 4  f32     feature mean
 //           15 x 4  f32     feature standard deviation (> 0)
 //           8   f64         delta_omega_max [rad/s]
