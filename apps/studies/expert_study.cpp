@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
         "%s: %s, %d runs, seed %llu, base %s, dwell %d, horizon %d, w_progress %g, margin %g\n",
         scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
         static_cast<unsigned long long>(seed),
-        toString(c.neural.base), c.expert.dwell_steps,
+        std::string(toString(c.neural.base)).c_str(), c.expert.dwell_steps,
         c.expert.horizon_steps, c.expert.w_progress, c.expert.contact_margin_m);
     std::printf(
         "  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"

@@ -142,7 +142,7 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
   if (!node.IsMap()) r.fail(p, node, "expected a map describing a group, got " + describe(node));
   r.checkKeys(node, p,
               {"name", "model", "count", "speed_mps", "radius_m", "spawn", "heading",
-               "crossing_spread_deg", "random_walk", "waypoints", "recorded"});
+               "crossing_spread_deg", "random_walk", "waypoints", "recorded", "reaction"});
   ObstacleGroupSpec g;
   g.name = r.string(node, p, "name", "group" + std::to_string(index));
   if (!node["model"].IsDefined()) r.fail(p + ".model", node, "missing");
@@ -171,6 +171,14 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
   onlyFor("random_walk", MotionModel::RandomWalk);
   onlyFor("waypoints", MotionModel::Waypoints);
   onlyFor("recorded", MotionModel::Recorded);
+  if (node["reaction"].IsDefined() &&
+      (g.model == MotionModel::Waypoints || g.model == MotionModel::Recorded)) {
+    r.fail(p + ".reaction", node["reaction"],
+           "only applies to model: linear or random_walk (this group is " +
+               std::string(toString(g.model)) + ", replayed as given)");
+  }
+  g.reaction = *obstacleReactionFromString(
+      r.choice(node, p, "reaction", "none", {"none", "reflect", "yield"}));
   if (recorded) {
     for (const char* k : {"speed_mps", "spawn"}) {
       if (node[k].IsDefined()) {

@@ -110,6 +110,12 @@ void ObstacleGroupSpec::validate() const {
   requireInRange(spawn.keep_out_m, 0.0, 1e6, g, "spawn.keep_out_m");
   requireInRange(spawn.separation_m, 0.0, 1e6, g, "spawn.separation_m");
   requireInRange(crossing_spread_rad, 0.0, kPi, g, "crossing_spread_rad");
+  if (reaction != ObstacleReaction::None && model != MotionModel::Linear &&
+      model != MotionModel::RandomWalk) {
+    throw std::invalid_argument(g + ".reaction: '" + std::string(toString(reaction)) +
+                                "' applies to linear and random_walk groups only (this group is " +
+                                std::string(toString(model)) + ", replayed as given)");
+  }
   if (model == MotionModel::RandomWalk) {
     RandomWalkParams p = random_walk;
     p.speed_min = speed_min_mps;
@@ -383,13 +389,14 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
       s.velocity = speed * Vec2(std::cos(heading), std::sin(heading));
       placed.push_back(s);
       if (g.model == MotionModel::Linear) {
-        inst.obstacles.push_back(std::make_unique<LinearMotion>(*world_, s));
+        inst.obstacles.push_back(std::make_unique<LinearMotion>(*world_, s, g.reaction));
       } else {
         RandomWalkParams params = g.random_walk;
         params.speed_min = g.speed_min_mps;
         params.speed_max = g.speed_max_mps;
         inst.obstacles.push_back(
-            std::make_unique<RandomWalkMotion>(*world_, s, params, root.split(1000 + index)));
+            std::make_unique<RandomWalkMotion>(*world_, s, params, root.split(1000 + index),
+                                               g.reaction));
       }
       ++index;
     }

@@ -24,13 +24,39 @@ double ouStep(double x, double mean, double sigma, double k, double dt, Rng& rng
 
 }  // namespace
 
-void StaticWorld::moveWithReflection(Vec2& position, Vec2& velocity, double radius,
-                                     double dt) const {
+std::string_view toString(ObstacleReaction reaction) {
+  switch (reaction) {
+    case ObstacleReaction::None:
+      return "none";
+    case ObstacleReaction::Reflect:
+      return "reflect";
+    case ObstacleReaction::Yield:
+      return "yield";
+  }
+  return "none";
+}
+
+std::optional<ObstacleReaction> obstacleReactionFromString(std::string_view name) {
+  for (const ObstacleReaction r :
+       {ObstacleReaction::None, ObstacleReaction::Reflect, ObstacleReaction::Yield}) {
+    if (toString(r) == name) return r;
+  }
+  return std::nullopt;
+}
+
+bool stepRunsIntoRobot(const Vec2& from, const Vec2& to, double radius, const RobotDisc& robot) {
+  const double contact = radius + robot.radius;
+  const double after = (to - robot.center).norm();
+  return after < contact && after < (from - robot.center).norm();
+}
+
+void StaticWorld::moveWithReflection(Vec2& position, Vec2& velocity, double radius, double dt,
+                                     const RobotDisc* robot) const {
   const Vec2 candidates[4] = {velocity, Vec2(-velocity.x(), velocity.y()),
                               Vec2(velocity.x(), -velocity.y()), -velocity};
   for (const Vec2& v : candidates) {
     const Vec2 next = position + v * dt;
-    if (isClear(next, radius)) {
+    if (isClear(next, radius) && !(robot && stepRunsIntoRobot(position, next, radius, *robot))) {
       position = next;
       velocity = v;
       return;
@@ -39,11 +65,20 @@ void StaticWorld::moveWithReflection(Vec2& position, Vec2& velocity, double radi
   velocity = -velocity;  // wedged: wait one step, facing back
 }
 
-LinearMotion::LinearMotion(const StaticWorld& world, ObstacleState initial)
-    : world_(world), state_(initial) {}
+LinearMotion::LinearMotion(const StaticWorld& world, ObstacleState initial,
+                           ObstacleReaction reaction)
+    : world_(world), state_(initial), velocity_(initial.velocity), reaction_(reaction) {}
 
-void LinearMotion::step(double dt) {
-  world_.moveWithReflection(state_.position, state_.velocity, state_.radius, dt);
+void LinearMotion::advance(double dt, const RobotDisc* robot) {
+  if (reaction_ == ObstacleReaction::Yield && robot &&
+      stepRunsIntoRobot(state_.position, state_.position + velocity_ * dt, state_.radius,
+                        *robot)) {
+    state_.velocity = Vec2(0.0, 0.0);  // standing: what a perfect sensor measures
+    return;
+  }
+  world_.moveWithReflection(state_.position, velocity_, state_.radius, dt,
+                            reaction_ == ObstacleReaction::Reflect ? robot : nullptr);
+  state_.velocity = velocity_;
 }
 
 void RandomWalkParams::validate() const {
@@ -56,8 +91,8 @@ void RandomWalkParams::validate() const {
 }
 
 RandomWalkMotion::RandomWalkMotion(const StaticWorld& world, ObstacleState initial,
-                                   RandomWalkParams params, Rng rng)
-    : world_(world), state_(initial), params_(params), rng_(rng) {
+                                   RandomWalkParams params, Rng rng, ObstacleReaction reaction)
+    : world_(world), reaction_(reaction), state_(initial), params_(params), rng_(rng) {
   params_.validate();
   const double s = state_.velocity.norm();
   speed_ = std::clamp(s > 0.0 ? s : 0.5 * (params_.speed_min + params_.speed_max),
@@ -67,7 +102,7 @@ RandomWalkMotion::RandomWalkMotion(const StaticWorld& world, ObstacleState initi
   state_.velocity = speed_ * Vec2(std::cos(heading_), std::sin(heading_));
 }
 
-void RandomWalkMotion::step(double dt) {
+void RandomWalkMotion::advance(double dt, const RobotDisc* robot) {
   turn_rate_ = ouStep(turn_rate_, 0.0, params_.turn_rate_std, params_.turn_reversion, dt, rng_);
   const double lo = params_.speed_min, hi = params_.speed_max;
   speed_ = ouStep(speed_, 0.5 * (lo + hi), params_.speed_std, params_.speed_reversion, dt, rng_);
@@ -78,7 +113,13 @@ void RandomWalkMotion::step(double dt) {
   speed_ = std::clamp(speed_, lo, hi);
   heading_ = wrapAngle(heading_ + turn_rate_ * dt);
   Vec2 v = speed_ * Vec2(std::cos(heading_), std::sin(heading_));
-  world_.moveWithReflection(state_.position, v, state_.radius, dt);
+  if (reaction_ == ObstacleReaction::Yield && robot &&
+      stepRunsIntoRobot(state_.position, state_.position + v * dt, state_.radius, *robot)) {
+    state_.velocity = Vec2(0.0, 0.0);
+    return;
+  }
+  world_.moveWithReflection(state_.position, v, state_.radius, dt,
+                            reaction_ == ObstacleReaction::Reflect ? robot : nullptr);
   // A reflection turns the heading with the velocity.
   heading_ = std::atan2(v.y(), v.x());
   state_.velocity = v;
@@ -102,7 +143,7 @@ WaypointMotion::WaypointMotion(std::vector<Vec2> waypoints, double speed, double
   place();
 }
 
-void WaypointMotion::step(double dt) {
+void WaypointMotion::advance(double dt, const RobotDisc* /*robot*/) {
   s_ = std::fmod(s_ + speed_ * dt, 2.0 * cumulative_.back());
   place();
 }

@@ -87,7 +87,9 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
     m.path_length_m += std::hypot(next.x - pose.x, next.y - pose.y);
     pose = next;
     previous = u;
-    for (auto& o : obstacles) o->step(config.dt);
+    // The obstacles move after the robot and see where it now is (ObstacleReaction).
+    const RobotDisc robot{Vec2(pose.x, pose.y), config.robot_radius_m};
+    for (auto& o : obstacles) o->step(config.dt, robot);
     speed_sum += u.v;
     m.steps = k + 1;
     m.sim_time_s = m.steps * config.dt;

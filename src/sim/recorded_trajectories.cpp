@@ -41,7 +41,7 @@ RecordedMotion::RecordedMotion(const RecordedTrack& track, double radius, double
   state_ = sampleTrack(track_, t_, max_gap_s_, radius_);
 }
 
-void RecordedMotion::step(double dt) {
+void RecordedMotion::advance(double dt, const RobotDisc* /*robot*/) {
   t_ += dt;
   state_ = sampleTrack(track_, t_, max_gap_s_, radius_);
 }

@@ -2,9 +2,14 @@
 // waypoint shuttles, and the constant-velocity prediction OFMPC uses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
 
 #include "ofnav/map/distance_field.hpp"
+#include "ofnav/random/rng.hpp"
 #include "ofnav/sim/dynamic_obstacles.hpp"
 
 using ofnav::DistanceField;
@@ -162,4 +167,119 @@ TEST(WaypointMotion, ShuttlesBackAndForth) {
   EXPECT_NEAR(at(12.0).position.y(), 0.0, 1e-9);
   EXPECT_THROW(ofnav::WaypointMotion({{1, 1}, {1, 1}}, 0.5, 0.2), std::invalid_argument);
   EXPECT_THROW(ofnav::WaypointMotion({{0, 0}, {1, 1}}, 0.0, 0.2), std::invalid_argument);
+}
+
+// --- Reacting to the robot (ObstacleReaction) ----------------------------------------------------
+
+namespace {
+
+// A disc of r = 0.25 m at (5, 5) heading +x at 0.5 m/s towards a robot (r = 0.12 m) standing at
+// (6, 5) in an open 20 m room: contact at centre distance 0.37 m. At dt = 0.1 s each step is
+// 0.05 m, so after 12 steps the gap is 1 - 0.6 = 0.40 m and the 13th step would make it 0.35.
+constexpr double kStep = 0.1;
+const ofnav::RobotDisc kRobot{{6.0, 5.0}, 0.12};
+
+}  // namespace
+
+TEST(ObstacleReaction, NoneWalksThroughAStandingRobot) {
+  const OccupancyGrid g(100, 100, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{5.0, 5.0}, {0.5, 0.0}, 0.25, true});
+  for (int i = 0; i < 13; ++i) m.step(kStep, kRobot);
+  EXPECT_NEAR(m.state().position.x(), 5.65, 1e-12);  // 13 * 0.05 = 0.65: overlapping
+  EXPECT_LT((m.state().position - kRobot.center).norm(), 0.37);
+}
+
+TEST(ObstacleReaction, ReflectBouncesOffTheRobotLikeAWall) {
+  const OccupancyGrid g(100, 100, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{5.0, 5.0}, {0.5, 0.0}, 0.25, true},
+                        ofnav::ObstacleReaction::Reflect);
+  for (int i = 0; i < 13; ++i) m.step(kStep, kRobot);
+  // The 13th step is reflected: from x = 5.60 back to 5.55 with vx flipped, vy unchanged.
+  EXPECT_NEAR(m.state().position.x(), 5.55, 1e-12);
+  EXPECT_NEAR(m.state().position.y(), 5.0, 1e-12);
+  EXPECT_NEAR(m.state().velocity.x(), -0.5, 1e-12);
+  // Without the robot it is a plain linear disc.
+  m.step(kStep);
+  EXPECT_NEAR(m.state().position.x(), 5.50, 1e-12);
+}
+
+TEST(ObstacleReaction, YieldWaitsStandingStillAndThenGoesOn) {
+  const OccupancyGrid g(100, 100, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{5.0, 5.0}, {0.5, 0.0}, 0.25, true},
+                        ofnav::ObstacleReaction::Yield);
+  for (int i = 0; i < 20; ++i) m.step(kStep, kRobot);
+  // It stopped after 12 steps at x = 5.60 and reports v = 0 while it waits.
+  EXPECT_NEAR(m.state().position.x(), 5.60, 1e-12);
+  EXPECT_EQ(m.state().velocity, Vec2(0.0, 0.0));
+  // The robot leaves: it goes on at its own velocity.
+  m.step(kStep, ofnav::RobotDisc{{6.0, 8.0}, 0.12});
+  EXPECT_NEAR(m.state().position.x(), 5.65, 1e-12);
+  EXPECT_NEAR(m.state().velocity.x(), 0.5, 1e-12);
+}
+
+TEST(ObstacleReaction, ADiscTheRobotDroveIntoMayStillMoveAway) {
+  // The robot (6, 5) overlaps a disc at (5.8, 5) heading +x: the step ahead (5.85, closer) is
+  // blocked, the reflection (5.75, farther) is taken.
+  const OccupancyGrid g(100, 100, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  ofnav::LinearMotion m(world, {{5.8, 5.0}, {0.5, 0.0}, 0.25, true},
+                        ofnav::ObstacleReaction::Reflect);
+  m.step(kStep, kRobot);
+  EXPECT_NEAR(m.state().position.x(), 5.75, 1e-12);
+  EXPECT_NEAR(m.state().velocity.x(), -0.5, 1e-12);
+}
+
+TEST(ObstacleReaction, ReactingDiscsNeverWalkIntoAStandingRobotOverManySeeds) {
+  // A 4 m room with a robot standing in the middle and one disc per seed, 3000 steps (150 s):
+  // crowded enough that a non-reacting disc hits the robot in most seeds, which the reacting
+  // ones must never do (their own steps keep the centre distance >= 0.37 m).
+  const OccupancyGrid g(20, 20, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  const ofnav::RobotDisc robot{{2.0, 2.0}, 0.12};
+  const double contact = 0.25 + 0.12;
+  int hits_without_reaction = 0;
+  for (const auto reaction : {ofnav::ObstacleReaction::None, ofnav::ObstacleReaction::Reflect,
+                              ofnav::ObstacleReaction::Yield}) {
+    for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+      ofnav::Rng rng(seed);
+      const ObstacleState start{{rng.uniform(0.4, 1.2), rng.uniform(0.4, 3.6)}, {0.0, 0.0}, 0.25,
+                                true};
+      std::vector<std::unique_ptr<ofnav::ObstacleMotion>> discs;
+      discs.push_back(std::make_unique<ofnav::RandomWalkMotion>(world, start,
+                                                                ofnav::RandomWalkParams{},
+                                                                rng.split(1), reaction));
+      discs.push_back(std::make_unique<ofnav::LinearMotion>(
+          world, ObstacleState{start.position, {0.3, rng.uniform(-0.4, 0.4)}, 0.25, true},
+          reaction));
+      for (auto& d : discs) {
+        double closest = 1e9;
+        for (int k = 0; k < 3000; ++k) {
+          d->step(0.05, robot);
+          closest = std::min(closest, (d->state().position - robot.center).norm());
+        }
+        if (reaction == ofnav::ObstacleReaction::None) {
+          hits_without_reaction += closest < contact;
+        } else {
+          EXPECT_GE(closest, contact) << ofnav::toString(reaction) << ", seed " << seed;
+        }
+      }
+    }
+  }
+  EXPECT_GE(hits_without_reaction, 30);  // of 60 discs: the room does make them meet
+}
+
+TEST(ObstacleReaction, NamesRoundTrip) {
+  for (const auto r : {ofnav::ObstacleReaction::None, ofnav::ObstacleReaction::Reflect,
+                       ofnav::ObstacleReaction::Yield}) {
+    EXPECT_EQ(ofnav::obstacleReactionFromString(ofnav::toString(r)), r);
+  }
+  EXPECT_FALSE(ofnav::obstacleReactionFromString("dodge").has_value());
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ofnav/control/ofmpc.hpp"
@@ -98,6 +99,38 @@ TEST(Episode, AnObstacleDrivingIntoAStillRobotIsADynamicCollision) {
   EXPECT_EQ(m.outcome, EpisodeOutcome::CollisionDynamic);
   EXPECT_NEAR(m.steps, 66, 1);  // 1.63 / (0.5 * 0.05) = 65.2
   EXPECT_LT(m.min_separation_m, 0.0);
+}
+
+TEST(Episode, AReactingObstacleDoesNotWalkIntoAStillRobotButOneDrivenIntoStillCounts) {
+  // The same disc as above, 2 m ahead and closing at 0.5 m/s. Reflecting, it turns back at
+  // contact; yielding, it waits there. Either way the still robot runs out of time (max_steps
+  // 400, 20 s) untouched, at a gap that never goes below 0.
+  Corridor c;
+  c.config.max_steps = 400;
+  auto planner = ofnav::makePlanner("astar", c.map);
+  const ofnav::StaticWorld world(c.map.distanceField());
+  for (const auto reaction : {ofnav::ObstacleReaction::Reflect, ofnav::ObstacleReaction::Yield}) {
+    SCOPED_TRACE(std::string(ofnav::toString(reaction)));
+    FixedCommand still({0.0, 0.0});
+    Obstacles obstacles;
+    obstacles.push_back(std::make_unique<ofnav::LinearMotion>(
+        world, ofnav::ObstacleState{{3.0, 2.0}, {-0.5, 0.0}, 0.25, true}, reaction));
+    const auto m = ofnav::runEpisode(c.map, *planner, still, obstacles, c.config).metrics;
+    EXPECT_EQ(m.outcome, EpisodeOutcome::Timeout);
+    EXPECT_GE(m.min_separation_m, 0.0);
+    // 65 steps of 0.025 m close the 1.63 m gap to 0.005 m; the 66th would overlap.
+    EXPECT_NEAR(m.min_separation_m, 0.005, 1e-9);
+  }
+  // A robot that drives at 1 m/s into a yielding disc standing 1 m ahead still hits it: the
+  // reaction protects a robot from the obstacles, not from itself.
+  FixedCommand ahead({1.0, 0.0});
+  Obstacles standing;
+  standing.push_back(std::make_unique<ofnav::LinearMotion>(
+      world, ofnav::ObstacleState{{2.0, 2.0}, {0.0, 0.0}, 0.25, true},
+      ofnav::ObstacleReaction::Yield));
+  const auto m = ofnav::runEpisode(c.map, *planner, ahead, standing, c.config).metrics;
+  EXPECT_EQ(m.outcome, EpisodeOutcome::CollisionDynamic);
+  EXPECT_NEAR(m.steps, 13, 1);  // (1 - 0.12 - 0.25) / (1 m/s * 0.05 s) = 12.6
 }
 
 TEST(Episode, StandingStillTimesOutAndBadGoalsFailToPlan) {

@@ -99,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "obstacles:\n  - model: linear\n  - model: linear\n    colour: red\n",
                     {"line 6: unknown key 'colour' in 'obstacles[1]' (known: name, model, count, "
                      "speed_mps, radius_m, spawn, heading, crossing_spread_deg, random_walk, "
-                     "waypoints, recorded)"}},
+                     "waypoints, recorded, reaction)"}},
         BadSpecCase{"UnknownSpawnKey",
                     kHead + "obstacles:\n  - model: linear\n    spawn:\n      keepout_m: 1\n",
                     {"line 6: unknown key 'keepout_m' in 'obstacles[0].spawn' (known: region, "
@@ -235,6 +235,10 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "obstacles:\n  - model: linear\n    heading: sideways\n",
                     {"field 'obstacles[0].heading' (line 5): expected one of uniform, crossing, "
                      "got 'sideways'"}},
+        BadSpecCase{"UnknownReaction",
+                    kHead + "obstacles:\n  - model: random_walk\n    reaction: dodge\n",
+                    {"field 'obstacles[0].reaction' (line 5): expected one of none, reflect, "
+                     "yield, got 'dodge'"}},
         BadSpecCase{"UnknownSdmMode", kHead + "planner:\n  sdm:\n    mode: greedy\n",
                     {"field 'planner.sdm.mode' (line 5): expected one of accumulated, priority, "
                      "got 'greedy'"}},
@@ -402,6 +406,11 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "obstacles:\n  - model: random_walk\n    heading: crossing\n",
                     {"field 'obstacles[0].heading' (line 5): only applies to model: linear "
                      "(this group is random_walk)"}},
+        BadSpecCase{"ReactionOnWaypoints",
+                    kHead + "obstacles:\n  - model: waypoints\n    reaction: reflect\n"
+                            "    waypoints: [[0, 0], [1, 1]]\n",
+                    {"field 'obstacles[0].reaction' (line 5): only applies to model: linear or "
+                     "random_walk (this group is waypoints, replayed as given)"}},
         BadSpecCase{"CrossingSpreadOnWaypoints",
                     kHead + "obstacles:\n  - model: waypoints\n    crossing_spread_deg: 10\n"
                             "    waypoints: [[0, 0], [1, 1]]\n",
@@ -673,10 +682,12 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
                                   "      separation_m: 0.2\n"
                                   "    heading: crossing\n"
                                   "    crossing_spread_deg: 45\n"
+                                  "    reaction: yield\n"
                                   "  - name: walkers\n"
                                   "    model: random_walk\n"
                                   "    count: 2\n"
                                   "    speed_mps: 0.3\n"
+                                  "    reaction: reflect\n"
                                   "    random_walk:\n"
                                   "      turn_rate_std: 0.7\n"
                                   "      turn_reversion: 2.0\n"
@@ -794,6 +805,7 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(lin.heading, HeadingMode::Crossing);
   // 45 deg -> pi / 4 = 0.7853981633974483 rad.
   EXPECT_DOUBLE_EQ(lin.crossing_spread_rad, 0.7853981633974483);
+  EXPECT_EQ(lin.reaction, ObstacleReaction::Yield);
 
   const ObstacleGroupSpec& rw = s.obstacles[1];
   EXPECT_EQ(rw.name, "walkers");
@@ -804,6 +816,7 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(rw.speed_max_mps, 0.3);
   EXPECT_EQ(rw.radius_m, 0.25);  // default
   EXPECT_EQ(rw.random_walk.turn_rate_std, 0.7);
+  EXPECT_EQ(rw.reaction, ObstacleReaction::Reflect);
   EXPECT_EQ(rw.random_walk.turn_reversion, 2.0);
   EXPECT_EQ(rw.random_walk.speed_std, 0.05);
   EXPECT_EQ(rw.random_walk.speed_reversion, 0.25);
@@ -950,6 +963,7 @@ TEST(ScenarioLoaderSpec, AbsentKeysKeepTheDefaults) {
   EXPECT_EQ(s.obstacles[0].speed_max_mps, 0.5);
   EXPECT_EQ(s.obstacles[0].heading, HeadingMode::Uniform);
   EXPECT_NEAR(s.obstacles[0].crossing_spread_rad, 0.5236, 1e-12);  // 30 deg
+  EXPECT_EQ(s.obstacles[0].reaction, ObstacleReaction::None);      // the paper's, literally
   EXPECT_EQ(s.obstacles[1].name, "group1");
   EXPECT_EQ(s.obstacles[1].count, 0);  // recorded: every track
   EXPECT_EQ(s.obstacles[1].recorded.seconds_per_frame_id, 0.4);

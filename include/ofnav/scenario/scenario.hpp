@@ -75,6 +75,9 @@ struct ObstacleGroupSpec {
   RandomWalkParams random_walk{};              ///< random_walk only; speeds come from the group
   std::vector<Vec2> waypoints;                 ///< waypoints only: the shared route
   RecordedSpec recorded{};                     ///< recorded only
+  /// How the group's discs respond to the robot (linear and random_walk only: recordings and
+  /// routes are replayed as given). The paper's setting is not stated; see ObstacleReaction.
+  ObstacleReaction reaction = ObstacleReaction::None;
 
   void validate() const;  ///< names "obstacles[<name>].<field>"
 };

@@ -1,12 +1,17 @@
-// Dynamic obstacles: discs that move without reacting to the robot (paper §VIII: "linear or
-// smooth random walks with speeds in 0.2-0.5 m/s").
+// Dynamic obstacles: discs moving on their own models (paper §VIII: "linear or smooth random
+// walks with speeds in 0.2-0.5 m/s"), optionally reacting to the robot on contact.
 //
-// Each obstacle owns its motion model and its own random stream, so its motion depends only on
-// the run seed and its index, never on what the robot does: every controller compared on a run
-// seed meets exactly the same obstacles.
+// Each obstacle owns its motion model and its own random stream. With the default reaction
+// (none) its motion depends only on the run seed and its index, never on what the robot does:
+// every controller compared on a run seed meets exactly the same obstacles. A reacting obstacle
+// (ObstacleReaction::Reflect or Yield) starts from the same state on the same run seed, and its
+// random stream is the same, but where it goes then depends on where the robot was.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "ofnav/geometry/types.hpp"
@@ -28,12 +33,39 @@ inline Vec2 predictConstantVelocity(const ObstacleState& o, double t) {
   return o.position + o.velocity * t;
 }
 
+/// The robot as the obstacles see it when they move: its disc after its own move of the step.
+struct RobotDisc {
+  Vec2 center{0.0, 0.0};  ///< [m]
+  double radius = 0.12;   ///< [m]
+};
+
+/// How an obstacle responds to the robot (scenario field `reaction`). The paper says only that
+/// obstacles move "linearly or on smooth random walks"; whether they can walk into a robot that
+/// stands still it does not say, but every failure it reports is a timeout, never a collision
+/// (Tables I-II). ofnav's default is the literal reading, obstacles that do not react; the
+/// other two are the common alternatives in crowd-navigation benchmarks (CrowdNav's visible
+/// robot, pedsim agents that keep clear of it). docs/simulation.md compares them.
+enum class ObstacleReaction : std::uint8_t {
+  None,     ///< the robot is invisible: a disc that reaches it hits it (the default)
+  Reflect,  ///< the robot disc is one more wall: a step into contact with it is reflected
+  Yield,    ///< a step into contact with the robot is not taken: the disc waits (v = 0) for it
+};
+std::string_view toString(ObstacleReaction reaction);
+std::optional<ObstacleReaction> obstacleReactionFromString(std::string_view name);
+
 /// One obstacle's motion. step() advances it by dt; state() is its state at the current time.
+/// The episode passes the robot's disc; models that do not react ignore it.
 class ObstacleMotion {
  public:
   virtual ~ObstacleMotion() = default;
   virtual const ObstacleState& state() const = 0;
-  virtual void step(double dt) = 0;
+  /// Advances by dt with no robot in the world.
+  void step(double dt) { advance(dt, nullptr); }
+  /// Advances by dt in a world where the robot occupies `robot`.
+  void step(double dt, const RobotDisc& robot) { advance(dt, &robot); }
+
+ private:
+  virtual void advance(double dt, const RobotDisc* robot) = 0;
 };
 
 /// How moving discs bounce off the static world: they reflect off obstacles and map borders.
@@ -46,22 +78,34 @@ class StaticWorld {
   bool isClear(const Vec2& p, double radius) const { return field_.isClear(p, radius); }
   /// Moves `position` by velocity*dt, reflecting `velocity` as described above. When no
   /// reflection is clear either (a disc wedged in), it stays in place with its velocity reversed.
-  void moveWithReflection(Vec2& position, Vec2& velocity, double radius, double dt) const;
+  /// A non-null `robot` counts as one more obstacle: a step that ends in contact with it and
+  /// closer to it than the disc started is blocked (a step that moves away is allowed, so a disc
+  /// the robot has driven into is not trapped).
+  void moveWithReflection(Vec2& position, Vec2& velocity, double radius, double dt,
+                          const RobotDisc* robot = nullptr) const;
 
  private:
   const DistanceField& field_;
 };
 
-/// `linear`: constant velocity, reflecting off static obstacles and the map border.
+/// True when a disc of `radius` moving from `from` to `to` runs into the robot: it ends in
+/// contact (centre distance < the sum of the radii) and closer than it started.
+bool stepRunsIntoRobot(const Vec2& from, const Vec2& to, double radius, const RobotDisc& robot);
+
+/// `linear`: constant velocity, reflecting off static obstacles and the map border (and, with
+/// ObstacleReaction::Reflect, off the robot).
 class LinearMotion final : public ObstacleMotion {
  public:
-  LinearMotion(const StaticWorld& world, ObstacleState initial);
+  LinearMotion(const StaticWorld& world, ObstacleState initial,
+               ObstacleReaction reaction = ObstacleReaction::None);
   const ObstacleState& state() const override { return state_; }
-  void step(double dt) override;
 
  private:
+  void advance(double dt, const RobotDisc* robot) override;
   const StaticWorld& world_;
   ObstacleState state_;
+  Vec2 velocity_;  ///< the velocity it moves with; state_.velocity is 0 while it yields
+  ObstacleReaction reaction_;
 };
 
 struct RandomWalkParams {
@@ -84,13 +128,15 @@ struct RandomWalkParams {
 class RandomWalkMotion final : public ObstacleMotion {
  public:
   RandomWalkMotion(const StaticWorld& world, ObstacleState initial, RandomWalkParams params,
-                   Rng rng);
+                   Rng rng, ObstacleReaction reaction = ObstacleReaction::None);
   const ObstacleState& state() const override { return state_; }
-  void step(double dt) override;
   double turnRate() const { return turn_rate_; }
 
  private:
+  /// The heading and speed processes run on while the walker yields, so it turns away in time.
+  void advance(double dt, const RobotDisc* robot) override;
   const StaticWorld& world_;
+  ObstacleReaction reaction_;
   ObstacleState state_;
   RandomWalkParams params_;
   Rng rng_;
@@ -100,16 +146,16 @@ class RandomWalkMotion final : public ObstacleMotion {
 };
 
 /// `waypoints`: back and forth along a polyline at constant speed (no reflection: the polyline
-/// is the route).
+/// is the route, and the robot does not change it).
 class WaypointMotion final : public ObstacleMotion {
  public:
   /// Throws std::invalid_argument for fewer than two distinct points or a non-positive speed.
   WaypointMotion(std::vector<Vec2> waypoints, double speed, double radius,
                  double start_offset_m = 0.0);
   const ObstacleState& state() const override { return state_; }
-  void step(double dt) override;
 
  private:
+  void advance(double dt, const RobotDisc* robot) override;
   void place();
   std::vector<Vec2> points_;
   std::vector<double> cumulative_;  ///< arc length at each vertex [m]

@@ -41,9 +41,10 @@ class RecordedMotion final : public ObstacleMotion {
  public:
   RecordedMotion(const RecordedTrack& track, double radius, double start_time_s, double max_gap_s);
   const ObstacleState& state() const override { return state_; }
-  void step(double dt) override;
 
  private:
+  /// A recording is replayed as it was: the robot does not change it.
+  void advance(double dt, const RobotDisc* robot) override;
   const RecordedTrack& track_;
   double radius_;
   double t_;
