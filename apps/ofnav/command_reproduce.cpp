@@ -120,6 +120,15 @@ int reproduceCommand(const ReproduceArgs& a) {
   const Scenario s1 = io::loadScenario(root / "scenarios/s1.yaml");
   const Scenario s2 = io::loadScenario(root / "scenarios/s2.yaml");
   const Scenario s3 = io::loadScenario(root / "scenarios/s3.yaml");
+  // The same scenarios with obstacles that react to the robot (docs/scenarios.md): the paper
+  // does not say whether its obstacles can walk into a robot that stands still.
+  const std::string reactions[] = {"reflect", "yield"};
+  std::vector<Scenario> reacting;  // s1, s2, s3 for each reaction, in that order
+  for (const std::string& reaction : reactions) {
+    for (const char* s : {"s1", "s2", "s3"}) {
+      reacting.push_back(io::loadScenario(root / "scenarios" / fmt::format("{}_{}.yaml", s, reaction)));
+    }
+  }
   // Everything that can be bad input is read before the output folder is created.
   std::shared_ptr<const ResidualMlp> model;
   std::string training_note;
@@ -179,6 +188,13 @@ int reproduceCommand(const ReproduceArgs& a) {
   outputs.write(out / "table1_s1_runs.csv", eval::runsCsv(r1));
   outputs.write(out / "table2_s2_runs.csv", eval::runsCsv(r2));
   outputs.write(out / "table2_s3_runs.csv", eval::runsCsv(r3));
+  std::vector<eval::EvaluationResult> reacting_results;
+  for (std::size_t i = 0; i < reacting.size(); ++i) {
+    reacting_results.push_back(eval::evaluate(reacting[i], i % 3 == 0 ? t1 : t2, eo));
+    const std::string name = reacting[i].spec().name;
+    outputs.write(out / fmt::format("table{}_{}_runs.csv", i % 3 == 0 ? 1 : 2, name),
+                  eval::runsCsv(reacting_results.back()));
+  }
 
   // Figures. Fig. 1: the three planners on the office map; Fig. 2: run 0 of Table I under both
   // planners; Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC.
@@ -233,6 +249,25 @@ int reproduceCommand(const ReproduceArgs& a) {
         comparison(r3, kPaperS3Ofmpc, kPaperS3Neural);
   md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r3) +
         "\n</details>\n\n";
+  md +=
+      "## The same tables with obstacles that react to the robot\n\n"
+      "Above, the obstacles do not react to the robot: one that reaches a robot standing "
+      "still hits it, and those hits are most of ofnav's failures, where the paper reports "
+      "only timeouts. Below, the same run seeds (same maps, starts, goals and initial "
+      "obstacles) on `scenarios/<s>_reflect.yaml`, where the obstacles bounce off the robot as "
+      "off a wall, and `<s>_yield.yaml`, where they wait while their next step would run into "
+      "it. A collision is then always the robot driving into an obstacle.\n\n";
+  const std::pair<PaperColumn, PaperColumn> paper[] = {{kPaperT1Astar, kPaperT1Improved},
+                                                       {kPaperS2Ofmpc, kPaperS2Neural},
+                                                       {kPaperS3Ofmpc, kPaperS3Neural}};
+  for (std::size_t i = 0; i < reacting.size(); ++i) {
+    const eval::EvaluationResult& r = reacting_results[i];
+    md += fmt::format("### {} — {}\n\n", i % 3 == 0 ? "Table I" : "Table II",
+                      reacting[i].spec().name) +
+          comparison(r, paper[i % 3].first, paper[i % 3].second);
+    md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r) +
+          "\n</details>\n\n";
+  }
   md += "## Figures\n\n";
   md += "Fig. 1 — A*, SDM-A* and Improved A* on the office map:\n\n![Fig. 1](fig1_paths.png)\n\n";
   md +=

@@ -147,6 +147,11 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   result.runs = options.runs;
   result.seed = options.seed;
   result.configs = configs;
+  for (const ObstacleGroupSpec& g : scenario.spec().obstacles) {
+    if (g.reaction != ObstacleReaction::None) {
+      result.reacting_groups.push_back(g.name + ": " + std::string(toString(g.reaction)));
+    }
+  }
   const std::size_t total = options.runs * configs.size();
   result.records.resize(total);
 

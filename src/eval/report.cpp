@@ -34,6 +34,13 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+/// "a, b, c".
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
 /// Appends one CSV row (the fields never contain commas: names, numbers, enum spellings).
 void appendRow(std::string& out, std::initializer_list<std::string> fields) {
   bool first = true;
@@ -179,8 +186,14 @@ std::string tableMarkdown(const EvaluationResult& result) {
   out +=
       "\n¹ Mean over the successful runs. ² Mean over all runs. ³ Nearest-rank percentiles over "
       "every control step of every run. ⁴ Smallest gap between the robot disc and an obstacle "
-      "disc over the successful runs. ⁵ The obstacles do not react to the robot (paper §VIII), so "
-      "a stopped robot can be walked into. ⁶ Learned commands the safety shield replaced by "
+      "disc over the successful runs. ⁵ " +
+      (result.reacting_groups.empty()
+           ? std::string("The obstacles do not react to the robot (paper §VIII), so a stopped "
+                         "robot can be walked into.")
+           : "An obstacle walked into a robot commanded to v = 0; these groups react to the "
+             "robot and do not: " +
+                 joined(result.reacting_groups) + ".") +
+      " ⁶ Learned commands the safety shield replaced by "
       "OFMPC's, over every step (– for controllers without a shield). ⁷ Learned commands that "
       "failed d ≥ d_safe but were kept by the evasion rule (an obstacle closing in, a strictly "
       "larger predicted gap than OFMPC's command). Timings are wall-clock on the machine that "

@@ -125,6 +125,24 @@ std::vector<std::vector<TimedPoint>> obstacleTrails(const EpisodeResult& r) {
   return trails;
 }
 
+/// Whether every run's obstacles were where the source run's were at each step both ran: false
+/// when the obstacles react to the robot (ObstacleReaction) and the runs drove differently.
+bool sameObstaclesInEveryRun(const std::vector<ComparisonRun>& runs, const EpisodeResult& source) {
+  for (const auto& run : runs) {
+    const auto& trace = run.result.trace;
+    const std::size_t n = std::min(trace.size(), source.trace.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& a = trace[k].obstacles;
+      const auto& b = source.trace[k].obstacles;
+      if (a.size() != b.size()) return false;
+      for (std::size_t j = 0; j < a.size(); ++j) {
+        if (a[j].position != b[j].position) return false;
+      }
+    }
+  }
+  return true;
+}
+
 /// Whether obstacle j came within kInteractionRadiusM of any run's robot at the same time.
 bool interacts(std::size_t j, const std::vector<ComparisonRun>& runs) {
   for (const auto& run : runs) {
@@ -278,8 +296,14 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
   std::vector<KeyRow> key;
   for (std::size_t k = 0; k < global_paths.size(); ++k)
     key.push_back({KeyRow::GlobalPathRow, "global path: " + global_paths[k].label, k});
-  if (!tracks.empty())
-    key.push_back({KeyRow::Track, fmt::format("obstacle track (dot every {:g} s)", interval)});
+  if (!tracks.empty()) {
+    // Reacting obstacles went elsewhere in the other runs: say whose run the tracks are from.
+    const std::string whose = sameObstaclesInEveryRun(runs, source_run)
+                                  ? std::string()
+                                  : " in " + runs[source].label + "'s run";
+    key.push_back(
+        {KeyRow::Track, fmt::format("obstacle track{} (dot every {:g} s)", whose, interval)});
+  }
   // (tracks of obstacles that never came near a robot are fainter and undotted)
   key.push_back({KeyRow::TimeMark, fmt::format("robot every {:g} s", interval)});
   if (any_collision) key.push_back({KeyRow::Collision, "collision"});

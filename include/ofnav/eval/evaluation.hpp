@@ -129,6 +129,9 @@ struct EvaluationResult {
   std::vector<RunRecord> records;  ///< run-major: records[run * configs.size() + config]
   std::vector<ConfigSummary> summaries;
   double wall_time_s = 0.0;
+  /// The scenario's obstacle groups that react to the robot (ObstacleReaction), as
+  /// "name: reaction"; empty when none does (the default), so any of them can walk into it.
+  std::vector<std::string> reacting_groups;
 };
 
 /// Throws std::invalid_argument for no configurations or runs = 0, std::runtime_error when the

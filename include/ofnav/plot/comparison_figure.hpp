@@ -33,9 +33,10 @@ struct ComparisonFigureOptions {
 ///  - the map (free white, occupied dark, unknown grey), as renderPathFigure does;
 ///  - the obstacles' tracks, faint, with dots at the time marks; fainter and without dots for
 ///    an obstacle that never came within 1 m (of its disc) of any run's robot at the same time.
-///    The obstacles do not react to the robot, so every run sees the same tracks: they are
-///    taken from the longest run that did not time out (the longest run when all did) and
-///    drawn for as long as it lasted;
+///    Obstacles that do not react to the robot (the default) follow the same tracks in every
+///    run: they are taken from the longest run that did not time out (the longest run when all
+///    did) and drawn for as long as it lasted. Reacting obstacles (ObstacleReaction) may differ
+///    between runs; the tracks are then still that run's, and the legend names it;
 ///  - each distinct global path (result.reference, by planner_label) dashed grey, one dash
 ///    pattern per planner;
 ///  - run i's executed path (its trace's poses, then final_pose) in colour i (Okabe–Ito
