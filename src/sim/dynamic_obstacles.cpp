@@ -77,7 +77,7 @@ void LinearMotion::advance(double dt, const RobotDisc* robot) {
     return;
   }
   world_.moveWithReflection(state_.position, velocity_, state_.radius, dt,
-                            reaction_ == ObstacleReaction::Reflect ? robot : nullptr);
+                            reaction_ != ObstacleReaction::None ? robot : nullptr);
   state_.velocity = velocity_;
 }
 
@@ -119,7 +119,7 @@ void RandomWalkMotion::advance(double dt, const RobotDisc* robot) {
     return;
   }
   world_.moveWithReflection(state_.position, v, state_.radius, dt,
-                            reaction_ == ObstacleReaction::Reflect ? robot : nullptr);
+                            reaction_ != ObstacleReaction::None ? robot : nullptr);
   // A reflection turns the heading with the velocity.
   heading_ = std::atan2(v.y(), v.x());
   state_.velocity = v;

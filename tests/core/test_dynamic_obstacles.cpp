@@ -223,6 +223,26 @@ TEST(ObstacleReaction, YieldWaitsStandingStillAndThenGoesOn) {
   EXPECT_NEAR(m.state().velocity.x(), 0.5, 1e-12);
 }
 
+TEST(ObstacleReaction, AWallNeverReflectsAYieldingDiscIntoTheRobot) {
+  // A 2 m room: a disc of r = 0.2 m at x = 1.78 heading +x at 0.5 m/s meets the wall (x <= 1.8)
+  // on its next step (1.83), and its reflection (1.73) would end 0.31 m from a robot at x = 1.42
+  // (contact 0.2 + 0.12 = 0.32 m; it starts 0.36 m away). Found in s2_yield, where walls sent
+  // waiting walkers into robots standing by a rack: every reflection is checked against the
+  // robot too, so the disc is wedged (stays, velocity reversed) and then waits.
+  const OccupancyGrid g(10, 10, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  const ofnav::RobotDisc robot{{1.42, 1.0}, 0.12};
+  ofnav::LinearMotion m(world, {{1.78, 1.0}, {0.5, 0.0}, 0.2, true},
+                        ofnav::ObstacleReaction::Yield);
+  m.step(kStep, robot);
+  EXPECT_NEAR(m.state().position.x(), 1.78, 1e-12);
+  EXPECT_NEAR(m.state().velocity.x(), -0.5, 1e-12);
+  m.step(kStep, robot);
+  EXPECT_NEAR(m.state().position.x(), 1.78, 1e-12);
+  EXPECT_EQ(m.state().velocity, Vec2(0.0, 0.0));  // now yielding
+}
+
 TEST(ObstacleReaction, ADiscTheRobotDroveIntoMayStillMoveAway) {
   // The robot (6, 5) overlaps a disc at (5.8, 5) heading +x: the step ahead (5.85, closer) is
   // blocked, the reflection (5.75, farther) is taken.

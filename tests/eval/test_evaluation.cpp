@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
@@ -179,6 +180,38 @@ TEST(Evaluation, RrtStarNeedsNoRegistrationAndIsDeterministicAcrossThreads) {
     EXPECT_EQ(r.metrics.plan_status, PlanStatus::Success) << r.run << " " << r.config;
   }
 #endif
+}
+
+TEST(Evaluation, ReactingObstaclesKeepThreadDeterminismAndNeverHitAStandingRobot) {
+  // s3_yield: the obstacles' paths now depend on the robot's, which must not make them depend
+  // on the thread count. And since they never step into the robot, a collision can only be
+  // the robot's own move: no passive (robot standing) collision in any run.
+  const auto [one, two] =
+      onOneAndTwoThreads("s3_yield.yaml", "astar+ofmpc,improved-astar+ofmpc", 12, 5);
+  EXPECT_EQ(runsCsv(one), runsCsv(two));
+  for (const ConfigSummary& s : one.summaries) EXPECT_EQ(s.passive_collision_rate, 0.0);
+  EXPECT_EQ(one.reacting_groups,
+            (std::vector<std::string>{"linear: yield", "walkers: yield"}));
+  EXPECT_NE(tableMarkdown(one).find("these groups react to the robot and do not: linear: "
+                                    "yield, walkers: yield."),
+            std::string::npos);
+  // The same run seeds on s3.yaml start from the same episode: only the reaction differs.
+  const Scenario plain = io::loadScenario(scenarioPath("s3.yaml"));
+  const Scenario yielding = io::loadScenario(scenarioPath("s3_yield.yaml"));
+  for (std::uint64_t i = 0; i < 5; ++i) {
+    const InstanceResult a = plain.instantiate(runSeed(5, i));
+    const InstanceResult b = yielding.instantiate(runSeed(5, i));
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.instance.config.goal, b.instance.config.goal);
+    ASSERT_EQ(a.instance.obstacles.size(), b.instance.obstacles.size());
+    for (std::size_t j = 0; j < a.instance.obstacles.size(); ++j) {
+      EXPECT_EQ(a.instance.obstacles[j]->state().position,
+                b.instance.obstacles[j]->state().position);
+    }
+  }
+  const EvaluationResult none = onOneAndTwoThreads("s3.yaml", "astar+ofmpc", 1, 5).first;
+  EXPECT_TRUE(none.reacting_groups.empty());
+  EXPECT_NE(tableMarkdown(none).find("The obstacles do not react to the robot"), std::string::npos);
 }
 
 TEST(Evaluation, RecordsArePairedAndSummariesCountEveryOutcome) {

@@ -48,7 +48,10 @@ struct RobotDisc {
 enum class ObstacleReaction : std::uint8_t {
   None,     ///< the robot is invisible: a disc that reaches it hits it (the default)
   Reflect,  ///< the robot disc is one more wall: a step into contact with it is reflected
-  Yield,    ///< a step into contact with the robot is not taken: the disc waits (v = 0) for it
+  /// A step into contact with the robot is not taken: the disc waits (v = 0) for it. A step
+  /// that a wall reflects is still checked against the robot like Reflect's, so a reflection
+  /// never carries a yielding disc into the robot.
+  Yield,
 };
 std::string_view toString(ObstacleReaction reaction);
 std::optional<ObstacleReaction> obstacleReactionFromString(std::string_view name);

@@ -80,7 +80,8 @@ struct EpisodeResult {
 /// Runs one episode. The planner plans from config.start to config.goal (timed); the controller
 /// tracks the dense reference. Each step: perceive (the controller gets the obstacles' true
 /// states, plus config.perception noise when enabled), compute (timed on a steady clock), move the
-/// robot exactly along the arc, move the obstacles, then check for collisions (exact distance to
+/// robot exactly along the arc, move the obstacles (which see the robot's new disc, for those
+/// that react to it: ObstacleReaction), then check for collisions (exact distance to
 /// static obstacles; disc overlap with present obstacles) and for the goal.
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
