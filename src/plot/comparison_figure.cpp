@@ -254,6 +254,21 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
       if (source == runs.size() || endTime(r) > endTime(runs[source].result)) source = i;
     }
   }
+  // Reacting obstacles went elsewhere in each run; the longest run's tracks would then be one
+  // run's among many, burying the map. The first run that did not time out (the reference
+  // configuration, listed first) gives them instead, and the legend names it.
+  const bool same_obstacles = sameObstaclesInEveryRun(runs, runs[source].result);
+  if (!same_obstacles) {
+    for (int pass = 0, found = 0; pass < 2 && !found; ++pass) {
+      for (std::size_t i = 0; i < runs.size() && !found; ++i) {
+        const EpisodeResult& r = runs[i].result;
+        if (r.trace.empty() || (pass == 0 && r.metrics.outcome == EpisodeOutcome::Timeout))
+          continue;
+        source = i;
+        found = 1;
+      }
+    }
+  }
   const EpisodeResult& source_run = runs[source].result;
   const double interval = options.time_marker_interval_s > 0.0
                               ? options.time_marker_interval_s
@@ -298,9 +313,8 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
     key.push_back({KeyRow::GlobalPathRow, "global path: " + global_paths[k].label, k});
   if (!tracks.empty()) {
     // Reacting obstacles went elsewhere in the other runs: say whose run the tracks are from.
-    const std::string whose = sameObstaclesInEveryRun(runs, source_run)
-                                  ? std::string()
-                                  : " in " + runs[source].label + "'s run";
+    const std::string whose =
+        same_obstacles ? std::string() : " in " + runs[source].label + "'s run";
     key.push_back(
         {KeyRow::Track, fmt::format("obstacle track{} (dot every {:g} s)", whose, interval)});
   }

@@ -69,15 +69,17 @@ OccupancyGrid testMap() {
 
 /// One obstacle, the same in every run (they do not react to the robot): it comes down
 /// x = 6.3 from y = 4.5 at 0.5 m/s and stops at y = 2.
-ObstacleState obstacleAt(double t) {
+ObstacleState obstacleAt(double t, double x = 6.3) {
   ObstacleState o;
-  o.position = {6.3, std::max(2.0, 4.5 - 0.5 * t)};
+  o.position = {x, std::max(2.0, 4.5 - 0.5 * t)};
   o.radius = 0.25;
   return o;
 }
 
 /// An episode through `points` at 1 m/s, traced every 0.1 s, ending with `outcome`.
-EpisodeResult episode(const std::vector<Vec2>& points, EpisodeOutcome outcome) {
+/// `obstacle_x` moves the obstacle's column, as a reacting obstacle might differ between runs.
+EpisodeResult episode(const std::vector<Vec2>& points, EpisodeOutcome outcome,
+                      double obstacle_x = 6.3) {
   EpisodeResult r;
   r.metrics.outcome = outcome;
   r.reference.dense = {{1.0, 1.0}, {9.0, 1.0}};
@@ -91,7 +93,7 @@ EpisodeResult episode(const std::vector<Vec2>& points, EpisodeOutcome outcome) {
       st.t = t;
       st.pose = Pose2{p.x(), p.y(), std::atan2(d.y(), d.x())};
       st.command.v = 1.0;
-      st.obstacles = {obstacleAt(t)};
+      st.obstacles = {obstacleAt(t, obstacle_x)};
       r.trace.push_back(st);
       t += 0.1;
     }
@@ -99,7 +101,7 @@ EpisodeResult episode(const std::vector<Vec2>& points, EpisodeOutcome outcome) {
   r.final_pose = Pose2{points.back().x(), points.back().y(), 0.0};
   r.final_time_s = t;
   r.metrics.sim_time_s = t;
-  r.final_obstacles = {obstacleAt(t)};
+  r.final_obstacles = {obstacleAt(t, obstacle_x)};
   if (outcome == EpisodeOutcome::CollisionDynamic) r.collided_obstacle = 0;
   return r;
 }
@@ -160,6 +162,30 @@ TEST_F(ComparisonFigureTest, ATimeoutIsMarkedWithARingInTheRunsColour) {
   // not at its centre's right beyond the path's end.
   EXPECT_TRUE(isBlue(png.at(px(3.0), py(1.0) - 10)));
   EXPECT_FALSE(isBlue(png.at(px(3.0) + 5, py(1.0) - 5)));
+}
+
+TEST_F(ComparisonFigureTest, ReactingObstaclesAreDrawnFromTheFirstRunNotTheLongest) {
+  // Run 1 is the longer (1 -> 9 along y = 1, then up to y = 1.5: 8.5 m against run 0's 8 m),
+  // so obstacles that are the same in every run would be drawn from it. Here its obstacle came
+  // down x = 8.5 instead of x = 6.3, as a reacting obstacle could: the tracks are then run 0's.
+  std::vector<ComparisonRun> runs = {
+      {"Improved A*-OFMPC", "Improved A*",
+       episode({{1.0, 1.0}, {9.0, 1.0}}, EpisodeOutcome::Success)},
+      {"Improved A*-RPP", "Improved A*",
+       episode({{1.0, 1.0}, {9.0, 1.0}, {9.0, 1.5}}, EpisodeOutcome::Success, 8.5)}};
+  const fs::path file = dir_ / "paths.png";
+  ComparisonFigureOptions o = options();
+  o.time_marker_interval_s = 100.0;  // no time dots on the tracks
+  renderComparisonFigure(testMap(), runs, {1.0, 1.0}, {9.0, 1.0}, o, file);
+  const Png png(file);
+  ASSERT_TRUE(png.ok());
+  EXPECT_FALSE(isWhite(png.at(px(6.3), py(3.5))));  // run 0's obstacle track
+  EXPECT_TRUE(isWhite(png.at(px(8.5), py(3.5))));   // run 1's is not drawn
+  // With the same obstacle in both runs, the longer run's (the same column) is drawn.
+  runs[1].result = episode({{1.0, 1.0}, {9.0, 1.0}, {9.0, 1.5}}, EpisodeOutcome::Success);
+  renderComparisonFigure(testMap(), runs, {1.0, 1.0}, {9.0, 1.0}, o, file);
+  const Png same(file);
+  EXPECT_FALSE(isWhite(same.at(px(6.3), py(3.5))));
 }
 
 TEST_F(ComparisonFigureTest, ARunWithoutATraceIsOnlyListedAndTheOutputIsDeterministic) {

@@ -35,8 +35,9 @@ struct ComparisonFigureOptions {
 ///    an obstacle that never came within 1 m (of its disc) of any run's robot at the same time.
 ///    Obstacles that do not react to the robot (the default) follow the same tracks in every
 ///    run: they are taken from the longest run that did not time out (the longest run when all
-///    did) and drawn for as long as it lasted. Reacting obstacles (ObstacleReaction) may differ
-///    between runs; the tracks are then still that run's, and the legend names it;
+///    did) and drawn for as long as it lasted. Reacting obstacles (ObstacleReaction) go
+///    elsewhere in each run; their tracks are then the first run's that did not time out (the
+///    first run's when all did), and the legend names it;
 ///  - each distinct global path (result.reference, by planner_label) dashed grey, one dash
 ///    pattern per planner;
 ///  - run i's executed path (its trace's poses, then final_pose) in colour i (Okabe–Ito
