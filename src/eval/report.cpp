@@ -190,9 +190,10 @@ std::string tableMarkdown(const EvaluationResult& result) {
       (result.reacting_groups.empty()
            ? std::string("The obstacles do not react to the robot (paper §VIII), so a stopped "
                          "robot can be walked into.")
-           : "An obstacle walked into a robot commanded to v = 0; these groups react to the "
-             "robot and do not: " +
-                 joined(result.reacting_groups) + ".") +
+           : "Dynamic collisions with the robot commanded to v ≤ 0.01 m/s. The groups that "
+             "react to the robot never step into it (" +
+                 joined(result.reacting_groups) +
+                 "): such a hit is by a group that does not react, or the robot's own creep.") +
       " ⁶ Learned commands the safety shield replaced by "
       "OFMPC's, over every step (– for controllers without a shield). ⁷ Learned commands that "
       "failed d ≥ d_safe but were kept by the evasion rule (an obstacle closing in, a strictly "

@@ -136,7 +136,8 @@ bool sameObstaclesInEveryRun(const std::vector<ComparisonRun>& runs, const Episo
       const auto& b = source.trace[k].obstacles;
       if (a.size() != b.size()) return false;
       for (std::size_t j = 0; j < a.size(); ++j) {
-        if (a[j].position != b[j].position) return false;
+        if (a[j].present != b[j].present || (a[j].present && a[j].position != b[j].position))
+          return false;
       }
     }
   }
@@ -255,8 +256,8 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
     }
   }
   // Reacting obstacles went elsewhere in each run; the longest run's tracks would then be one
-  // run's among many, burying the map. The first run that did not time out (the reference
-  // configuration, listed first) gives them instead, and the legend names it.
+  // run's among many, burying the map. The first run that did not time out (the first listed,
+  // by convention the method under study) gives them instead, and the legend names it.
   const bool same_obstacles = sameObstaclesInEveryRun(runs, runs[source].result);
   if (!same_obstacles) {
     for (int pass = 0, found = 0; pass < 2 && !found; ++pass) {

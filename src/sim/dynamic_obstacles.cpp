@@ -45,9 +45,9 @@ std::optional<ObstacleReaction> obstacleReactionFromString(std::string_view name
 }
 
 bool stepRunsIntoRobot(const Vec2& from, const Vec2& to, double radius, const RobotDisc& robot) {
-  const double contact = radius + robot.radius;
+  // Contact as the episode's collision check computes it, so the two can never disagree.
   const double after = (to - robot.center).norm();
-  return after < contact && after < (from - robot.center).norm();
+  return after - robot.radius - radius < 0.0 && after < (from - robot.center).norm();
 }
 
 void StaticWorld::moveWithReflection(Vec2& position, Vec2& velocity, double radius, double dt,
@@ -76,9 +76,13 @@ void LinearMotion::advance(double dt, const RobotDisc* robot) {
     state_.velocity = Vec2(0.0, 0.0);  // standing: what a perfect sensor measures
     return;
   }
+  const Vec2 before = state_.position;
   world_.moveWithReflection(state_.position, velocity_, state_.radius, dt,
                             reaction_ != ObstacleReaction::None ? robot : nullptr);
-  state_.velocity = velocity_;
+  // A yielding disc wedged between a wall and the robot stands: v = 0, as while it waits.
+  state_.velocity = reaction_ == ObstacleReaction::Yield && state_.position == before
+                        ? Vec2(0.0, 0.0)
+                        : velocity_;
 }
 
 void RandomWalkParams::validate() const {
@@ -118,11 +122,13 @@ void RandomWalkMotion::advance(double dt, const RobotDisc* robot) {
     state_.velocity = Vec2(0.0, 0.0);
     return;
   }
+  const Vec2 before = state_.position;
   world_.moveWithReflection(state_.position, v, state_.radius, dt,
                             reaction_ != ObstacleReaction::None ? robot : nullptr);
   // A reflection turns the heading with the velocity.
   heading_ = std::atan2(v.y(), v.x());
-  state_.velocity = v;
+  state_.velocity =
+      reaction_ == ObstacleReaction::Yield && state_.position == before ? Vec2(0.0, 0.0) : v;
 }
 
 WaypointMotion::WaypointMotion(std::vector<Vec2> waypoints, double speed, double radius,

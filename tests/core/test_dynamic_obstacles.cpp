@@ -228,7 +228,8 @@ TEST(ObstacleReaction, AWallNeverReflectsAYieldingDiscIntoTheRobot) {
   // on its next step (1.83), and its reflection (1.73) would end 0.31 m from a robot at x = 1.42
   // (contact 0.2 + 0.12 = 0.32 m; it starts 0.36 m away). Found in s2_yield, where walls sent
   // waiting walkers into robots standing by a rack: every reflection is checked against the
-  // robot too, so the disc is wedged (stays, velocity reversed) and then waits.
+  // robot too, so the disc is wedged: it stays, turned back (its next step is -x), and reports
+  // v = 0 as a waiting disc does; then it waits, since -x runs into the robot.
   const OccupancyGrid g(10, 10, 0.2);
   const DistanceField f(g);
   const StaticWorld world(f);
@@ -237,10 +238,14 @@ TEST(ObstacleReaction, AWallNeverReflectsAYieldingDiscIntoTheRobot) {
                         ofnav::ObstacleReaction::Yield);
   m.step(kStep, robot);
   EXPECT_NEAR(m.state().position.x(), 1.78, 1e-12);
-  EXPECT_NEAR(m.state().velocity.x(), -0.5, 1e-12);
+  EXPECT_EQ(m.state().velocity, Vec2(0.0, 0.0));
   m.step(kStep, robot);
   EXPECT_NEAR(m.state().position.x(), 1.78, 1e-12);
-  EXPECT_EQ(m.state().velocity, Vec2(0.0, 0.0));  // now yielding
+  EXPECT_EQ(m.state().velocity, Vec2(0.0, 0.0));
+  // The robot leaves: it goes on, turned back, at -x.
+  m.step(kStep, ofnav::RobotDisc{{1.0, 1.8}, 0.12});
+  EXPECT_NEAR(m.state().position.x(), 1.73, 1e-12);
+  EXPECT_NEAR(m.state().velocity.x(), -0.5, 1e-12);
 }
 
 TEST(ObstacleReaction, ADiscTheRobotDroveIntoMayStillMoveAway) {
@@ -257,7 +262,7 @@ TEST(ObstacleReaction, ADiscTheRobotDroveIntoMayStillMoveAway) {
 }
 
 TEST(ObstacleReaction, ReactingDiscsNeverWalkIntoAStandingRobotOverManySeeds) {
-  // A 4 m room with a robot standing in the middle and one disc per seed, 3000 steps (150 s):
+  // A 4 m room with a robot standing in the middle and two discs per seed, 3000 steps (150 s):
   // crowded enough that a non-reacting disc hits the robot in most seeds, which the reacting
   // ones must never do (their own steps keep the centre distance >= 0.37 m).
   const OccupancyGrid g(20, 20, 0.2);

@@ -243,6 +243,31 @@ TEST(Scenario, RejectsTracksForTheWrongGroupsAndInvalidSpecs) {
   }
 }
 
+TEST(Scenario, OnlyLinearAndRandomWalkGroupsMayReactToTheRobot) {
+  for (const MotionModel m : {MotionModel::Waypoints, MotionModel::Recorded}) {
+    ObstacleGroupSpec g = group(m, 1, "replayed");
+    g.waypoints = {Vec2(1, 1), Vec2(2, 1)};
+    g.recorded.file = "peds.txt";
+    g.reaction = ofnav::ObstacleReaction::Yield;
+    try {
+      g.validate();
+      FAIL() << "expected std::invalid_argument for " << toString(m);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("obstacles[replayed].reaction: 'yield' applies to "
+                                           "linear and random_walk groups only"),
+                std::string::npos)
+          << e.what();
+    }
+    g.reaction = ofnav::ObstacleReaction::None;
+    EXPECT_NO_THROW(g.validate()) << toString(m);
+  }
+  for (const MotionModel m : {MotionModel::Linear, MotionModel::RandomWalk}) {
+    ObstacleGroupSpec g = group(m, 1, "moving");
+    g.reaction = ofnav::ObstacleReaction::Reflect;
+    EXPECT_NO_THROW(g.validate()) << toString(m);
+  }
+}
+
 TEST(RunSeed, IsAFixedHashIndependentOfTheRunCount) {
   std::set<std::uint64_t> seeds;
   for (std::uint64_t i = 0; i < 1000; ++i) seeds.insert(runSeed(7, i));

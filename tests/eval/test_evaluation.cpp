@@ -192,8 +192,8 @@ TEST(Evaluation, ReactingObstaclesKeepThreadDeterminismAndNeverHitAStandingRobot
   for (const ConfigSummary& s : one.summaries) EXPECT_EQ(s.passive_collision_rate, 0.0);
   EXPECT_EQ(one.reacting_groups,
             (std::vector<std::string>{"linear: yield", "walkers: yield"}));
-  EXPECT_NE(tableMarkdown(one).find("these groups react to the robot and do not: linear: "
-                                    "yield, walkers: yield."),
+  EXPECT_NE(tableMarkdown(one).find("The groups that react to the robot never step into it "
+                                    "(linear: yield, walkers: yield)"),
             std::string::npos);
   // The same run seeds on s3.yaml start from the same episode: only the reaction differs.
   const Scenario plain = io::loadScenario(scenarioPath("s3.yaml"));

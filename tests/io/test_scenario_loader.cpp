@@ -411,6 +411,11 @@ INSTANTIATE_TEST_SUITE_P(
                             "    waypoints: [[0, 0], [1, 1]]\n",
                     {"field 'obstacles[0].reaction' (line 5): only applies to model: linear or "
                      "random_walk (this group is waypoints, replayed as given)"}},
+        BadSpecCase{"ReactionOnRecorded",
+                    kHead + "obstacles:\n  - model: recorded\n    reaction: none\n"
+                            "    recorded: {file: peds.txt}\n",
+                    {"field 'obstacles[0].reaction' (line 5): only applies to model: linear or "
+                     "random_walk (this group is recorded, replayed as given)"}},
         BadSpecCase{"CrossingSpreadOnWaypoints",
                     kHead + "obstacles:\n  - model: waypoints\n    crossing_spread_deg: 10\n"
                             "    waypoints: [[0, 0], [1, 1]]\n",

@@ -181,7 +181,8 @@ TEST_F(ComparisonFigureTest, ReactingObstaclesAreDrawnFromTheFirstRunNotTheLonge
   ASSERT_TRUE(png.ok());
   EXPECT_FALSE(isWhite(png.at(px(6.3), py(3.5))));  // run 0's obstacle track
   EXPECT_TRUE(isWhite(png.at(px(8.5), py(3.5))));   // run 1's is not drawn
-  // With the same obstacle in both runs, the longer run's (the same column) is drawn.
+  // With the same obstacle in both runs the tracks are still drawn (from the longer run, which
+  // here draws the same column: the legend, not the pixels, would tell the two apart).
   runs[1].result = episode({{1.0, 1.0}, {9.0, 1.0}, {9.0, 1.5}}, EpisodeOutcome::Success);
   renderComparisonFigure(testMap(), runs, {1.0, 1.0}, {9.0, 1.0}, o, file);
   const Png same(file);

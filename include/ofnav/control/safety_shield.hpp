@@ -55,7 +55,8 @@ struct PredictedSeparation {
   double contact_gap_m = std::numeric_limits<double>::infinity();
   /// The same minimum over the `dwell_steps` after the robot has come to rest at the end of
   /// the braking tail (+inf when not checked, or when the robot is still moving there). A stop
-  /// is only a safe place to wait if no obstacle walks into it: obstacles here do not react.
+  /// is only a safe place to wait if no obstacle walks into it: by default obstacles do not react
+  /// (ObstacleReaction::None), and the prediction assumes they keep their velocity.
   double standing_gap_m = std::numeric_limits<double>::infinity();
 
   /// The smaller of the two gaps: how close the command, its stop and the wait come.

@@ -76,8 +76,8 @@ struct ConfigSummary {
   double collision_rate = 0.0;                       ///< static + dynamic
   double collision_static_rate = 0.0;
   double collision_dynamic_rate = 0.0;
-  /// Dynamic collisions in which the robot was standing still (commanded v <= 0.01 m/s): the
-  /// obstacle, which does not react to the robot, walked into it.
+  /// Dynamic collisions in which the robot was standing still (commanded v <= 0.01 m/s): an
+  /// obstacle that does not react to the robot (ObstacleReaction::None) walked into it.
   double passive_collision_rate = 0.0;
   double timeout_rate = 0.0;
   double planning_failure_rate = 0.0;

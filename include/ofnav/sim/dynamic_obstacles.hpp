@@ -50,7 +50,7 @@ enum class ObstacleReaction : std::uint8_t {
   Reflect,  ///< the robot disc is one more wall: a step into contact with it is reflected
   /// A step into contact with the robot is not taken: the disc waits (v = 0) for it. A step
   /// that a wall reflects is still checked against the robot like Reflect's, so a reflection
-  /// never carries a yielding disc into the robot.
+  /// never carries a yielding disc into the robot; wedged between the two, it stands (v = 0).
   Yield,
 };
 std::string_view toString(ObstacleReaction reaction);
@@ -92,7 +92,8 @@ class StaticWorld {
 };
 
 /// True when a disc of `radius` moving from `from` to `to` runs into the robot: it ends in
-/// contact (centre distance < the sum of the radii) and closer than it started.
+/// contact (centre distance − r_r − r_o < 0, the episode's collision test) and closer than it
+/// started.
 bool stepRunsIntoRobot(const Vec2& from, const Vec2& to, double radius, const RobotDisc& robot);
 
 /// `linear`: constant velocity, reflecting off static obstacles and the map border (and, with
