@@ -1,7 +1,11 @@
 // `ofnav map generate` and `ofnav map info`.
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
@@ -35,6 +39,18 @@ std::vector<std::string> cellRows(const OccupancyGrid& g) {
     rows.push_back(std::move(line));
   }
   return rows;
+}
+
+/// The numeric `map generate` flags: each is the MapGeneratorOptions field of that name with
+/// '-' for '_', so a field's validation message can name its flag.
+constexpr std::array<const char*, 11> kGenerateNumberFlags = {
+    "--width-m",      "--height-m",     "--resolution",       "--density",
+    "--obstacle-min-m", "--obstacle-max-m", "--room-min-m",     "--door-width-m",
+    "--corridor-width-m", "--wall-thickness-m", "--block-m"};
+
+bool isGenerateNumberFlag(const std::string& flag) {
+  return std::any_of(kGenerateNumberFlags.begin(), kGenerateNumberFlags.end(),
+                     [&](const char* f) { return flag == f; });
 }
 
 }  // namespace
@@ -80,11 +96,7 @@ void registerMapCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   gen->add_option("--block-m", gen_opts->block_m, "corridors: block side between aisles [m]")
       ->capture_default_str();
-  for (const char* name : {"--width-m", "--height-m", "--resolution", "--density",
-                           "--obstacle-min-m", "--obstacle-max-m", "--room-min-m", "--door-width-m",
-                           "--corridor-width-m", "--wall-thickness-m", "--block-m"}) {
-    gen->get_option(name)->check(finiteNumber());
-  }
+  for (const char* name : kGenerateNumberFlags) gen->get_option(name)->check(finiteNumber());
   gen->get_option("--seed")->check(notNegative());
   gen->callback([&action, gen_opts, kind, out, no_border] {
     action = [gen_opts, kind, out, no_border]() {
@@ -95,7 +107,18 @@ void registerMapCommands(CLI::App& app, Action& action) {
       if (yaml.extension() != ".yaml") {
         throw InputError("--out: expected a path ending in .yaml, got '" + *out + "'");
       }
-      const OccupancyGrid grid = generateMap(o);  // validates o
+      // MapGeneratorOptions names its fields (density = 2 ...); say which flag was wrong.
+      try {
+        o.validate();
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        const std::size_t eq = what.find(" = ");
+        std::string flag = "--" + what.substr(0, eq);
+        std::replace(flag.begin(), flag.end(), '_', '-');
+        if (eq == std::string::npos || !isGenerateNumberFlag(flag)) throw InputError(what);
+        throw InputError(flag + ": " + what.substr(eq + 3));
+      }
+      const OccupancyGrid grid = generateMap(o);
       io::saveRosMap(grid, yaml);
       const CellCounts c = grid.counts();
       fmt::print("wrote {} ({} x {} cells at {} m/cell, {} occupied, seed {})\n", yaml.string(),

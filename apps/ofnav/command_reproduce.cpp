@@ -148,8 +148,8 @@ int reproduceCommand(const ReproduceArgs& a) {
         "installs libtorch-dev; rebuild with -DOFNAV_WITH_TORCH=ON)");
   }
 #endif
-  fs::create_directories(out);
   io::AtomicOutputGroup outputs;
+  outputs.createFolder(out);  // names the folder that cannot be made, and undoes it on failure
   if (a.train) {
 #ifdef OFNAV_HAVE_TORCH
     std::vector<const Scenario*> ptrs;

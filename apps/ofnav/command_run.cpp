@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
@@ -95,6 +96,16 @@ int runCommand(const RunArgs& a) {
     throw InputError("--png and --trace name the same file '" + a.png +
                      "': one would overwrite the other");
   }
+  for (const auto& [flag, file] : {std::pair<const char*, const std::string&>{"--png", a.png},
+                                   {"--trace", a.trace}}) {
+    if (file.empty()) continue;
+    const fs::path p(file);
+    const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent)) {
+      throw InputError(std::string(flag) + ": output folder '" + parent.string() +
+                       "' does not exist");
+    }
+  }
   const eval::RunConfig config = eval::parseRunConfig(a.config);
   const Scenario scenario = io::loadScenario(a.scenario);
   const bool keep_trace = !a.png.empty() || !a.trace.empty();
@@ -179,8 +190,8 @@ int evalCommand(const EvalArgs& a) {
   const eval::EvaluationResult result = eval::evaluate(scenario, configs, options);
   const std::string table = eval::tableMarkdown(result);
   if (!a.out.empty()) {
-    fs::create_directories(a.out);
     io::AtomicOutputGroup outputs;
+    outputs.createFolder(a.out);  // names the folder that cannot be made, and undoes it on failure
     const fs::path dir = a.out;
     outputs.write(dir / "runs.csv", eval::runsCsv(result));
     outputs.write(dir / "timings.csv", eval::timingsCsv(result));

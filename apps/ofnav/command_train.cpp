@@ -130,9 +130,9 @@ int trainCommand(const TrainArgs& a) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Serialised before the folder is made: a model the format refuses leaves nothing behind.
   const std::string model_bytes = io::serializeResidualModel(result.model);
-  fs::create_directories(a.out);
   const fs::path dir = a.out;
   io::AtomicOutputGroup outputs;
+  outputs.createFolder(dir);  // names the folder that cannot be made, and undoes it on failure
   outputs.write(dir / "neural_ofmpc.ofnn", model_bytes);
   const std::vector<char> state = train::torchStateDict(result.model);
   outputs.write(dir / "neural_ofmpc.pt", std::string(state.begin(), state.end()));

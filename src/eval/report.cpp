@@ -226,6 +226,8 @@ std::string summaryJson(const EvaluationResult& result) {
   j["runs"] = result.runs;
   j["seed"] = result.seed;
   j["wall_time_s"] = result.wall_time_s;
+  // The groups whose obstacles react to the robot ("name: reaction"); [] for the default.
+  j["reacting_groups"] = result.reacting_groups;
   j["configs"] = nlohmann::json::array();
   for (const ConfigSummary& s : result.summaries) {
     nlohmann::json c;

@@ -133,8 +133,14 @@ TEST_F(CliTest, GenerateRejectsBadValuesWithoutWriting) {
   const std::string out = (dir_ / "m.yaml").string();
   auto r = run("map generate --kind random --density 1.5 --out " + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("density"));
-  EXPECT_THAT(r.err, HasSubstr("1.5"));
+  // The flag, not the options struct's field name.
+  EXPECT_THAT(r.err, HasSubstr("--density: 1.5 is outside the allowed range [0, 0.9]"));
+  r = run("map generate --width-m 30 --obstacle-min-m 2 --obstacle-max-m 1 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--obstacle-max-m: 1 is outside the allowed range [2, 10000]"));
+  r = run("map generate --width-m 100000 --height-m 100000 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("1e8-cell limit"));
   r = run("map generate --kind spiral --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("spiral"));

@@ -142,6 +142,23 @@ TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
   r = run("eval --scenario " + (dir_ / "nope.yaml").string() + " --runs 2");
   EXPECT_EQ(r.code, 2);
   EXPECT_FALSE(fs::exists(out)) << "bad input must leave no output";
+
+  // An --out folder that cannot be made (a file is in the way) is named, not reported as a
+  // bare filesystem_error.
+  writeText(dir_ / "plain", "x");
+  r = run("eval --scenario " + small + " --runs 1 --configs improved-astar+ofmpc --out " +
+          (dir_ / "plain" / "x").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err,
+              HasSubstr((dir_ / "plain" / "x").string() + ": cannot create the output folder"));
+  // --png and --trace into a folder that does not exist: refused before the episode runs.
+  for (const char* flag : {"--png", "--trace"}) {
+    r = run("run --scenario " + small + " --seed 1 --config improved-astar+ofmpc " + flag + " " +
+            (dir_ / "nowhere" / (std::string(flag) == "--png" ? "f.png" : "t.json")).string());
+    EXPECT_EQ(r.code, 2) << flag;
+    EXPECT_THAT(r.err, HasSubstr(std::string(flag) + ": output folder '")) << flag;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "nowhere"));
 }
 
 TEST_F(CliTest, EvalOutIntoAFileIsRejected) {

@@ -209,8 +209,11 @@ TEST(Evaluation, ReactingObstaclesKeepThreadDeterminismAndNeverHitAStandingRobot
                 b.instance.obstacles[j]->state().position);
     }
   }
+  EXPECT_EQ(nlohmann::json::parse(summaryJson(one))["reacting_groups"],
+            nlohmann::json({"linear: yield", "walkers: yield"}));
   const EvaluationResult none = onOneAndTwoThreads("s3.yaml", "astar+ofmpc", 1, 5).first;
   EXPECT_TRUE(none.reacting_groups.empty());
+  EXPECT_EQ(nlohmann::json::parse(summaryJson(none))["reacting_groups"], nlohmann::json::array());
   EXPECT_NE(tableMarkdown(none).find("The obstacles do not react to the robot"), std::string::npos);
 }
 

@@ -28,7 +28,8 @@ std::string timingsCsv(const EvaluationResult& result);
 /// configuration completed), and a footnote on how each row is averaged.
 std::string tableMarkdown(const EvaluationResult& result);
 
-/// {"scenario", "runs", "seed", "wall_time_s", "configs": [{"name", "planner", "controller",
+/// {"scenario", "runs", "seed", "wall_time_s", "reacting_groups": ["<group>: <reaction>", ...]
+/// (empty unless obstacles react to the robot), "configs": [{"name", "planner", "controller",
 /// "success_rate", "success_ci95": [lo, hi], "collision_rate", "timeout_rate", "mean_steps",
 /// "mean_time_to_goal_s", "mean_planning_time_s", "mean_controller_time_s", "step_time_us_p50",
 /// "step_time_us_p99", "step_time_us_max", "mean_speed_mps", "mean_tracking_error_m",
