@@ -65,24 +65,40 @@ void StaticWorld::moveWithReflection(Vec2& position, Vec2& velocity, double radi
   velocity = -velocity;  // wedged: wait one step, facing back
 }
 
+namespace {
+
+struct ReactingStep {
+  Vec2 measured_velocity;  ///< what a perfect sensor reports after the step
+  bool waited = false;     ///< a yielding disc stood instead of running into the robot
+};
+
+/// One step of a disc with `reaction` (ObstacleReaction): moves `position` and may turn
+/// `velocity` (the velocity it moves with). The one place Linear and RandomWalk motions react.
+ReactingStep reactingStep(const StaticWorld& world, ObstacleReaction reaction,
+                          const RobotDisc* robot, Vec2& position, Vec2& velocity, double radius,
+                          double dt) {
+  const RobotDisc* seen = reaction == ObstacleReaction::None ? nullptr : robot;
+  if (reaction == ObstacleReaction::Yield && seen &&
+      stepRunsIntoRobot(position, position + velocity * dt, radius, *seen)) {
+    return {Vec2(0.0, 0.0), true};  // standing: what a perfect sensor measures
+  }
+  const Vec2 before = position;
+  world.moveWithReflection(position, velocity, radius, dt, seen);
+  // A yielding disc wedged between a wall and the robot stands too.
+  const bool stood = reaction == ObstacleReaction::Yield && position == before;
+  return {stood ? Vec2(0.0, 0.0) : velocity, false};
+}
+
+}  // namespace
+
 LinearMotion::LinearMotion(const StaticWorld& world, ObstacleState initial,
                            ObstacleReaction reaction)
     : world_(world), state_(initial), velocity_(initial.velocity), reaction_(reaction) {}
 
 void LinearMotion::advance(double dt, const RobotDisc* robot) {
-  if (reaction_ == ObstacleReaction::Yield && robot &&
-      stepRunsIntoRobot(state_.position, state_.position + velocity_ * dt, state_.radius,
-                        *robot)) {
-    state_.velocity = Vec2(0.0, 0.0);  // standing: what a perfect sensor measures
-    return;
-  }
-  const Vec2 before = state_.position;
-  world_.moveWithReflection(state_.position, velocity_, state_.radius, dt,
-                            reaction_ != ObstacleReaction::None ? robot : nullptr);
-  // A yielding disc wedged between a wall and the robot stands: v = 0, as while it waits.
-  state_.velocity = reaction_ == ObstacleReaction::Yield && state_.position == before
-                        ? Vec2(0.0, 0.0)
-                        : velocity_;
+  state_.velocity =
+      reactingStep(world_, reaction_, robot, state_.position, velocity_, state_.radius, dt)
+          .measured_velocity;
 }
 
 void RandomWalkParams::validate() const {
@@ -117,18 +133,11 @@ void RandomWalkMotion::advance(double dt, const RobotDisc* robot) {
   speed_ = std::clamp(speed_, lo, hi);
   heading_ = wrapAngle(heading_ + turn_rate_ * dt);
   Vec2 v = speed_ * Vec2(std::cos(heading_), std::sin(heading_));
-  if (reaction_ == ObstacleReaction::Yield && robot &&
-      stepRunsIntoRobot(state_.position, state_.position + v * dt, state_.radius, *robot)) {
-    state_.velocity = Vec2(0.0, 0.0);
-    return;
-  }
-  const Vec2 before = state_.position;
-  world_.moveWithReflection(state_.position, v, state_.radius, dt,
-                            reaction_ != ObstacleReaction::None ? robot : nullptr);
-  // A reflection turns the heading with the velocity.
-  heading_ = std::atan2(v.y(), v.x());
-  state_.velocity =
-      reaction_ == ObstacleReaction::Yield && state_.position == before ? Vec2(0.0, 0.0) : v;
+  const ReactingStep s =
+      reactingStep(world_, reaction_, robot, state_.position, v, state_.radius, dt);
+  // A reflection turns the heading with the velocity (a disc that waited keeps its heading).
+  if (!s.waited) heading_ = std::atan2(v.y(), v.x());
+  state_.velocity = s.measured_velocity;
 }
 
 WaypointMotion::WaypointMotion(std::vector<Vec2> waypoints, double speed, double radius,
