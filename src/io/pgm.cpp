@@ -4,6 +4,7 @@
 #include <stb/stb_image.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -216,6 +217,87 @@ bool hasPngSignature(std::string_view data) {
   return data.substr(0, 8) == kPngSignature;
 }
 
+std::uint32_t readBe32(std::string_view s, std::size_t at) {
+  return (std::uint32_t(static_cast<unsigned char>(s[at])) << 24) |
+         (std::uint32_t(static_cast<unsigned char>(s[at + 1])) << 16) |
+         (std::uint32_t(static_cast<unsigned char>(s[at + 2])) << 8) |
+         std::uint32_t(static_cast<unsigned char>(s[at + 3]));
+}
+
+void appendBe32(std::string& s, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) s += static_cast<char>((v >> shift) & 0xffu);
+}
+
+std::uint32_t pngCrc32(std::string_view bytes) {  // ISO 3309 CRC-32, as PNG chunks use
+  std::uint32_t crc = 0xffffffffu;
+  for (const char c : bytes) {
+    crc ^= static_cast<unsigned char>(c);
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xffffffffu;
+}
+
+// An indexed PNG whose pixels use an index beyond its palette (PLTE) is invalid; libpng
+// rejects it ("Invalid palette index"), but stb expands such an index from uninitialised
+// palette entries, so the map would silently get arbitrary cells. To catch it, the PLTE chunk
+// is padded to 256 entries of one sentinel colour that no real entry has; a decoded pixel of
+// that colour used an index beyond the palette.
+struct PaletteGuard {
+  std::string patched;       ///< the file with its PLTE padded (empty: nothing to guard)
+  std::size_t entries = 0;   ///< the palette's own length
+  unsigned char sentinel[3] = {0, 0, 0};
+};
+
+PaletteGuard guardPalette(std::string_view data) {
+  PaletteGuard g;
+  // Walk the chunks; anything malformed is left to stb, which reports it.
+  std::size_t at = 8;
+  bool indexed = false;
+  while (at + 12 <= data.size()) {
+    const std::uint32_t len = readBe32(data, at);
+    if (len > data.size() - at - 12) return g;
+    const std::string_view type = data.substr(at + 4, 4);
+    const std::string_view body = data.substr(at + 8, len);
+    if (type == "IHDR") {
+      if (len < 13) return g;
+      indexed = static_cast<unsigned char>(body[9]) == 3;
+    } else if (type == "PLTE") {
+      if (!indexed || len % 3 != 0 || len == 0 || len >= 256 * 3) return g;
+      g.entries = len / 3;
+      // The first colour of the form (0x5a, 0xa5, b) that no entry has (at most 255 entries).
+      for (int b = 0; b < 256; ++b) {
+        bool used = false;
+        for (std::size_t e = 0; e < g.entries && !used; ++e) {
+          used = static_cast<unsigned char>(body[3 * e]) == 0x5a &&
+                 static_cast<unsigned char>(body[3 * e + 1]) == 0xa5 &&
+                 static_cast<unsigned char>(body[3 * e + 2]) == b;
+        }
+        if (!used) {
+          g.sentinel[0] = 0x5a;
+          g.sentinel[1] = 0xa5;
+          g.sentinel[2] = static_cast<unsigned char>(b);
+          break;
+        }
+      }
+      std::string padded(body);
+      for (std::size_t e = g.entries; e < 256; ++e) {
+        padded.append(reinterpret_cast<const char*>(g.sentinel), 3);
+      }
+      g.patched.assign(data.substr(0, at));
+      appendBe32(g.patched, static_cast<std::uint32_t>(padded.size()));
+      const std::string typed = "PLTE" + padded;
+      g.patched += typed;
+      appendBe32(g.patched, pngCrc32(typed));
+      g.patched.append(data.substr(at + 12 + len));
+      return g;
+    } else if (type == "IDAT" || type == "IEND") {
+      return g;  // no PLTE before the image data: stb reports it for indexed images
+    }
+    at += 12 + std::size_t(len);
+  }
+  return g;
+}
+
 RasterImage decodePng(const fs::path& file, std::string_view data) {
   if (!hasPngSignature(data)) {
     throw FormatError(
@@ -225,6 +307,8 @@ RasterImage decodePng(const fs::path& file, std::string_view data) {
   if (data.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw FormatError(file, "", "PNG file too large");
   }
+  const PaletteGuard palette = guardPalette(data);
+  if (!palette.patched.empty()) data = palette.patched;
   const auto* buf = reinterpret_cast<const stbi_uc*>(data.data());
   const int len = static_cast<int>(data.size());
   int w = 0;
@@ -262,6 +346,20 @@ RasterImage decodePng(const fs::path& file, std::string_view data) {
     }
     img.max_value = 255;
     img.samples.assign(pixels.get(), pixels.get() + static_cast<std::size_t>(w) * h * comp);
+    if (!palette.patched.empty() && comp >= 3) {
+      for (std::size_t i = 0; i < img.samples.size(); i += static_cast<std::size_t>(comp)) {
+        if (img.samples[i] == palette.sentinel[0] && img.samples[i + 1] == palette.sentinel[1] &&
+            img.samples[i + 2] == palette.sentinel[2]) {
+          const std::size_t pixel = i / static_cast<std::size_t>(comp);
+          throw FormatError(
+              file, "pixel data",
+              fmt::format("pixel (column {}, row {}) uses a palette index beyond the palette's "
+                          "{} entries (PLTE)",
+                          pixel % static_cast<std::size_t>(w), pixel / static_cast<std::size_t>(w),
+                          palette.entries));
+        }
+      }
+    }
   }
   if (comp < 1 || comp > 4) {
     throw FormatError(file, "PNG header", fmt::format("unsupported channel count {}", comp));

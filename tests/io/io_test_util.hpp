@@ -102,41 +102,9 @@ inline void chunk(std::string& png, const char* type, const std::string& data) {
   put32(png, crc32(body));
 }
 
-}  // namespace png_detail
-
-/// PNG colour types.
-enum class PngColor : std::uint8_t { Gray = 0, Rgb = 2, GrayAlpha = 4, Rgba = 6 };
-
-inline int pngChannels(PngColor c) {
-  switch (c) {
-    case PngColor::Gray:
-      return 1;
-    case PngColor::Rgb:
-      return 3;
-    case PngColor::GrayAlpha:
-      return 2;
-    case PngColor::Rgba:
-      return 4;
-  }
-  return 1;
-}
-
-/// Encodes row-major, top-row-first samples (`channels` per pixel) as an 8- or 16-bit PNG.
-inline std::string encodePng(int width, int height, PngColor color, int bit_depth,
-                             const std::vector<std::uint16_t>& samples) {
-  using namespace png_detail;
-  const int channels = pngChannels(color);
-  EXPECT_EQ(samples.size(), static_cast<std::size_t>(width * height * channels));
-  // Raw scanlines: filter byte 0 (None), then big-endian samples.
-  std::string raw;
-  for (int y = 0; y < height; ++y) {
-    raw += '\0';
-    for (int i = 0; i < width * channels; ++i) {
-      const std::uint16_t v = samples[static_cast<std::size_t>(y * width * channels + i)];
-      if (bit_depth == 16) raw += static_cast<char>(v >> 8);
-      raw += static_cast<char>(v & 0xff);
-    }
-  }
+/// A PNG file around `raw` scanlines: IHDR, the `before_idat` chunks, IDAT, IEND.
+inline std::string pngFile(int width, int height, std::uint8_t color, int bit_depth,
+                           const std::string& raw, const std::string& before_idat) {
   // zlib stream of stored (uncompressed) deflate blocks.
   std::string z = "\x78\x01";
   std::size_t pos = 0;
@@ -167,9 +135,69 @@ inline std::string encodePng(int width, int height, PngColor color, int bit_dept
   ihdr += static_cast<char>(color);
   ihdr += std::string(3, '\0');  // compression, filter, interlace
   chunk(png, "IHDR", ihdr);
+  png += before_idat;
   chunk(png, "IDAT", z);
   chunk(png, "IEND", "");
   return png;
+}
+
+}  // namespace png_detail
+
+/// PNG colour types.
+enum class PngColor : std::uint8_t { Gray = 0, Rgb = 2, Palette = 3, GrayAlpha = 4, Rgba = 6 };
+
+inline int pngChannels(PngColor c) {
+  switch (c) {
+    case PngColor::Gray:
+    case PngColor::Palette:  // one index per pixel
+      return 1;
+    case PngColor::Rgb:
+      return 3;
+    case PngColor::GrayAlpha:
+      return 2;
+    case PngColor::Rgba:
+      return 4;
+  }
+  return 1;
+}
+
+/// Encodes row-major, top-row-first samples (`channels` per pixel) as an 8- or 16-bit PNG.
+inline std::string encodePng(int width, int height, PngColor color, int bit_depth,
+                             const std::vector<std::uint16_t>& samples) {
+  using namespace png_detail;
+  const int channels = pngChannels(color);
+  EXPECT_EQ(samples.size(), static_cast<std::size_t>(width * height * channels));
+  // Raw scanlines: filter byte 0 (None), then big-endian samples.
+  std::string raw;
+  for (int y = 0; y < height; ++y) {
+    raw += '\0';
+    for (int i = 0; i < width * channels; ++i) {
+      const std::uint16_t v = samples[static_cast<std::size_t>(y * width * channels + i)];
+      if (bit_depth == 16) raw += static_cast<char>(v >> 8);
+      raw += static_cast<char>(v & 0xff);
+    }
+  }
+  return png_detail::pngFile(width, height, static_cast<std::uint8_t>(color), bit_depth, raw, "");
+}
+
+/// Encodes an 8-bit indexed PNG: `palette` holds RGB triples (PLTE), `indices` one per pixel
+/// (row-major, top row first; they may point beyond the palette, which is invalid PNG),
+/// `alphas` the optional tRNS chunk.
+inline std::string encodePalettePng(int width, int height,
+                                    const std::vector<std::uint8_t>& palette,
+                                    const std::vector<std::uint8_t>& indices,
+                                    const std::vector<std::uint8_t>& alphas = {}) {
+  using namespace png_detail;
+  EXPECT_EQ(indices.size(), static_cast<std::size_t>(width * height));
+  std::string raw;
+  for (int y = 0; y < height; ++y) {
+    raw += '\0';
+    for (int x = 0; x < width; ++x) raw += static_cast<char>(indices[static_cast<std::size_t>(y * width + x)]);
+  }
+  std::string chunks;
+  chunk(chunks, "PLTE", std::string(palette.begin(), palette.end()));
+  if (!alphas.empty()) chunk(chunks, "tRNS", std::string(alphas.begin(), alphas.end()));
+  return pngFile(width, height, static_cast<std::uint8_t>(PngColor::Palette), 8, raw, chunks);
 }
 
 }  // namespace ofnav::io::test

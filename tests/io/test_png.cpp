@@ -15,6 +15,7 @@
 namespace ofnav::io {
 namespace {
 
+using test::encodePalettePng;
 using test::encodePng;
 using test::formatErrorOf;
 using test::PngColor;
@@ -66,6 +67,39 @@ TEST(Png, ReadsRgb8AndRgba8) {
   EXPECT_TRUE(rgba.hasAlpha());
   EXPECT_EQ(rgba.sample(0, 1, 3), 8);
   EXPECT_THAT(rgba.samples, ElementsAre(1, 2, 3, 4, 5, 6, 7, 8));
+}
+
+TEST(Png, ExpandsAnIndexedImageThroughItsPalette) {
+  TempDir dir;
+  // Palette: 0 = (10, 20, 30), 1 = (200, 100, 0), 2 = (0x5a, 0xa5, 0): the last is the colour
+  // the reader's out-of-range check uses first, so it must still read as itself here.
+  const RasterImage img = readPng(writeFile(
+      dir / "p.png", encodePalettePng(3, 1, {10, 20, 30, 200, 100, 0, 0x5a, 0xa5, 0}, {1, 0, 2})));
+  EXPECT_EQ(img.channels, 3);
+  EXPECT_THAT(img.samples, ElementsAre(200, 100, 0, 10, 20, 30, 0x5a, 0xa5, 0));
+
+  // With a tRNS chunk stb adds alpha: entry 0 half transparent, entry 1 opaque (no tRNS entry).
+  const RasterImage alpha = readPng(writeFile(
+      dir / "pa.png", encodePalettePng(2, 1, {10, 20, 30, 200, 100, 0}, {0, 1}, {128})));
+  EXPECT_EQ(alpha.channels, 4);
+  EXPECT_THAT(alpha.samples, ElementsAre(10, 20, 30, 128, 200, 100, 0, 255));
+}
+
+TEST(Png, AnIndexBeyondThePaletteIsAFormatErrorNamingThePixel) {
+  TempDir dir;
+  // Two palette entries; the pixel in column 1 of row 1 (the second row) uses index 7. stb
+  // would expand it from uninitialised memory; libpng calls it an invalid palette index.
+  const auto file = writeFile(
+      dir / "bad_index.png", encodePalettePng(2, 2, {0, 0, 0, 255, 255, 255}, {0, 1, 1, 7}));
+  EXPECT_THAT(formatErrorOf([&] { readPng(file); }),
+              AllOf(HasSubstr("bad_index.png"), HasSubstr("column 1, row 1"),
+                    HasSubstr("beyond the palette's 2 entries")));
+  // The same image with a full 256-entry palette is valid.
+  std::vector<std::uint8_t> full(256 * 3, 0);
+  full[7 * 3] = 99;
+  const RasterImage ok =
+      readPng(writeFile(dir / "full.png", encodePalettePng(2, 2, full, {0, 1, 1, 7})));
+  EXPECT_EQ(ok.sample(1, 1, 0), 99);
 }
 
 TEST(Png, Reads16BitWithoutLosingPrecision) {
@@ -224,6 +258,16 @@ TEST(PngRosMap, NegateWithRgba) {
       dir, encodePng(3, 1, PngColor::Rgba, 8, {255, 255, 255, 255, 0, 0, 0, 255, 0, 0, 0, 0}),
       "trinary", 0.25, 1);
   EXPECT_THAT(bottomRow(loadRosMap(yaml)), ElementsAre(O, U, F));
+}
+
+TEST(PngRosMap, IndexedImagesMapThroughTheirPalette) {
+  TempDir dir;
+  // Trinary, thresholds 0.65 / 0.25: black (occ 1) occupied, white (occ 0) free, gray 128
+  // (occ = (765 - 384) / 765 = 0.498) unknown.
+  const auto yaml = writePngMap(
+      dir, encodePalettePng(4, 1, {0, 0, 0, 255, 255, 255, 128, 128, 128}, {1, 0, 2, 1}),
+      "trinary");
+  EXPECT_THAT(bottomRow(loadRosMap(yaml)), ElementsAre(F, O, U, F));
 }
 
 TEST(PngRosMap, CorruptPngNamesYamlAndImage) {
