@@ -110,6 +110,11 @@ void ObstacleGroupSpec::validate() const {
   requireInRange(spawn.keep_out_m, 0.0, 1e6, g, "spawn.keep_out_m");
   requireInRange(spawn.separation_m, 0.0, 1e6, g, "spawn.separation_m");
   requireInRange(crossing_spread_rad, 0.0, kPi, g, "crossing_spread_rad");
+  try {
+    checkedReaction(reaction);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(g + "." + e.what());
+  }
   if (reaction != ObstacleReaction::None && model != MotionModel::Linear &&
       model != MotionModel::RandomWalk) {
     throw std::invalid_argument(g + ".reaction: '" + std::string(toString(reaction)) +

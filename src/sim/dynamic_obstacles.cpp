@@ -44,6 +44,19 @@ std::optional<ObstacleReaction> obstacleReactionFromString(std::string_view name
   return std::nullopt;
 }
 
+ObstacleReaction checkedReaction(ObstacleReaction reaction) {
+  switch (reaction) {
+    case ObstacleReaction::None:
+    case ObstacleReaction::Reflect:
+    case ObstacleReaction::Yield:
+      return reaction;
+  }
+  // A value cast from an integer: toString would print it as "none" and the motion would treat
+  // it as one of the others, so refuse it instead.
+  throw std::invalid_argument("reaction: " + std::to_string(static_cast<int>(reaction)) +
+                              " is not none, reflect or yield");
+}
+
 bool stepRunsIntoRobot(const Vec2& from, const Vec2& to, double radius, const RobotDisc& robot) {
   // Contact as the episode's collision check computes it, so the two can never disagree.
   const double after = (to - robot.center).norm();
@@ -93,7 +106,10 @@ ReactingStep reactingStep(const StaticWorld& world, ObstacleReaction reaction,
 
 LinearMotion::LinearMotion(const StaticWorld& world, ObstacleState initial,
                            ObstacleReaction reaction)
-    : world_(world), state_(initial), velocity_(initial.velocity), reaction_(reaction) {}
+    : world_(world),
+      state_(initial),
+      velocity_(initial.velocity),
+      reaction_(checkedReaction(reaction)) {}
 
 void LinearMotion::advance(double dt, const RobotDisc* robot) {
   state_.velocity =
@@ -112,7 +128,11 @@ void RandomWalkParams::validate() const {
 
 RandomWalkMotion::RandomWalkMotion(const StaticWorld& world, ObstacleState initial,
                                    RandomWalkParams params, Rng rng, ObstacleReaction reaction)
-    : world_(world), reaction_(reaction), state_(initial), params_(params), rng_(rng) {
+    : world_(world),
+      reaction_(checkedReaction(reaction)),
+      state_(initial),
+      params_(params),
+      rng_(rng) {
   params_.validate();
   const double s = state_.velocity.norm();
   speed_ = std::clamp(s > 0.0 ? s : 0.5 * (params_.speed_min + params_.speed_max),

@@ -301,6 +301,19 @@ TEST(ObstacleReaction, ReactingDiscsNeverWalkIntoAStandingRobotOverManySeeds) {
   EXPECT_GE(hits_without_reaction, 30);  // of 60 discs: the room does make them meet
 }
 
+TEST(ObstacleReaction, MotionsRefuseAValueOutsideTheEnum) {
+  const OccupancyGrid g(100, 100, 0.2);
+  const DistanceField f(g);
+  const StaticWorld world(f);
+  const auto bad = static_cast<ofnav::ObstacleReaction>(3);
+  EXPECT_THROW(ofnav::LinearMotion(world, {{5.0, 5.0}, {0.5, 0.0}, 0.25, true}, bad),
+               std::invalid_argument);
+  EXPECT_THROW(ofnav::RandomWalkMotion(world, {{5.0, 5.0}, {0.5, 0.0}, 0.25, true},
+                                       ofnav::RandomWalkParams{}, ofnav::Rng(1), bad),
+               std::invalid_argument);
+  EXPECT_EQ(ofnav::checkedReaction(ofnav::ObstacleReaction::Yield), ofnav::ObstacleReaction::Yield);
+}
+
 TEST(ObstacleReaction, NamesRoundTrip) {
   for (const auto r : {ofnav::ObstacleReaction::None, ofnav::ObstacleReaction::Reflect,
                        ofnav::ObstacleReaction::Yield}) {

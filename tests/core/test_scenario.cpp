@@ -268,6 +268,20 @@ TEST(Scenario, OnlyLinearAndRandomWalkGroupsMayReactToTheRobot) {
   }
 }
 
+TEST(Scenario, AReactionOutsideTheEnumIsRefusedNotReadAsNone) {
+  // A spec built in code can hold any integer; toString would print it as "none".
+  ObstacleGroupSpec g = group(MotionModel::Linear, 1, "lin");
+  g.reaction = static_cast<ofnav::ObstacleReaction>(7);
+  try {
+    g.validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacles[lin].reaction: 7 is not none, reflect or yield"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(RunSeed, IsAFixedHashIndependentOfTheRunCount) {
   std::set<std::uint64_t> seeds;
   for (std::uint64_t i = 0; i < 1000; ++i) seeds.insert(runSeed(7, i));

@@ -54,6 +54,9 @@ enum class ObstacleReaction : std::uint8_t {
   Yield,
 };
 std::string_view toString(ObstacleReaction reaction);
+/// `reaction` itself; std::invalid_argument when it is not one of the enumerators (a value
+/// cast from an integer).
+ObstacleReaction checkedReaction(ObstacleReaction reaction);
 std::optional<ObstacleReaction> obstacleReactionFromString(std::string_view name);
 
 /// One obstacle's motion. step() advances it by dt; state() is its state at the current time.
