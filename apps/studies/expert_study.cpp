@@ -8,7 +8,8 @@
 //
 // Run i uses runSeed(seed, i), as `ofnav eval` does, so the numbers pair with its runs.csv.
 // Prints success, collision (standing / moving), timeout and undrawable-episode counts and the
-// mean steps of the successful runs; --diagnose describes each dynamic collision. Deterministic at
+// mean steps of the successful runs; --diagnose describes each dynamic collision and each
+// timeout (counting those where a standing obstacle pins the standing robot). Deterministic at
 // any thread count: every run is independent.
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -35,7 +36,8 @@ struct RunOutcome {
   EpisodeOutcome outcome = EpisodeOutcome::Timeout;
   int steps = 0;
   bool standing = false;
-  std::string detail;  ///< --diagnose: how a dynamic collision came about
+  std::string detail;  ///< --diagnose: how a dynamic collision or a timeout came about
+  bool pinned = false;  ///< --diagnose: a timeout with a standing obstacle at the robot
 };
 
 // For a dynamic collision: how long the robot had stood, and where the obstacle came from in
@@ -59,6 +61,41 @@ std::string describeCollision(const EpisodeResult& ep, double dt) {
   char buf[400];
   std::snprintf(buf, sizeof buf, "stood %.2f s; at stop: %s; at hit: %s",
                 (tr.size() - 1 - stop) * dt, rel(stop).c_str(), rel(tr.size() - 1).c_str());
+  return buf;
+}
+
+// For a timeout: since when the robot has stood (commanded v < 0.01 m/s to the end) and which
+// obstacles pin it (within 0.05 m of contact at the end, and whether they stand too: a
+// yielding obstacle waiting for the robot while the robot waits for it is a deadlock).
+std::string describeTimeout(const EpisodeResult& ep, double dt, double robot_radius_m,
+                            bool& pinned) {
+  const auto& tr = ep.trace;
+  pinned = false;
+  if (tr.empty()) return {};
+  std::size_t stop = tr.size() - 1;
+  while (stop > 0 && tr[stop - 1].command.v < 0.01) --stop;
+  const TraceStep& last = tr.back();
+  std::string near;
+  int standing_near = 0;
+  for (std::size_t i = 0; i < last.obstacles.size(); ++i) {
+    const ObstacleState& o = last.obstacles[i];
+    if (!o.present) continue;
+    const double gap = (o.position - Vec2(last.pose.x, last.pose.y)).norm() - o.radius -
+                       robot_radius_m;
+    if (gap > 0.05) continue;
+    const bool stands = o.velocity.norm() < 0.01;
+    standing_near += stands ? 1 : 0;
+    char buf[96];
+    const double bearing = wrapAngle(
+        std::atan2(o.position.y() - last.pose.y, o.position.x() - last.pose.x) - last.pose.yaw);
+    std::snprintf(buf, sizeof buf, "%s#%zu gap %.3f m at %+.0f deg%s", near.empty() ? "" : ", ",
+                  i, gap, bearing * 180.0 / 3.14159265358979323846, stands ? " (standing)" : "");
+    near += buf;
+  }
+  pinned = standing_near > 0 && stop + 1 < tr.size();
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "timeout: stood for the last %.1f s (since t = %.1f s); near: %s",
+                (tr.size() - 1 - stop) * dt, stop * dt, near.empty() ? "none" : near.c_str());
   return buf;
 }
 
@@ -89,7 +126,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ofmpc", "nominal", "stop_nominal"}));
   app.add_option("--model", model_file, "Drive with this policy (.ofnn) instead of the expert")
       ->check(CLI::ExistingFile);
-  app.add_flag("--diagnose", diagnose, "Describe every dynamic collision");
+  app.add_flag("--diagnose", diagnose, "Describe every dynamic collision and timeout");
   CLI11_PARSE(app, argc, argv);
   try {
     io::TrainingConfigFile cfg = io::loadTrainingConfig(config_file);
@@ -123,11 +160,17 @@ int main(int argc, char** argv) {
       auto planner = makePlanner(c.planner, scenario.map(), scenario.plannerSettings());
       const EpisodeResult ep =
           runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, diagnose);
-      out[static_cast<std::size_t>(i)] = {
-          true, ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
-          diagnose ? describeCollision(ep, inst.config.dt) : std::string()};
+      RunOutcome& r = out[static_cast<std::size_t>(i)];
+      r = {true, ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
+           std::string(), false};
+      if (diagnose) {
+        r.detail = ep.metrics.outcome == EpisodeOutcome::Timeout
+                       ? describeTimeout(ep, inst.config.dt, inst.config.robot_radius_m, r.pinned)
+                       : describeCollision(ep, inst.config.dt);
+      }
     });
-    int success = 0, standing = 0, moving = 0, stat = 0, timeout = 0, other = 0, undrawn = 0;
+    int success = 0, standing = 0, moving = 0, stat = 0, timeout = 0, other = 0, undrawn = 0,
+        pinned = 0;
     double steps = 0;
     for (std::size_t i = 0; i < out.size(); ++i) {
       const RunOutcome& r = out[i];
@@ -149,6 +192,7 @@ int main(int argc, char** argv) {
           break;
         case EpisodeOutcome::Timeout:
           ++timeout;
+          pinned += r.pinned ? 1 : 0;
           break;
         default:
           ++other;
@@ -165,6 +209,10 @@ int main(int argc, char** argv) {
         "  undrawn %d  mean steps %.1f\n",
         success, standing, moving, stat, timeout, other, undrawn,
         success > 0 ? steps / success : 0.0);
+    if (diagnose) {
+      std::printf("  timeouts with the robot standing against a standing obstacle: %d of %d\n",
+                  pinned, timeout);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+
 #include "io_test_util.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/io/training_config.hpp"
@@ -30,27 +33,35 @@ TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
   for (const auto& s : f.scenarios) EXPECT_TRUE(std::filesystem::exists(s)) << s;
 }
 
-TEST(TrainingConfig, TheReflectVariantDiffersOnlyInItsScenariosWhichReact) {
-  // configs/train_reflect.yaml (variant M, docs/neural_ofmpc.md): the shipped configuration on
-  // the training scenarios with `reaction: reflect` added to every group, nothing else.
+TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
+  // configs/train_reflect.yaml and train_yield.yaml (variants M and N, docs/neural_ofmpc.md):
+  // the shipped configuration on the training scenarios with `reaction: reflect` or `yield`
+  // added to every group, nothing else.
   const std::string root = OFNAV_SOURCE_DIR;
   const TrainingConfigFile plain = loadTrainingConfig(root + "/configs/train.yaml");
-  const TrainingConfigFile reflect = loadTrainingConfig(root + "/configs/train_reflect.yaml");
-  EXPECT_EQ(reflect.config.episodes, plain.config.episodes);
-  EXPECT_EQ(reflect.config.expert.horizon_steps, plain.config.expert.horizon_steps);
-  EXPECT_EQ(reflect.config.expert.w_progress, plain.config.expert.w_progress);
-  EXPECT_EQ(reflect.config.trainer.epochs, plain.config.trainer.epochs);
-  ASSERT_EQ(reflect.scenarios.size(), plain.scenarios.size());
-  for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
-    const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
-    const ScenarioSpec b = loadScenario(reflect.scenarios[i]).spec();
-    EXPECT_EQ(b.name, a.name + "_reflect");
-    ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
-    for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-      EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
-      EXPECT_EQ(b.obstacles[g].reaction, ObstacleReaction::Reflect);
-      EXPECT_EQ(a.obstacles[g].count, b.obstacles[g].count);
-      EXPECT_EQ(a.obstacles[g].model, b.obstacles[g].model);
+  for (const auto& [suffix, reaction] :
+       {std::pair{std::string("reflect"), ObstacleReaction::Reflect},
+        std::pair{std::string("yield"), ObstacleReaction::Yield}}) {
+    SCOPED_TRACE(suffix);
+    const TrainingConfigFile variant =
+        loadTrainingConfig(root + "/configs/train_" + suffix + ".yaml");
+    EXPECT_EQ(variant.config.episodes, plain.config.episodes);
+    EXPECT_EQ(variant.config.expert.horizon_steps, plain.config.expert.horizon_steps);
+    EXPECT_EQ(variant.config.expert.w_progress, plain.config.expert.w_progress);
+    EXPECT_EQ(variant.config.trainer.epochs, plain.config.trainer.epochs);
+    EXPECT_EQ(variant.config.neural.base, plain.config.neural.base);
+    ASSERT_EQ(variant.scenarios.size(), plain.scenarios.size());
+    for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
+      const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
+      const ScenarioSpec b = loadScenario(variant.scenarios[i]).spec();
+      EXPECT_EQ(b.name, a.name + "_" + suffix);
+      ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+      for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+        EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
+        EXPECT_EQ(b.obstacles[g].reaction, reaction);
+        EXPECT_EQ(a.obstacles[g].count, b.obstacles[g].count);
+        EXPECT_EQ(a.obstacles[g].model, b.obstacles[g].model);
+      }
     }
   }
 }
