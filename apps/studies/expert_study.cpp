@@ -72,30 +72,31 @@ std::string describeTimeout(const EpisodeResult& ep, double dt, double robot_rad
   const auto& tr = ep.trace;
   pinned = false;
   if (tr.empty()) return {};
-  std::size_t stop = tr.size() - 1;
+  // Every step from `stop` on was commanded v < 0.01 m/s (stop == tr.size(): the last was not).
+  std::size_t stop = tr.size();
   while (stop > 0 && tr[stop - 1].command.v < 0.01) --stop;
-  const TraceStep& last = tr.back();
+  const Pose2& pose = ep.final_pose;  // the state after the last step
   std::string near;
   int standing_near = 0;
-  for (std::size_t i = 0; i < last.obstacles.size(); ++i) {
-    const ObstacleState& o = last.obstacles[i];
+  for (std::size_t i = 0; i < ep.final_obstacles.size(); ++i) {
+    const ObstacleState& o = ep.final_obstacles[i];
     if (!o.present) continue;
-    const double gap = (o.position - Vec2(last.pose.x, last.pose.y)).norm() - o.radius -
-                       robot_radius_m;
+    const double gap =
+        (o.position - Vec2(pose.x, pose.y)).norm() - o.radius - robot_radius_m;
     if (gap > 0.05) continue;
     const bool stands = o.velocity.norm() < 0.01;
     standing_near += stands ? 1 : 0;
     char buf[96];
-    const double bearing = wrapAngle(
-        std::atan2(o.position.y() - last.pose.y, o.position.x() - last.pose.x) - last.pose.yaw);
+    const double bearing =
+        wrapAngle(std::atan2(o.position.y() - pose.y, o.position.x() - pose.x) - pose.yaw);
     std::snprintf(buf, sizeof buf, "%s#%zu gap %.3f m at %+.0f deg%s", near.empty() ? "" : ", ",
                   i, gap, bearing * 180.0 / 3.14159265358979323846, stands ? " (standing)" : "");
     near += buf;
   }
-  pinned = standing_near > 0 && stop + 1 < tr.size();
+  pinned = standing_near > 0 && stop < tr.size();
   char buf[512];
   std::snprintf(buf, sizeof buf, "timeout: stood for the last %.1f s (since t = %.1f s); near: %s",
-                (tr.size() - 1 - stop) * dt, stop * dt, near.empty() ? "none" : near.c_str());
+                (tr.size() - stop) * dt, stop * dt, near.empty() ? "none" : near.c_str());
   return buf;
 }
 

@@ -237,9 +237,9 @@ std::uint32_t pngCrc32(std::string_view bytes) {  // ISO 3309 CRC-32, as PNG chu
   return crc ^ 0xffffffffu;
 }
 
-// An indexed PNG whose pixels use an index beyond its palette (PLTE) is invalid; libpng
-// rejects it ("Invalid palette index"), but stb expands such an index from uninitialised
-// palette entries, so the map would silently get arbitrary cells. To catch it, the PLTE chunk
+// An indexed PNG whose pixels use an index beyond its palette (PLTE) is invalid (libpng flags
+// it: "Read palette index exceeding num_palette"), and stb expands such an index from
+// uninitialised palette entries, so the map would silently get arbitrary cells. To catch it, the PLTE chunk
 // is padded to 256 entries of one sentinel colour that no real entry has; a decoded pixel of
 // that colour used an index beyond the palette.
 struct PaletteGuard {
@@ -248,53 +248,66 @@ struct PaletteGuard {
   unsigned char sentinel[3] = {0, 0, 0};
 };
 
-PaletteGuard guardPalette(std::string_view data) {
+PaletteGuard guardPalette(const fs::path& file, std::string_view data) {
   PaletteGuard g;
-  // Walk the chunks; anything malformed is left to stb, which reports it.
+  // Walk the chunks up to the image data; anything malformed is left to stb, which reports it.
   std::size_t at = 8;
   bool indexed = false;
+  std::size_t plte_at = 0;
+  std::uint32_t plte_len = 0;
   while (at + 12 <= data.size()) {
     const std::uint32_t len = readBe32(data, at);
     if (len > data.size() - at - 12) return g;
     const std::string_view type = data.substr(at + 4, 4);
-    const std::string_view body = data.substr(at + 8, len);
     if (type == "IHDR") {
       if (len < 13) return g;
-      indexed = static_cast<unsigned char>(body[9]) == 3;
+      indexed = static_cast<unsigned char>(data[at + 8 + 9]) == 3;
     } else if (type == "PLTE") {
-      if (!indexed || len % 3 != 0 || len == 0 || len >= 256 * 3) return g;
-      g.entries = len / 3;
-      // The first colour of the form (0x5a, 0xa5, b) that no entry has (at most 255 entries).
-      for (int b = 0; b < 256; ++b) {
-        bool used = false;
-        for (std::size_t e = 0; e < g.entries && !used; ++e) {
-          used = static_cast<unsigned char>(body[3 * e]) == 0x5a &&
-                 static_cast<unsigned char>(body[3 * e + 1]) == 0xa5 &&
-                 static_cast<unsigned char>(body[3 * e + 2]) == b;
-        }
-        if (!used) {
-          g.sentinel[0] = 0x5a;
-          g.sentinel[1] = 0xa5;
-          g.sentinel[2] = static_cast<unsigned char>(b);
-          break;
-        }
+      if (plte_at != 0) {
+        // stb would use the last one, and the guard would have padded the first.
+        throw FormatError(file, "PNG header", "more than one PLTE chunk");
       }
-      std::string padded(body);
-      for (std::size_t e = g.entries; e < 256; ++e) {
-        padded.append(reinterpret_cast<const char*>(g.sentinel), 3);
-      }
-      g.patched.assign(data.substr(0, at));
-      appendBe32(g.patched, static_cast<std::uint32_t>(padded.size()));
-      const std::string typed = "PLTE" + padded;
-      g.patched += typed;
-      appendBe32(g.patched, pngCrc32(typed));
-      g.patched.append(data.substr(at + 12 + len));
-      return g;
+      plte_at = at;
+      plte_len = len;
+    } else if (type == "tRNS") {
+      // stb refuses a tRNS with more entries than the palette; padding the palette would
+      // hide that, so leave such a file to stb.
+      if (plte_at != 0 && len > plte_len / 3) return g;
     } else if (type == "IDAT" || type == "IEND") {
-      return g;  // no PLTE before the image data: stb reports it for indexed images
+      break;
     }
     at += 12 + std::size_t(len);
   }
+  if (!indexed || plte_at == 0 || plte_len % 3 != 0 || plte_len == 0 || plte_len >= 256 * 3) {
+    return g;  // nothing to guard: not indexed, no PLTE (stb reports it) or a full palette
+  }
+  const std::string_view body = data.substr(plte_at + 8, plte_len);
+  g.entries = plte_len / 3;
+  // The first colour of the form (0x5a, 0xa5, b) that no entry has (at most 255 entries).
+  for (int b = 0; b < 256; ++b) {
+    bool used = false;
+    for (std::size_t e = 0; e < g.entries && !used; ++e) {
+      used = static_cast<unsigned char>(body[3 * e]) == 0x5a &&
+             static_cast<unsigned char>(body[3 * e + 1]) == 0xa5 &&
+             static_cast<unsigned char>(body[3 * e + 2]) == b;
+    }
+    if (!used) {
+      g.sentinel[0] = 0x5a;
+      g.sentinel[1] = 0xa5;
+      g.sentinel[2] = static_cast<unsigned char>(b);
+      break;
+    }
+  }
+  std::string padded(body);
+  for (std::size_t e = g.entries; e < 256; ++e) {
+    padded.append(reinterpret_cast<const char*>(g.sentinel), 3);
+  }
+  g.patched.assign(data.substr(0, plte_at));
+  appendBe32(g.patched, static_cast<std::uint32_t>(padded.size()));
+  const std::string typed = "PLTE" + padded;
+  g.patched += typed;
+  appendBe32(g.patched, pngCrc32(typed));
+  g.patched.append(data.substr(plte_at + 12 + plte_len));
   return g;
 }
 
@@ -304,11 +317,11 @@ RasterImage decodePng(const fs::path& file, std::string_view data) {
         file, "header",
         fmt::format("bad magic '{}': not a PNG file", detail::printable(data.substr(0, 8), 24)));
   }
+  const PaletteGuard palette = guardPalette(file, data);
+  if (!palette.patched.empty()) data = palette.patched;
   if (data.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw FormatError(file, "", "PNG file too large");
   }
-  const PaletteGuard palette = guardPalette(data);
-  if (!palette.patched.empty()) data = palette.patched;
   const auto* buf = reinterpret_cast<const stbi_uc*>(data.data());
   const int len = static_cast<int>(data.size());
   int w = 0;

@@ -180,24 +180,41 @@ inline std::string encodePng(int width, int height, PngColor color, int bit_dept
   return png_detail::pngFile(width, height, static_cast<std::uint8_t>(color), bit_depth, raw, "");
 }
 
-/// Encodes an 8-bit indexed PNG: `palette` holds RGB triples (PLTE), `indices` one per pixel
-/// (row-major, top row first; they may point beyond the palette, which is invalid PNG),
-/// `alphas` the optional tRNS chunk.
+/// Encodes an indexed PNG (bit depth 1, 2, 4 or 8): `palette` holds RGB triples (PLTE),
+/// `indices` one per pixel (row-major, top row first; they may point beyond the palette, which
+/// is invalid PNG), `alphas` the optional tRNS chunk; `plte_copies` > 1 repeats the PLTE chunk
+/// (invalid PNG).
 inline std::string encodePalettePng(int width, int height,
                                     const std::vector<std::uint8_t>& palette,
                                     const std::vector<std::uint8_t>& indices,
-                                    const std::vector<std::uint8_t>& alphas = {}) {
+                                    const std::vector<std::uint8_t>& alphas = {},
+                                    int bit_depth = 8, int plte_copies = 1) {
   using namespace png_detail;
   EXPECT_EQ(indices.size(), static_cast<std::size_t>(width * height));
   std::string raw;
   for (int y = 0; y < height; ++y) {
     raw += '\0';
-    for (int x = 0; x < width; ++x) raw += static_cast<char>(indices[static_cast<std::size_t>(y * width + x)]);
+    // Pixels packed most significant bits first; a row ends on a byte boundary.
+    unsigned acc = 0;
+    int bits = 0;
+    for (int x = 0; x < width; ++x) {
+      acc = (acc << bit_depth) | indices[static_cast<std::size_t>(y * width + x)];
+      bits += bit_depth;
+      if (bits == 8) {
+        raw += static_cast<char>(acc);
+        acc = 0;
+        bits = 0;
+      }
+    }
+    if (bits > 0) raw += static_cast<char>(acc << (8 - bits));
   }
   std::string chunks;
-  chunk(chunks, "PLTE", std::string(palette.begin(), palette.end()));
+  for (int i = 0; i < plte_copies; ++i) {
+    chunk(chunks, "PLTE", std::string(palette.begin(), palette.end()));
+  }
   if (!alphas.empty()) chunk(chunks, "tRNS", std::string(alphas.begin(), alphas.end()));
-  return pngFile(width, height, static_cast<std::uint8_t>(PngColor::Palette), 8, raw, chunks);
+  return pngFile(width, height, static_cast<std::uint8_t>(PngColor::Palette), bit_depth, raw,
+                 chunks);
 }
 
 }  // namespace ofnav::io::test

@@ -88,7 +88,7 @@ TEST(Png, ExpandsAnIndexedImageThroughItsPalette) {
 TEST(Png, AnIndexBeyondThePaletteIsAFormatErrorNamingThePixel) {
   TempDir dir;
   // Two palette entries; the pixel in column 1 of row 1 (the second row) uses index 7. stb
-  // would expand it from uninitialised memory; libpng calls it an invalid palette index.
+  // would expand it from uninitialised memory; libpng flags it ("palette index exceeding num_palette").
   const auto file = writeFile(
       dir / "bad_index.png", encodePalettePng(2, 2, {0, 0, 0, 255, 255, 255}, {0, 1, 1, 7}));
   EXPECT_THAT(formatErrorOf([&] { readPng(file); }),
@@ -100,6 +100,35 @@ TEST(Png, AnIndexBeyondThePaletteIsAFormatErrorNamingThePixel) {
   const RasterImage ok =
       readPng(writeFile(dir / "full.png", encodePalettePng(2, 2, full, {0, 1, 1, 7})));
   EXPECT_EQ(ok.sample(1, 1, 0), 99);
+}
+
+TEST(Png, PaletteChecksHoldWithTransparencyAndBelowEightBits) {
+  TempDir dir;
+  // With a tRNS chunk (4 channels): index 2 of a 2-entry palette, pixel (column 2, row 0).
+  const auto alpha = writeFile(dir / "alpha.png",
+                               encodePalettePng(3, 1, {0, 0, 0, 9, 9, 9}, {0, 1, 2}, {255, 0}));
+  EXPECT_THAT(formatErrorOf([&] { readPng(alpha); }),
+              AllOf(HasSubstr("column 2, row 0"), HasSubstr("beyond the palette's 2 entries")));
+  // 4 bits a pixel: indices 0 and 1 read through the palette, 15 is beyond its 2 entries.
+  const RasterImage four = readPng(
+      writeFile(dir / "four.png", encodePalettePng(3, 1, {1, 2, 3, 4, 5, 6}, {1, 0, 1}, {}, 4)));
+  EXPECT_THAT(four.samples, ElementsAre(4, 5, 6, 1, 2, 3, 4, 5, 6));
+  const auto bad4 = writeFile(dir / "bad4.png",
+                              encodePalettePng(3, 1, {1, 2, 3, 4, 5, 6}, {1, 15, 0}, {}, 4));
+  EXPECT_THAT(formatErrorOf([&] { readPng(bad4); }), HasSubstr("column 1, row 0"));
+}
+
+TEST(Png, InvalidPaletteChunksAreFormatErrors) {
+  TempDir dir;
+  // Two PLTE chunks (the PNG specification allows one).
+  const auto twice = writeFile(
+      dir / "twice.png", encodePalettePng(2, 1, {0, 0, 0, 9, 9, 9}, {0, 1}, {}, 8, 2));
+  EXPECT_THAT(formatErrorOf([&] { readPng(twice); }),
+              AllOf(HasSubstr("twice.png"), HasSubstr("more than one PLTE chunk")));
+  // A tRNS chunk with more entries than the palette: stb's own check still reports it.
+  const auto trns = writeFile(
+      dir / "trns.png", encodePalettePng(2, 1, {0, 0, 0, 9, 9, 9}, {0, 1}, {255, 255, 255}));
+  EXPECT_THAT(formatErrorOf([&] { readPng(trns); }), HasSubstr("trns.png"));
 }
 
 TEST(Png, Reads16BitWithoutLosingPrecision) {
