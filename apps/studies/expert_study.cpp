@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -90,7 +91,7 @@ std::string describeTimeout(const EpisodeResult& ep, double dt, double robot_rad
     const double bearing =
         wrapAngle(std::atan2(o.position.y() - pose.y, o.position.x() - pose.x) - pose.yaw);
     std::snprintf(buf, sizeof buf, "%s#%zu gap %.3f m at %+.0f deg%s", near.empty() ? "" : ", ",
-                  i, gap, bearing * 180.0 / 3.14159265358979323846, stands ? " (standing)" : "");
+                  i, gap, bearing * 180.0 / std::numbers::pi, stands ? " (standing)" : "");
     near += buf;
   }
   pinned = standing_near > 0 && stop < tr.size();

@@ -239,9 +239,9 @@ std::uint32_t pngCrc32(std::string_view bytes) {  // ISO 3309 CRC-32, as PNG chu
 
 // An indexed PNG whose pixels use an index beyond its palette (PLTE) is invalid (libpng flags
 // it: "Read palette index exceeding num_palette"), and stb expands such an index from
-// uninitialised palette entries, so the map would silently get arbitrary cells. To catch it, the PLTE chunk
-// is padded to 256 entries of one sentinel colour that no real entry has; a decoded pixel of
-// that colour used an index beyond the palette.
+// uninitialised palette entries, so the map would silently get arbitrary cells. To catch it,
+// the PLTE chunk is padded to 256 entries of one sentinel colour that no real entry has; a
+// decoded pixel of that colour used an index beyond the palette.
 struct PaletteGuard {
   std::string patched;       ///< the file with its PLTE padded (empty: nothing to guard)
   std::size_t entries = 0;   ///< the palette's own length
