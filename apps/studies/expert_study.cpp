@@ -41,13 +41,19 @@ struct RunOutcome {
   bool pinned = false;  ///< --diagnose: a timeout with a standing obstacle at the robot
 };
 
+// The first of the steps before `end` that were all commanded v < 0.01 m/s (`end` when the
+// step before it was not): since when the robot has stood.
+std::size_t standingSince(const std::vector<TraceStep>& trace, std::size_t end) {
+  while (end > 0 && trace[end - 1].command.v < 0.01) --end;
+  return end;
+}
+
 // For a dynamic collision: how long the robot had stood, and where the obstacle came from in
 // the robot frame (x ahead, y left) when the robot stopped and at the end.
 std::string describeCollision(const EpisodeResult& ep, double dt) {
   const auto& tr = ep.trace;
   if (tr.empty() || ep.collided_obstacle < 0) return {};
-  std::size_t stop = tr.size() - 1;
-  while (stop > 0 && tr[stop - 1].command.v < 0.01) --stop;
+  const std::size_t stop = standingSince(tr, tr.size() - 1);  // the last step is the hit
   const auto rel = [&](std::size_t k) {
     const TraceStep& s = tr[k];
     const ObstacleState& o = s.obstacles[static_cast<std::size_t>(ep.collided_obstacle)];
@@ -73,9 +79,7 @@ std::string describeTimeout(const EpisodeResult& ep, double dt, double robot_rad
   const auto& tr = ep.trace;
   pinned = false;
   if (tr.empty()) return {};
-  // Every step from `stop` on was commanded v < 0.01 m/s (stop == tr.size(): the last was not).
-  std::size_t stop = tr.size();
-  while (stop > 0 && tr[stop - 1].command.v < 0.01) --stop;
+  const std::size_t stop = standingSince(tr, tr.size());  // == tr.size(): it never stood
   const Pose2& pose = ep.final_pose;  // the state after the last step
   std::string near;
   int standing_near = 0;
