@@ -167,7 +167,9 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
     // Imminent: within the next 1-3 steps the gap closes to inside d_safe.
     if (d_short <= d_safe && d_short < d_now) diag_.imminent = true;
     if (d_long <= d_safe + params_.safe_margin_m) diag_.risk = true;  // eq. (4)
-    alpha = std::min(alpha, speedScale(clearance, t_ca, params_));
+    // Step 6: an obstacle the nominal motion does not bring closer does not slow the robot.
+    const bool receding = params_.ignore_receding && d_long >= d_now;
+    if (!receding) alpha = std::min(alpha, speedScale(clearance, t_ca, params_));
     // The most critical obstacle: the smallest predicted clearance on the long horizon.
     if (clearance < diag_.clearance) {
       diag_.critical_obstacle = static_cast<int>(i);
@@ -189,7 +191,28 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
     diag_.blocked = true;
     command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
   }
+  // Step 6: the receding test was made on the nominal arc; the command sent must not close in.
+  if (params_.ignore_receding && command.v > 0.0 && commandClosesIn(input, command)) {
+    diag_.imminent = true;
+    command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
+  }
   return command;
+}
+
+bool Ofmpc::commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const {
+  const Vec2 p0(input.pose.x, input.pose.y);
+  for (const ObstacleState& o : input.obstacles) {
+    if (!o.present) continue;
+    const double d_now = (p0 - o.position).norm();
+    const double d_safe = safeDistance(robot_radius_, o.radius, command.v, params_);
+    Pose2 robot = input.pose;
+    for (int k = 1; k <= params_.short_horizon_steps; ++k) {
+      robot = integrateArc(robot, command, dt_);
+      const double d = (Vec2(robot.x, robot.y) - predictConstantVelocity(o, k * dt_)).norm();
+      if (d < d_now && d <= d_safe) return true;
+    }
+  }
+  return false;
 }
 
 bool Ofmpc::brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const {

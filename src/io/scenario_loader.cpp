@@ -335,7 +335,7 @@ void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
               {"lookahead_m", "turn_in_place_rad", "heading_gain", "goal_decel", "goal_tolerance_m",
                "short_horizon_steps", "long_horizon_steps", "reaction_time_s", "emergency_decel",
                "safe_margin_m", "guard_zone_m", "alpha_at_risk_edge", "tca_horizon_s",
-               "alpha_min_tca", "static_stop_margin_m", "braking_check"});
+               "alpha_min_tca", "static_stop_margin_m", "braking_check", "ignore_receding"});
   if (!n.IsDefined()) return;
   OfmpcParams& o = s.ofmpc;
   // Ranges here are type-level sanity; OfmpcParams::validate() has the authoritative ones.
@@ -359,6 +359,8 @@ void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
       r.number(n, q, "static_stop_margin_m", o.static_stop_margin_m, -kBig, kBig);
   o.braking_check =
       r.choice(n, q, "braking_check", o.braking_check ? "on" : "off", {"on", "off"}) == "on";
+  o.ignore_receding =
+      r.choice(n, q, "ignore_receding", o.ignore_receding ? "on" : "off", {"on", "off"}) == "on";
   try {
     o.validate();
   } catch (const std::invalid_argument& e) {

@@ -189,6 +189,72 @@ TEST(OfmpcOverrides, AWallWithinTheBrakingDistanceBlocksTheCorridor) {
 
 namespace {
 
+// A robot at rest 0.1 m left of the corridor's reference (y = 2), already turning right at
+// -0.3 rad/s, with a standing obstacle 0.001 m from contact directly beside it. Pure pursuit
+// to the look-ahead point (about (5.6, 2.0)): heading error atan2(-0.1, 0.6) = -0.165 rad,
+// curvature 2 sin(e) / 0.608 = -0.54 1/m, so v_nom = 0.349 / 0.54 = 0.65 m/s and
+// omega_nom = -omega_max: a right turn of radius 1.85 m.
+struct RecedingScene {
+  Corridor c;
+  ofnav::Pose2 pose{5.0, 2.1, 0.0};
+  UnicycleCommand previous{0.0, -0.3};
+  /// side +1: the obstacle on the left, outside the turn; -1: on the right, inside it.
+  std::vector<ObstacleState> obstacleBeside(double side) const {
+    return {{{5.0, 2.1 + side * (kRobotRadius + 0.25 + 0.001)}, {0.0, 0.0}, 0.25, true}};
+  }
+  UnicycleCommand command(bool ignore_receding, double side) {
+    OfmpcParams p;
+    p.ignore_receding = ignore_receding;
+    Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
+    ctl.reset(c.path);
+    const auto obstacles = obstacleBeside(side);
+    const UnicycleCommand u = ctl.compute({pose, previous, obstacles});
+    imminent = ctl.diagnostics().imminent;
+    return u;
+  }
+  bool imminent = false;
+};
+
+}  // namespace
+
+TEST(OfmpcReceding, AnObstacleTheRobotTurnsAwayFromSlowsItOnlyWithoutTheOption) {
+  RecedingScene s;
+  // Outside the turn the nominal arc moves away from the obstacle at once (it lies on the
+  // far side of the robot from the turn's centre), so its distance never falls below 0.371 m.
+  // The paper's law still sees d_min = 0.372 m against d_safe(v_nom) = 0.37 + 0.65 * 0.2 +
+  // 0.65^2 / 2 = 0.71 m: clearance < 0, alpha = 0, and the robot stays at rest.
+  EXPECT_EQ(s.command(false, +1.0).v, 0.0);
+  // With ignore_receding the obstacle does not scale the speed: alpha = 1 and the robot
+  // accelerates as eq. (8) allows, 1 m/s^2 * 0.05 s.
+  const UnicycleCommand u = s.command(true, +1.0);
+  EXPECT_NEAR(u.v, 0.05, 1e-12);
+  EXPECT_FALSE(s.imminent);
+  // The turn rate is the nominal one, reached from -0.3 within alpha_max * dt = 0.05 rad/s.
+  EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
+}
+
+TEST(OfmpcReceding, TheCommandSentMustNotCloseInEvenWhenTheNominalArcRecedes) {
+  RecedingScene s;
+  // Inside the turn the nominal arc (radius 1.85 m) still recedes: the obstacle lies between
+  // the robot and the turn's centre, 1.48 m from it, so the distance grows with the arc angle.
+  // But the command sent is (0.05, -0.349): the acceleration limit cuts the speed and not the
+  // turn rate, a turn of radius 0.143 m whose centre lies between robot and obstacle, which
+  // after one step brings it to 0.370985 m < 0.371 m, inside d_safe(0.05) = 0.381 m. Step 6
+  // stops the robot (still allowed to turn).
+  const UnicycleCommand u = s.command(true, -1.0);
+  EXPECT_EQ(u.v, 0.0);
+  EXPECT_TRUE(s.imminent);
+  EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
+  // Without the obstacle the same command goes out.
+  OfmpcParams p;
+  p.ignore_receding = true;
+  Ofmpc free(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
+  free.reset(s.c.path);
+  EXPECT_NEAR(free.compute({s.pose, s.previous, {}}).v, 0.05, 1e-12);
+}
+
+namespace {
+
 struct EpisodeResult {
   bool reached = false;
   double min_separation = kInf;    // centre distance minus both radii [m]

@@ -151,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
                      "short_horizon_steps, long_horizon_steps, reaction_time_s, emergency_decel, "
                      "safe_margin_m, guard_zone_m, alpha_at_risk_edge, tca_horizon_s, "
-                     "alpha_min_tca, static_stop_margin_m, braking_check)"}},
+                     "alpha_min_tca, static_stop_margin_m, braking_check, ignore_receding)"}},
 
         // --- Wrong types.
         BadSpecCase{"TextForNumber", kHead + "dt: fast\n",
@@ -753,7 +753,9 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
                                   "    alpha_at_risk_edge: 0.4\n"
                                   "    tca_horizon_s: 2.5\n"
                                   "    alpha_min_tca: 0.2\n"
-                                  "    static_stop_margin_m: 0.05\n");
+                                  "    static_stop_margin_m: 0.05\n"
+                                  "    braking_check: off\n"
+                                  "    ignore_receding: on\n");
   const ScenarioSpec s = parseScenarioSpec(file);
 
   EXPECT_EQ(s.name, "full");
@@ -889,6 +891,8 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(c.tca_horizon_s, 2.5);
   EXPECT_EQ(c.alpha_min_tca, 0.2);
   EXPECT_EQ(c.static_stop_margin_m, 0.05);
+  EXPECT_FALSE(c.braking_check);  // default on
+  EXPECT_TRUE(c.ignore_receding);  // default off
 }
 
 TEST(ScenarioLoaderSpec, StartWithoutYawFacesTheGoal) {

@@ -22,6 +22,15 @@
 //     from 1 m/s takes 0.5 m, so without it OFMPC drives into a wall placed across its path
 //     (found by the controller conformance suite, 2026-12-13). Each accepted command's tail was
 //     clear, so braking is always safe on the next step (the DWA admissibility argument).
+//  6. Receding obstacles (ofnav's option, `ignore_receding`, off by default). The paper calls
+//     eq. (7)'s law "time-aware" but does not say what it does with an obstacle that is not
+//     approaching. With the option on, an obstacle whose predicted distance over the long
+//     horizon never falls below its distance now (t_ca of eq. 6 is +inf: it is not closing
+//     in) does not scale the speed, just as step 4's imminent override already ignores it.
+//     Since the receding test is made on the nominal arc and the command sent differs from it
+//     (the acceleration limits of eq. 8), that command is checked as well: if its own arc
+//     over the short horizon closes in on an obstacle to within d_safe at its speed, the robot
+//     stops (still allowed to turn). Measured in docs/simulation.md.
 #pragma once
 
 #include <limits>
@@ -51,6 +60,7 @@ struct OfmpcParams {
   double alpha_min_tca = 0.3;         ///< the time factor never goes below this
   double static_stop_margin_m = 0.0;  ///< stop when predicted static clearance < r_r + margin [m]
   bool braking_check = true;          ///< step 5: the command's braking tail must be clear
+  bool ignore_receding = false;       ///< step 6: obstacles not closing in do not slow the robot
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
@@ -105,6 +115,9 @@ class Ofmpc final : public Controller {
 
  private:
   bool brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const;
+  /// Step 6: does `command`, held over the short horizon, close in on an obstacle to within
+  /// d_safe at its speed?
+  bool commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const;
   const DistanceField& field_;
   UnicycleLimits limits_;
   double robot_radius_;
