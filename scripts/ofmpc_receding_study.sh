@@ -20,9 +20,15 @@ for s in "${scenarios[@]}"; do
     echo "ofmpc_receding_study: $src already has a controller block" >&2
     exit 1
   fi
-  # The copy lives elsewhere, so its map path is made absolute.
-  sed "s#file: \.\./maps/#file: $root/maps/#" "$src" > "$work/$s.yaml"
-  printf '\ncontroller:\n  ofmpc:\n    ignore_receding: on\n' >> "$work/$s.yaml"
+  # The copy lives elsewhere, so a map path relative to scenarios/ is made absolute.
+  python3 - "$src" "$work/$s.yaml" "$root" <<'EOF'
+import sys
+src, dst, root = sys.argv[1:]
+text = open(src).read().replace("file: ../maps/", "file: " + root + "/maps/")
+if "file: ../" in text or "file: ./" in text:
+    sys.exit(f"ofmpc_receding_study: {src} has a relative path this script does not rewrite")
+open(dst, "w").write(text.rstrip("\n") + "\n\ncontroller:\n  ofmpc:\n    ignore_receding: on\n")
+EOF
   "$ofnav" eval --scenario "$src" --runs "$runs" --seed "$seed" --configs "$configs" \
     --threads 0 --quiet --model "$root/models/neural_ofmpc.ofnn" --out "$work/off_$s" > /dev/null
   "$ofnav" eval --scenario "$work/$s.yaml" --runs "$runs" --seed "$seed" --configs "$configs" \
@@ -31,17 +37,19 @@ done
 python3 - "$work" "$runs" "$seed" "${scenarios[@]}" <<'EOF'
 import json, sys
 work, runs, seed, scenarios = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
-print(f"{runs} runs of each scenario, seed {seed}: success, collisions (static and dynamic) and "
-      "mean steps over the successful runs, ignore_receding off → on")
+print(f"{runs} runs of each scenario, seed {seed}, ignore_receding off → on: success, collisions "
+      "(static and dynamic), timeouts, and mean steps over each side's successful runs (not paired)")
 print()
-print("| scenario | configuration | success off → on | collisions off → on | steps off → on |")
-print("|---|---|---:|---:|---:|")
+print("| scenario | configuration | success | collisions | timeouts | steps |")
+print("|---|---|---:|---:|---:|---:|")
 for s in scenarios:
     off = json.load(open(f"{work}/off_{s}/summary.json"))["configs"]
     on = json.load(open(f"{work}/on_{s}/summary.json"))["configs"]
+    assert [c["name"] for c in off] == [c["name"] for c in on], s
+    steps = lambda c: "–" if c["mean_steps"] is None else f"{c['mean_steps']:.1f}"
     for a, b in zip(off, on):
-        assert a["name"] == b["name"]
         print(f"| {s} | {a['name']} | {100 * a['success_rate']:.1f} → {100 * b['success_rate']:.1f} % "
               f"| {100 * a['collision_rate']:.1f} → {100 * b['collision_rate']:.1f} % "
-              f"| {a['mean_steps']:.1f} → {b['mean_steps']:.1f} |")
+              f"| {100 * a['timeout_rate']:.1f} → {100 * b['timeout_rate']:.1f} % "
+              f"| {steps(a)} → {steps(b)} |")
 EOF

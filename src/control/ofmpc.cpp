@@ -149,6 +149,7 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
 
   const Vec2 v_robot = nom.v * Vec2(std::cos(input.pose.yaw), std::sin(input.pose.yaw));
   double alpha = 1.0;
+  if (params_.ignore_receding) receding_.assign(input.obstacles.size(), 0);
   for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
     const ObstacleState& o = input.obstacles[i];
     if (!o.present) continue;
@@ -168,7 +169,16 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
     if (d_short <= d_safe && d_short < d_now) diag_.imminent = true;
     if (d_long <= d_safe + params_.safe_margin_m) diag_.risk = true;  // eq. (4)
     // Step 6: an obstacle the nominal motion does not bring closer does not slow the robot.
-    const bool receding = params_.ignore_receding && d_long >= d_now;
+    // Its velocity is not trusted to clear the way (a disc jittering against a wall flips it
+    // every step): the robot must not close in on where it stands now either.
+    bool receding = false;
+    if (params_.ignore_receding && d_long >= d_now) {
+      receding = true;
+      for (int k = 1; k <= n_long && receding; ++k) {
+        receding = (Vec2(robot[k].x, robot[k].y) - o.position).norm() >= d_now;
+      }
+    }
+    if (params_.ignore_receding) receding_[i] = receding ? 1 : 0;
     if (!receding) alpha = std::min(alpha, speedScale(clearance, t_ca, params_));
     // The most critical obstacle: the smallest predicted clearance on the long horizon.
     if (clearance < diag_.clearance) {
@@ -191,25 +201,32 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
     diag_.blocked = true;
     command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
   }
-  // Step 6: the receding test was made on the nominal arc; the command sent must not close in.
+  // Step 6: the receding test was made on the nominal arc; the command sent must not close in
+  // on an obstacle it let pass. Stopping: as step 4 while moving; at rest turning is harmless.
   if (params_.ignore_receding && command.v > 0.0 && commandClosesIn(input, command)) {
     diag_.imminent = true;
-    command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
+    const double omega = input.previous.v > 0.0 ? 0.0 : nom.omega;
+    command = applyLimits({0.0, omega}, input.previous, limits_, dt_);
   }
   return command;
 }
 
 bool Ofmpc::commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const {
   const Vec2 p0(input.pose.x, input.pose.y);
-  for (const ObstacleState& o : input.obstacles) {
-    if (!o.present) continue;
+  for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
+    const ObstacleState& o = input.obstacles[i];
+    if (!o.present || receding_[i] == 0) continue;
     const double d_now = (p0 - o.position).norm();
     const double d_safe = safeDistance(robot_radius_, o.radius, command.v, params_);
     Pose2 robot = input.pose;
-    for (int k = 1; k <= params_.short_horizon_steps; ++k) {
+    for (int k = 1; k <= params_.long_horizon_steps; ++k) {
       robot = integrateArc(robot, command, dt_);
-      const double d = (Vec2(robot.x, robot.y) - predictConstantVelocity(o, k * dt_)).norm();
-      if (d < d_now && d <= d_safe) return true;
+      const Vec2 r(robot.x, robot.y);
+      // Against the obstacle's prediction and against where it stands now, as in compute().
+      for (const Vec2& po : {predictConstantVelocity(o, k * dt_), o.position}) {
+        const double d = (r - po).norm();
+        if (d < d_now && d <= d_safe) return true;
+      }
     }
   }
   return false;

@@ -221,7 +221,7 @@ TEST(OfmpcReceding, AnObstacleTheRobotTurnsAwayFromSlowsItOnlyWithoutTheOption) 
   RecedingScene s;
   // Outside the turn the nominal arc moves away from the obstacle at once (it lies on the
   // far side of the robot from the turn's centre), so its distance never falls below 0.371 m.
-  // The paper's law still sees d_min = 0.372 m against d_safe(v_nom) = 0.37 + 0.65 * 0.2 +
+  // The paper's law still sees d_min = 0.373 m against d_safe(v_nom) = 0.37 + 0.65 * 0.2 +
   // 0.65^2 / 2 = 0.71 m: clearance < 0, alpha = 0, and the robot stays at rest.
   EXPECT_EQ(s.command(false, +1.0).v, 0.0);
   // With ignore_receding the obstacle does not scale the speed: alpha = 1 and the robot
@@ -233,18 +233,47 @@ TEST(OfmpcReceding, AnObstacleTheRobotTurnsAwayFromSlowsItOnlyWithoutTheOption) 
   EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
 }
 
+TEST(OfmpcReceding, AnObstacleIsNotTrustedToClearTheWayByItsOwnVelocity) {
+  // Driving down the corridor at 0.5 m/s (nominal 1 m/s) behind an obstacle 0.5 m ahead that
+  // moves on at 1 m/s: at constant velocity the gap stays 0.5 m, so by its prediction it does
+  // not close in. But the robot closes in on where it stands now (0.45 m after one step), so
+  // step 6 does not let it pass: the paper's law sees d_min = 0.5 m against d_safe(1) = 1.07 m,
+  // alpha = 0, and the robot brakes by a_max dt, with the option on as off.
+  Corridor c;
+  const std::vector<ObstacleState> ahead{{{5.5, 2.0}, {1.0, 0.0}, 0.25, true}};
+  for (const bool ignore_receding : {false, true}) {
+    OfmpcParams p;
+    p.ignore_receding = ignore_receding;
+    Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
+    ctl.reset(c.path);
+    const UnicycleCommand u = ctl.compute({{5.0, 2.0, 0.0}, {0.5, 0.0}, ahead});
+    EXPECT_NEAR(u.v, 0.45, 1e-12) << "ignore_receding " << ignore_receding;
+    EXPECT_EQ(ctl.diagnostics().alpha, 0.0);
+  }
+}
+
 TEST(OfmpcReceding, TheCommandSentMustNotCloseInEvenWhenTheNominalArcRecedes) {
   RecedingScene s;
   // Inside the turn the nominal arc (radius 1.85 m) still recedes: the obstacle lies between
   // the robot and the turn's centre, 1.48 m from it, so the distance grows with the arc angle.
   // But the command sent is (0.05, -0.349): the acceleration limit cuts the speed and not the
   // turn rate, a turn of radius 0.143 m whose centre lies between robot and obstacle, which
-  // after one step brings it to 0.370985 m < 0.371 m, inside d_safe(0.05) = 0.381 m. Step 6
-  // stops the robot (still allowed to turn).
+  // after one step brings it to 0.370987 m < 0.371 m, inside d_safe(0.05) = 0.381 m. Step 6
+  // stops the robot; at rest it may still turn.
   const UnicycleCommand u = s.command(true, -1.0);
   EXPECT_EQ(u.v, 0.0);
   EXPECT_TRUE(s.imminent);
   EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
+  // Creeping already at 0.05 m/s on that arc, the command sent would be (0.1, -0.349): radius
+  // 0.286 m, whose centre (y = 1.814) again lies between the robot and the obstacle (y = 1.729),
+  // so the gap closes, inside d_safe(0.1) = 0.37 + 0.02 + 0.005 = 0.395 m. The robot brakes to
+  // rest and, as in step 4, its turn rate falls towards 0 by alpha_max dt = 0.05 rad/s.
+  s.previous = {0.05, -UnicycleLimits{}.omega_max};
+  const UnicycleCommand creeping = s.command(true, -1.0);
+  EXPECT_EQ(creeping.v, 0.0);
+  EXPECT_TRUE(s.imminent);
+  EXPECT_NEAR(creeping.omega, -UnicycleLimits{}.omega_max + 0.05, 1e-12);
+  s.previous = {0.0, -0.3};
   // Without the obstacle the same command goes out.
   OfmpcParams p;
   p.ignore_receding = true;

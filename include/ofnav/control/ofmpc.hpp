@@ -24,17 +24,22 @@
 //     clear, so braking is always safe on the next step (the DWA admissibility argument).
 //  6. Receding obstacles (ofnav's option, `ignore_receding`, off by default). The paper calls
 //     eq. (7)'s law "time-aware" but does not say what it does with an obstacle that is not
-//     approaching. With the option on, an obstacle whose predicted distance over the long
-//     horizon never falls below its distance now (t_ca of eq. 6 is +inf: it is not closing
-//     in) does not scale the speed, just as step 4's imminent override already ignores it.
-//     Since the receding test is made on the nominal arc and the command sent differs from it
-//     (the acceleration limits of eq. 8), that command is checked as well: if its own arc
-//     over the short horizon closes in on an obstacle to within d_safe at its speed, the robot
-//     stops (still allowed to turn). Measured in docs/simulation.md.
+//     approaching. With the option on, an obstacle whose distance along the nominal arc never
+//     falls, over the long horizon, below its distance now (it is not closing in), both at its
+//     constant-velocity prediction and where it stands now (its velocity is not trusted to
+//     clear the way: a disc jittering against a wall flips it every step), does not scale the
+//     speed, just as step 4's imminent override already ignores it. The
+//     command sent differs from the nominal one (eq. 8 limits how fast speed and turn rate may
+//     change, so it follows another arc: from rest, a much tighter one), so it is checked
+//     against those obstacles as well: if its own arc, over the long horizon, closes in on one
+//     of them to within d_safe at its speed, the robot stops (while moving, with omega -> 0 as
+//     in step 4; at rest it may still turn, which moves no part of its disc). Measured in
+//     docs/simulation.md.
 #pragma once
 
 #include <limits>
 #include <string_view>
+#include <vector>
 
 #include "ofnav/control/controller.hpp"
 
@@ -115,8 +120,8 @@ class Ofmpc final : public Controller {
 
  private:
   bool brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const;
-  /// Step 6: does `command`, held over the short horizon, close in on an obstacle to within
-  /// d_safe at its speed?
+  /// Step 6: does `command`, held over the long horizon, close in on one of the obstacles
+  /// step 6 let pass (receding_) to within d_safe at its speed?
   bool commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const;
   const DistanceField& field_;
   UnicycleLimits limits_;
@@ -126,6 +131,9 @@ class Ofmpc final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};  ///< a copy: callers may drop theirs
   PathProgress progress_;
   OfmpcDiagnostics diag_;
+  /// Per obstacle of the current step: 1 when step 6 let it pass. Grows to the largest obstacle
+  /// count seen, then never allocates again.
+  std::vector<unsigned char> receding_;
 };
 
 }  // namespace ofnav
