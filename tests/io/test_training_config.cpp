@@ -66,6 +66,36 @@ TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
   }
 }
 
+TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) {
+  // configs/train_receding.yaml (variant O, docs/neural_ofmpc.md): the shipped configuration
+  // on the training scenarios with `controller.ofmpc.ignore_receding: on`, nothing else.
+  const std::string root = OFNAV_SOURCE_DIR;
+  const TrainingConfigFile plain = loadTrainingConfig(root + "/configs/train.yaml");
+  const TrainingConfigFile variant = loadTrainingConfig(root + "/configs/train_receding.yaml");
+  EXPECT_EQ(variant.config.episodes, plain.config.episodes);
+  EXPECT_EQ(variant.config.expert.horizon_steps, plain.config.expert.horizon_steps);
+  EXPECT_EQ(variant.config.expert.w_progress, plain.config.expert.w_progress);
+  EXPECT_EQ(variant.config.trainer.epochs, plain.config.trainer.epochs);
+  EXPECT_EQ(variant.config.neural.base, plain.config.neural.base);
+  ASSERT_EQ(variant.scenarios.size(), plain.scenarios.size());
+  for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
+    const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
+    const ScenarioSpec b = loadScenario(variant.scenarios[i]).spec();
+    EXPECT_EQ(b.name, a.name + "_receding");
+    EXPECT_FALSE(a.ofmpc.ignore_receding);
+    EXPECT_TRUE(b.ofmpc.ignore_receding);
+    EXPECT_EQ(a.ofmpc.lookahead_m, b.ofmpc.lookahead_m);
+    EXPECT_EQ(a.ofmpc.safe_margin_m, b.ofmpc.safe_margin_m);
+    EXPECT_EQ(a.ofmpc.braking_check, b.ofmpc.braking_check);
+    ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+    for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+      EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
+      EXPECT_EQ(a.obstacles[g].count, b.obstacles[g].count);
+      EXPECT_EQ(a.obstacles[g].model, b.obstacles[g].model);
+    }
+  }
+}
+
 TEST(TrainingConfig, TheFeatureSetIsSelectable) {
   TempDir dir;
   const auto file =
