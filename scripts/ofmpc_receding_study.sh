@@ -2,12 +2,15 @@
 # OFMPC's `ignore_receding` option (docs/simulation.md, "Receding obstacles"): every paper
 # scenario and its reacting variants, with the option off (the shipped scenario files) and on
 # (the same files with `controller: {ofmpc: {ignore_receding: on}}` added), on the same run
-# seeds, for A*-OFMPC, Improved A*-OFMPC and Improved A*-Neural-OFMPC (the shipped model).
-# Prints one Markdown table. Usage: scripts/ofmpc_receding_study.sh [RUNS] [SEED]
+# seeds, for A*-OFMPC, Improved A*-OFMPC and Improved A*-Neural-OFMPC (the shipped model unless
+# MODEL is given).
+# Prints one Markdown table. Usage: scripts/ofmpc_receding_study.sh [RUNS] [SEED] [MODEL]
+# (MODEL: the Neural-OFMPC model file, models/neural_ofmpc.ofnn by default).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 runs="${1:-1000}"
 seed="${2:-1}"
+model="$(realpath "${3:-$root/models/neural_ofmpc.ofnn}")"
 ofnav="$root/build/ofnav"
 [[ -x "$ofnav" ]] || { echo "ofmpc_receding_study: build first ($ofnav not found)" >&2; exit 1; }
 work="$(mktemp -d)"
@@ -30,9 +33,9 @@ if "file: ../" in text or "file: ./" in text:
 open(dst, "w").write(text.rstrip("\n") + "\n\ncontroller:\n  ofmpc:\n    ignore_receding: on\n")
 EOF
   "$ofnav" eval --scenario "$src" --runs "$runs" --seed "$seed" --configs "$configs" \
-    --threads 0 --quiet --model "$root/models/neural_ofmpc.ofnn" --out "$work/off_$s" > /dev/null
+    --threads 0 --quiet --model "$model" --out "$work/off_$s" > /dev/null
   "$ofnav" eval --scenario "$work/$s.yaml" --runs "$runs" --seed "$seed" --configs "$configs" \
-    --threads 0 --quiet --model "$root/models/neural_ofmpc.ofnn" --out "$work/on_$s" > /dev/null
+    --threads 0 --quiet --model "$model" --out "$work/on_$s" > /dev/null
 done
 python3 - "$work" "$runs" "$seed" "${scenarios[@]}" <<'EOF'
 import json, sys

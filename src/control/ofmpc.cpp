@@ -202,10 +202,11 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
     command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
   }
   // Step 6: the receding test was made on the nominal arc; the command sent must not close in
-  // on an obstacle it let pass. Stopping: as step 4 while moving; at rest turning is harmless.
+  // on an obstacle it let pass. Stopping as step 4 does: omega -> 0 while moving, unless the
+  // corridor is blocked (steps 4-5 brake holding the nominal turn); at rest turning is harmless.
   if (params_.ignore_receding && command.v > 0.0 && commandClosesIn(input, command)) {
     diag_.imminent = true;
-    const double omega = input.previous.v > 0.0 ? 0.0 : nom.omega;
+    const double omega = input.previous.v > 0.0 && !diag_.blocked ? 0.0 : nom.omega;
     command = applyLimits({0.0, omega}, input.previous, limits_, dt_);
   }
   return command;

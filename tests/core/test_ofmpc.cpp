@@ -235,12 +235,12 @@ TEST(OfmpcReceding, AnObstacleTheRobotTurnsAwayFromSlowsItOnlyWithoutTheOption) 
 
 TEST(OfmpcReceding, AnObstacleIsNotTrustedToClearTheWayByItsOwnVelocity) {
   // Driving down the corridor at 0.5 m/s (nominal 1 m/s) behind an obstacle 0.5 m ahead that
-  // moves on at 1 m/s: at constant velocity the gap stays 0.5 m, so by its prediction it does
-  // not close in. But the robot closes in on where it stands now (0.45 m after one step), so
-  // step 6 does not let it pass: the paper's law sees d_min = 0.5 m against d_safe(1) = 1.07 m,
-  // alpha = 0, and the robot brakes by a_max dt, with the option on as off.
+  // moves on at 1.05 m/s: at constant velocity the gap grows (0.5025 m after one step), so by
+  // its prediction it does not close in. But the robot closes in on where it stands now (0.45 m
+  // after one step), so step 6 does not let it pass: the paper's law sees d_min = 0.5025 m
+  // against d_safe(1) = 1.07 m, alpha = 0, and the robot brakes by a_max dt, option on or off.
   Corridor c;
-  const std::vector<ObstacleState> ahead{{{5.5, 2.0}, {1.0, 0.0}, 0.25, true}};
+  const std::vector<ObstacleState> ahead{{{5.5, 2.0}, {1.05, 0.0}, 0.25, true}};
   for (const bool ignore_receding : {false, true}) {
     OfmpcParams p;
     p.ignore_receding = ignore_receding;

@@ -31,9 +31,11 @@
 //     speed, just as step 4's imminent override already ignores it. The
 //     command sent differs from the nominal one (eq. 8 limits how fast speed and turn rate may
 //     change, so it follows another arc: from rest, a much tighter one), so it is checked
-//     against those obstacles as well: if its own arc, over the long horizon, closes in on one
-//     of them to within d_safe at its speed, the robot stops (while moving, with omega -> 0 as
-//     in step 4; at rest it may still turn, which moves no part of its disc). Measured in
+//     against those obstacles as well, again both at their prediction and where they stand:
+//     if its own arc, over the long horizon, closes in on one of them to within d_safe at its
+//     speed, the robot stops as step 4 would (while moving with omega -> 0, or holding the
+//     nominal turn when the corridor is blocked; at rest it may still turn, which moves no part
+//     of its disc) and diagnostics().imminent is set (the policy's feature 0). Measured in
 //     docs/simulation.md.
 #pragma once
 
