@@ -33,45 +33,15 @@ TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
   for (const auto& s : f.scenarios) EXPECT_TRUE(std::filesystem::exists(s)) << s;
 }
 
-TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
-  // configs/train_reflect.yaml and train_yield.yaml (variants M and N, docs/neural_ofmpc.md):
-  // the shipped configuration on the training scenarios with `reaction: reflect` or `yield`
-  // added to every group, nothing else.
+// A variant configuration (docs/neural_ofmpc.md) is configs/train.yaml on other training
+// scenarios: every training setting the same, and its i-th scenario the i-th of train.yaml
+// with `_SUFFIX` added to the name, the same obstacle groups, and what `differs` checks.
+template <typename Differs>
+void expectVariantOfTrainYaml(const std::string& file, const std::string& suffix, Differs differs) {
+  SCOPED_TRACE(file);
   const std::string root = OFNAV_SOURCE_DIR;
   const TrainingConfigFile plain = loadTrainingConfig(root + "/configs/train.yaml");
-  for (const auto& [suffix, reaction] :
-       {std::pair{std::string("reflect"), ObstacleReaction::Reflect},
-        std::pair{std::string("yield"), ObstacleReaction::Yield}}) {
-    SCOPED_TRACE(suffix);
-    const TrainingConfigFile variant =
-        loadTrainingConfig(root + "/configs/train_" + suffix + ".yaml");
-    EXPECT_EQ(variant.config.episodes, plain.config.episodes);
-    EXPECT_EQ(variant.config.expert.horizon_steps, plain.config.expert.horizon_steps);
-    EXPECT_EQ(variant.config.expert.w_progress, plain.config.expert.w_progress);
-    EXPECT_EQ(variant.config.trainer.epochs, plain.config.trainer.epochs);
-    EXPECT_EQ(variant.config.neural.base, plain.config.neural.base);
-    ASSERT_EQ(variant.scenarios.size(), plain.scenarios.size());
-    for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
-      const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
-      const ScenarioSpec b = loadScenario(variant.scenarios[i]).spec();
-      EXPECT_EQ(b.name, a.name + "_" + suffix);
-      ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
-      for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-        EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
-        EXPECT_EQ(b.obstacles[g].reaction, reaction);
-        EXPECT_EQ(a.obstacles[g].count, b.obstacles[g].count);
-        EXPECT_EQ(a.obstacles[g].model, b.obstacles[g].model);
-      }
-    }
-  }
-}
-
-TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) {
-  // configs/train_receding.yaml (variant O, docs/neural_ofmpc.md): the shipped configuration
-  // on the training scenarios with `controller.ofmpc.ignore_receding: on`, nothing else.
-  const std::string root = OFNAV_SOURCE_DIR;
-  const TrainingConfigFile plain = loadTrainingConfig(root + "/configs/train.yaml");
-  const TrainingConfigFile variant = loadTrainingConfig(root + "/configs/train_receding.yaml");
+  const TrainingConfigFile variant = loadTrainingConfig(root + "/configs/" + file);
   EXPECT_EQ(variant.config.episodes, plain.config.episodes);
   EXPECT_EQ(variant.config.expert.horizon_steps, plain.config.expert.horizon_steps);
   EXPECT_EQ(variant.config.expert.w_progress, plain.config.expert.w_progress);
@@ -81,19 +51,47 @@ TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) 
   for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
     const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
     const ScenarioSpec b = loadScenario(variant.scenarios[i]).spec();
-    EXPECT_EQ(b.name, a.name + "_receding");
-    EXPECT_FALSE(a.ofmpc.ignore_receding);
-    EXPECT_TRUE(b.ofmpc.ignore_receding);
-    EXPECT_EQ(a.ofmpc.lookahead_m, b.ofmpc.lookahead_m);
-    EXPECT_EQ(a.ofmpc.safe_margin_m, b.ofmpc.safe_margin_m);
-    EXPECT_EQ(a.ofmpc.braking_check, b.ofmpc.braking_check);
+    EXPECT_EQ(b.name, a.name + "_" + suffix);
     ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
     for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-      EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
       EXPECT_EQ(a.obstacles[g].count, b.obstacles[g].count);
       EXPECT_EQ(a.obstacles[g].model, b.obstacles[g].model);
     }
+    differs(a, b);
   }
+}
+
+TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
+  // configs/train_reflect.yaml and train_yield.yaml (variants M and N): `reaction: reflect` or
+  // `yield` added to every group, nothing else.
+  for (const auto& [suffix, reaction] :
+       {std::pair{std::string("reflect"), ObstacleReaction::Reflect},
+        std::pair{std::string("yield"), ObstacleReaction::Yield}}) {
+    expectVariantOfTrainYaml("train_" + suffix + ".yaml", suffix,
+                             [&](const ScenarioSpec& a, const ScenarioSpec& b) {
+                               for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+                                 EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
+                                 EXPECT_EQ(b.obstacles[g].reaction, reaction);
+                               }
+                               EXPECT_EQ(a.ofmpc.ignore_receding, b.ofmpc.ignore_receding);
+                             });
+  }
+}
+
+TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) {
+  // configs/train_receding.yaml (variant O): `controller.ofmpc.ignore_receding: on`, nothing
+  // else.
+  expectVariantOfTrainYaml("train_receding.yaml", "receding",
+                           [](const ScenarioSpec& a, const ScenarioSpec& b) {
+                             EXPECT_FALSE(a.ofmpc.ignore_receding);
+                             EXPECT_TRUE(b.ofmpc.ignore_receding);
+                             EXPECT_EQ(a.ofmpc.lookahead_m, b.ofmpc.lookahead_m);
+                             EXPECT_EQ(a.ofmpc.safe_margin_m, b.ofmpc.safe_margin_m);
+                             EXPECT_EQ(a.ofmpc.braking_check, b.ofmpc.braking_check);
+                             for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+                               EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
+                             }
+                           });
 }
 
 TEST(TrainingConfig, TheFeatureSetIsSelectable) {
