@@ -213,19 +213,24 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
 }
 
 bool Ofmpc::commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const {
+  // The command's arc once (long_horizon_steps <= 1000, validated), then every obstacle on it.
+  const int n = params_.long_horizon_steps;
+  Vec2 arc[1001];
+  Pose2 robot = input.pose;
+  for (int k = 1; k <= n; ++k) {
+    robot = integrateArc(robot, command, dt_);
+    arc[k] = Vec2(robot.x, robot.y);
+  }
   const Vec2 p0(input.pose.x, input.pose.y);
   for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
     const ObstacleState& o = input.obstacles[i];
     if (!o.present || receding_[i] == 0) continue;
     const double d_now = (p0 - o.position).norm();
     const double d_safe = safeDistance(robot_radius_, o.radius, command.v, params_);
-    Pose2 robot = input.pose;
-    for (int k = 1; k <= params_.long_horizon_steps; ++k) {
-      robot = integrateArc(robot, command, dt_);
-      const Vec2 r(robot.x, robot.y);
+    for (int k = 1; k <= n; ++k) {
       // Against the obstacle's prediction and against where it stands now, as in compute().
       for (const Vec2& po : {predictConstantVelocity(o, k * dt_), o.position}) {
-        const double d = (r - po).norm();
+        const double d = (arc[k] - po).norm();
         if (d < d_now && d <= d_safe) return true;
       }
     }
