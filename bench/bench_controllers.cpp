@@ -48,6 +48,17 @@ struct Scene {
   ofnav::ControlInput input() const { return {{30.0, 50.0, 0.0}, {0.6, 0.0}, obstacles}; }
 };
 
+// The timed loop every benchmark below shares: one compute() per iteration on the scene.
+void timeSteps(benchmark::State& state, ofnav::Controller& ctl, const Scene& scene) {
+  ctl.reset(scene.path);
+  const ofnav::ControlInput input = scene.input();
+  for (auto _ : state) {
+    auto u = ctl.compute(input);
+    benchmark::DoNotOptimize(u);
+  }
+  state.counters["obstacles"] = static_cast<double>(scene.obstacles.size());
+}
+
 // One step of a controller built by the factory with its default parameters: OFMPC and the
 // peers (docs/baselines.md) on the same scene.
 void BM_ControllerStep(benchmark::State& state, const char* name) {
@@ -55,13 +66,7 @@ void BM_ControllerStep(benchmark::State& state, const char* name) {
   const Scene scene(n_obstacles);
   const ofnav::ControllerContext context{scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05, 1};
   auto ctl = ofnav::makeController(name, context);
-  ctl->reset(scene.path);
-  const ofnav::ControlInput input = scene.input();
-  for (auto _ : state) {
-    auto u = ctl->compute(input);
-    benchmark::DoNotOptimize(u);
-  }
-  state.counters["obstacles"] = n_obstacles;
+  timeSteps(state, *ctl, scene);
 }
 
 // OFMPC with its ignore_receding option (docs/simulation.md): the receding tests per obstacle
@@ -72,13 +77,7 @@ void BM_OfmpcIgnoreRecedingStep(benchmark::State& state) {
   ofnav::OfmpcParams params;
   params.ignore_receding = true;
   ofnav::Ofmpc ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05, params);
-  ctl.reset(scene.path);
-  const ofnav::ControlInput input = scene.input();
-  for (auto _ : state) {
-    auto u = ctl.compute(input);
-    benchmark::DoNotOptimize(u);
-  }
-  state.counters["obstacles"] = n_obstacles;
+  timeSteps(state, ctl, scene);
 }
 
 // OFMPC + features + the 15-64-64-32-2 forward pass + the shield. The network's weights do not
@@ -96,13 +95,7 @@ void BM_NeuralOfmpcStep(benchmark::State& state) {
   fill(model->w1), fill(model->w2), fill(model->w3), fill(model->w4);
   ofnav::NeuralOfmpc ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05, ofnav::OfmpcParams{},
                          model);
-  ctl.reset(scene.path);
-  const ofnav::ControlInput input = scene.input();
-  for (auto _ : state) {
-    auto u = ctl.compute(input);
-    benchmark::DoNotOptimize(u);
-  }
-  state.counters["obstacles"] = n_obstacles;
+  timeSteps(state, ctl, scene);
 }
 
 }  // namespace
