@@ -50,6 +50,7 @@ add_library(ofnav_core
   src/sim/dynamic_obstacles.cpp
   src/sim/recorded_trajectories.cpp
   src/sim/episode.cpp
+  src/sim/recovery.cpp
   src/sim/sampling.cpp
   src/control/reference_path.cpp
   src/control/ofmpc.cpp

@@ -193,7 +193,13 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
   // Eq. (7); the turn rate is scaled with the speed so the planned arc keeps its curvature,
   // except when turning in place.
   UnicycleCommand desired{alpha * nom.v, nom.v > 0.0 ? alpha * nom.omega : nom.omega};
-  if (diag_.imminent || diag_.blocked) desired = {0.0, diag_.blocked ? nom.omega : 0.0};
+  // Step 4 stops with omega -> 0 (or the nominal turn when blocked); with step 6's option a
+  // robot already at rest keeps the nominal turn, which moves no part of its disc: otherwise a
+  // robot stopped beside a standing obstacle never turns toward a way out.
+  if (diag_.imminent || diag_.blocked) {
+    const bool turn = diag_.blocked || (params_.ignore_receding && input.previous.v <= 0.0);
+    desired = {0.0, turn ? nom.omega : 0.0};
+  }
   // Eq. (8).
   UnicycleCommand command = applyLimits(desired, input.previous, limits_, dt_);
   // Step 5: room to brake.

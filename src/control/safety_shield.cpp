@@ -13,6 +13,19 @@ void ShieldParams::validate() const {
   requireInRange(dwell_steps, 0, 1000, "shield", "dwell_steps");
 }
 
+bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose,
+                        const ObstacleState& o, const ShieldContext& context) {
+  const Vec2 p(pose.x, pose.y);
+  const double d_now = (p - o.position).norm();
+  FixedTurnRollout rollout(pose, command.omega, context.dt);
+  for (int k = 1; k <= context.ofmpc.long_horizon_steps; ++k) {
+    const Vec2 r = rollout.step(command.v);
+    if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_now) return false;
+    if ((r - o.position).norm() < d_now) return false;
+  }
+  return true;
+}
+
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
                    std::span<const ObstacleState> obstacles, const ShieldContext& context,
                    const ShieldParams& params) {
@@ -30,8 +43,12 @@ bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
       if (!o.present) continue;
       const double d_safe =
           safeDistance(context.robot_radius_m, o.radius, command.v, context.ofmpc);
-      // Eq. (13): d_min >= d_safe over the horizon.
-      if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_safe) return false;
+      // Eq. (13): d_min >= d_safe over the horizon, unless (with OFMPC's ignore_receding) the
+      // command takes the robot away from this obstacle.
+      if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_safe &&
+          !(context.ofmpc.ignore_receding && commandRecedesFrom(command, pose, o, context))) {
+        return false;
+      }
     }
   }
   if (!params.check_braking) return true;

@@ -129,7 +129,12 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   settings.neural = scenario.spec().neural;
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
-  return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace);
+  // The recovery replans with a planner of the same kind and settings on the marked map.
+  const PlannerOnMap replanner = [&](const PlanningMap& marked) {
+    return makePlanner(config.planner, marked, scenario.plannerSettings());
+  };
+  return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace,
+                    replanner);
 }
 
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
@@ -152,6 +157,7 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
       result.reacting_groups.push_back(g.name + ": " + std::string(toString(g.reaction)));
     }
   }
+  result.recovery = scenario.spec().recovery.enabled;
   const std::size_t total = options.runs * configs.size();
   result.records.resize(total);
 
@@ -202,6 +208,7 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
   std::size_t cs = 0, cd = 0, passive = 0, to = 0, pf = 0;
   std::vector<double> step_us;
   std::size_t checks = 0, interventions = 0, evasions = 0;
+  double replans = 0.0, replanning = 0.0;
   for (const RunRecord& r : result.records) {
     if (r.config != config) continue;
     const EpisodeMetrics& m = r.metrics;
@@ -209,6 +216,8 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
     checks += m.shield_checks;
     interventions += m.shield_interventions;
     evasions += m.shield_evasions;
+    replans += m.replans;
+    replanning += m.replanning_time_s;
     planning += m.planning_time_s;
     for (double t : m.step_times_s) step_us.push_back(t * 1e6);
     switch (m.outcome) {
@@ -258,6 +267,8 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
       checks > 0 ? static_cast<double>(interventions) / static_cast<double>(checks) : nan;
   s.shield_evasion_rate =
       checks > 0 ? static_cast<double>(evasions) / static_cast<double>(checks) : nan;
+  s.mean_replans = replans / n;
+  s.mean_replanning_time_s = replanning / n;
   s.step_time_us_p50 = percentileNearestRank(step_us, 50.0);
   s.step_time_us_p99 = percentileNearestRank(step_us, 99.0);
   s.step_time_us_max = percentileNearestRank(step_us, 100.0);

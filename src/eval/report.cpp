@@ -85,7 +85,7 @@ std::string runsCsv(const EvaluationResult& result) {
       "run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,"
       "mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,min_static_clearance_m,"
       "collision_speed_mps,shield_checks,shield_interventions,start_x,start_y,start_yaw,goal_x,"
-      "goal_y\n";
+      "goal_y,replans\n";
   for (const RunRecord& r : result.records) {
     const RunConfig& c = result.configs.at(r.config);
     const EpisodeMetrics& m = r.metrics;
@@ -110,7 +110,8 @@ std::string runsCsv(const EvaluationResult& result) {
                     num(r.start.y),
                     num(r.start.yaw),
                     num(r.goal.x()),
-                    num(r.goal.y())});
+                    num(r.goal.y()),
+                    std::to_string(m.replans)});
   }
   return out;
 }
@@ -183,6 +184,11 @@ std::string tableMarkdown(const EvaluationResult& result) {
   row("Shield evasions⁷", [&](const ConfigSummary& s) {
     return std::isfinite(s.shield_evasion_rate) ? pct(s.shield_evasion_rate) : "–";
   });
+  if (result.recovery) {
+    row("Replans per run² (time [ms])", [&](const ConfigSummary& s) {
+      return fixed(s.mean_replans, 2) + " (" + fixed(1e3 * s.mean_replanning_time_s, 3) + ")";
+    });
+  }
   out +=
       "\n¹ Mean over the successful runs. ² Mean over all runs. ³ Nearest-rank percentiles over "
       "every control step of every run. ⁴ Smallest gap between the robot disc and an obstacle "
@@ -197,8 +203,11 @@ std::string tableMarkdown(const EvaluationResult& result) {
       " ⁶ Learned commands the safety shield replaced by "
       "OFMPC's, over every step (– for controllers without a shield). ⁷ Learned commands that "
       "failed d ≥ d_safe but were kept by the evasion rule (an obstacle closing in, a strictly "
-      "larger predicted gap than OFMPC's command). Timings are wall-clock on the machine that "
-      "ran the evaluation.\n";
+      "larger predicted gap than OFMPC's command)." +
+      (result.recovery ? std::string(" The scenario's recovery is on: a robot blocked next to "
+                                     "standing obstacles replans around them (sim/recovery.hpp).")
+                       : std::string()) +
+      " Timings are wall-clock on the machine that ran the evaluation.\n";
   const PairedSummary paired = summarizePaired(result);
   out.append("\nPaired: means over the " + std::to_string(paired.runs) +
              " runs that every configuration completed.\n\n| Metric |");
@@ -228,6 +237,7 @@ std::string summaryJson(const EvaluationResult& result) {
   j["wall_time_s"] = result.wall_time_s;
   // The groups whose obstacles react to the robot ("name: reaction"); [] for the default.
   j["reacting_groups"] = result.reacting_groups;
+  j["recovery"] = result.recovery;
   j["configs"] = nlohmann::json::array();
   for (const ConfigSummary& s : result.summaries) {
     nlohmann::json c;
@@ -255,6 +265,8 @@ std::string summaryJson(const EvaluationResult& result) {
     c["min_separation_m"] = finiteOrNull(s.min_separation_m);
     c["shield_intervention_rate"] = finiteOrNull(s.shield_intervention_rate);
     c["shield_evasion_rate"] = finiteOrNull(s.shield_evasion_rate);
+    c["mean_replans"] = s.mean_replans;
+    c["mean_replanning_time_s"] = s.mean_replanning_time_s;
     j["configs"].push_back(std::move(c));
   }
   const PairedSummary paired = summarizePaired(result);

@@ -368,6 +368,23 @@ void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   }
 }
 
+/// `recovery:` (sim/recovery.hpp): replanning around obstacles standing next to a blocked robot.
+void readRecovery(const Reader& r, const YAML::Node& n, ScenarioSpec& s) {
+  const std::string q = "recovery";
+  r.checkKeys(n, q,
+              {"enabled", "blocked_after_s", "stopped_speed_mps", "standing_speed_mps", "near_m",
+               "mark_margin_m", "max_replans"});
+  if (!n.IsDefined()) return;
+  RecoveryOptions& o = s.recovery;
+  o.enabled = r.choice(n, q, "enabled", o.enabled ? "on" : "off", {"on", "off"}) == "on";
+  o.blocked_after_s = r.number(n, q, "blocked_after_s", o.blocked_after_s, 0, 1e6);
+  o.stopped_speed_mps = r.number(n, q, "stopped_speed_mps", o.stopped_speed_mps, 0, 100);
+  o.standing_speed_mps = r.number(n, q, "standing_speed_mps", o.standing_speed_mps, 0, 100);
+  o.near_m = r.number(n, q, "near_m", o.near_m, 0, 100);
+  o.mark_margin_m = r.number(n, q, "mark_margin_m", o.mark_margin_m, 0, 100);
+  o.max_replans = static_cast<int>(r.integer(n, q, "max_replans", o.max_replans, 0, 1'000'000));
+}
+
 }  // namespace
 
 ScenarioSpec parseScenarioSpec(const fs::path& file) {
@@ -384,7 +401,7 @@ ScenarioSpec parseScenarioSpec(const fs::path& file) {
   }
   r.checkKeys(doc, "",
               {"name", "description", "map", "dt", "max_steps", "goal_tolerance_m", "robot",
-               "start_goal", "obstacles", "perception", "planner", "controller"});
+               "start_goal", "obstacles", "perception", "planner", "controller", "recovery"});
   ScenarioSpec s;
   s.name = r.string(doc, "", "name", file.stem().string());
   s.description = r.string(doc, "", "description", "");
@@ -409,6 +426,7 @@ ScenarioSpec parseScenarioSpec(const fs::path& file) {
   }
   readPlanner(r, doc["planner"], s);
   readController(r, doc["controller"], s);
+  readRecovery(r, doc["recovery"], s);
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {

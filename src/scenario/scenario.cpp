@@ -180,6 +180,7 @@ void ScenarioSpec::validate() const {
   }
   ofmpc.validate();
   neural.validate();
+  recovery.validate();
 }
 
 Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
@@ -274,6 +275,7 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
   c.plan_limits = spec_.plan_limits;
   c.perception = spec_.perception;
   c.perception_seed = root.split(2).next();
+  c.recovery = spec_.recovery;
   // A stream of its own, so seeding the planner changes none of the other draws (and the grid
   // planners' runs stay bit-identical).
   c.plan_seed = root.split(3).next();

@@ -31,11 +31,13 @@ void EpisodeConfig::validate() const {
   requireInRange(robot_radius_m, 1e-3, 100.0, "episode", "robot_radius_m");
   limits.validate();
   perception.validate();
+  recovery.validate();
 }
 
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
-                         const EpisodeConfig& config, bool keep_trace) {
+                         const EpisodeConfig& config, bool keep_trace,
+                         const PlannerOnMap& replanner) {
   using Clock = std::chrono::steady_clock;
   config.validate();
   EpisodeResult result;
@@ -52,8 +54,11 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
     return result;
   }
   result.reference = plan.path;
-  const ReferencePath reference(plan.path.dense);
+  ReferencePath reference(plan.path.dense);
   controller.reset(reference);
+  ControllerStats counted{};
+  BlockedRecovery recovery(map, config.recovery.enabled ? replanner : PlannerOnMap{},
+                           config.recovery, config.robot_radius_m);
 
   const DistanceField& field = map.distanceField();
   Pose2 pose = config.start;
@@ -81,6 +86,18 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
       step.obstacles.reserve(obstacles.size());
       for (const auto& o : obstacles) step.obstacles.push_back(o->state());
       result.trace.push_back(std::move(step));
+    }
+
+    if (auto path = recovery.update(k * config.dt, pose, u.v, perceived, config.goal,
+                                    config.plan_limits, config.plan_seed)) {
+      // The new path takes effect from the next step; this step's command stands.
+      // reset() restarts the controller's counters: keep what it counted so far.
+      const ControllerStats so_far = controller.stats();
+      counted.shield_checks += so_far.shield_checks;
+      counted.shield_interventions += so_far.shield_interventions;
+      counted.shield_evasions += so_far.shield_evasions;
+      reference = ReferencePath(std::move(path->dense));
+      controller.reset(reference);
     }
 
     const Pose2 next = integrateArc(pose, u, config.dt);
@@ -127,9 +144,11 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
     }
   }
   const ControllerStats stats = controller.stats();
-  m.shield_checks = stats.shield_checks;
-  m.shield_interventions = stats.shield_interventions;
-  m.shield_evasions = stats.shield_evasions;
+  m.shield_checks = counted.shield_checks + stats.shield_checks;
+  m.shield_interventions = counted.shield_interventions + stats.shield_interventions;
+  m.shield_evasions = counted.shield_evasions + stats.shield_evasions;
+  m.replans = recovery.replans();
+  m.replanning_time_s = recovery.timeS();
   result.final_pose = pose;
   result.final_time_s = m.sim_time_s;
   if (keep_trace) {

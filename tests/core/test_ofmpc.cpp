@@ -282,6 +282,39 @@ TEST(OfmpcReceding, TheCommandSentMustNotCloseInEvenWhenTheNominalArcRecedes) {
   EXPECT_NEAR(free.compute({s.pose, s.previous, {}}).v, 0.05, 1e-12);
 }
 
+TEST(OfmpcReceding, AtRestAStopForAnObstacleAheadStillTurnsWithTheOption) {
+  // The receding scene's robot at rest, a disc 0.001 m from it at a bearing of 45 deg to the
+  // left, centre (5 + 0.371 cos 45, 2.1 + 0.371 sin 45) = (5.262, 2.362). The nominal arc
+  // (v ~0.65 m/s, turning right) first moves 0.0325 m ahead: the distance falls to
+  // sqrt(0.230^2 + 0.262^2) = 0.349 m, inside d_safe(0.65) = 0.71 m: step 4's imminent stop.
+  // Without the option the stop takes omega towards 0 by alpha_max dt = 0.05 rad/s, from -0.3 to
+  // -0.25; with it the robot at rest keeps the nominal turn (-0.349, reached from -0.3 within
+  // 0.05), which moves no part of its disc and turns it towards a way out.
+  RecedingScene s;
+  const double d = kRobotRadius + 0.25 + 0.001;
+  const std::vector<ObstacleState> ahead_left{
+      {{5.0 + d * std::cos(kPi / 4), 2.1 + d * std::sin(kPi / 4)}, {0.0, 0.0}, 0.25, true}};
+  for (const bool ignore_receding : {false, true}) {
+    OfmpcParams p;
+    p.ignore_receding = ignore_receding;
+    Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
+    ctl.reset(s.c.path);
+    const UnicycleCommand u = ctl.compute({s.pose, s.previous, ahead_left});
+    EXPECT_TRUE(ctl.diagnostics().imminent);
+    EXPECT_EQ(u.v, 0.0);
+    EXPECT_NEAR(u.omega, ignore_receding ? -UnicycleLimits{}.omega_max : -0.25, 1e-12)
+        << "ignore_receding " << ignore_receding;
+  }
+  // Moving (0.1 m/s), the stop brakes with omega -> 0 either way, as step 4 always did.
+  OfmpcParams p;
+  p.ignore_receding = true;
+  Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
+  ctl.reset(s.c.path);
+  const UnicycleCommand u = ctl.compute({s.pose, {0.1, -0.3}, ahead_left});
+  EXPECT_NEAR(u.v, 0.05, 1e-12);
+  EXPECT_NEAR(u.omega, -0.25, 1e-12);
+}
+
 namespace {
 
 struct EpisodeResult {

@@ -269,11 +269,11 @@ TEST(Reports, FormatsHaveTheDocumentedShape) {
             "run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,"
             "mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,"
             "min_static_clearance_m,collision_speed_mps,shield_checks,shield_interventions,start_x,"
-            "start_y,start_yaw,goal_x,goal_y");
+            "start_y,start_yaw,goal_x,goal_y,replans");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 21) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 22) << line;
   }
   EXPECT_EQ(rows, 8);
 
@@ -286,9 +286,12 @@ TEST(Reports, FormatsHaveTheDocumentedShape) {
        {"name", "planner", "controller", "success_rate", "success_ci95", "collision_rate",
         "timeout_rate", "mean_steps", "mean_time_to_goal_s", "mean_planning_time_s",
         "mean_controller_time_s", "step_time_us_p50", "step_time_us_p99", "step_time_us_max",
-        "mean_speed_mps", "mean_tracking_error_m", "min_separation_m"}) {
+        "mean_speed_mps", "mean_tracking_error_m", "min_separation_m", "mean_replans",
+        "mean_replanning_time_s"}) {
     EXPECT_TRUE(j["configs"][0].contains(key)) << key;
   }
+  EXPECT_EQ(j["recovery"], false);  // s1 plans once
+  EXPECT_EQ(j["configs"][0]["mean_replans"], 0.0);
   EXPECT_EQ(j["configs"][1]["name"], "improved-astar+ofmpc");
   // The paired block counts the runs both configurations completed and averages only those.
   std::size_t both = 0;

@@ -77,7 +77,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"UnknownTopLevelKey", kHead + "colour: red\n",
                     {"line 3: unknown key 'colour' at the top level (known: name, description, "
                      "map, dt, max_steps, goal_tolerance_m, robot, start_goal, obstacles, "
-                     "perception, planner, controller)"}},
+                     "perception, planner, controller, recovery)"}},
         BadSpecCase{"UnknownMapKey",
                     "name: t\nmap:\n  generator: {kind: random, width_m: 10, height_m: 10}\n"
                     "  colour: red\n",
@@ -324,6 +324,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"MaxAttemptsZero", kHead + "start_goal:\n  max_attempts: 0\n",
                     {"field 'start_goal.max_attempts' (line 4): '0' is outside the allowed "
                      "range [1, 1e+08]"}},
+        BadSpecCase{"UnknownRecoveryKey", kHead + "recovery:\n  patience_s: 2\n",
+                    {"line 4: unknown key 'patience_s' in 'recovery' (known: enabled, "
+                     "blocked_after_s, stopped_speed_mps, standing_speed_mps, near_m, "
+                     "mark_margin_m, max_replans)"}},
+        BadSpecCase{"RecoveryEnabledNotOnOff", kHead + "recovery:\n  enabled: maybe\n",
+                    {"field 'recovery.enabled' (line 4): expected one of on, off, got 'maybe'"}},
+        BadSpecCase{"RecoveryNegativeMargin", kHead + "recovery:\n  mark_margin_m: -0.1\n",
+                    {"recovery.mark_margin_m", "-0.1"}},
         BadSpecCase{"PerceptionNegative", kHead + "perception:\n  position_std_m: -0.1\n",
                     {"field 'perception.position_std_m' (line 4): '-0.1' is outside the allowed "
                      "range [0, 100]"}},
@@ -755,7 +763,15 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
                                   "    alpha_min_tca: 0.2\n"
                                   "    static_stop_margin_m: 0.05\n"
                                   "    braking_check: off\n"
-                                  "    ignore_receding: on\n");
+                                  "    ignore_receding: on\n"
+                                  "recovery:\n"
+                                  "  enabled: on\n"
+                                  "  blocked_after_s: 3.5\n"
+                                  "  stopped_speed_mps: 0.02\n"
+                                  "  standing_speed_mps: 0.1\n"
+                                  "  near_m: 2.0\n"
+                                  "  mark_margin_m: 0.3\n"
+                                  "  max_replans: 7\n");
   const ScenarioSpec s = parseScenarioSpec(file);
 
   EXPECT_EQ(s.name, "full");
@@ -893,6 +909,14 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(c.static_stop_margin_m, 0.05);
   EXPECT_FALSE(c.braking_check);  // default on
   EXPECT_TRUE(c.ignore_receding);  // default off
+  const ofnav::RecoveryOptions& recovery = s.recovery;  // every value differs from its default
+  EXPECT_TRUE(recovery.enabled);
+  EXPECT_EQ(recovery.blocked_after_s, 3.5);
+  EXPECT_EQ(recovery.stopped_speed_mps, 0.02);
+  EXPECT_EQ(recovery.standing_speed_mps, 0.1);
+  EXPECT_EQ(recovery.near_m, 2.0);
+  EXPECT_EQ(recovery.mark_margin_m, 0.3);
+  EXPECT_EQ(recovery.max_replans, 7);
 }
 
 TEST(ScenarioLoaderSpec, StartWithoutYawFacesTheGoal) {

@@ -96,6 +96,10 @@ struct ConfigSummary {
   double shield_intervention_rate = 0.0;
   /// Shield checks passed only under the evasion rule (control/safety_shield.hpp) / checks.
   double shield_evasion_rate = 0.0;
+  /// Recovery replans (sim/recovery.hpp) per run, and their wall-clock time per run [s], over
+  /// all runs (0 when the scenario's recovery is off).
+  double mean_replans = 0.0;
+  double mean_replanning_time_s = 0.0;
 };
 
 /// The paired view: means over only the runs that every configuration completed, so no
@@ -132,6 +136,7 @@ struct EvaluationResult {
   /// The scenario's obstacle groups that react to the robot (ObstacleReaction), as
   /// "name: reaction"; empty when none does (the default), so any of them can walk into it.
   std::vector<std::string> reacting_groups;
+  bool recovery = false;  ///< the scenario's recovery (replanning when blocked) is on
 };
 
 /// Throws std::invalid_argument for no configurations or runs = 0, std::runtime_error when the

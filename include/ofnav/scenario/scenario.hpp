@@ -114,6 +114,7 @@ struct ScenarioSpec {
   PlannerSettings planner{};   ///< overrides; key_turning_nodes.robot_radius_m follows the robot
   OfmpcParams ofmpc{};         ///< controller overrides
   NeuralOfmpcParams neural{};  ///< Neural-OFMPC overrides (the model comes from the caller)
+  RecoveryOptions recovery{};  ///< replanning when blocked (sim/recovery.hpp); off by default
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;

@@ -12,6 +12,7 @@
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
 #include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/sim/recovery.hpp"
 #include "ofnav/sim/sampling.hpp"
 #include "ofnav/sim/unicycle.hpp"
 
@@ -32,6 +33,7 @@ struct EpisodeConfig {
   std::uint64_t plan_seed = 0;  ///< PlanRequest::seed of the one plan (randomised planners)
   PerceptionNoise perception{};       ///< none by default: the paper assumes perfect perception
   std::uint64_t perception_seed = 0;  ///< seeds the perception noise stream
+  RecoveryOptions recovery{};  ///< replanning when blocked; off by default (sim/recovery.hpp)
 
   void validate() const;
 };
@@ -65,6 +67,8 @@ struct EpisodeMetrics {
   std::size_t shield_checks = 0;
   std::size_t shield_interventions = 0;
   std::size_t shield_evasions = 0;  ///< accepted under the evasion rule (safety_shield.hpp)
+  int replans = 0;  ///< new global paths taken by the recovery (EpisodeConfig::recovery)
+  double replanning_time_s = 0.0;  ///< the recovery's attempts, wall clock (not in planning_time_s)
 };
 
 struct EpisodeResult {
@@ -85,6 +89,7 @@ struct EpisodeResult {
 /// static obstacles; disc overlap with present obstacles) and for the goal.
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
-                         const EpisodeConfig& config, bool keep_trace = false);
+                         const EpisodeConfig& config, bool keep_trace = false,
+                         const PlannerOnMap& replanner = {});
 
 }  // namespace ofnav

@@ -1,0 +1,134 @@
+#include "ofnav/sim/recovery.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include "ofnav/common/validation.hpp"
+
+namespace ofnav {
+
+void RecoveryOptions::validate() const {
+  requireInRange(blocked_after_s, 0.0, 1e6, "recovery", "blocked_after_s");
+  requireInRange(stopped_speed_mps, 0.0, 100.0, "recovery", "stopped_speed_mps");
+  requireInRange(standing_speed_mps, 0.0, 100.0, "recovery", "standing_speed_mps");
+  requireInRange(near_m, 0.0, 100.0, "recovery", "near_m");
+  requireInRange(mark_margin_m, 0.0, 100.0, "recovery", "mark_margin_m");
+  requireInRange(max_replans, 0, 1e6, "recovery", "max_replans");
+}
+
+OccupancyGrid markObstacles(const OccupancyGrid& grid, std::span<const ObstacleState> obstacles,
+                            double margin_m) {
+  OccupancyGrid out = grid;
+  const double res = grid.resolution();
+  for (const ObstacleState& o : obstacles) {
+    if (!o.present) continue;
+    const double r = o.radius + margin_m;
+    // Every cell whose centre is within r of the obstacle's centre: scan the cells of the
+    // disc's bounding box (in grid coordinates, which handles a rotated origin).
+    const Vec2 g = grid.worldToGrid(o.position);
+    const int reach = static_cast<int>(std::ceil(r / res)) + 1;
+    const int c0 = static_cast<int>(std::floor(g.x()));
+    const int r0 = static_cast<int>(std::floor(g.y()));
+    for (int row = r0 - reach; row <= r0 + reach; ++row) {
+      for (int col = c0 - reach; col <= c0 + reach; ++col) {
+        const Cell c{col, row};
+        if (!grid.contains(c)) continue;
+        if ((grid.cellCenter(c) - o.position).norm() <= r) out.set(c, CellState::Occupied);
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+/// The traversable cell nearest (8-connected breadth first, then by distance) to `p`, or
+/// nullopt when none lies within `max_m`.
+std::optional<Vec2> nearestTraversable(const PlanningMap& map, const Vec2& p, double max_m) {
+  const OccupancyGrid& grid = map.grid();
+  const auto start = grid.worldToCell(p);
+  if (!start) return std::nullopt;
+  if (map.traversable(*start)) return p;
+  const int reach = static_cast<int>(std::ceil(max_m / grid.resolution()));
+  std::optional<Vec2> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int dr = -reach; dr <= reach; ++dr) {
+    for (int dc = -reach; dc <= reach; ++dc) {
+      const Cell c{start->col + dc, start->row + dr};
+      if (!map.traversable(c)) continue;
+      const Vec2 centre = grid.cellCenter(c);
+      const double d = (centre - p).norm();
+      if (d <= max_m && d < best_d) {
+        best_d = d;
+        best = centre;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+BlockedRecovery::BlockedRecovery(const PlanningMap& map, PlannerOnMap planner_on_map,
+                                 RecoveryOptions options, double robot_radius_m)
+    : map_(map),
+      planner_on_map_(std::move(planner_on_map)),
+      options_(options),
+      robot_radius_m_(robot_radius_m) {
+  options_.validate();
+}
+
+std::optional<Path> BlockedRecovery::update(double t, const Pose2& pose, double commanded_speed,
+                                            std::span<const ObstacleState> obstacles,
+                                            const Vec2& goal, const PlanLimits& limits,
+                                            std::uint64_t seed) {
+  if (!options_.enabled || !planner_on_map_) return std::nullopt;
+  if (commanded_speed > options_.stopped_speed_mps) {
+    stopped_since_ = -1.0;
+    return std::nullopt;
+  }
+  if (stopped_since_ < 0.0) stopped_since_ = t;
+  if (t - stopped_since_ < options_.blocked_after_s || replans_ >= options_.max_replans) {
+    return std::nullopt;
+  }
+  // Blocked: wait another blocked_after_s before the next attempt, whatever this one gives.
+  stopped_since_ = t;
+  const Vec2 p(pose.x, pose.y);
+  std::vector<ObstacleState> standing;
+  for (const ObstacleState& o : obstacles) {
+    if (!o.present || o.velocity.norm() >= options_.standing_speed_mps) continue;
+    if ((o.position - p).norm() - o.radius - robot_radius_m_ <= options_.near_m) {
+      standing.push_back(o);
+    }
+  }
+  if (standing.empty()) return std::nullopt;
+  ++attempts_;
+  const auto t0 = std::chrono::steady_clock::now();
+  struct Timer {
+    std::chrono::steady_clock::time_point t0;
+    double& total;
+    ~Timer() {
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+  } timer{t0, time_s_};
+  const PlanningMap marked(markObstacles(map_.grid(), standing, options_.mark_margin_m),
+                           map_.options());
+  // The robot touches what was marked, so its own cell may not be traversable any more: start
+  // from the nearest cell that is, and drive there first.
+  const auto from = nearestTraversable(marked, p, 1.0);
+  if (!from) return std::nullopt;
+  auto planner = planner_on_map_(marked);
+  const PlanResult plan = planner->plan(PlanRequest{*from, goal, limits, seed});
+  if (!plan.ok() || plan.path.dense.empty()) return std::nullopt;
+  Path path = plan.path;
+  if ((*from - p).norm() > 1e-9) {
+    path.waypoints.insert(path.waypoints.begin(), p);
+    path.dense.insert(path.dense.begin(), p);
+  }
+  ++replans_;
+  return path;
+}
+
+}  // namespace ofnav
