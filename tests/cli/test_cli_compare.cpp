@@ -113,7 +113,7 @@ TEST_F(CliTest, CompareRejectsBadInputWithExitTwoAndNoOutput) {
     EXPECT_FALSE(fs::exists(out)) << c.args << ": bad input must leave no output";
   }
   // The unknown-scenario message lists the known ones.
-  EXPECT_THAT(run(base + " --scenarios s9").err, HasSubstr("s1, s1_reflect, s1_yield, s2, "));
+  EXPECT_THAT(run(base + " --scenarios s9").err, HasSubstr("s1, s1_reflect, s1_yield, s1_yield_recovery, s2, "));
   const auto no_out = run("compare --root " + source("") + " --scenarios s1 --runs 1");
   EXPECT_EQ(no_out.code, 2);
   EXPECT_THAT(no_out.err, HasSubstr("--out"));

@@ -645,6 +645,38 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
   }
 }
 
+TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTwoSwitches) {
+  // scenarios/sN_yield_recovery.yaml: sN_yield.yaml's text (comments, name and description
+  // aside) followed by `recovery: enabled: on` and OFMPC's `ignore_receding: on`, nothing else.
+  const fs::path dir = fs::path(OFNAV_SOURCE_DIR) / "scenarios";
+  const auto body = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::string line, out;
+    while (std::getline(in, line)) {
+      if (line.rfind("#", 0) == 0 || line.rfind("name:", 0) == 0 ||
+          line.rfind("description:", 0) == 0) {
+        continue;
+      }
+      out += line + "\n";
+    }
+    return out;
+  };
+  for (const char* n : {"s1", "s2", "s3"}) {
+    SCOPED_TRACE(n);
+    const std::string base = std::string(n) + "_yield";
+    const std::string plain = body(dir / (base + ".yaml"));
+    const std::string variant = body(dir / (base + "_recovery.yaml"));
+    EXPECT_EQ(variant, plain + "recovery:\n  enabled: on\ncontroller:\n  ofmpc:\n"
+                               "    ignore_receding: on\n");
+    const ScenarioSpec a = parseScenarioSpec(dir / (base + ".yaml"));
+    const ScenarioSpec b = parseScenarioSpec(dir / (base + "_recovery.yaml"));
+    EXPECT_FALSE(a.recovery.enabled);
+    EXPECT_FALSE(a.ofmpc.ignore_receding);
+    EXPECT_TRUE(b.recovery.enabled);
+    EXPECT_TRUE(b.ofmpc.ignore_receding);
+  }
+}
+
 // --- Every key lands in the spec ---------------------------------------------------------------
 
 TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
