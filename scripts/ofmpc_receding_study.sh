@@ -11,7 +11,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 runs="${1:-1000}"
 seed="${2:-1}"
 model="$(realpath "${3:-$root/models/neural_ofmpc.ofnn}")"
-ofnav="$root/build/ofnav"
+ofnav="${OFNAV:-$root/build/ofnav}"  # OFNAV: another build of the CLI
 [[ -x "$ofnav" ]] || { echo "ofmpc_receding_study: build first ($ofnav not found)" >&2; exit 1; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

@@ -122,7 +122,9 @@ int reproduceCommand(const ReproduceArgs& a) {
   const Scenario s3 = io::loadScenario(root / "scenarios/s3.yaml");
   // The same scenarios with obstacles that react to the robot (docs/scenarios.md): the paper
   // does not say whether its obstacles can walk into a robot that stands still.
-  const std::string reactions[] = {"reflect", "yield"};
+  // The last: the yielding scenarios with the recovery and OFMPC's ignore_receding on
+  // (docs/simulation.md, "Recovery"), beyond the paper.
+  const std::string reactions[] = {"reflect", "yield", "yield_recovery"};
   std::vector<Scenario> reacting;  // s1, s2, s3 for each reaction, in that order
   for (const std::string& reaction : reactions) {
     for (const char* s : {"s1", "s2", "s3"}) {
@@ -256,7 +258,11 @@ int reproduceCommand(const ReproduceArgs& a) {
       "only timeouts. Below, the same run seeds (same maps, starts, goals and initial "
       "obstacles) on `scenarios/<s>_reflect.yaml`, where the obstacles bounce off the robot as "
       "off a wall, and `<s>_yield.yaml`, where they wait while their next step would run into "
-      "it. A collision is then always the robot driving into an obstacle.\n\n";
+      "it. A collision is then always the robot driving into an obstacle. Last, "
+      "`<s>_yield_recovery.yaml`: the yielding episodes with two switches beyond the paper "
+      "that let a robot and an obstacle waiting for each other get out (a robot blocked 2 s "
+      "next to standing obstacles replans around them, and OFMPC does not slow for an "
+      "obstacle it drives away from; docs/simulation.md, \"Recovery\").\n\n";
   const std::pair<PaperColumn, PaperColumn> paper[] = {{kPaperT1Astar, kPaperT1Improved},
                                                        {kPaperS2Ofmpc, kPaperS2Neural},
                                                        {kPaperS3Ofmpc, kPaperS3Neural}};

@@ -38,6 +38,7 @@ nlohmann::json metricsJson(const EpisodeMetrics& m) {
   j["tracking_error_m"] = m.tracking_error_m;
   j["min_separation_m"] = finiteOrNull(m.min_separation_m);
   j["min_static_clearance_m"] = finiteOrNull(m.min_static_clearance_m);
+  j["replans"] = m.replans;
   return j;
 }
 
@@ -62,6 +63,13 @@ std::string traceJson(const std::string& scenario, const eval::RunConfig& config
   j["metrics"] = metricsJson(r.metrics);
   j["reference"] = nlohmann::json::array();
   for (const Vec2& p : r.reference.waypoints) j["reference"].push_back({p.x(), p.y()});
+  // The recovery's paths (sim/recovery.hpp), each from the robot's position at time t.
+  j["replans"] = nlohmann::json::array();
+  for (const ReplannedPath& rp : r.replanned) {
+    nlohmann::json w = nlohmann::json::array();
+    for (const Vec2& p : rp.path.waypoints) w.push_back({p.x(), p.y()});
+    j["replans"].push_back({{"t", rp.t}, {"waypoints", std::move(w)}});
+  }
   j["obstacle_fields"] = {"x", "y", "vx", "vy", "radius", "present"};
   j["steps"] = nlohmann::json::array();
   for (const TraceStep& s : r.trace) {
@@ -159,6 +167,9 @@ int runCommand(const RunArgs& a) {
     fmt::print("tracking error    {:.4f} m\n", m.tracking_error_m);
     fmt::print("min separation    {:.3f} m\n", m.min_separation_m);
     fmt::print("min clearance     {:.3f} m\n", m.min_static_clearance_m);
+    if (ec.recovery.enabled) {
+      fmt::print("replans           {}  ({:.3f} ms)\n", m.replans, 1e3 * m.replanning_time_s);
+    }
   }
   return m.outcome == EpisodeOutcome::Success ? kExitOk : kExitFailure;
 }

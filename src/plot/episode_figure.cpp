@@ -235,6 +235,11 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
       if (!finite(p)) invalid(target, "the reference path has a non-finite point");
     }
   }
+  for (std::size_t i = 0; i < result.replanned.size(); ++i) {
+    for (const auto& p : result.replanned[i].path.dense) {
+      if (!finite(p)) invalid(target, fmt::format("replanned path {} has a non-finite point", i));
+    }
+  }
 
   // --- Data --------------------------------------------------------------------------------------
   const double t_end =
@@ -291,7 +296,12 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
   const double cb_right = axis_label_cx + 0.5 * L.font;
 
   // Legend.
-  std::vector<std::string> legend_labels = {"reference", "executed path", "obstacle trail"};
+  // The recovery's paths (sim/recovery.hpp) are drawn as the reference is; the legend counts them.
+  const std::size_t n_replans = result.replanned.size();
+  std::vector<std::string> legend_labels = {
+      n_replans == 0 ? std::string("reference")
+                     : fmt::format("reference + {} replan{}", n_replans, n_replans == 1 ? "" : "s"),
+      "executed path", "obstacle trail"};
   if (collision) legend_labels.push_back("collision");
   const LegendMetrics M = legendMetrics(L);
   setFont(mcr.get(), L.font);
@@ -326,6 +336,13 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
   // Reference, dashed, under everything else.
   if (reference.size() >= 2) {
     polyline(cr, reference, F);
+    setReferenceStyle(cr, L);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+  }
+  for (const ReplannedPath& rp : result.replanned) {
+    if (rp.path.dense.size() < 2) continue;
+    polyline(cr, rp.path.dense, F);
     setReferenceStyle(cr, L);
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0.0);

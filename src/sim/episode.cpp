@@ -96,8 +96,9 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
       counted.shield_checks += so_far.shield_checks;
       counted.shield_interventions += so_far.shield_interventions;
       counted.shield_evasions += so_far.shield_evasions;
-      reference = ReferencePath(std::move(path->dense));
+      reference = ReferencePath(path->dense);
       controller.reset(reference);
+      result.replanned.push_back({k * config.dt, std::move(*path)});
     }
 
     const Pose2 next = integrateArc(pose, u, config.dt);

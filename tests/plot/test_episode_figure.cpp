@@ -363,6 +363,40 @@ TEST_F(EpisodeFigureTest, TheReferenceIsDashedGrey) {
   EXPECT_GT(white, 40);
 }
 
+TEST_F(EpisodeFigureTest, ReplannedPathsAreDrawnAsTheReferenceIs) {
+  // A replanned path along y = 2.4875 (row 124), x = 2..8: dashed grey there only with it.
+  const auto greyAndWhite = [&](const EpisodeResult& r) {
+    const fs::path file = dir_ / "fig.png";
+    renderEpisodeFigure(testMap(), r, kStart, kGoal, fixedScale(), file);
+    const Png png(file);
+    EXPECT_TRUE(png.ok());
+    int grey = 0, white = 0;
+    for (int x = 104; x < 344; ++x) {
+      grey += isNeutralGrey(png.at(x, 124)) ? 1 : 0;
+      white += isWhite(png.at(x, 124)) ? 1 : 0;
+    }
+    return std::pair{grey, white};
+  };
+  EpisodeResult r = testEpisode();
+  EXPECT_EQ(greyAndWhite(r).first, 0);
+  ofnav::ReplannedPath rp;
+  rp.t = 2.0;
+  for (int k = 0; k <= 60; ++k) rp.path.dense.push_back({2.0 + 0.1 * k, 2.4875});
+  r.replanned.push_back(rp);
+  const auto [grey, white] = greyAndWhite(r);
+  EXPECT_GT(grey, 60);
+  EXPECT_GT(white, 40);
+  // A non-finite point in it is refused, naming it.
+  r.replanned[0].path.dense[5].x() = NAN;
+  try {
+    renderEpisodeFigure(testMap(), r, kStart, kGoal, fixedScale(), dir_ / "bad.png");
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("replanned path 0"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad.png"));
+}
+
 TEST_F(EpisodeFigureTest, StartGoalAndMapAreDrawn) {
   const fs::path file = dir_ / "fig.png";
   renderEpisodeFigure(testMap(), testEpisode(), kStart, kGoal, fixedScale(), file);

@@ -71,9 +71,16 @@ struct EpisodeMetrics {
   double replanning_time_s = 0.0;  ///< the recovery's attempts, wall clock (not in planning_time_s)
 };
 
+/// A path the recovery switched to (EpisodeConfig::recovery), from the robot's position then.
+struct ReplannedPath {
+  double t = 0.0;  ///< simulated time of the switch [s]
+  Path path;
+};
+
 struct EpisodeResult {
   EpisodeMetrics metrics;
   Path reference;                              ///< the planned path
+  std::vector<ReplannedPath> replanned;        ///< the recovery's paths, in order
   std::vector<TraceStep> trace;                ///< empty unless requested
   Pose2 final_pose{};                          ///< the robot's pose when the episode ended
   double final_time_s = 0.0;                   ///< = metrics.sim_time_s
