@@ -45,8 +45,12 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
                                    scenario.spec().ofmpc, config.neural, expert, config.weights,
                                    driver, policy, dataset);
     auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
-    const EpisodeResult ep =
-        runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config);
+    // A scenario with the recovery on (sim/recovery.hpp) replans with the same planner.
+    const PlannerOnMap replanner = [&](const PlanningMap& marked) {
+      return makePlanner(config.planner, marked, scenario.plannerSettings());
+    };
+    const EpisodeResult ep = runEpisode(scenario.map(), *planner, controller, inst.obstacles,
+                                        inst.config, false, replanner);
     rec.outcome = ep.metrics.outcome;
     rec.steps = ep.metrics.steps;
     rec.samples = dataset.size() - before;

@@ -40,6 +40,27 @@ TEST_F(CliTest, RunPrintsMetricsAndWritesFigureAndTrace) {
   EXPECT_EQ(r.code == 0, j["metrics"]["outcome"] == "success");
 }
 
+TEST_F(CliTest, RunReportsTheRecoverysReplansInItsOutputTraceAndFigure) {
+  // Run 5 of `ofnav compare --scenarios s2_yield_recovery --seed 1` (run seed
+  // runSeed(1, 5)): Improved A*-OFMPC replans once on the way to the goal (runs.csv).
+  const fs::path png = dir_ / "fig.png", trace = dir_ / "trace.json";
+  const auto r = run("run --scenario " + source("scenarios/s2_yield_recovery.yaml") +
+                     " --seed 15065460854596737028 --config improved-astar+ofmpc --png " +
+                     png.string() + " --trace " + trace.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("replans           1  ("));
+  const auto j = nlohmann::json::parse(readFile(trace));
+  EXPECT_EQ(j["metrics"]["replans"], 1);
+  ASSERT_EQ(j["replans"].size(), 1u);
+  EXPECT_GT(j["replans"][0]["t"].get<double>(), 2.0);  // after standing blocked_after_s
+  EXPECT_GE(j["replans"][0]["waypoints"].size(), 2u);
+  EXPECT_EQ(readFile(png).substr(1, 3), "PNG");
+  // Without the recovery (s2_yield) the same episode never replans, and says nothing of it.
+  const auto plain = run("run --scenario " + source("scenarios/s2_yield.yaml") +
+                         " --seed 15065460854596737028 --config improved-astar+ofmpc --json");
+  EXPECT_EQ(nlohmann::json::parse(plain.out)["replans"], 0);
+}
+
 TEST_F(CliTest, RunReproducesARowOfAnEvaluation) {
   const fs::path out = dir_ / "eval";
   const auto e = run("eval --scenario " + source("scenarios/s2.yaml") +

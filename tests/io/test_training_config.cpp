@@ -94,6 +94,22 @@ TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) 
                            });
 }
 
+TEST(TrainingConfig, TheYieldRecoveryVariantYieldsReplansAndIgnoresRecedingObstacles) {
+  // configs/train_yield_recovery.yaml (variant P): the yield variant's scenarios with
+  // `recovery: enabled: on` and `controller.ofmpc.ignore_receding: on`, nothing else.
+  expectVariantOfTrainYaml("train_yield_recovery.yaml", "yield_recovery",
+                           [](const ScenarioSpec& a, const ScenarioSpec& b) {
+                             for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+                               EXPECT_EQ(b.obstacles[g].reaction, ObstacleReaction::Yield);
+                             }
+                             EXPECT_FALSE(a.recovery.enabled);
+                             EXPECT_TRUE(b.recovery.enabled);
+                             EXPECT_FALSE(a.ofmpc.ignore_receding);
+                             EXPECT_TRUE(b.ofmpc.ignore_receding);
+                             EXPECT_EQ(a.recovery.mark_margin_m, b.recovery.mark_margin_m);
+                           });
+}
+
 TEST(TrainingConfig, TheFeatureSetIsSelectable) {
   TempDir dir;
   const auto file =
