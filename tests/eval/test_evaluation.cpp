@@ -182,6 +182,22 @@ TEST(Evaluation, RrtStarNeedsNoRegistrationAndIsDeterministicAcrossThreads) {
 #endif
 }
 
+TEST(Evaluation, TheRecoveryReplansTheSameAtAnyThreadCountAndIsReported) {
+  // s2_yield_recovery, seed 1: runs 0-5 replan 6, 4, 0, 3, 2 and 1 times with Improved
+  // A*-OFMPC (the compare of docs/results.md). A replan builds its own map and planner inside
+  // the episode, so nothing is shared between threads.
+  const auto [one, two] = onOneAndTwoThreads("s2_yield_recovery.yaml", "improved-astar+ofmpc", 6, 1);
+  EXPECT_EQ(runsCsv(one), runsCsv(two));
+  int replans = 0;
+  for (const RunRecord& r : one.records) replans += r.metrics.replans;
+  EXPECT_EQ(replans, 6 + 4 + 0 + 3 + 2 + 1);
+  EXPECT_TRUE(one.recovery);
+  EXPECT_NEAR(one.summaries[0].mean_replans, 16.0 / 6.0, 1e-12);
+  EXPECT_GT(one.summaries[0].mean_replanning_time_s, 0.0);
+  EXPECT_NE(tableMarkdown(one).find("| Replans per run² (time [ms]) | 2.67 ("), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(summaryJson(one))["recovery"], true);
+}
+
 TEST(Evaluation, ReactingObstaclesKeepThreadDeterminismAndNeverHitAStandingRobot) {
   // s3_yield: the obstacles' paths now depend on the robot's, which must not make them depend
   // on the thread count. And since they never step into the robot, a collision can only be
