@@ -7,11 +7,13 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
 #include "ofnav/planning/safety_distance_matrix.hpp"
+#include "ofnav/sim/recovery.hpp"
 
 namespace {
 
@@ -98,6 +100,47 @@ void BM_ImprovedAStarConstruction(benchmark::State& state) {
   finish(state, side);
 }
 
+// One replan of the recovery (sim/recovery.hpp): a disc standing against the robot is marked on
+// a copy of the grid, the PlanningMap and an Improved A* planner are rebuilt on it, and the
+// planner plans from the robot (a quarter of the way across the map) to the goal (three
+// quarters across), both on the nearest traversable cells. O(cells) for the rebuild, plus the
+// search.
+void BM_RecoveryReplan(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  const auto& map = planningMapOfSide(side);
+  const auto nearestFree = [&](double fx, double fy) {
+    const ofnav::OccupancyGrid& g = map.grid();
+    const ofnav::Cell c0{static_cast<int>(fx * side), static_cast<int>(fy * side)};
+    for (int r = 0; r < side; ++r) {
+      for (int dr = -r; dr <= r; ++dr) {
+        for (int dc = -r; dc <= r; ++dc) {
+          const ofnav::Cell c{c0.col + dc, c0.row + dr};
+          if (map.traversable(c)) return g.cellCenter(c);
+        }
+      }
+    }
+    return g.cellCenter(c0);
+  };
+  const ofnav::Vec2 robot = nearestFree(0.25, 0.5), goal = nearestFree(0.75, 0.5);
+  const std::vector<ofnav::ObstacleState> standing{
+      {robot + ofnav::Vec2(0.12 + 0.25 + 0.01, 0.0), {0.0, 0.0}, 0.25, true}};
+  ofnav::RecoveryOptions options;
+  options.enabled = true;
+  options.blocked_after_s = 0.0;  // every call replans
+  const ofnav::PlannerOnMap planner = [](const ofnav::PlanningMap& m) {
+    return ofnav::makePlanner("improved-astar", m);
+  };
+  bool planned = false;
+  for (auto _ : state) {
+    ofnav::BlockedRecovery recovery(map, planner, options, 0.12);
+    const auto path = recovery.update(0.0, {robot.x(), robot.y(), 0.0}, 0.0, standing, goal, {}, 0);
+    planned = path.has_value();
+    benchmark::DoNotOptimize(path);
+  }
+  if (!planned) state.SkipWithError("no path around the disc on this map");
+  finish(state, side);
+}
+
 BENCHMARK(BM_PlanningMap)
     ->Name("precompute/planning-map")
     ->RangeMultiplier(2)
@@ -116,5 +159,10 @@ BENCHMARK(BM_ImprovedAStarConstruction)
     ->Range(128, 1024)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);
+BENCHMARK(BM_RecoveryReplan)
+    ->Name("recovery/replan")
+    ->RangeMultiplier(2)
+    ->Range(128, 512)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
