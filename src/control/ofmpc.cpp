@@ -197,7 +197,7 @@ UnicycleCommand Ofmpc::compute(const ControlInput& input) {
   // robot already at rest keeps the nominal turn, which moves no part of its disc: otherwise a
   // robot stopped beside a standing obstacle never turns toward a way out.
   if (diag_.imminent || diag_.blocked) {
-    const bool turn = diag_.blocked || (params_.ignore_receding && input.previous.v <= 0.0);
+    const bool turn = diag_.blocked || (params_.ignore_receding && input.previous.v == 0.0);
     desired = {0.0, turn ? nom.omega : 0.0};
   }
   // Eq. (8).

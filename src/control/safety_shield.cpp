@@ -14,11 +14,12 @@ void ShieldParams::validate() const {
 }
 
 bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose,
-                        const ObstacleState& o, const ShieldContext& context) {
+                        const ObstacleState& o, const ShieldContext& context, int min_steps) {
   const Vec2 p(pose.x, pose.y);
   const double d_now = (p - o.position).norm();
   FixedTurnRollout rollout(pose, command.omega, context.dt);
-  for (int k = 1; k <= context.ofmpc.long_horizon_steps; ++k) {
+  const int n = std::max(context.ofmpc.long_horizon_steps, min_steps);
+  for (int k = 1; k <= n; ++k) {
     const Vec2 r = rollout.step(command.v);
     if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_now) return false;
     if ((r - o.position).norm() < d_now) return false;
@@ -35,20 +36,28 @@ bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
   if (!(std::isfinite(command.v) && std::isfinite(command.omega))) return false;
   if (command.v < l.v_min - kTol || command.v > l.v_max + kTol) return false;
   if (std::abs(command.omega) > l.omega_max + kTol) return false;
+  // Static clearance over the horizon, then each obstacle along the same arc (rolled out again
+  // per obstacle: no buffer, whatever the caller's horizon).
   FixedTurnRollout rollout(pose, command.omega, context.dt);
   for (int k = 1; k <= params.horizon_steps; ++k) {
-    const Vec2 r = rollout.step(command.v);
-    if (!context.field.isClear(r, context.robot_radius_m + params.static_margin_m)) return false;
-    for (const ObstacleState& o : obstacles) {
-      if (!o.present) continue;
-      const double d_safe =
-          safeDistance(context.robot_radius_m, o.radius, command.v, context.ofmpc);
-      // Eq. (13): d_min >= d_safe over the horizon, unless (with OFMPC's ignore_receding) the
-      // command takes the robot away from this obstacle.
-      if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_safe &&
-          !(context.ofmpc.ignore_receding && commandRecedesFrom(command, pose, o, context))) {
-        return false;
-      }
+    if (!context.field.isClear(rollout.step(command.v),
+                               context.robot_radius_m + params.static_margin_m)) {
+      return false;
+    }
+  }
+  for (const ObstacleState& o : obstacles) {
+    if (!o.present) continue;
+    const double d_safe = safeDistance(context.robot_radius_m, o.radius, command.v, context.ofmpc);
+    bool violates = false;  // eq. (13): d_min >= d_safe over the horizon
+    FixedTurnRollout arc(pose, command.omega, context.dt);
+    for (int k = 1; k <= params.horizon_steps && !violates; ++k) {
+      violates = (arc.step(command.v) - predictConstantVelocity(o, k * context.dt)).norm() < d_safe;
+    }
+    // With OFMPC's ignore_receding, not for an obstacle the command takes the robot away from,
+    // tested over at least the shield's own horizon (so no step of it goes unchecked).
+    if (violates && !(context.ofmpc.ignore_receding &&
+                      commandRecedesFrom(command, pose, o, context, params.horizon_steps))) {
+      return false;
     }
   }
   if (!params.check_braking) return true;

@@ -374,12 +374,17 @@ void readRecovery(const Reader& r, const YAML::Node& n, ScenarioSpec& s) {
   r.checkKeys(n, q,
               {"enabled", "blocked_after_s", "stopped_speed_mps", "standing_speed_mps", "near_m",
                "mark_margin_m", "max_replans"});
-  if (!n.IsDefined()) return;
+  if (!n.IsDefined() || n.IsNull()) return;
+  // A block that configures the recovery must say whether it is on: settings under an omitted
+  // `enabled` would otherwise be ignored without a word.
+  if (!n["enabled"].IsDefined()) {
+    r.fail(q, n, "missing 'enabled: on' or 'enabled: off' (the other keys would be ignored)");
+  }
   RecoveryOptions& o = s.recovery;
   o.enabled = r.choice(n, q, "enabled", o.enabled ? "on" : "off", {"on", "off"}) == "on";
   o.blocked_after_s = r.number(n, q, "blocked_after_s", o.blocked_after_s, 0, 1e6);
   o.stopped_speed_mps = r.number(n, q, "stopped_speed_mps", o.stopped_speed_mps, 0, 100);
-  o.standing_speed_mps = r.number(n, q, "standing_speed_mps", o.standing_speed_mps, 0, 100);
+  o.standing_speed_mps = r.number(n, q, "standing_speed_mps", o.standing_speed_mps, 1e-3, 100);
   o.near_m = r.number(n, q, "near_m", o.near_m, 0, 100);
   o.mark_margin_m = r.number(n, q, "mark_margin_m", o.mark_margin_m, 0, 100);
   o.max_replans = static_cast<int>(r.integer(n, q, "max_replans", o.max_replans, 0, 1'000'000));

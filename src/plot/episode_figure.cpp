@@ -236,8 +236,10 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
     }
   }
   for (std::size_t i = 0; i < result.replanned.size(); ++i) {
-    for (const auto& p : result.replanned[i].path.dense) {
-      if (!finite(p)) invalid(target, fmt::format("replanned path {} has a non-finite point", i));
+    for (const auto* pts : {&result.replanned[i].path.dense, &result.replanned[i].path.waypoints}) {
+      for (const auto& p : *pts) {
+        if (!finite(p)) invalid(target, fmt::format("replanned path {} has a non-finite point", i));
+      }
     }
   }
 
@@ -341,8 +343,9 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
     cairo_set_dash(cr, nullptr, 0, 0.0);
   }
   for (const ReplannedPath& rp : result.replanned) {
-    if (rp.path.dense.size() < 2) continue;
-    polyline(cr, rp.path.dense, F);
+    const std::vector<Vec2>& pts = rp.path.dense.empty() ? rp.path.waypoints : rp.path.dense;
+    if (pts.size() < 2) continue;
+    polyline(cr, pts, F);
     setReferenceStyle(cr, L);
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0.0);

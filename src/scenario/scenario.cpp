@@ -181,6 +181,12 @@ void ScenarioSpec::validate() const {
   ofmpc.validate();
   neural.validate();
   recovery.validate();
+  if (recovery.enabled && !(recovery.stopped_speed_mps < limits.v_max)) {
+    throw std::invalid_argument("recovery.stopped_speed_mps: " +
+                                std::to_string(recovery.stopped_speed_mps) +
+                                " must be below robot.v_max " + std::to_string(limits.v_max) +
+                                ", or the robot always counts as stopped");
+  }
 }
 
 Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,

@@ -32,6 +32,12 @@ void EpisodeConfig::validate() const {
   limits.validate();
   perception.validate();
   recovery.validate();
+  if (recovery.enabled && !(recovery.stopped_speed_mps < limits.v_max)) {
+    throw std::invalid_argument("episode: recovery.stopped_speed_mps (" +
+                                std::to_string(recovery.stopped_speed_mps) +
+                                ") must be below limits.v_max (" + std::to_string(limits.v_max) +
+                                "): the robot would always count as stopped");
+  }
 }
 
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
@@ -57,8 +63,8 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
   ReferencePath reference(plan.path.dense);
   controller.reset(reference);
   ControllerStats counted{};
-  BlockedRecovery recovery(map, config.recovery.enabled ? replanner : PlannerOnMap{},
-                           config.recovery, config.robot_radius_m);
+  // Throws when the recovery is on and no replanner was given: it would silently do nothing.
+  BlockedRecovery recovery(map, replanner, config.recovery, config.robot_radius_m);
 
   const DistanceField& field = map.distanceField();
   Pose2 pose = config.start;

@@ -2,8 +2,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <limits>
+#include <stdexcept>
 
 #include "ofnav/common/validation.hpp"
 
@@ -12,7 +12,8 @@ namespace ofnav {
 void RecoveryOptions::validate() const {
   requireInRange(blocked_after_s, 0.0, 1e6, "recovery", "blocked_after_s");
   requireInRange(stopped_speed_mps, 0.0, 100.0, "recovery", "stopped_speed_mps");
-  requireInRange(standing_speed_mps, 0.0, 100.0, "recovery", "standing_speed_mps");
+  // 0 would mark nothing (an obstacle is marked when strictly slower): at least 1 mm/s.
+  requireInRange(standing_speed_mps, 1e-3, 100.0, "recovery", "standing_speed_mps");
   requireInRange(near_m, 0.0, 100.0, "recovery", "near_m");
   requireInRange(mark_margin_m, 0.0, 100.0, "recovery", "mark_margin_m");
   requireInRange(max_replans, 0, 1e6, "recovery", "max_replans");
@@ -44,23 +45,25 @@ OccupancyGrid markObstacles(const OccupancyGrid& grid, std::span<const ObstacleS
 
 namespace {
 
-/// The traversable cell nearest (8-connected breadth first, then by distance) to `p`, or
-/// nullopt when none lies within `max_m`.
-std::optional<Vec2> nearestTraversable(const PlanningMap& map, const Vec2& p, double max_m) {
-  const OccupancyGrid& grid = map.grid();
+/// The centre of the traversable cell of `marked` nearest to `p` (within `max_m`) that the robot
+/// can reach by a straight hop clear of the original map's walls (`walls.segmentFree` for its
+/// radius), or nullopt when there is none. `p` itself when its own cell is traversable.
+std::optional<Vec2> nearestReachableStart(const PlanningMap& marked, const PlanningMap& walls,
+                                          const Vec2& p, double robot_radius, double max_m) {
+  const OccupancyGrid& grid = marked.grid();
   const auto start = grid.worldToCell(p);
   if (!start) return std::nullopt;
-  if (map.traversable(*start)) return p;
+  if (marked.traversable(*start)) return p;
   const int reach = static_cast<int>(std::ceil(max_m / grid.resolution()));
   std::optional<Vec2> best;
   double best_d = std::numeric_limits<double>::infinity();
   for (int dr = -reach; dr <= reach; ++dr) {
     for (int dc = -reach; dc <= reach; ++dc) {
       const Cell c{start->col + dc, start->row + dr};
-      if (!map.traversable(c)) continue;
+      if (!marked.traversable(c)) continue;
       const Vec2 centre = grid.cellCenter(c);
       const double d = (centre - p).norm();
-      if (d <= max_m && d < best_d) {
+      if (d <= max_m && d < best_d && walls.segmentFree(p, centre, robot_radius)) {
         best_d = d;
         best = centre;
       }
@@ -78,19 +81,27 @@ BlockedRecovery::BlockedRecovery(const PlanningMap& map, PlannerOnMap planner_on
       options_(options),
       robot_radius_m_(robot_radius_m) {
   options_.validate();
+  if (options_.enabled && !planner_on_map_) {
+    throw std::invalid_argument("recovery: enabled, but no planner to replan with");
+  }
 }
 
 std::optional<Path> BlockedRecovery::update(double t, const Pose2& pose, double commanded_speed,
                                             std::span<const ObstacleState> obstacles,
                                             const Vec2& goal, const PlanLimits& limits,
                                             std::uint64_t seed) {
-  if (!options_.enabled || !planner_on_map_) return std::nullopt;
-  if (commanded_speed > options_.stopped_speed_mps) {
+  if (!options_.enabled) return std::nullopt;
+  // As Nav2's progress checker, only translation counts: a robot turning in place is not moving
+  // off, so it is stopped too.
+  if (std::abs(commanded_speed) > options_.stopped_speed_mps) {
     stopped_since_ = -1.0;
     return std::nullopt;
   }
   if (stopped_since_ < 0.0) stopped_since_ = t;
-  if (t - stopped_since_ < options_.blocked_after_s || replans_ >= options_.max_replans) {
+  // t = k dt: 40 x 0.05 s may come out a hair under 2 s, so the comparison has a tolerance.
+  constexpr double kTimeTolerance = 1e-9;
+  if (t - stopped_since_ < options_.blocked_after_s - kTimeTolerance ||
+      replans_ >= options_.max_replans) {
     return std::nullopt;
   }
   // Blocked: wait another blocked_after_s before the next attempt, whatever this one gives.
@@ -116,8 +127,9 @@ std::optional<Path> BlockedRecovery::update(double t, const Pose2& pose, double 
   const PlanningMap marked(markObstacles(map_.grid(), standing, options_.mark_margin_m),
                            map_.options());
   // The robot touches what was marked, so its own cell may not be traversable any more: start
-  // from the nearest cell that is, and drive there first.
-  const auto from = nearestTraversable(marked, p, 1.0);
+  // from the nearest cell that is and that a straight hop reaches without crossing a wall, and
+  // drive there first.
+  const auto from = nearestReachableStart(marked, map_, p, robot_radius_m_, 1.0);
   if (!from) return std::nullopt;
   auto planner = planner_on_map_(marked);
   const PlanResult plan = planner->plan(PlanRequest{*from, goal, limits, seed});

@@ -136,8 +136,8 @@ TEST(BlockedRecovery, NeedsAStoppedRobotAndAStandingObstacleNearIt) {
 }
 
 TEST(BlockedRecovery, AnObstacleBlockingTheOnlyCorridorGivesNoPath) {
-  // A 1 m wide corridor (5 cells; the border walls leave 0.6 m of centres for the inflated
-  // robot) with a disc standing across it: the marked map has no way through, so the robot
+  // A 1 m wide corridor (5 cells; with the border walls the inflated robot's traversable
+  // centres are y = 0.3, 0.5, 0.7) with a disc standing across it: the marked map has no way through, so the robot
   // keeps its path and waits (no replan, one attempt).
   const PlanningMap corridor(OccupancyGrid(100, 5, 0.2), {.inflation_radius_m = 0.12});
   const ObstacleState across{{5.0, 0.5}, {0.0, 0.0}, 0.25, true};
@@ -147,6 +147,48 @@ TEST(BlockedRecovery, AnObstacleBlockingTheOnlyCorridorGivesNoPath) {
   EXPECT_FALSE(r.update(2.0, pose, 0.0, {&across, 1}, {18.0, 0.5}, {}, 0));
   EXPECT_EQ(r.attempts(), 1);
   EXPECT_EQ(r.replans(), 0);
+}
+
+TEST(BlockedRecovery, NeverStartsAcrossAWall) {
+  // A corridor 0.6 m wide (y = 4.4 .. 5.0) under a 0.2 m wall (5.0 .. 5.2), open space above.
+  // The robot at (8, 4.7) stands between two discs 0.01 m from it, at x = 7.62 and 8.38: every
+  // corridor cell within 1 m of it is marked or within the robot's radius of a marked one, and
+  // the nearest traversable cells (0.81 m away) lie above the wall. A straight hop there would
+  // cross the wall, so there is no start: an attempt, no path.
+  OccupancyGrid grid(100, 40, 0.2);
+  for (int col = 0; col < 100; ++col) {
+    grid.set({col, 21}, CellState::Occupied);  // y = 4.2 .. 4.4
+    grid.set({col, 25}, CellState::Occupied);  // y = 5.0 .. 5.2
+  }
+  const PlanningMap map(grid, {.inflation_radius_m = kRobotRadius});
+  const double gap = kRobotRadius + 0.25 + 0.01;
+  const std::vector<ObstacleState> discs{{{8.0 - gap, 4.7}, {0.0, 0.0}, 0.25, true},
+                                         {{8.0 + gap, 4.7}, {0.0, 0.0}, 0.25, true}};
+  RecoveryOptions o = enabled();
+  o.blocked_after_s = 0.0;
+  BlockedRecovery r(map, improvedAStar(), o, kRobotRadius);
+  EXPECT_FALSE(r.update(0.0, {8.0, 4.7, 0.0}, 0.0, discs, {18.0, 7.0}, {}, 0));
+  EXPECT_EQ(r.attempts(), 1);
+  EXPECT_EQ(r.replans(), 0);
+}
+
+TEST(BlockedRecovery, EnabledWithoutAPlannerIsAnError) {
+  const PlanningMap hall = openHall();
+  EXPECT_THROW(BlockedRecovery(hall, PlannerOnMap{}, enabled(), kRobotRadius),
+               std::invalid_argument);
+  EXPECT_NO_THROW(BlockedRecovery(hall, PlannerOnMap{}, RecoveryOptions{}, kRobotRadius));
+  // And so is runEpisode with the recovery on but no replanner, before the episode runs.
+  ofnav::EpisodeConfig config;
+  config.start = {2.0, 4.0, 0.0};
+  config.goal = kGoal;
+  config.recovery = enabled();
+  auto planner = ofnav::makePlanner("improved-astar", hall);
+  ofnav::Ofmpc ofmpc(hall.distanceField(), config.limits, config.robot_radius_m, config.dt);
+  std::vector<std::unique_ptr<ofnav::ObstacleMotion>> none;
+  EXPECT_THROW(ofnav::runEpisode(hall, *planner, ofmpc, none, config), std::invalid_argument);
+  // A stopped_speed_mps the robot can never exceed is refused too.
+  config.recovery.stopped_speed_mps = config.limits.v_max;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 
 TEST(RecoveryOptions, ValidateNamesTheField) {
@@ -161,6 +203,9 @@ TEST(RecoveryOptions, ValidateNamesTheField) {
   RecoveryOptions n;
   n.max_replans = -1;
   EXPECT_THROW(n.validate(), std::invalid_argument);
+  RecoveryOptions z;
+  z.standing_speed_mps = 0.0;  // would mark nothing
+  EXPECT_THROW(z.validate(), std::invalid_argument);
 }
 
 namespace {

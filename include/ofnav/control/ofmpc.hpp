@@ -35,7 +35,9 @@
 //     if its own arc, over the long horizon, closes in on one of them to within d_safe at its
 //     speed, the robot stops as step 4 would (while moving with omega -> 0, or holding the
 //     nominal turn when the corridor is blocked; at rest it may still turn, which moves no part
-//     of its disc) and diagnostics().imminent is set (the policy's feature 0). Measured in
+//     of its disc) and diagnostics().imminent is set (the policy's feature 0). With the option
+//     on, step 4's own stop also keeps the nominal turn when the robot is at rest (previous
+//     v = 0), so a robot stopped beside a standing obstacle turns towards a way out. Measured in
 //     docs/simulation.md.
 #pragma once
 

@@ -48,12 +48,12 @@ struct ShieldContext {
   OfmpcParams ofmpc{};  ///< t_r and a_emg of d_safe (eq. 5)
 };
 
-/// True when `command`, held over OFMPC's long horizon (exact arcs), never brings the robot
-/// closer to `o` than it is now, neither to its constant-velocity prediction nor to where it
-/// stands now: the receding test of OFMPC's step 6 (`OfmpcParams::ignore_receding`), made on
-/// the command itself.
+/// True when `command`, held over OFMPC's long horizon or `min_steps`, whichever is longer
+/// (exact arcs), never brings the robot closer to `o` than it is now, neither to its
+/// constant-velocity prediction nor to where it stands now: the receding test of OFMPC's step 6
+/// (`OfmpcParams::ignore_receding`), made on the command itself.
 bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose,
-                        const ObstacleState& o, const ShieldContext& context);
+                        const ObstacleState& o, const ShieldContext& context, int min_steps = 0);
 
 /// True when the shield accepts `command` from `pose` (see above).
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,

@@ -93,7 +93,9 @@ struct EpisodeResult {
 /// states, plus config.perception noise when enabled), compute (timed on a steady clock), move the
 /// robot exactly along the arc, move the obstacles (which see the robot's new disc, for those
 /// that react to it: ObstacleReaction), then check for collisions (exact distance to
-/// static obstacles; disc overlap with present obstacles) and for the goal.
+/// static obstacles; disc overlap with present obstacles) and for the goal. With
+/// config.recovery enabled, `replanner` builds the planner a blocked robot replans with
+/// (sim/recovery.hpp); throws std::invalid_argument when it is enabled and `replanner` is empty.
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
                          const EpisodeConfig& config, bool keep_trace = false,

@@ -23,10 +23,12 @@ namespace ofnav {
 struct RecoveryOptions {
   bool enabled = false;  ///< off by default: the paper plans once
   /// The robot counts as blocked once its commanded speed has stayed at or below
-  /// `stopped_speed_mps` for this long [s].
+  /// `stopped_speed_mps` for this long [s] (turning in place counts as stopped, as in Nav2's
+  /// progress checker: only translation is progress). Must stay below the robot's v_max
+  /// (EpisodeConfig::validate).
   double blocked_after_s = 2.0;
   double stopped_speed_mps = 0.01;
-  /// An obstacle is marked when it is slower than this [m/s] and its disc is within `near_m`
+  /// An obstacle is marked when it is slower than this [m/s] (>= 1 mm/s) and its disc is within `near_m`
   /// of the robot's disc. OFMPC comes to rest before a disc standing ahead once its nominal
   /// arc's 10 steps (0.5 m at 1 m/s) end within d_safe(1 m/s) = 1.07 m of it: 1.57 m between
   /// centres, a gap of 1.2 m. 1.5 m covers that.
@@ -50,6 +52,8 @@ OccupancyGrid markObstacles(const OccupancyGrid& grid, std::span<const ObstacleS
 /// Watches one episode and replans when the robot is blocked (RecoveryOptions).
 class BlockedRecovery {
  public:
+  /// Throws std::invalid_argument for invalid options, or when they are enabled and
+  /// `planner_on_map` is empty.
   BlockedRecovery(const PlanningMap& map, PlannerOnMap planner_on_map, RecoveryOptions options,
                   double robot_radius_m);
 
