@@ -180,13 +180,7 @@ void ScenarioSpec::validate() const {
   }
   ofmpc.validate();
   neural.validate();
-  recovery.validate();
-  if (recovery.enabled && !(recovery.stopped_speed_mps < limits.v_max)) {
-    throw std::invalid_argument("recovery.stopped_speed_mps: " +
-                                std::to_string(recovery.stopped_speed_mps) +
-                                " must be below robot.v_max " + std::to_string(limits.v_max) +
-                                ", or the robot always counts as stopped");
-  }
+  recovery.validateFor(limits.v_max);
 }
 
 Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,

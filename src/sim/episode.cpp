@@ -31,13 +31,7 @@ void EpisodeConfig::validate() const {
   requireInRange(robot_radius_m, 1e-3, 100.0, "episode", "robot_radius_m");
   limits.validate();
   perception.validate();
-  recovery.validate();
-  if (recovery.enabled && !(recovery.stopped_speed_mps < limits.v_max)) {
-    throw std::invalid_argument("episode: recovery.stopped_speed_mps (" +
-                                std::to_string(recovery.stopped_speed_mps) +
-                                ") must be below limits.v_max (" + std::to_string(limits.v_max) +
-                                "): the robot would always count as stopped");
-  }
+  recovery.validateFor(limits.v_max);
 }
 
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,

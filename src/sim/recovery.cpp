@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "ofnav/common/validation.hpp"
 
@@ -17,6 +18,15 @@ void RecoveryOptions::validate() const {
   requireInRange(near_m, 0.0, 100.0, "recovery", "near_m");
   requireInRange(mark_margin_m, 0.0, 100.0, "recovery", "mark_margin_m");
   requireInRange(max_replans, 0, 1e6, "recovery", "max_replans");
+}
+
+void RecoveryOptions::validateFor(double v_max) const {
+  validate();
+  if (enabled && !(stopped_speed_mps < v_max)) {
+    throw std::invalid_argument("recovery.stopped_speed_mps: " + std::to_string(stopped_speed_mps) +
+                                " must be below the robot's v_max " + std::to_string(v_max) +
+                                ", or the robot always counts as stopped");
+  }
 }
 
 OccupancyGrid markObstacles(const OccupancyGrid& grid, std::span<const ObstacleState> obstacles,

@@ -340,7 +340,7 @@ INSTANTIATE_TEST_SUITE_P(
                     {"recovery.standing_speed_mps", "'0'"}},
         BadSpecCase{"RecoveryStoppedSpeedAtVmax",
                     kHead + "recovery:\n  enabled: on\n  stopped_speed_mps: 1\n",
-                    {"recovery.stopped_speed_mps", "must be below robot.v_max"}},
+                    {"recovery.stopped_speed_mps", "must be below the robot's v_max 1"}},
         BadSpecCase{"PerceptionNegative", kHead + "perception:\n  position_std_m: -0.1\n",
                     {"field 'perception.position_std_m' (line 4): '-0.1' is outside the allowed "
                      "range [0, 100]"}},

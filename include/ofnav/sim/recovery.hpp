@@ -38,7 +38,11 @@ struct RecoveryOptions {
   double mark_margin_m = 0.1;
   int max_replans = 20;  ///< per episode
 
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
+  /// validate(), and (when enabled) stopped_speed_mps below the robot's `v_max`: otherwise the
+  /// robot would always count as stopped.
+  void validateFor(double v_max) const;
 };
 
 /// Builds a planner on a map (the episode's planner type, with its settings).
