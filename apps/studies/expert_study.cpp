@@ -164,11 +164,9 @@ int main(int argc, char** argv) {
                                      scenario.spec().ofmpc, c.neural, expert, c.weights,
                                      model ? Driver::Policy : Driver::Expert, model, sink);
       auto planner = makePlanner(c.planner, scenario.map(), scenario.plannerSettings());
-      const PlannerOnMap replanner = [&](const PlanningMap& marked) {
-        return makePlanner(c.planner, marked, scenario.plannerSettings());
-      };
-      const EpisodeResult ep = runEpisode(scenario.map(), *planner, controller, inst.obstacles,
-                                          inst.config, diagnose, replanner);
+      const EpisodeResult ep =
+          runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, diagnose,
+                     plannerOnMap(c.planner, scenario.plannerSettings()));
       RunOutcome& r = out[static_cast<std::size_t>(i)];
       r = {true, ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
            std::string(), false};

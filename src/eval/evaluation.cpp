@@ -129,12 +129,8 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   settings.neural = scenario.spec().neural;
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
-  // The recovery replans with a planner of the same kind and settings on the marked map.
-  const PlannerOnMap replanner = [&](const PlanningMap& marked) {
-    return makePlanner(config.planner, marked, scenario.plannerSettings());
-  };
   return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace,
-                    replanner);
+                    plannerOnMap(config.planner, scenario.plannerSettings()));
 }
 
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,

@@ -29,6 +29,12 @@ void RecoveryOptions::validateFor(double v_max) const {
   }
 }
 
+PlannerOnMap plannerOnMap(std::string name, PlannerSettings settings) {
+  return [name = std::move(name), settings = std::move(settings)](const PlanningMap& map) {
+    return makePlanner(name, map, settings);
+  };
+}
+
 OccupancyGrid markObstacles(const OccupancyGrid& grid, std::span<const ObstacleState> obstacles,
                             double margin_m) {
   OccupancyGrid out = grid;

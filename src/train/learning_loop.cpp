@@ -46,11 +46,9 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
                                    driver, policy, dataset);
     auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
     // A scenario with the recovery on (sim/recovery.hpp) replans with the same planner.
-    const PlannerOnMap replanner = [&](const PlanningMap& marked) {
-      return makePlanner(config.planner, marked, scenario.plannerSettings());
-    };
-    const EpisodeResult ep = runEpisode(scenario.map(), *planner, controller, inst.obstacles,
-                                        inst.config, false, replanner);
+    const EpisodeResult ep =
+        runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, false,
+                   plannerOnMap(config.planner, scenario.plannerSettings()));
     rec.outcome = ep.metrics.outcome;
     rec.steps = ep.metrics.steps;
     rec.samples = dataset.size() - before;

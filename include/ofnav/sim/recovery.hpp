@@ -12,9 +12,11 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "ofnav/planning/planner.hpp"
+#include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
 #include "ofnav/sim/dynamic_obstacles.hpp"
 
@@ -47,6 +49,10 @@ struct RecoveryOptions {
 
 /// Builds a planner on a map (the episode's planner type, with its settings).
 using PlannerOnMap = std::function<std::unique_ptr<GlobalPlanner>(const PlanningMap&)>;
+
+/// The factory's planner `name` with `settings`, on whatever map it is given: what a harness
+/// passes to runEpisode so the recovery replans with the episode's own kind of planner.
+PlannerOnMap plannerOnMap(std::string name, PlannerSettings settings);
 
 /// The grid with every cell whose centre lies within (radius + margin) of an obstacle's centre
 /// marked occupied (cells outside the map ignored).
