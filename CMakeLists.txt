@@ -46,14 +46,15 @@ add_library(ofnav_core
   src/planning/planner_factory.cpp
   src/planning/theta_star.cpp
   src/planning/rrt_star_options.cpp
-  src/sim/unicycle.cpp
-  src/sim/dynamic_obstacles.cpp
-  src/sim/recorded_trajectories.cpp
+  src/world/unicycle.cpp
+  src/world/dynamic_obstacles.cpp
+  src/world/recorded_trajectories.cpp
   src/sim/episode.cpp
   src/sim/recovery.cpp
-  src/sim/sampling.cpp
+  src/world/sampling.cpp
   src/control/reference_path.cpp
   src/control/ofmpc.cpp
+  src/control/controller.cpp
   src/control/controller_factory.cpp
   src/control/safety_shield.cpp
   src/control/neural_ofmpc.cpp
@@ -61,8 +62,8 @@ add_library(ofnav_core
   src/control/regulated_pure_pursuit.cpp
   src/control/mppi_critics.cpp
   src/control/mppi.cpp
-  src/learning/features.cpp
-  src/learning/residual_mlp.cpp
+  src/control/features.cpp
+  src/control/residual_mlp.cpp
   src/learning/hybrid_expert.cpp
   src/learning/dataset.cpp
   src/learning/learning_config.cpp
@@ -140,10 +141,6 @@ if(OFNAV_BUILD_APPS)
   add_library(ofnav::eval ALIAS ofnav_eval)
   target_link_libraries(ofnav_eval PUBLIC ofnav_core PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
   target_compile_options(ofnav_eval PRIVATE -Wall -Wextra)
-  if(OFNAV_HAVE_OMPL)  # the harness registers rrt-star itself (evaluation.cpp)
-    target_link_libraries(ofnav_eval PRIVATE ofnav_ompl)
-    target_compile_definitions(ofnav_eval PRIVATE OFNAV_HAVE_OMPL=1)
-  endif()
 
   # ofnav::train — Neural-OFMPC training on libtorch (optional: only `ofnav train` needs it;
   # inference is in ofnav::core). Only src/train/torch_trainer.cpp includes torch.

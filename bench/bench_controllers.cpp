@@ -53,7 +53,7 @@ void timeSteps(benchmark::State& state, ofnav::Controller& ctl, const Scene& sce
   ctl.reset(scene.path);
   const ofnav::ControlInput input = scene.input();
   for (auto _ : state) {
-    auto u = ctl.compute(input);
+    auto u = ctl.compute(input).command;
     benchmark::DoNotOptimize(u);
   }
   state.counters["obstacles"] = static_cast<double>(scene.obstacles.size());

@@ -33,5 +33,7 @@ trainer:                     # paper §VI-B
   huber_delta: 0.2
 neural:
   base: ofmpc                # the paper's v = beta * v_of
-  shield_horizon_steps: 3
-  feature_set: lookahead     # entries 0 and 11: stop and go gaps (docs/neural_ofmpc.md)
+  shield:
+    horizon_steps: 3
+  features:
+    set: lookahead           # entries 0 and 11: stop and go gaps (docs/neural_ofmpc.md)

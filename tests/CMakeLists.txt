@@ -57,6 +57,7 @@ if(OFNAV_BUILD_APPS)
   if(OFNAV_HAVE_OMPL)
     target_compile_definitions(ofnav_cli_tests PRIVATE OFNAV_HAVE_OMPL=1)
     target_compile_definitions(ofnav_eval_tests PRIVATE OFNAV_HAVE_OMPL=1)
+    target_link_libraries(ofnav_eval_tests PRIVATE ofnav::ompl)
   endif()
   gtest_discover_tests(ofnav_cli_tests DISCOVERY_TIMEOUT 120)
 endif()
@@ -72,3 +73,18 @@ if(OFNAV_INSTALL)
       -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 endif()
+
+# The module layering (cmake/check_layers.cmake): no include points upward, so no module cycle.
+# The two fixtures prove the check refuses an upward include and a module with no layer.
+add_test(NAME layers.no_upward_includes
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME layers.refuses_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/upward
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers.refuses_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "map \\(layer 1\\) may not include control \\(layer 4\\)")
+add_test(NAME layers.refuses_a_module_without_a_layer
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/unplaced
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers.refuses_a_module_without_a_layer PROPERTIES
+  PASS_REGULAR_EXPRESSION "module 'gadgets' has no layer")

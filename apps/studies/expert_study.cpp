@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
       std::vector<TrainingSample> sink;
       LabellingController controller(scenario.map().distanceField(), inst.config.limits,
                                      inst.config.robot_radius_m, inst.config.dt,
-                                     scenario.spec().ofmpc, c.neural, expert, c.weights,
+                                     scenario.spec().controller.ofmpc, c.neural, expert, c.weights,
                                      model ? Driver::Policy : Driver::Expert, model, sink);
       auto planner = makePlanner(c.planner, scenario.map(), scenario.plannerSettings());
       const EpisodeResult ep =

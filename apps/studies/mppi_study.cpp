@@ -25,7 +25,7 @@ double cruiseSpeed(const MppiParams& p) {
   double sum = 0.0;
   int n = 0;
   for (int k = 0; k < 400; ++k) {
-    prev = m.compute({pose, prev, {}});
+    prev = m.compute({pose, prev, {}}).command;
     pose = integrateArc(pose, prev, 0.05);
     if (k >= 200) sum += prev.v, ++n;
   }
@@ -46,7 +46,7 @@ double finalTurnGap(double side, double path_angle_threshold) {
   UnicycleCommand prev{};
   double d = 0.0;
   for (int k = 0; k < 1200; ++k) {
-    prev = m.compute({pose, prev, {}});
+    prev = m.compute({pose, prev, {}}).command;
     pose = integrateArc(pose, prev, 0.05);
     d = (Vec2(pose.x, pose.y) - path.goal()).norm();
     if (d < 0.2 && prev.v < 0.01) return 0.0;

@@ -1,46 +1,60 @@
 #include "ofnav/control/controller_factory.hpp"
 
 #include <stdexcept>
+#include <utility>
+
+#include "ofnav/common/registry.hpp"
 
 namespace ofnav {
 
-const std::vector<std::string>& controllerNames() {
-  static const std::vector<std::string> names{"ofmpc", "neural-ofmpc", "dwa", "rpp",
-                                              "mppi"};
-  return names;
+namespace {
+
+/// Function-local static, so registration from any thread finds it constructed.
+NamedRegistry<ControllerBuilder>& registry() {
+  using Ctx = const ControllerContext&;
+  using Set = const ControllerSettings&;
+  static NamedRegistry<ControllerBuilder> r(
+      "controller", "registerController",
+      {{"ofmpc",
+        [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          return std::make_unique<Ofmpc>(c.field, c.limits, c.robot_radius_m, c.dt, s.ofmpc);
+        }},
+       {"neural-ofmpc",
+        [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          if (!s.model) {
+            throw std::invalid_argument(
+                "controller 'neural-ofmpc' needs a model file (--model FILE)");
+          }
+          return std::make_unique<NeuralOfmpc>(c.field, c.limits, c.robot_radius_m, c.dt,
+                                               s.ofmpc, s.model, s.neural);
+        }},
+       {"dwa",
+        [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          return std::make_unique<Dwa>(c.field, c.limits, c.robot_radius_m, c.dt, s.dwa);
+        }},
+       {"rpp",
+        [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          return std::make_unique<RegulatedPurePursuit>(c.field, c.limits, c.robot_radius_m,
+                                                        c.dt, s.rpp);
+        }},
+       {"mppi", [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          return std::make_unique<Mppi>(c.field, c.limits, c.robot_radius_m, c.dt, c.seed,
+                                        s.mppi);
+        }}});
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::string> controllerNames() { return registry().names(); }
+
+void registerController(std::string name, ControllerBuilder builder) {
+  registry().add(std::move(name), std::move(builder));
 }
 
 std::unique_ptr<Controller> makeController(std::string_view name, const ControllerContext& context,
                                            const ControllerSettings& settings) {
-  if (name == "ofmpc") {
-    return std::make_unique<Ofmpc>(context.field, context.limits, context.robot_radius_m,
-                                   context.dt, settings.ofmpc);
-  }
-  if (name == "neural-ofmpc") {
-    if (!settings.model) {
-      throw std::invalid_argument("controller 'neural-ofmpc' needs a model file (--model FILE)");
-    }
-    return std::make_unique<NeuralOfmpc>(context.field, context.limits, context.robot_radius_m,
-                                         context.dt, settings.ofmpc, settings.model,
-                                         settings.neural);
-  }
-  if (name == "dwa") {
-    return std::make_unique<Dwa>(context.field, context.limits, context.robot_radius_m,
-                                 context.dt, settings.dwa);
-  }
-  if (name == "rpp") {
-    return std::make_unique<RegulatedPurePursuit>(context.field, context.limits,
-                                                  context.robot_radius_m, context.dt,
-                                                  settings.rpp);
-  }
-  if (name == "mppi") {
-    return std::make_unique<Mppi>(context.field, context.limits, context.robot_radius_m,
-                                  context.dt, context.seed, settings.mppi);
-  }
-  std::string known;
-  for (const auto& n : controllerNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + known +
-                              ")");
+  return registry().find(name)(context, settings);
 }
 
 }  // namespace ofnav

@@ -17,22 +17,8 @@ constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 void DwaParams::validate() const {
-  requireInRange(v_samples, 1, 1000, kGroup, "v_samples");
-  requireInRange(omega_samples, 1, 1000, kGroup, "omega_samples");
-  requireInRange(horizon_s, 1e-3, 100.0, kGroup, "horizon_s");
+  validateTable(*this, kGroup);
   requireInRange(rollout_dt, 1e-3, horizon_s, kGroup, "rollout_dt");
-  requireInRange(lookahead_m, 0.0, 100.0, kGroup, "lookahead_m");
-  requireInRange(clearance_cap_m, 1e-3, 100.0, kGroup, "clearance_cap_m");
-  requireInRange(path_scale_m, 1e-3, 100.0, kGroup, "path_scale_m");
-  requireInRange(w_heading, 0.0, 1e6, kGroup, "w_heading");
-  requireInRange(w_clearance, 0.0, 1e6, kGroup, "w_clearance");
-  requireInRange(w_velocity, 0.0, 1e6, kGroup, "w_velocity");
-  requireInRange(w_path, 0.0, 1e6, kGroup, "w_path");
-  requireInRange(goal_tolerance_m, 0.0, 100.0, kGroup, "goal_tolerance_m");
-  requireInRange(safety_margin_m, 0.0, 10.0, kGroup, "safety_margin_m");
-  requireInRange(oscillation_reset_dist_m, 0.0, 100.0, kGroup, "oscillation_reset_dist_m");
-  requireInRange(oscillation_reset_angle_rad, 0.0, kPi, kGroup,
-                 "oscillation_reset_angle_rad");
 }
 
 Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
@@ -49,7 +35,7 @@ Dwa::Dwa(const DistanceField& field, UnicycleLimits limits, double robot_radius,
   obstacle_margin_.reserve(64);
 }
 
-void Dwa::reset(const ReferencePath& path) {
+void Dwa::doReset(const ReferencePath& path) {
   path_ = path;
   progress_.reset();
   last_ = {};
@@ -58,7 +44,22 @@ void Dwa::reset(const ReferencePath& path) {
   turn_flipped_ = false;
 }
 
-UnicycleCommand Dwa::compute(const ControlInput& input) {
+ControlResult Dwa::doCompute(const ControlInput& input) {
+  const UnicycleCommand command = step(input);
+  ControlStatus status = ControlStatus::Ok;
+  if (last_.at_goal) {
+    status = ControlStatus::AtGoal;
+  } else if (last_.admissible == 0) {
+    status = ControlStatus::NoValidCommand;  // braking along the current arc
+  }
+  values_ = {{{"admissible", static_cast<double>(last_.admissible)},
+              {"admissible_moving", static_cast<double>(last_.admissible_moving)},
+              {"score", last_.score},
+              {"escaping", last_.escaping ? 1.0 : 0.0}}};
+  return {command, status, values_};
+}
+
+UnicycleCommand Dwa::step(const ControlInput& input) {
   const Pose2& pose = input.pose;
   const Vec2 p(pose.x, pose.y);
   progress_.update(path_, p);
@@ -66,6 +67,7 @@ UnicycleCommand Dwa::compute(const ControlInput& input) {
   last_ = {};
   const UnicycleLimits& l = limits_;
   if ((path_.goal() - p).norm() < params_.goal_tolerance_m) {
+    last_.at_goal = true;
     return applyLimits({0.0, 0.0}, input.previous, l, dt_);
   }
 

@@ -39,27 +39,8 @@ void savitzkyGolay(Eigen::ArrayXf& seq, const std::array<float, 4>& history,
 }  // namespace
 
 void MppiParams::validate() const {
-  requireInRange(batch_size, 1, 1e6, kGroup, "batch_size");
-  requireInRange(time_steps, 2, 10000, kGroup, "time_steps");
-  requireInRange(model_dt, 1e-4, 10.0, kGroup, "model_dt");
-  requireInRange(temperature, 1e-6, 1e6, kGroup, "temperature");
-  requireInRange(gamma, 0.0, 1e6, kGroup, "gamma");
-  requireInRange(vx_std, 1e-6, 100.0, kGroup, "vx_std");
-  requireInRange(vx_min, -100.0, 100.0, kGroup, "vx_min");
-  requireInRange(wz_std, 1e-6, 100.0, kGroup, "wz_std");
-  requireInRange(iteration_count, 1, 100, kGroup, "iteration_count");
-  requireInRange(retry_attempt_limit, 0, 100, kGroup, "retry_attempt_limit");
-  requireInRange(local_path_length_m, 0.1, 1e4, kGroup, "local_path_length_m");
+  validateTable(*this, kGroup);
   requireInRange(path_spacing_m, 1e-3, local_path_length_m, kGroup, "path_spacing_m");
-  requireInRange(goal_tolerance_m, 0.0, 100.0, kGroup, "goal_tolerance_m");
-  requireInRange(collision_lookahead_time_s, 0.0, 1e3, kGroup, "collision_lookahead_time_s");
-  constraint.validate();
-  path_angle.validate();
-  goal.validate();
-  path_follow.validate();
-  path_align.validate();
-  obstacles.validate();
-  prefer_forward.validate();
 }
 
 Mppi::Mppi(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
@@ -112,7 +93,7 @@ void Mppi::resetSequence() {
   seq_w_.setZero();
 }
 
-void Mppi::reset(const ReferencePath& path) {
+void Mppi::doReset(const ReferencePath& path) {
   path_ = path;
   progress_.reset();
   last_ = {};
@@ -292,7 +273,22 @@ UnicycleCommand Mppi::send(const UnicycleCommand& command) {
   return command;
 }
 
-UnicycleCommand Mppi::compute(const ControlInput& input) {
+ControlResult Mppi::doCompute(const ControlInput& input) {
+  const UnicycleCommand command = step(input);
+  ControlStatus status = ControlStatus::Ok;
+  if (last_.at_goal) {
+    status = ControlStatus::AtGoal;
+  } else if (last_.braking) {
+    status = ControlStatus::NoValidCommand;  // no valid sequence after the retries
+  }
+  values_ = {{{"iterations", static_cast<double>(last_.iterations)},
+              {"min_cost", last_.min_cost},
+              {"all_collide", last_.all_collide ? 1.0 : 0.0},
+              {"optimal_collides", last_.optimal_collides ? 1.0 : 0.0}}};
+  return {command, status, values_};
+}
+
+UnicycleCommand Mppi::step(const ControlInput& input) {
   const Pose2& pose = input.pose;
   const Vec2 p(pose.x, pose.y);
   progress_.update(path_, p);
@@ -300,6 +296,7 @@ UnicycleCommand Mppi::compute(const ControlInput& input) {
   goal_distance_ = (path_.goal() - p).norm();
   remaining_path_ = std::max(0.0, path_.length() - progress_.s());
   if (goal_distance_ < params_.goal_tolerance_m) {
+    last_.at_goal = true;
     return applyLimits({0.0, 0.0}, input.previous, limits_, dt_);
   }
   buildLocalPath(input.obstacles);

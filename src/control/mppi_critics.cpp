@@ -10,11 +10,6 @@ namespace ofnav::mppi {
 
 namespace {
 
-void validateCommon(int power, double weight, const char* group) {
-  requireInRange(power, 1, 8, group, "power");
-  requireInRange(weight, 0.0, 1e9, group, "weight");
-}
-
 // costs += (weight * cost)^power (Nav2 raises the weighted cost).
 void addWeighted(Eigen::ArrayXf& costs, const Eigen::ArrayXf& cost, double weight, int power) {
   const auto w = static_cast<float>(weight);
@@ -90,9 +85,7 @@ int furthestReachedPathPoint(CriticData& data) {
   return furthest;
 }
 
-void ConstraintCriticParams::validate() const {
-  validateCommon(power, weight, "mppi.constraint");
-}
+void ConstraintCriticParams::validate() const { validateTable(*this, "mppi.constraint"); }
 
 void constraintCritic(const ConstraintCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   if (!p.enabled) return;
@@ -108,10 +101,7 @@ void constraintCritic(const ConstraintCriticParams& p, CriticData& data, Eigen::
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void GoalCriticParams::validate() const {
-  validateCommon(power, weight, "mppi.goal");
-  requireInRange(threshold_to_consider, 0.0, 1e6, "mppi.goal", "threshold_to_consider");
-}
+void GoalCriticParams::validate() const { validateTable(*this, "mppi.goal"); }
 
 void goalCritic(const GoalCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   // On near the goal (Nav2), and also once the path is nearly used up (ofnav): a robot that
@@ -133,11 +123,7 @@ void goalCritic(const GoalCriticParams& p, CriticData& data, Eigen::ArrayXf& cos
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void PathFollowCriticParams::validate() const {
-  validateCommon(power, weight, "mppi.path_follow");
-  requireInRange(offset_from_furthest, 0, 100000, "mppi.path_follow", "offset_from_furthest");
-  requireInRange(threshold_to_consider, 0.0, 1e6, "mppi.path_follow", "threshold_to_consider");
-}
+void PathFollowCriticParams::validate() const { validateTable(*this, "mppi.path_follow"); }
 
 void pathFollowCritic(const PathFollowCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   const LocalPath& path = data.path;
@@ -154,16 +140,7 @@ void pathFollowCritic(const PathFollowCriticParams& p, CriticData& data, Eigen::
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void PathAlignCriticParams::validate() const {
-  validateCommon(power, weight, "mppi.path_align");
-  requireInRange(max_path_occupancy_ratio, 0.0, 1.0, "mppi.path_align",
-                 "max_path_occupancy_ratio");
-  requireInRange(occupancy_check_min_distance, 0.0, 1e6, "mppi.path_align",
-                 "occupancy_check_min_distance");
-  requireInRange(offset_from_furthest, 0, 100000, "mppi.path_align", "offset_from_furthest");
-  requireInRange(trajectory_point_step, 1, 100000, "mppi.path_align", "trajectory_point_step");
-  requireInRange(threshold_to_consider, 0.0, 1e6, "mppi.path_align", "threshold_to_consider");
-}
+void PathAlignCriticParams::validate() const { validateTable(*this, "mppi.path_align"); }
 
 void pathAlignCritic(const PathAlignCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   const LocalPath& path = data.path;
@@ -218,16 +195,7 @@ void pathAlignCritic(const PathAlignCriticParams& p, CriticData& data, Eigen::Ar
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void ObstaclesCriticParams::validate() const {
-  const char* g = "mppi.obstacles";
-  requireInRange(power, 1, 8, g, "power");
-  requireInRange(critical_weight, 0.0, 1e9, g, "critical_weight");
-  requireInRange(repulsion_weight, 0.0, 1e9, g, "repulsion_weight");
-  requireInRange(collision_cost, 0.0, 1e12, g, "collision_cost");
-  requireInRange(collision_margin_distance, 0.0, 100.0, g, "collision_margin_distance");
-  requireInRange(near_goal_distance, 0.0, 1e6, g, "near_goal_distance");
-  requireInRange(inflation_radius, 0.0, 100.0, g, "inflation_radius");
-}
+void ObstaclesCriticParams::validate() const { validateTable(*this, "mppi.obstacles"); }
 
 void obstaclesCritic(const ObstaclesCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   if (!p.enabled) return;
@@ -306,12 +274,7 @@ void obstaclesCritic(const ObstaclesCriticParams& p, CriticData& data, Eigen::Ar
   }
 }
 
-void PathAngleCriticParams::validate() const {
-  validateCommon(power, weight, "mppi.path_angle");
-  requireInRange(offset_from_furthest, 0, 100000, "mppi.path_angle", "offset_from_furthest");
-  requireInRange(threshold_to_consider, 0.0, 1e6, "mppi.path_angle", "threshold_to_consider");
-  requireInRange(max_angle_to_furthest, 0.0, 3.2, "mppi.path_angle", "max_angle_to_furthest");
-}
+void PathAngleCriticParams::validate() const { validateTable(*this, "mppi.path_angle"); }
 
 void pathAngleCritic(const PathAngleCriticParams& p, const Pose2& robot, CriticData& data,
                      Eigen::ArrayXf& costs) {
@@ -342,10 +305,7 @@ void pathAngleCritic(const PathAngleCriticParams& p, const Pose2& robot, CriticD
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void PreferForwardCriticParams::validate() const {
-  validateCommon(power, weight, "mppi.prefer_forward");
-  requireInRange(threshold_to_consider, 0.0, 1e6, "mppi.prefer_forward", "threshold_to_consider");
-}
+void PreferForwardCriticParams::validate() const { validateTable(*this, "mppi.prefer_forward"); }
 
 void preferForwardCritic(const PreferForwardCriticParams& p, CriticData& data,
                          Eigen::ArrayXf& costs) {

@@ -29,15 +29,40 @@ NeuralOfmpc::NeuralOfmpc(const DistanceField& field, UnicycleLimits limits, doub
   features_ = FeatureContext{limits, ofmpc, robot_radius, dt, params_.features};
 }
 
-void NeuralOfmpc::reset(const ReferencePath& path) {
+void NeuralOfmpc::doReset(const ReferencePath& path) {
   ofmpc_.reset(path);
   path_ = path;
-  stats_ = {};
+  shield_counts_ = {};
   last_ = {};
 }
 
-UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
-  const UnicycleCommand u_of = ofmpc_.compute(input);
+std::vector<ControllerCounter> NeuralOfmpc::counters() const {
+  return {{"shield_checks", shield_counts_.checks},
+          {"shield_interventions", shield_counts_.interventions},
+          {"shield_evasions", shield_counts_.evasions}};
+}
+
+ControlResult NeuralOfmpc::doCompute(const ControlInput& input) {
+  const UnicycleCommand command = step(input);
+  // The status of the command sent: the full brake, u_of (OFMPC's), or the residual's.
+  ControlStatus status = ControlStatus::Ok;
+  if (last_.emergency_brake) {
+    status = ControlStatus::Braking;
+  } else if (last_.shield_rejected || last_.kept_ofmpc ||
+             last_.ofmpc_status == ControlStatus::AtGoal) {
+    status = last_.ofmpc_status;
+  }
+  values_ = {{{"v_of", last_.ofmpc.v},
+              {"omega_of", last_.ofmpc.omega},
+              {"shield_rejected", last_.shield_rejected ? 1.0 : 0.0},
+              {"emergency_brake", last_.emergency_brake ? 1.0 : 0.0}}};
+  return {command, status, values_};
+}
+
+UnicycleCommand NeuralOfmpc::step(const ControlInput& input) {
+  const ControlResult of = ofmpc_.compute(input);
+  const UnicycleCommand u_of = of.command;
+  last_.ofmpc_status = of.status;
   const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
   last_.ofmpc = u_of;
   last_.features = computeFeatures(diag, input, path_, features_);
@@ -47,6 +72,7 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
   if (params_.keep_turn_in_place && u_of.omega != 0.0 && v_base == 0.0 &&
       (diag.turning_in_place || (diag.blocked && input.previous.v == 0.0))) {
     last_.residual = u_of;
+    last_.kept_ofmpc = true;
     last_.shield_rejected = false;
     last_.emergency_brake = false;
     return u_of;
@@ -63,21 +89,22 @@ UnicycleCommand NeuralOfmpc::compute(const ControlInput& input) {
       std::clamp(beta_v * v_base, limits_.v_min, v_cap),
       std::clamp(u_of.omega + delta_omega, -limits_.omega_max, limits_.omega_max)};
   last_.residual = applyLimits(desired, input.previous, limits_, dt_);
+  last_.kept_ofmpc = false;
   last_.shield_rejected = false;
+  last_.emergency_brake = false;
   if (!params_.shield_enabled) return last_.residual;
-  ++stats_.shield_checks;
+  ++shield_counts_.checks;
   if (shieldAccepts(last_.residual, input.pose, input.obstacles, shield_context_, params_.shield)) {
     return last_.residual;
   }
-  last_.emergency_brake = false;
   // The evasion rule (safety_shield.hpp): an obstacle is already closing in and the residual
   // keeps a strictly larger overall gap than u_of, clear of static obstacles.
   if (shieldAcceptsEvasion(last_.residual, u_of, input.pose, input.obstacles, shield_context_,
                            params_.shield)) {
-    ++stats_.shield_evasions;
+    ++shield_counts_.evasions;
     return last_.residual;
   }
-  ++stats_.shield_interventions;
+  ++shield_counts_.interventions;
   last_.shield_rejected = true;
   if (shieldAccepts(u_of, input.pose, input.obstacles, shield_context_, params_.shield)) {
     return u_of;

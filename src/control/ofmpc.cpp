@@ -20,21 +20,8 @@ void requireRange(double value, double lo, double hi, const char* field) {
 }  // namespace
 
 void OfmpcParams::validate() const {
-  requireRange(lookahead_m, 0.05, 10.0, "lookahead_m");
-  requireRange(turn_in_place_rad, 0.0, 3.1416, "turn_in_place_rad");
-  requireRange(heading_gain, 0.01, 100.0, "heading_gain");
-  requireRange(goal_decel, 0.01, 100.0, "goal_decel");
-  requireRange(goal_tolerance_m, 0.0, 10.0, "goal_tolerance_m");
-  requireRange(short_horizon_steps, 1, 10, "short_horizon_steps");
+  validateTable(*this, "ofmpc");
   requireRange(long_horizon_steps, short_horizon_steps, 1000, "long_horizon_steps");
-  requireRange(reaction_time_s, 0.0, 10.0, "reaction_time_s");
-  requireRange(emergency_decel, 0.01, 100.0, "emergency_decel");
-  requireRange(safe_margin_m, 0.0, 10.0, "safe_margin_m");
-  requireRange(guard_zone_m, 0.0, 10.0, "guard_zone_m");
-  requireRange(alpha_at_risk_edge, 0.0, 1.0, "alpha_at_risk_edge");
-  requireRange(tca_horizon_s, 0.0, 100.0, "tca_horizon_s");
-  requireRange(alpha_min_tca, 0.0, 1.0, "alpha_min_tca");
-  requireRange(static_stop_margin_m, 0.0, 10.0, "static_stop_margin_m");
 }
 
 double safeDistance(double robot_radius, double obstacle_radius, double v, const OfmpcParams& p) {
@@ -84,7 +71,7 @@ Ofmpc::Ofmpc(const DistanceField& field, UnicycleLimits limits, double robot_rad
   }
 }
 
-void Ofmpc::reset(const ReferencePath& path) {
+void Ofmpc::doReset(const ReferencePath& path) {
   path_ = path;
   progress_.reset();
   diag_ = {};
@@ -124,7 +111,28 @@ UnicycleCommand Ofmpc::nominal(const Pose2& pose) {
   return {v, std::clamp(omega, -limits_.omega_max, limits_.omega_max)};
 }
 
-UnicycleCommand Ofmpc::compute(const ControlInput& input) {
+ControlResult Ofmpc::doCompute(const ControlInput& input) {
+  const UnicycleCommand command = step(input);
+  ControlStatus status = ControlStatus::Ok;
+  if (diag_.goal_distance <= params_.goal_tolerance_m) {
+    status = ControlStatus::AtGoal;
+  } else if (diag_.imminent || diag_.blocked) {
+    status = ControlStatus::Braking;  // step 4's (or 5's, 6's) stop
+  }
+  values_ = {{{"alpha", diag_.alpha},
+              {"d_min", diag_.d_min},
+              {"clearance", diag_.clearance},
+              {"t_ca", diag_.t_ca},
+              {"critical_obstacle", static_cast<double>(diag_.critical_obstacle)},
+              {"imminent", diag_.imminent ? 1.0 : 0.0},
+              {"risk", diag_.risk ? 1.0 : 0.0},
+              {"blocked", diag_.blocked ? 1.0 : 0.0},
+              {"static_clearance", diag_.static_clearance},
+              {"goal_distance", diag_.goal_distance}}};
+  return {command, status, values_};
+}
+
+UnicycleCommand Ofmpc::step(const ControlInput& input) {
   const UnicycleCommand nom = nominal(input.pose);
   diag_.nominal = nom;
   diag_.alpha = 1.0;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "ofnav/common/validation.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 namespace ofnav {
 
@@ -16,28 +16,8 @@ constexpr const char* kGroup = "rpp";
 }  // namespace
 
 void RegulatedPurePursuitParams::validate() const {
-  requireInRange(desired_linear_vel, 0.0, 100.0, kGroup, "desired_linear_vel");
-  requireInRange(lookahead_dist, 1e-3, 100.0, kGroup, "lookahead_dist");
-  requireInRange(min_lookahead_dist, 1e-3, 100.0, kGroup, "min_lookahead_dist");
+  validateTable(*this, kGroup);
   requireInRange(max_lookahead_dist, min_lookahead_dist, 100.0, kGroup, "max_lookahead_dist");
-  requireInRange(lookahead_time, 0.0, 100.0, kGroup, "lookahead_time");
-  requireInRange(rotate_to_heading_min_angle, 0.0, 3.14159265358979323846, kGroup,
-                 "rotate_to_heading_min_angle");
-  requireInRange(rotate_to_heading_angular_vel, 1e-3, 100.0, kGroup,
-                 "rotate_to_heading_angular_vel");
-  requireInRange(regulated_linear_scaling_min_radius, 0.0, 100.0, kGroup,
-                 "regulated_linear_scaling_min_radius");
-  requireInRange(regulated_linear_scaling_min_speed, 0.0, 100.0, kGroup,
-                 "regulated_linear_scaling_min_speed");
-  requireInRange(cost_scaling_dist, 1e-3, 100.0, kGroup, "cost_scaling_dist");
-  requireInRange(cost_scaling_gain, 0.0, 100.0, kGroup, "cost_scaling_gain");
-  requireInRange(approach_velocity_scaling_dist, 0.0, 100.0, kGroup,
-                 "approach_velocity_scaling_dist");
-  requireInRange(min_approach_linear_velocity, 0.0, 100.0, kGroup,
-                 "min_approach_linear_velocity");
-  requireInRange(max_allowed_time_to_collision_up_to_carrot, 0.0, 100.0, kGroup,
-                 "max_allowed_time_to_collision_up_to_carrot");
-  requireInRange(goal_tolerance_m, 0.0, 100.0, kGroup, "goal_tolerance_m");
 }
 
 RegulatedPurePursuit::RegulatedPurePursuit(const DistanceField& field, UnicycleLimits limits,
@@ -50,7 +30,7 @@ RegulatedPurePursuit::RegulatedPurePursuit(const DistanceField& field, UnicycleL
   requireInRange(dt, 1e-6, 10.0, kGroup, "dt");
 }
 
-void RegulatedPurePursuit::reset(const ReferencePath& path) {
+void RegulatedPurePursuit::doReset(const ReferencePath& path) {
   path_ = path;
   progress_.reset();
   last_ = {};
@@ -76,7 +56,21 @@ bool RegulatedPurePursuit::collisionAhead(const ControlInput& input,
   return false;
 }
 
-UnicycleCommand RegulatedPurePursuit::compute(const ControlInput& input) {
+ControlResult RegulatedPurePursuit::doCompute(const ControlInput& input) {
+  const UnicycleCommand command = step(input);
+  ControlStatus status = ControlStatus::Ok;
+  if (last_.at_goal) {
+    status = ControlStatus::AtGoal;
+  } else if (last_.collision_ahead) {
+    status = ControlStatus::Braking;  // step 4
+  }
+  values_ = {{{"lookahead_m", last_.lookahead_m},
+              {"curvature", last_.curvature},
+              {"rotating_to_heading", last_.rotating_to_heading ? 1.0 : 0.0}}};
+  return {command, status, values_};
+}
+
+UnicycleCommand RegulatedPurePursuit::step(const ControlInput& input) {
   const Pose2& pose = input.pose;
   const Vec2 p(pose.x, pose.y);
   progress_.update(path_, p);
@@ -84,6 +78,7 @@ UnicycleCommand RegulatedPurePursuit::compute(const ControlInput& input) {
   last_ = {};
   const double d_goal = (path_.goal() - p).norm();
   if (d_goal < params_.goal_tolerance_m) {
+    last_.at_goal = true;
     return applyLimits({0.0, 0.0}, input.previous, limits_, dt_);
   }
 

@@ -7,11 +7,7 @@
 
 namespace ofnav {
 
-void ShieldParams::validate() const {
-  requireInRange(horizon_steps, 1, 100, "shield", "horizon_steps");
-  requireInRange(static_margin_m, 0.0, 10.0, "shield", "static_margin_m");
-  requireInRange(dwell_steps, 0, 1000, "shield", "dwell_steps");
-}
+void ShieldParams::validate() const { validateTable(*this, "shield"); }
 
 bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose,
                         const ObstacleState& o, const ShieldContext& context, int min_steps) {

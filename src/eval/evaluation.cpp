@@ -16,9 +16,6 @@
 
 #include "ofnav/eval/statistics.hpp"
 #include "ofnav/random/rng.hpp"
-#ifdef OFNAV_HAVE_OMPL
-#include "ofnav/ompl/rrt_star.hpp"
-#endif
 
 namespace ofnav::eval {
 
@@ -34,14 +31,6 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
-/// The harness accepts every planner of this build, the OMPL adapter's (rrt-star) included,
-/// whoever calls it: registration is explicit (planner_factory.hpp) and idempotent.
-void registerAdapterPlanners() {
-#ifdef OFNAV_HAVE_OMPL
-  ofnav::ompl::registerPlanners();
-#endif
-}
-
 bool contains(const std::vector<std::string>& names, std::string_view name) {
   for (const auto& n : names) {
     if (n == name) return true;
@@ -52,7 +41,6 @@ bool contains(const std::vector<std::string>& names, std::string_view name) {
 }  // namespace
 
 RunConfig parseRunConfig(std::string_view text) {
-  registerAdapterPlanners();
   const auto plus = text.find('+');
   std::string quoted;
   quoted.append("'").append(text).append("'");
@@ -110,7 +98,6 @@ bool needsModel(const std::vector<RunConfig>& configs) {
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
                                  std::uint64_t run_seed, bool keep_trace,
                                  std::shared_ptr<const ResidualMlp> model) {
-  registerAdapterPlanners();
   InstanceResult drawn = scenario.instantiate(run_seed);
   if (!drawn.ok()) {
     throw std::runtime_error("scenario '" + scenario.spec().name + "', run seed " +
@@ -124,9 +111,7 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   const ControllerContext context{scenario.map().distanceField(), inst.config.limits,
                                   inst.config.robot_radius_m, inst.config.dt,
                                   Rng(run_seed).split(kControllerNoiseStream).next()};
-  ControllerSettings settings;
-  settings.ofmpc = scenario.spec().ofmpc;
-  settings.neural = scenario.spec().neural;
+  ControllerSettings settings = scenario.spec().controller;
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
   return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace,

@@ -312,62 +312,29 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   }
 }
 
+/// `controller.<name>`: each controller's parameters, read through its table
+/// (common/parameters.hpp), under the factory's name; the struct's validate() then checks what
+/// spans fields.
 void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "controller";
-  r.checkKeys(node, p, {"ofmpc", "neural_ofmpc"});
-  if (!node.IsDefined()) return;
-  const YAML::Node nn = node["neural_ofmpc"];
-  const std::string qn = "controller.neural_ofmpc";
-  r.checkKeys(nn, qn,
-              {"base", "cap_speed_at_nominal", "keep_turn_in_place", "shield",
-               "shield_horizon_steps", "shield_static_margin_m"});
-  if (nn.IsDefined()) {
-    NeuralOfmpcParams& o = s.neural;
-    o.base =
-        parseResidualBase(r.choice(nn, qn, "base", "ofmpc", {"ofmpc", "nominal", "stop_nominal"}));
-    o.cap_speed_at_nominal = r.onOff(nn, qn, "cap_speed_at_nominal", o.cap_speed_at_nominal);
-    o.keep_turn_in_place = r.onOff(nn, qn, "keep_turn_in_place", o.keep_turn_in_place);
-    o.shield_enabled = r.onOff(nn, qn, "shield", true);
-    o.shield.horizon_steps =
-        static_cast<int>(r.integer(nn, qn, "shield_horizon_steps", o.shield.horizon_steps, 1, 100));
-    o.shield.static_margin_m =
-        r.number(nn, qn, "shield_static_margin_m", o.shield.static_margin_m, 0, 10);
-  }
-  const YAML::Node n = node["ofmpc"];
-  const std::string q = "controller.ofmpc";
-  r.checkKeys(n, q,
-              {"lookahead_m", "turn_in_place_rad", "heading_gain", "goal_decel", "goal_tolerance_m",
-               "short_horizon_steps", "long_horizon_steps", "reaction_time_s", "emergency_decel",
-               "safe_margin_m", "guard_zone_m", "alpha_at_risk_edge", "tca_horizon_s",
-               "alpha_min_tca", "static_stop_margin_m", "braking_check", "ignore_receding"});
-  if (!n.IsDefined()) return;
-  OfmpcParams& o = s.ofmpc;
-  // Ranges here are type-level sanity; OfmpcParams::validate() has the authoritative ones.
-  o.lookahead_m = r.number(n, q, "lookahead_m", o.lookahead_m, -kBig, kBig);
-  o.turn_in_place_rad = r.number(n, q, "turn_in_place_rad", o.turn_in_place_rad, -kBig, kBig);
-  o.heading_gain = r.number(n, q, "heading_gain", o.heading_gain, -kBig, kBig);
-  o.goal_decel = r.number(n, q, "goal_decel", o.goal_decel, -kBig, kBig);
-  o.goal_tolerance_m = r.number(n, q, "goal_tolerance_m", o.goal_tolerance_m, -kBig, kBig);
-  o.short_horizon_steps =
-      static_cast<int>(r.integer(n, q, "short_horizon_steps", o.short_horizon_steps, 1, 1000));
-  o.long_horizon_steps =
-      static_cast<int>(r.integer(n, q, "long_horizon_steps", o.long_horizon_steps, 1, 10000));
-  o.reaction_time_s = r.number(n, q, "reaction_time_s", o.reaction_time_s, -kBig, kBig);
-  o.emergency_decel = r.number(n, q, "emergency_decel", o.emergency_decel, -kBig, kBig);
-  o.safe_margin_m = r.number(n, q, "safe_margin_m", o.safe_margin_m, -kBig, kBig);
-  o.guard_zone_m = r.number(n, q, "guard_zone_m", o.guard_zone_m, -kBig, kBig);
-  o.alpha_at_risk_edge = r.number(n, q, "alpha_at_risk_edge", o.alpha_at_risk_edge, -kBig, kBig);
-  o.tca_horizon_s = r.number(n, q, "tca_horizon_s", o.tca_horizon_s, -kBig, kBig);
-  o.alpha_min_tca = r.number(n, q, "alpha_min_tca", o.alpha_min_tca, -kBig, kBig);
-  o.static_stop_margin_m =
-      r.number(n, q, "static_stop_margin_m", o.static_stop_margin_m, -kBig, kBig);
-  o.braking_check = r.onOff(n, q, "braking_check", o.braking_check);
-  o.ignore_receding = r.onOff(n, q, "ignore_receding", o.ignore_receding);
-  try {
-    o.validate();
-  } catch (const std::invalid_argument& e) {
-    r.fail(q, n, e.what());
-  }
+  r.checkKeys(node, p, {"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi"});
+  if (!node.IsDefined() || node.IsNull()) return;
+  ControllerSettings& c = s.controller;
+  const auto read = [&](const char* name, auto& params) {
+    const YAML::Node n = node[name];
+    const std::string q = p + "." + name;
+    detail::readParams(r, n, q, params);
+    try {
+      params.validate();
+    } catch (const std::invalid_argument& e) {
+      r.fail(q, n, e.what());
+    }
+  };
+  read("ofmpc", c.ofmpc);
+  read("neural-ofmpc", c.neural);
+  read("dwa", c.dwa);
+  read("rpp", c.rpp);
+  read("mppi", c.mppi);
 }
 
 /// `recovery:` (sim/recovery.hpp): replanning around obstacles standing next to a blocked robot.

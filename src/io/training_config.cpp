@@ -109,24 +109,8 @@ TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
         r.number(t, "trainer", "validation_fraction", o.validation_fraction, 0, 0.9);
     o.huber_delta = r.number(t, "trainer", "huber_delta", o.huber_delta, 1e-6, 100);
   }
-  const YAML::Node nn = doc["neural"];
-  r.checkKeys(nn, "neural",
-              {"base", "shield_horizon_steps", "feature_set", "cap_speed_at_nominal",
-               "keep_turn_in_place"});
-  if (nn.IsDefined()) {
-    c.neural.base = parseResidualBase(
-        r.choice(nn, "neural", "base", "ofmpc", {"ofmpc", "nominal", "stop_nominal"}));
-    c.neural.shield.horizon_steps = static_cast<int>(
-        r.integer(nn, "neural", "shield_horizon_steps", c.neural.shield.horizon_steps, 1, 100));
-    c.neural.features.set =
-        r.choice(nn, "neural", "feature_set", "lookahead", {"lookahead", "table"}) == "table"
-            ? FeatureSet::Table
-            : FeatureSet::Lookahead;
-    c.neural.cap_speed_at_nominal =
-        r.onOff(nn, "neural", "cap_speed_at_nominal", c.neural.cap_speed_at_nominal);
-    c.neural.keep_turn_in_place =
-        r.onOff(nn, "neural", "keep_turn_in_place", c.neural.keep_turn_in_place);
-  }
+  // The controller's own table, as a scenario's controller.neural-ofmpc block.
+  detail::readParams(r, doc["neural"], "neural", c.neural);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

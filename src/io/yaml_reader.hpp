@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 #include "ofnav/io/format_error.hpp"
 #include "yaml_util.hpp"
@@ -36,6 +38,10 @@ class YamlReader {
   /// Rejects keys outside `known` and requires `node` to be a map (or absent).
   void checkKeys(const YAML::Node& node, const std::string& path,
                  std::initializer_list<std::string_view> known) const {
+    checkKeys(node, path, std::span<const std::string_view>(known.begin(), known.size()));
+  }
+  void checkKeys(const YAML::Node& node, const std::string& path,
+                 std::span<const std::string_view> known) const {
     if (!node.IsDefined() || node.IsNull()) return;
     if (!node.IsMap()) fail(path, node, "expected a map of keys, got " + describe(node));
     std::vector<std::string> seen;
@@ -218,5 +224,88 @@ class YamlReader {
 
   std::filesystem::path file_;
 };
+
+/// The keys of a parameter table, in its order.
+class ParamKeys {
+ public:
+  std::vector<std::string_view> keys;
+  void number(const ParamInfo& info, double&) { keys.push_back(info.name); }
+  template <class T>
+  void integer(const ParamInfo& info, T&) {
+    keys.push_back(info.name);
+  }
+  void flag(const ParamInfo& info, bool&) { keys.push_back(info.name); }
+  template <class E>
+  void choice(const ParamInfo& info, E&, std::span<const ParamChoice<E>>) {
+    keys.push_back(info.name);
+  }
+  template <class P>
+  void group(const ParamInfo& info, P&) {
+    keys.push_back(info.name);
+  }
+};
+
+/// Reads a parameter struct from a YAML map through its table (common/parameters.hpp): unknown
+/// and duplicate keys are errors, each value is checked against the table's range where it is
+/// written (the error names the file, the dotted field and its line), switches are `on`/`off`,
+/// choices are the table's names, and a group is a nested map read by its own table. Absent
+/// keys keep the struct's values.
+template <class P>
+void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                P& params);
+
+class ParamReader {
+ public:
+  ParamReader(const YamlReader& r, const YAML::Node& node, std::string path)
+      : r_(r), node_(node), path_(std::move(path)) {}
+
+  void number(const ParamInfo& info, double& value) {
+    value = r_.number(node_, path_, info.name, value, info.lo, info.hi);
+  }
+  template <class T>
+  void integer(const ParamInfo& info, T& value) {
+    value = static_cast<T>(r_.integer(node_, path_, info.name, static_cast<std::int64_t>(value),
+                                      static_cast<std::int64_t>(info.lo),
+                                      static_cast<std::int64_t>(info.hi)));
+  }
+  void flag(const ParamInfo& info, bool& value) {
+    value = r_.onOff(node_, path_, info.name, value);
+  }
+  template <class E>
+  void choice(const ParamInfo& info, E& value, std::span<const ParamChoice<E>> choices) {
+    const YAML::Node n = node_[std::string(info.name)];
+    if (!n.IsDefined()) return;
+    std::string list;
+    for (const auto& c : choices) {
+      if (n.IsScalar() && n.Scalar() == c.name) {
+        value = c.value;
+        return;
+      }
+      list += (list.empty() ? "" : ", ") + std::string(c.name);
+    }
+    r_.fail(YamlReader::join(path_, info.name), n,
+            "expected one of " + list + ", got " + describe(n));
+  }
+  template <class P>
+  void group(const ParamInfo& info, P& nested) {
+    readParams(r_, node_[std::string(info.name)], YamlReader::join(path_, info.name), nested);
+  }
+
+ private:
+  const YamlReader& r_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+template <class P>
+void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                P& params) {
+  ParamKeys keys;
+  params.describe(keys);
+  r.checkKeys(node, path, keys.keys);
+  if (!node.IsDefined() || node.IsNull()) return;
+  ParamReader reader(r, node, path);
+  params.describe(reader);
+}
 
 }  // namespace ofnav::io::detail

@@ -55,14 +55,15 @@ LabellingController::LabellingController(const DistanceField& field, UnicycleLim
   }
 }
 
-void LabellingController::reset(const ReferencePath& path) {
+void LabellingController::doReset(const ReferencePath& path) {
   ofmpc_.reset(path);
   if (policy_) policy_->reset(path);
   path_ = path;
 }
 
-UnicycleCommand LabellingController::compute(const ControlInput& input) {
-  const UnicycleCommand u_of = ofmpc_.compute(input);
+ControlResult LabellingController::doCompute(const ControlInput& input) {
+  const ControlResult of = ofmpc_.compute(input);
+  const UnicycleCommand u_of = of.command;
   const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
   const ExpertLabel label = expertLabel(input, u_of, diag, path_, context_, expert_);
   TrainingSample s;
@@ -72,11 +73,12 @@ UnicycleCommand LabellingController::compute(const ControlInput& input) {
   s.weight = weights_.weightOf(diag, label);
   dataset_.push_back(s);
   if (driver_ == Driver::Policy) return policy_->compute(input);
-  return label.found ? label.command : u_of;
+  if (label.found) return {label.command, ControlStatus::Ok, {}};
+  return of;
 }
 
-ControllerStats LabellingController::stats() const {
-  return policy_ ? policy_->stats() : ControllerStats{};
+std::vector<ControllerCounter> LabellingController::counters() const {
+  return policy_ ? policy_->stats().counters : std::vector<ControllerCounter>{};
 }
 
 }  // namespace ofnav

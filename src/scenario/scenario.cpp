@@ -178,8 +178,11 @@ void ScenarioSpec::validate() const {
   if (!(std::isinf(plan_limits.max_time_s) && plan_limits.max_time_s > 0)) {  // +inf: no limit
     requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
   }
-  ofmpc.validate();
-  neural.validate();
+  controller.ofmpc.validate();
+  controller.neural.validate();
+  controller.dwa.validate();
+  controller.rpp.validate();
+  controller.mppi.validate();
   recovery.validateFor(limits.v_max);
 }
 

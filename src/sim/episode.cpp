@@ -56,7 +56,6 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
   result.reference = plan.path;
   ReferencePath reference(plan.path.dense);
   controller.reset(reference);
-  ControllerStats counted{};
   // Throws when the recovery is on and no replanner was given: it would silently do nothing.
   BlockedRecovery recovery(map, replanner, config.recovery, config.robot_radius_m);
 
@@ -77,12 +76,13 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
                               : o->state());
     }
     const auto t0 = Clock::now();
-    const UnicycleCommand u = controller.compute({pose, previous, perceived});
+    const ControlResult control = controller.compute({pose, previous, perceived});
+    const UnicycleCommand u = control.command;
     const double step_time = std::chrono::duration<double>(Clock::now() - t0).count();
     m.step_times_s.push_back(step_time);
     m.controller_time_s += step_time;
     if (keep_trace) {
-      TraceStep step{k * config.dt, pose, u, {}};
+      TraceStep step{k * config.dt, pose, u, {}, control.status};
       step.obstacles.reserve(obstacles.size());
       for (const auto& o : obstacles) step.obstacles.push_back(o->state());
       result.trace.push_back(std::move(step));
@@ -92,10 +92,7 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
                                     config.plan_limits, config.plan_seed)) {
       // The new path takes effect from the next step; this step's command stands.
       // reset() restarts the controller's counters: keep what it counted so far.
-      const ControllerStats so_far = controller.stats();
-      counted.shield_checks += so_far.shield_checks;
-      counted.shield_interventions += so_far.shield_interventions;
-      counted.shield_evasions += so_far.shield_evasions;
+      m.controller += controller.stats();
       reference = ReferencePath(path->dense);
       controller.reset(reference);
       result.replanned.push_back({k * config.dt, std::move(*path)});
@@ -144,10 +141,10 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
       break;
     }
   }
-  const ControllerStats stats = controller.stats();
-  m.shield_checks = counted.shield_checks + stats.shield_checks;
-  m.shield_interventions = counted.shield_interventions + stats.shield_interventions;
-  m.shield_evasions = counted.shield_evasions + stats.shield_evasions;
+  m.controller += controller.stats();
+  m.shield_checks = m.controller.counter("shield_checks");
+  m.shield_interventions = m.controller.counter("shield_interventions");
+  m.shield_evasions = m.controller.counter("shield_evasions");
   m.replans = recovery.replans();
   m.replanning_time_s = recovery.timeS();
   result.final_pose = pose;

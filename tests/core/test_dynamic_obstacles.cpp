@@ -10,7 +10,7 @@
 
 #include "ofnav/map/distance_field.hpp"
 #include "ofnav/random/rng.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 using ofnav::DistanceField;
 using ofnav::ObstacleState;

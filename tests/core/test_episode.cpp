@@ -27,10 +27,10 @@ class FixedCommand final : public ofnav::Controller {
  public:
   explicit FixedCommand(UnicycleCommand u) : u_(u) {}
   std::string_view name() const override { return "fixed"; }
-  void reset(const ofnav::ReferencePath&) override {}
-  UnicycleCommand compute(const ofnav::ControlInput&) override { return u_; }
 
  private:
+  void doReset(const ofnav::ReferencePath&) override {}
+  ofnav::ControlResult doCompute(const ofnav::ControlInput&) override { return {u_}; }
   UnicycleCommand u_;
 };
 
@@ -193,10 +193,12 @@ TEST(Episode, PerceptionNoiseIsSeededAndOnlyChangesWhatTheControllerSees) {
    public:
     std::vector<Vec2> seen;
     std::string_view name() const override { return "recorder"; }
-    void reset(const ofnav::ReferencePath&) override {}
-    UnicycleCommand compute(const ofnav::ControlInput& in) override {
+
+   private:
+    void doReset(const ofnav::ReferencePath&) override {}
+    ofnav::ControlResult doCompute(const ofnav::ControlInput& in) override {
       seen.push_back(in.obstacles[0].position);
-      return {0.0, 0.0};
+      return {};
     }
   };
   Corridor c;

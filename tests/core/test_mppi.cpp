@@ -312,7 +312,7 @@ Drive drive(Mppi& m, const ReferencePath& path, Pose2 pose, int steps,
   Drive run;
   UnicycleCommand prev{};
   for (int k = 0; k < steps; ++k) {
-    const UnicycleCommand u = m.compute({pose, prev, obstacles});
+    const UnicycleCommand u = m.compute({pose, prev, obstacles}).command;
     pose = integrateArc(pose, u, 0.05);
     for (ObstacleState& o : obstacles) o.position += o.velocity * 0.05;
     run.commands.push_back(u);
@@ -378,7 +378,7 @@ TEST(Mppi, BrakesWhenEveryTrajectoryCollides) {
   m.reset(path);
   // An obstacle disc overlapping the robot: every sample collides at its first point.
   const std::vector<ObstacleState> obs{{{0.2, 0.0}, {0.0, 0.0}, 0.25, true}};
-  const UnicycleCommand u = m.compute({{0.0, 0.0, 0.0}, {0.5, 0.1}, obs});
+  const UnicycleCommand u = m.compute({{0.0, 0.0, 0.0}, {0.5, 0.1}, obs}).command;
   EXPECT_TRUE(m.lastStep().braking);
   EXPECT_EQ(m.lastStep().iterations, 2);  // one retry
   EXPECT_NEAR(u.v, 0.45, 1e-12);          // 0.5 - a_max dt
@@ -390,7 +390,7 @@ TEST(Mppi, StopsAtTheGoal) {
   const ReferencePath path({{0.0, 0.0}, {1.0, 0.0}});
   Mppi m(w.field, UnicycleLimits{}, 0.12, 0.05, 1, smallBatch());
   m.reset(path);
-  const UnicycleCommand u = m.compute({{0.9, 0.0, 0.0}, {0.0, 0.0}, {}});
+  const UnicycleCommand u = m.compute({{0.9, 0.0, 0.0}, {0.0, 0.0}, {}}).command;
   EXPECT_EQ(u.v, 0.0);
   EXPECT_EQ(u.omega, 0.0);
 }

@@ -7,9 +7,9 @@
 
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/safety_shield.hpp"
-#include "ofnav/learning/features.hpp"
+#include "ofnav/control/features.hpp"
 #include "ofnav/learning/hybrid_expert.hpp"
-#include "ofnav/learning/residual_mlp.hpp"
+#include "ofnav/control/residual_mlp.hpp"
 #include "ofnav/map/distance_field.hpp"
 #include "ofnav/random/rng.hpp"
 
@@ -35,7 +35,7 @@ TEST(Features, HandWorkedSceneWithOneObstacle) {
   ofmpc.reset(path);
   const std::vector<ObstacleState> obstacles{{{3.0, 0.25}, {-0.4, 0.0}, 0.25, true}};
   const ControlInput input{{1.0, 0.25, 0.1}, {0.5, 0.1}, obstacles};
-  ofmpc.compute(input);
+  ofmpc.compute(input).command;
   const OfmpcDiagnostics& d = ofmpc.diagnostics();
   ASSERT_EQ(d.critical_obstacle, 0);
   FeatureContext table;
@@ -75,7 +75,7 @@ TEST(Features, LookaheadGapsOfAHeadOnObstacle) {
   ofmpc.reset(path);
   const std::vector<ObstacleState> obstacles{{{2.4, 0.0}, {-0.5, 0.0}, 0.25, true}};
   const ControlInput input{{1.0, 0.0, 0.0}, {0.5, 0.0}, obstacles};
-  ofmpc.compute(input);
+  ofmpc.compute(input).command;
   const OfmpcDiagnostics& d = ofmpc.diagnostics();
   ASSERT_NEAR(d.nominal.v, 1.0, 1e-12);  // straight path, 9 m to go: full speed
   ASSERT_NEAR(d.nominal.omega, 0.0, 1e-12);
@@ -106,7 +106,7 @@ TEST(Features, NoObstacleGivesTheDocumentedNeutralValues) {
   Ofmpc ofmpc(plane.field, UnicycleLimits{}, kRobotRadius, kDt);
   ofmpc.reset(path);
   const ControlInput input{{9.5, -0.1, 0.0}, {0.2, 0.0}, {}};
-  ofmpc.compute(input);
+  ofmpc.compute(input).command;
   FeatureContext table;
   table.ofmpc = ofmpc.params();
   table.options.set = FeatureSet::Table;
@@ -331,7 +331,7 @@ std::vector<UnicycleCommand> drive(Controller& controller, int steps) {
   std::vector<UnicycleCommand> out;
   for (int k = 0; k < steps; ++k) {
     const std::vector<ObstacleState> obs{o};
-    const UnicycleCommand u = controller.compute({pose, prev, obs});
+    const UnicycleCommand u = controller.compute({pose, prev, obs}).command;
     out.push_back(u);
     pose = integrateArc(pose, u, kDt);
     prev = u;
@@ -351,7 +351,7 @@ TEST(NeuralOfmpc, AZeroResidualReproducesOfmpcStepForStep) {
     ASSERT_EQ(a[k].v, b[k].v) << "step " << k;
     ASSERT_EQ(a[k].omega, b[k].omega) << "step " << k;
   }
-  EXPECT_EQ(neural.stats().shield_checks, 400u);
+  EXPECT_EQ(neural.stats().counter("shield_checks"), 400u);
 }
 
 TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
@@ -367,13 +367,13 @@ TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
   neural.reset(path);
   Pose2 pose{6.0, 6.0, 0.0};
   const std::vector<ObstacleState> obs{{{6.6, 6.2}, {0.0, 0.0}, 0.25, true}};
-  const UnicycleCommand u = neural.compute({pose, {0.6, 0.0}, obs});
+  const UnicycleCommand u = neural.compute({pose, {0.6, 0.0}, obs}).command;
   EXPECT_TRUE(neural.lastStep().shield_rejected);
   EXPECT_EQ(u.v, neural.lastStep().ofmpc.v);
   EXPECT_EQ(u.omega, neural.lastStep().ofmpc.omega);
-  EXPECT_EQ(neural.stats().shield_interventions, 1u);
+  EXPECT_EQ(neural.stats().counter("shield_interventions"), 1u);
   // Far from everything the same residual is accepted: faster and turning left.
-  const UnicycleCommand free = neural.compute({{6.0, 6.0, 0.0}, {0.6, 0.0}, {}});
+  const UnicycleCommand free = neural.compute({{6.0, 6.0, 0.0}, {0.6, 0.0}, {}}).command;
   EXPECT_FALSE(neural.lastStep().shield_rejected);
   EXPECT_GT(free.omega, neural.lastStep().ofmpc.omega);
   NeuralOfmpcParams off;
@@ -381,8 +381,8 @@ TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
   NeuralOfmpc unshielded(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
                          off);
   unshielded.reset(path);
-  unshielded.compute({pose, {0.6, 0.0}, obs});
-  EXPECT_EQ(unshielded.stats().shield_checks, 0u);
+  unshielded.compute({pose, {0.6, 0.0}, obs}).command;
+  EXPECT_EQ(unshielded.stats().counter("shield_checks"), 0u);
 }
 
 TEST(NeuralOfmpc, TheOptionalSpeedCapHoldsTheCommandAtTheNominalSpeed) {
@@ -405,13 +405,13 @@ TEST(NeuralOfmpc, TheOptionalSpeedCapHoldsTheCommandAtTheNominalSpeed) {
   ASSERT_FALSE(params.cap_speed_at_nominal);  // the documented default
   NeuralOfmpc uncapped(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
   uncapped.reset(path);
-  const UnicycleCommand u = uncapped.compute(in);
+  const UnicycleCommand u = uncapped.compute(in).command;
   EXPECT_NEAR(uncapped.lastStep().ofmpc.v, 0.6, 1e-9);
   EXPECT_DOUBLE_EQ(u.v, 1.0);
   params.cap_speed_at_nominal = true;
   NeuralOfmpc capped(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
   capped.reset(path);
-  EXPECT_NEAR(capped.compute(in).v, 0.6, 1e-9);
+  EXPECT_NEAR(capped.compute(in).command.v, 0.6, 1e-9);
 }
 
 TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
@@ -432,7 +432,7 @@ TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
   ASSERT_FALSE(params.keep_turn_in_place);  // the documented default
   NeuralOfmpc plain(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
   plain.reset(path);
-  const UnicycleCommand u = plain.compute(in);
+  const UnicycleCommand u = plain.compute(in).command;
   const double omega_max = limits.omega_max;
   EXPECT_NEAR(plain.lastStep().ofmpc.omega, -omega_max, 1e-12);
   EXPECT_EQ(u.v, 0.0);
@@ -440,16 +440,16 @@ TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
   params.keep_turn_in_place = true;
   NeuralOfmpc keep(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
   keep.reset(path);
-  const UnicycleCommand k = keep.compute(in);
+  const UnicycleCommand k = keep.compute(in).command;
   EXPECT_EQ(k.v, keep.lastStep().ofmpc.v);
   EXPECT_EQ(k.omega, keep.lastStep().ofmpc.omega);
   EXPECT_NEAR(k.omega, -omega_max, 1e-12);
-  EXPECT_EQ(keep.stats().shield_checks, 0u);
+  EXPECT_EQ(keep.stats().counter("shield_checks"), 0u);
   // Once the heading error is within 60 deg OFMPC tracks again and the residual acts.
   const ControlInput tracking{{6.0, 6.0, 0.3}, {0.5, 0.0}, {}};
-  const UnicycleCommand t = keep.compute(tracking);
+  const UnicycleCommand t = keep.compute(tracking).command;
   EXPECT_NE(t.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_EQ(keep.stats().shield_checks, 1u);
+  EXPECT_EQ(keep.stats().counter("shield_checks"), 1u);
 }
 
 TEST(NeuralOfmpc, KeepTurnInPlaceAlsoKeepsTheBlockedStopsTurnAtRestButNotWhileMoving) {
@@ -472,20 +472,20 @@ TEST(NeuralOfmpc, KeepTurnInPlaceAlsoKeepsTheBlockedStopsTurnAtRestButNotWhileMo
   params.keep_turn_in_place = true;
   NeuralOfmpc keep(field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
   keep.reset(path);
-  const UnicycleCommand k = keep.compute(at_rest);
+  const UnicycleCommand k = keep.compute(at_rest).command;
   ASSERT_TRUE(keep.ofmpc().diagnostics().blocked);
   ASSERT_FALSE(keep.ofmpc().diagnostics().turning_in_place);
   EXPECT_LT(keep.lastStep().ofmpc.omega, 0.0);
   EXPECT_EQ(k.v, keep.lastStep().ofmpc.v);
   EXPECT_EQ(k.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_EQ(keep.stats().shield_checks, 0u);
+  EXPECT_EQ(keep.stats().counter("shield_checks"), 0u);
   params.keep_turn_in_place = false;
   NeuralOfmpc plain(field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
   plain.reset(path);
-  EXPECT_NE(plain.compute(at_rest).omega, plain.lastStep().ofmpc.omega);
+  EXPECT_NE(plain.compute(at_rest).command.omega, plain.lastStep().ofmpc.omega);
   keep.reset(path);
-  keep.compute({{5.86, 6.0, 0.3}, {0.2, 0.0}, {}});
-  EXPECT_EQ(keep.stats().shield_checks, 1u);
+  keep.compute({{5.86, 6.0, 0.3}, {0.2, 0.0}, {}}).command;
+  EXPECT_EQ(keep.stats().counter("shield_checks"), 1u);
 }
 
 TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
@@ -504,7 +504,7 @@ TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
   neural.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   const std::vector<ObstacleState> obs{{{5.4, 6.0}, {0.5, 0.0}, 0.25, true}};
   const Pose2 pose{6.0, 6.0, 0.0};
-  const UnicycleCommand u = neural.compute({pose, {0.5, 0.0}, obs});
+  const UnicycleCommand u = neural.compute({pose, {0.5, 0.0}, obs}).command;
   const auto& step = neural.lastStep();
   EXPECT_NEAR(step.ofmpc.v, 0.45, 1e-12);
   EXPECT_NEAR(step.residual.v, 0.55, 1e-12);
@@ -513,16 +513,16 @@ TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
   EXPECT_GT(predictSeparation(step.residual, pose, obs, ctx, ShieldParams{}).contact_gap_m, 0.0);
   EXPECT_EQ(u.v, step.residual.v);
   EXPECT_FALSE(step.shield_rejected);
-  EXPECT_EQ(neural.stats().shield_evasions, 1u);
-  EXPECT_EQ(neural.stats().shield_interventions, 0u);
+  EXPECT_EQ(neural.stats().counter("shield_evasions"), 1u);
+  EXPECT_EQ(neural.stats().counter("shield_interventions"), 0u);
   // With the rule off the literal shield replaces it: by u_of if that passes, else a brake.
   params.shield.allow_evasion = false;
   NeuralOfmpc literal(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
                       std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
   literal.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
-  EXPECT_LT(literal.compute({pose, {0.5, 0.0}, obs}).v, 0.5);
+  EXPECT_LT(literal.compute({pose, {0.5, 0.0}, obs}).command.v, 0.5);
   EXPECT_TRUE(literal.lastStep().shield_rejected);
-  EXPECT_EQ(literal.stats().shield_interventions, 1u);
+  EXPECT_EQ(literal.stats().counter("shield_interventions"), 1u);
 }
 
 TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
@@ -538,14 +538,14 @@ TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
   paper.shield_enabled = false;
   NeuralOfmpc a(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, paper);
   a.reset(path);
-  EXPECT_EQ(a.compute(in).v, 0.0);
+  EXPECT_EQ(a.compute(in).command.v, 0.0);
   NeuralOfmpcParams nominal = paper;
   nominal.base = ResidualBase::Nominal;
   NeuralOfmpc b(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, nominal);
   b.reset(path);
   // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
   // a_max * dt = 0.05 m/s.
-  EXPECT_NEAR(b.compute(in).v, 0.05, 1e-12);
+  EXPECT_NEAR(b.compute(in).command.v, 0.05, 1e-12);
   // ResidualBase::StopNominal: the nominal speed while OFMPC's stop override holds (here:
   // imminent), so the same 0.05 m/s; with nothing in the way it scales v_of like the paper's
   // base. OFMPC from rest on the open path: v_of = a_max dt = 0.05, beta 0.5 -> 0.025.
@@ -553,21 +553,21 @@ TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
   on_stop.base = ResidualBase::StopNominal;
   NeuralOfmpc d(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, on_stop);
   d.reset(path);
-  EXPECT_NEAR(d.compute(in).v, 0.05, 1e-12);
+  EXPECT_NEAR(d.compute(in).command.v, 0.05, 1e-12);
   d.reset(path);
   const ControlInput open{{6.0, 6.0, 0.0}, {0.0, 0.0}, {}};
-  const UnicycleCommand free = d.compute(open);
+  const UnicycleCommand free = d.compute(open).command;
   EXPECT_NEAR(d.lastStep().ofmpc.v, 0.05, 1e-12);
   EXPECT_NEAR(free.v, 0.025, 1e-9);
   a.reset(path);
-  EXPECT_EQ(a.compute(open).v, free.v);
+  EXPECT_EQ(a.compute(open).command.v, free.v);
   // A model that records its base (model file version 3) drives on that base whatever the
   // configuration says: a policy trained on v_nom would stand still on v_of.
   auto recorded = std::make_shared<ResidualMlp>(*model);
   recorded->residual_base = ResidualBase::Nominal;
   NeuralOfmpc c(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, recorded, paper);
   c.reset(path);
-  EXPECT_NEAR(c.compute(in).v, 0.05, 1e-12);
+  EXPECT_NEAR(c.compute(in).command.v, 0.05, 1e-12);
 }
 
 }  // namespace

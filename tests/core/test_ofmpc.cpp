@@ -8,7 +8,7 @@
 
 #include "ofnav/control/ofmpc.hpp"
 #include "ofnav/map/distance_field.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 using ofnav::DistanceField;
 using ofnav::ObstacleState;
@@ -109,7 +109,7 @@ TEST(OfmpcNominal, PurePursuitGoesFullSpeedStraightAndTurnsInPlace) {
   EXPECT_EQ(u.v, 0.0);
   EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
   EXPECT_TRUE(ctl.diagnostics().turning_in_place);
-  ctl.compute({{1.0, 2.0, kPi / 2}, {}, {}});  // compute() reports the same
+  ctl.compute({{1.0, 2.0, kPi / 2}, {}, {}}).command;  // compute() reports the same
   EXPECT_TRUE(ctl.diagnostics().turning_in_place);
   // Slightly off heading (0.1 rad) the speed is capped so the pure-pursuit arc stays within
   // omega_max: curvature 2 sin(0.1) / L with L ~ 0.6 m gives v = 0.349 / 0.333 ~ 1.05 -> 1.0;
@@ -138,13 +138,13 @@ TEST(OfmpcOverrides, AnObstacleInTheWayForcesAStop) {
   Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt);
   ctl.reset(c.path);
   const std::vector<ObstacleState> obstacles{{{5.9, 2.0}, {0.0, 0.0}, 0.25, true}};
-  const UnicycleCommand u = ctl.compute({{5.0, 2.0, 0.0}, {0.8, 0.0}, obstacles});
+  const UnicycleCommand u = ctl.compute({{5.0, 2.0, 0.0}, {0.8, 0.0}, obstacles}).command;
   EXPECT_TRUE(ctl.diagnostics().imminent);
   EXPECT_TRUE(ctl.diagnostics().risk);
   EXPECT_EQ(ctl.diagnostics().critical_obstacle, 0);
   EXPECT_NEAR(u.v, 0.8 - 1.0 * kDt, 1e-12);  // braking as hard as eq. (8) allows
   // Without the obstacle it keeps accelerating.
-  const UnicycleCommand free = ctl.compute({{5.0, 2.0, 0.0}, {0.8, 0.0}, {}});
+  const UnicycleCommand free = ctl.compute({{5.0, 2.0, 0.0}, {0.8, 0.0}, {}}).command;
   EXPECT_NEAR(free.v, 0.85, 1e-12);
   EXPECT_FALSE(ctl.diagnostics().imminent);
 }
@@ -164,12 +164,12 @@ TEST(OfmpcOverrides, TheCriticalObstacleHasTheSmallestPredictedClearanceNotTheSm
   const std::vector<ObstacleState> obstacles{{{12.0, 2.0}, {0.0, 0.0}, 0.25, true},
                                              {{5.0, 3.2}, {0.0, 0.5}, 0.25, true},
                                              {{6.9, 2.0}, {-0.5, 0.0}, 0.25, true}};
-  ctl.compute({{5.0, 2.0, 0.0}, {1.0, 0.0}, obstacles});
+  ctl.compute({{5.0, 2.0, 0.0}, {1.0, 0.0}, obstacles}).command;
   EXPECT_EQ(ctl.diagnostics().critical_obstacle, 2);
   EXPECT_NEAR(ctl.diagnostics().d_min, 1.15, 1e-9);
   // Without obstacle 2 the leaving one is the most critical.
   const std::vector<ObstacleState> first_two{obstacles[0], obstacles[1]};
-  ctl.compute({{5.0, 2.0, 0.0}, {1.0, 0.0}, first_two});
+  ctl.compute({{5.0, 2.0, 0.0}, {1.0, 0.0}, first_two}).command;
   EXPECT_EQ(ctl.diagnostics().critical_obstacle, 1);
   EXPECT_NEAR(ctl.diagnostics().d_min, std::hypot(0.05, 1.225), 1e-9);
 }
@@ -181,7 +181,7 @@ TEST(OfmpcOverrides, AWallAheadBlocksTheCorridor) {
   const DistanceField f(g);
   Ofmpc ctl(f, UnicycleLimits{}, kRobotRadius, kDt);
   ctl.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
-  const UnicycleCommand u = ctl.compute({{5.8, 2.0, 0.0}, {0.5, 0.0}, {}});
+  const UnicycleCommand u = ctl.compute({{5.8, 2.0, 0.0}, {0.5, 0.0}, {}}).command;
   EXPECT_TRUE(ctl.diagnostics().blocked);
   EXPECT_NEAR(u.v, 0.45, 1e-12);  // braking at a_max
 }
@@ -199,20 +199,20 @@ TEST(OfmpcOverrides, AWallWithinTheBrakingDistanceBlocksTheCorridor) {
   p.static_stop_margin_m = 0.1;
   Ofmpc ctl(f, UnicycleLimits{}, kRobotRadius, kDt, p);
   ctl.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
-  UnicycleCommand u = ctl.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}});
+  UnicycleCommand u = ctl.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}}).command;
   EXPECT_TRUE(ctl.diagnostics().blocked);
   EXPECT_NEAR(u.v, 0.75, 1e-12);
   // Without the margin the tail (front at 5.90) stays clear of the wall: it accelerates.
   Ofmpc no_margin(f, UnicycleLimits{}, kRobotRadius, kDt);
   no_margin.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
-  u = no_margin.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}});
+  u = no_margin.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}}).command;
   EXPECT_FALSE(no_margin.diagnostics().blocked);
   EXPECT_NEAR(u.v, 0.85, 1e-12);
   // The paper's check alone (braking_check off) does not see the wall even with the margin.
   p.braking_check = false;
   Ofmpc paper(f, UnicycleLimits{}, kRobotRadius, kDt, p);
   paper.reset(ReferencePath({{1.0, 2.0}, {19.0, 2.0}}));
-  u = paper.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}});
+  u = paper.compute({{5.4, 2.0, 0.0}, {0.8, 0.0}, {}}).command;
   EXPECT_FALSE(paper.diagnostics().blocked);
   EXPECT_NEAR(u.v, 0.85, 1e-12);
 }
@@ -238,7 +238,7 @@ struct RecedingScene {
     Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
     ctl.reset(c.path);
     const auto obstacles = obstacleBeside(side);
-    const UnicycleCommand u = ctl.compute({pose, previous, obstacles});
+    const UnicycleCommand u = ctl.compute({pose, previous, obstacles}).command;
     imminent = ctl.diagnostics().imminent;
     return u;
   }
@@ -276,7 +276,7 @@ TEST(OfmpcReceding, AnObstacleIsNotTrustedToClearTheWayByItsOwnVelocity) {
     p.ignore_receding = ignore_receding;
     Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
     ctl.reset(c.path);
-    const UnicycleCommand u = ctl.compute({{5.0, 2.0, 0.0}, {0.5, 0.0}, ahead});
+    const UnicycleCommand u = ctl.compute({{5.0, 2.0, 0.0}, {0.5, 0.0}, ahead}).command;
     EXPECT_NEAR(u.v, 0.45, 1e-12) << "ignore_receding " << ignore_receding;
     EXPECT_EQ(ctl.diagnostics().alpha, 0.0);
   }
@@ -309,7 +309,7 @@ TEST(OfmpcReceding, TheCommandSentMustNotCloseInEvenWhenTheNominalArcRecedes) {
   p.ignore_receding = true;
   Ofmpc free(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
   free.reset(s.c.path);
-  EXPECT_NEAR(free.compute({s.pose, s.previous, {}}).v, 0.05, 1e-12);
+  EXPECT_NEAR(free.compute({s.pose, s.previous, {}}).command.v, 0.05, 1e-12);
 }
 
 TEST(OfmpcReceding, AtRestAStopForAnObstacleAheadStillTurnsWithTheOption) {
@@ -329,7 +329,7 @@ TEST(OfmpcReceding, AtRestAStopForAnObstacleAheadStillTurnsWithTheOption) {
     p.ignore_receding = ignore_receding;
     Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
     ctl.reset(s.c.path);
-    const UnicycleCommand u = ctl.compute({s.pose, s.previous, ahead_left});
+    const UnicycleCommand u = ctl.compute({s.pose, s.previous, ahead_left}).command;
     EXPECT_TRUE(ctl.diagnostics().imminent);
     EXPECT_EQ(u.v, 0.0);
     EXPECT_NEAR(u.omega, ignore_receding ? -UnicycleLimits{}.omega_max : -0.25, 1e-12)
@@ -340,7 +340,7 @@ TEST(OfmpcReceding, AtRestAStopForAnObstacleAheadStillTurnsWithTheOption) {
   p.ignore_receding = true;
   Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
   ctl.reset(s.c.path);
-  const UnicycleCommand u = ctl.compute({s.pose, {0.1, -0.3}, ahead_left});
+  const UnicycleCommand u = ctl.compute({s.pose, {0.1, -0.3}, ahead_left}).command;
   EXPECT_NEAR(u.v, 0.05, 1e-12);
   EXPECT_NEAR(u.omega, -0.25, 1e-12);
 }
@@ -366,7 +366,7 @@ EpisodeResult runCorridor(std::vector<std::unique_ptr<ofnav::ObstacleMotion>>& o
   for (int k = 0; k < max_steps; ++k) {
     std::vector<ObstacleState> seen;
     for (const auto& o : obstacles) seen.push_back(o->state());
-    const UnicycleCommand u = ctl.compute({pose, prev, seen});
+    const UnicycleCommand u = ctl.compute({pose, prev, seen}).command;
     EXPECT_LE(u.v, lim.v_max + 1e-12);
     EXPECT_GE(u.v, lim.v_min - 1e-12);
     EXPECT_LE(std::abs(u.omega), lim.omega_max + 1e-12);

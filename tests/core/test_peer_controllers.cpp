@@ -9,7 +9,7 @@
 
 #include "ofnav/control/dwa.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
-#include "ofnav/sim/unicycle.hpp"
+#include "ofnav/world/unicycle.hpp"
 
 namespace ofnav {
 namespace {
@@ -33,7 +33,7 @@ TEST(RegulatedPurePursuit, LookaheadCurvatureAndCurvatureRegulation) {
   OpenPlane plane;
   RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt);
   rpp.reset(ReferencePath({{2.0, 6.3}, {18.0, 6.3}}));
-  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 0.0}, {0.4, 0.0}, {}});
+  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 0.0}, {0.4, 0.0}, {}}).command;
   EXPECT_NEAR(rpp.lastStep().lookahead_m, 0.6, 1e-12);
   EXPECT_NEAR(rpp.lastStep().carrot.x(), 5.6, 1e-9);
   EXPECT_NEAR(rpp.lastStep().curvature, 4.0 / 3.0, 1e-9);
@@ -45,7 +45,7 @@ TEST(RegulatedPurePursuit, LookaheadCurvatureAndCurvatureRegulation) {
   loose.a_max = loose.alpha_max = 100.0;
   RegulatedPurePursuit free(plane.field, loose, kRadius, kDt);
   free.reset(ReferencePath({{2.0, 6.3}, {18.0, 6.3}}));
-  const UnicycleCommand w = free.compute({{5.0, 6.0, 0.0}, {0.4, 0.0}, {}});
+  const UnicycleCommand w = free.compute({{5.0, 6.0, 0.0}, {0.4, 0.0}, {}}).command;
   EXPECT_NEAR(w.v, 0.3490658503988659 / (4.0 / 3.0), 1e-9);
   EXPECT_NEAR(w.omega, 0.3490658503988659, 1e-9);
 }
@@ -56,7 +56,7 @@ TEST(RegulatedPurePursuit, RotatesToHeadingWhenTheCarrotIsBehind) {
   OpenPlane plane;
   RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt);
   rpp.reset(ReferencePath({{5.0, 6.0}, {15.0, 6.0}}));
-  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 3.0}, {0.0, 0.0}, {}});
+  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 3.0}, {0.0, 0.0}, {}}).command;
   EXPECT_TRUE(rpp.lastStep().rotating_to_heading);
   EXPECT_EQ(u.v, 0.0);
   EXPECT_NEAR(std::abs(u.omega), 0.05, 1e-12);
@@ -69,10 +69,10 @@ TEST(RegulatedPurePursuit, StopsWhenTheProjectedCommandWouldCollide) {
   RegulatedPurePursuit rpp(plane.field, UnicycleLimits{}, kRadius, kDt);
   rpp.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   const std::vector<ObstacleState> obs{{{5.6, 6.0}, {0.0, 0.0}, 0.25, true}};
-  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 0.0}, {0.5, 0.0}, obs});
+  const UnicycleCommand u = rpp.compute({{5.0, 6.0, 0.0}, {0.5, 0.0}, obs}).command;
   EXPECT_TRUE(rpp.lastStep().collision_ahead);
   EXPECT_NEAR(u.v, 0.45, 1e-12);  // braking at a_max
-  const UnicycleCommand free = rpp.compute({{5.0, 6.0, 0.0}, {0.5, 0.0}, {}});
+  const UnicycleCommand free = rpp.compute({{5.0, 6.0, 0.0}, {0.5, 0.0}, {}}).command;
   EXPECT_FALSE(rpp.lastStep().collision_ahead);
   EXPECT_NEAR(free.v, 0.55, 1e-12);
 }
@@ -92,13 +92,13 @@ TEST(RegulatedPurePursuit, SlowsNearStaticObstaclesInProportionToTheClearance) {
   const ControlInput in{{5.0, 6.2, 0.0}, {0.5, 0.0}, {}};
   RegulatedPurePursuit rpp(field, loose, kRadius, kDt);
   rpp.reset(path);
-  EXPECT_NEAR(rpp.compute(in).v, 0.28 / 0.6, 1e-9);
+  EXPECT_NEAR(rpp.compute(in).command.v, 0.28 / 0.6, 1e-9);
   EXPECT_FALSE(rpp.lastStep().collision_ahead);
   RegulatedPurePursuitParams off;
   off.use_cost_regulated_linear_velocity_scaling = false;
   RegulatedPurePursuit plain(field, loose, kRadius, kDt, off);
   plain.reset(path);
-  EXPECT_NEAR(plain.compute(in).v, 1.0, 1e-12);
+  EXPECT_NEAR(plain.compute(in).command.v, 1.0, 1e-12);
 }
 
 TEST(RegulatedPurePursuit, SlowsOnTheApproachToTheGoalDownToItsFloor) {
@@ -117,7 +117,7 @@ TEST(RegulatedPurePursuit, SlowsOnTheApproachToTheGoalDownToItsFloor) {
     SCOPED_TRACE(x);
     RegulatedPurePursuit rpp(plane.field, loose, kRadius, kDt, p);
     rpp.reset(path);
-    EXPECT_NEAR(rpp.compute({{x, 6.0, 0.0}, {0.5, 0.0}, {}}).v, expected, 1e-9);
+    EXPECT_NEAR(rpp.compute({{x, 6.0, 0.0}, {0.5, 0.0}, {}}).command.v, expected, 1e-9);
   }
 }
 
@@ -140,7 +140,7 @@ TEST(Dwa, SamplesOnlyTheDynamicWindow) {
   OpenPlane plane;
   Dwa dwa(plane.field, UnicycleLimits{}, kRadius, kDt);
   dwa.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
-  const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {0.5, 0.1}, {}});
+  const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {0.5, 0.1}, {}}).command;
   EXPECT_EQ(dwa.lastStep().admissible, 400);
   EXPECT_GE(u.v, 0.45 - 1e-12);
   EXPECT_LE(u.v, 0.55 + 1e-12);
@@ -161,7 +161,7 @@ TEST(Dwa, DiscardsSamplesThatCannotStopBeforeAnObstacle) {
   Dwa dwa(plane.field, UnicycleLimits{}, kRadius, kDt);
   dwa.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   const std::vector<ObstacleState> obs{{{5.9, 6.0}, {0.0, 0.0}, 0.25, true}};
-  const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {1.0, 0.0}, obs});
+  const UnicycleCommand u = dwa.compute({{5.0, 6.0, 0.0}, {1.0, 0.0}, obs}).command;
   EXPECT_LT(dwa.lastStep().admissible, 400);
   EXPECT_LE(u.v, 0.95 + 1e-12);
 }
@@ -176,12 +176,12 @@ TEST(Dwa, DoesNotTurnBackRightAfterTheTurnFlipped) {
   OpenPlane plane;
   Dwa dwa(plane.field, UnicycleLimits{}, kRadius, kDt);
   dwa.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
-  EXPECT_LT(dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).omega, 0.0);
-  EXPECT_GT(dwa.compute({{5.0, 6.0, -0.05}, {0.5, 0.0}, {}}).omega, 0.0);
-  const UnicycleCommand held = dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}});
+  EXPECT_LT(dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).command.omega, 0.0);
+  EXPECT_GT(dwa.compute({{5.0, 6.0, -0.05}, {0.5, 0.0}, {}}).command.omega, 0.0);
+  const UnicycleCommand held = dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).command;
   EXPECT_TRUE(dwa.lastStep().turn_locked);
   EXPECT_NEAR(held.omega, -0.05 + 0.1 * 10 / 19.0, 1e-12);
-  const UnicycleCommand free = dwa.compute({{5.06, 6.0, 0.05}, {0.5, 0.0}, {}});
+  const UnicycleCommand free = dwa.compute({{5.06, 6.0, 0.05}, {0.5, 0.0}, {}}).command;
   EXPECT_FALSE(dwa.lastStep().turn_locked);
   EXPECT_LT(free.omega, 0.0);
 }
@@ -209,7 +209,7 @@ TEST(Dwa, TurnsOnTheSpotWhenItHasBrakedInsideTheMargin) {
   Dwa dwa(scene.field, UnicycleLimits{}, kRadius, kDt);
   dwa.reset(ReferencePath({{5.84, 6.0}, {10.0, 6.0}}));
   ASSERT_NEAR(scene.field.obstacleDistance({5.84, 6.0}) - kRadius, 0.04, 1e-9);
-  const UnicycleCommand u = dwa.compute({{5.84, 6.0, 0.0}, {0.0, 0.0}, {}});
+  const UnicycleCommand u = dwa.compute({{5.84, 6.0, 0.0}, {0.0, 0.0}, {}}).command;
   EXPECT_GT(dwa.lastStep().admissible, 0);
   EXPECT_EQ(dwa.lastStep().admissible_moving, 0);
   EXPECT_TRUE(dwa.lastStep().escaping);
@@ -223,7 +223,7 @@ TEST(Dwa, TurnsOnTheSpotWhenItHasBrakedInsideTheMargin) {
   for (int k = 0; k < 400 && !moved; ++k) {
     pose = integrateArc(pose, previous, kDt);
     ASSERT_GE(scene.field.obstacleDistance({pose.x, pose.y}) - kRadius, 0.04 - 1e-9) << k;
-    previous = dwa.compute({pose, previous, {}});
+    previous = dwa.compute({pose, previous, {}}).command;
     if (!dwa.lastStep().escaping) {
       moved = previous.v > 0.0;
     } else {
@@ -254,7 +254,7 @@ TEST(Dwa, TheEscapeNeverReverses) {
   params.v_samples = 21;
   Dwa dwa(field, reverse, kRadius, kDt, params);
   dwa.reset(ReferencePath({{5.85, 6.0}, {5.85, 9.0}}));
-  const UnicycleCommand u = dwa.compute({{5.85, 6.0, 0.0}, {0.0, 0.0}, {}});
+  const UnicycleCommand u = dwa.compute({{5.85, 6.0, 0.0}, {0.0, 0.0}, {}}).command;
   EXPECT_GT(dwa.lastStep().admissible, 0);
   EXPECT_EQ(dwa.lastStep().admissible_moving, 0);
   EXPECT_TRUE(dwa.lastStep().escaping);
@@ -262,7 +262,7 @@ TEST(Dwa, TheEscapeNeverReverses) {
   EXPECT_NEAR(std::abs(u.omega), 0.05, 1e-12);
   Dwa coarse(field, reverse, kRadius, kDt);
   coarse.reset(ReferencePath({{5.85, 6.0}, {5.85, 9.0}}));
-  EXPECT_EQ(coarse.compute({{5.85, 6.0, 0.0}, {0.0, 0.0}, {}}).v, 0.0);
+  EXPECT_EQ(coarse.compute({{5.85, 6.0, 0.0}, {0.0, 0.0}, {}}).command.v, 0.0);
   EXPECT_EQ(coarse.lastStep().admissible, 0);
 }
 
@@ -279,15 +279,15 @@ TEST(Dwa, AnEscapeWhileTheTurnIsLockedTurnsTheLockedWay) {
   const ReferencePath path({{2.0, 6.0}, {5.84, 6.0}, {10.0, 6.0}});
   Dwa dwa(scene.field, UnicycleLimits{}, kRadius, kDt, params);
   dwa.reset(path);
-  EXPECT_LT(dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).omega, 0.0);
-  EXPECT_GT(dwa.compute({{5.0, 6.0, -0.05}, {0.5, 0.0}, {}}).omega, 0.0);
-  const UnicycleCommand u = dwa.compute({{5.84, 6.0, -0.05}, {0.0, 0.0}, {}});
+  EXPECT_LT(dwa.compute({{5.0, 6.0, 0.05}, {0.5, 0.0}, {}}).command.omega, 0.0);
+  EXPECT_GT(dwa.compute({{5.0, 6.0, -0.05}, {0.5, 0.0}, {}}).command.omega, 0.0);
+  const UnicycleCommand u = dwa.compute({{5.84, 6.0, -0.05}, {0.0, 0.0}, {}}).command;
   EXPECT_TRUE(dwa.lastStep().turn_locked);
   EXPECT_TRUE(dwa.lastStep().escaping);
   EXPECT_NEAR(u.omega, 0.05, 1e-12);
   Dwa fresh(scene.field, UnicycleLimits{}, kRadius, kDt, params);
   fresh.reset(path);
-  EXPECT_NEAR(fresh.compute({{5.84, 6.0, -0.05}, {0.0, 0.0}, {}}).omega, -0.05, 1e-12);
+  EXPECT_NEAR(fresh.compute({{5.84, 6.0, -0.05}, {0.0, 0.0}, {}}).command.omega, -0.05, 1e-12);
   EXPECT_TRUE(fresh.lastStep().escaping);
   EXPECT_FALSE(fresh.lastStep().turn_locked);
 }
@@ -306,7 +306,7 @@ TEST(Dwa, RecoversFromACornerItBrakedInto) {
   UnicycleCommand previous{};
   bool reached = false;
   for (int k = 0; k < 1200 && !reached; ++k) {  // 60 s
-    previous = dwa.compute({pose, previous, {}});
+    previous = dwa.compute({pose, previous, {}}).command;
     pose = integrateArc(pose, previous, kDt);
     ASSERT_GE(scene.field.obstacleDistance({pose.x, pose.y}), kRadius) << k;
     reached = (Vec2(pose.x, pose.y) - path.goal()).norm() < 0.2;

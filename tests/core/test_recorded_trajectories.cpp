@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ofnav/sim/recorded_trajectories.hpp"
+#include "ofnav/world/recorded_trajectories.hpp"
 
 using ofnav::RecordedTrack;
 using ofnav::Vec2;

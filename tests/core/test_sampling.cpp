@@ -5,7 +5,7 @@
 
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
-#include "ofnav/sim/sampling.hpp"
+#include "ofnav/world/sampling.hpp"
 
 using ofnav::PlanningMap;
 using ofnav::Rng;

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "ofnav/random/rng.hpp"
-#include "ofnav/sim/unicycle.hpp"
+#include "ofnav/world/unicycle.hpp"
 
 using ofnav::FixedTurnRollout;
 using ofnav::integrateArc;

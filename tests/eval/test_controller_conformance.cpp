@@ -1,7 +1,9 @@
-// The controller conformance suite (issue 5, §3): every controller the factory builds, the
-// paper's and the peers', passes the same checks. Neural-OFMPC runs the shipped model.
+// The controller conformance suite: every controller the factory builds, the paper's and the
+// peers', passes the same checks, the status contract of ControlResult included. Neural-OFMPC
+// runs the shipped model.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -95,10 +97,11 @@ struct OpenPlane {
 struct Drive {
   std::vector<UnicycleCommand> commands;
   std::vector<Pose2> poses;
+  std::vector<ControlStatus> statuses;
 };
 
 /// Runs `controller` from `start` along `path` for up to `steps` steps, stopping early once
-/// within `stop_within` of the goal and slower than 0.01 m/s.
+/// within `stop_within` of the goal and slower than 0.01 m/s (0: never early).
 Drive drive(Controller& controller, const ReferencePath& path, Pose2 start, int steps,
             std::span<const ObstacleState> obstacles = {}, double stop_within = 0.25) {
   controller.reset(path);
@@ -107,8 +110,10 @@ Drive drive(Controller& controller, const ReferencePath& path, Pose2 start, int 
   UnicycleCommand prev{};
   std::vector<ObstacleState> obs(obstacles.begin(), obstacles.end());
   for (int k = 0; k < steps; ++k) {
-    const UnicycleCommand u = controller.compute({pose, prev, obs});
+    const ControlResult result = controller.compute({pose, prev, obs});
+    const UnicycleCommand u = result.command;
     d.commands.push_back(u);
+    d.statuses.push_back(result.status);
     pose = integrateArc(pose, u, kDt);
     d.poses.push_back(pose);
     prev = u;
@@ -194,6 +199,125 @@ TEST_P(ControllerConformance, IsDeterministic) {
   }
 }
 
+TEST_P(ControllerConformance, ReportsOkOnTheWayAndAtGoalOnArrival) {
+  // An empty plane, the robot facing along a straight path: nothing to brake for, so the
+  // first step is Ok; 60 s for 10 m, never stopped early, so the last step is AtGoal.
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {12.0, 6.0}});
+  auto c = build(GetParam(), plane.field);
+  const Drive d = drive(*c, path, {2.0, 6.0, 0.0}, 1200, {}, 0.0);
+  ASSERT_FALSE(d.statuses.empty());
+  EXPECT_EQ(d.statuses.front(), ControlStatus::Ok) << toString(d.statuses.front());
+  EXPECT_EQ(d.statuses.back(), ControlStatus::AtGoal) << toString(d.statuses.back());
+  EXPECT_LT((Vec2(d.poses.back().x, d.poses.back().y) - path.goal()).norm(), 0.25);
+  // Far from the goal the controller never claims to be there.
+  for (std::size_t k = 0; k < d.poses.size(); ++k) {
+    if ((Vec2(d.poses[k].x, d.poses[k].y) - path.goal()).norm() > 1.0) {
+      ASSERT_NE(d.statuses[k], ControlStatus::AtGoal) << k;
+    }
+  }
+}
+
+TEST_P(ControllerConformance, BrakingStatusesNeverSpeedUp) {
+  // Braking, NoValidCommand and AtGoal promise a command that slows the robot (or holds it at
+  // rest): |v| never rises. Checked on the wall across the path and on crossing traffic, where
+  // the controllers do brake.
+  OccupancyGrid g(120, 60, 0.2);
+  for (int r = 0; r < 60; ++r) {
+    for (int col = 50; col < 55; ++col) g.set({col, r}, CellState::Occupied);
+  }
+  const DistanceField wall(g, {UnknownCells::Occupied, false});
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
+  const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true},
+                                       {{14.0, 3.0}, {0.0, 0.3}, 0.25, true}};
+  auto on_wall = build(GetParam(), wall);
+  auto in_traffic = build(GetParam(), plane.field);
+  std::size_t braking = 0;
+  for (const Drive& d : {drive(*on_wall, path, {2.0, 6.0, 0.0}, 800),
+                         drive(*in_traffic, path, {2.0, 6.0, 0.3}, 1500, obs)}) {
+    double prev_v = 0.0;
+    for (std::size_t k = 0; k < d.commands.size(); ++k) {
+      if (d.statuses[k] != ControlStatus::Ok) {
+        ++braking;
+        ASSERT_LE(std::abs(d.commands[k].v), std::abs(prev_v) + 1e-12)
+            << k << " " << toString(d.statuses[k]);
+      }
+      prev_v = d.commands[k].v;
+    }
+  }
+  EXPECT_GT(braking, 0u);  // the contract was exercised
+}
+
+TEST_P(ControllerConformance, CountsEveryStepByStatusAndResetsTheCount) {
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
+  const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true}};
+  auto c = build(GetParam(), plane.field);
+  const Drive d = drive(*c, path, {2.0, 6.0, 0.0}, 300, obs);
+  const ControllerStats stats = c->stats();
+  std::array<std::size_t, kControlStatusCount> expected{};
+  for (ControlStatus s : d.statuses) ++expected[static_cast<std::size_t>(s)];
+  EXPECT_EQ(stats.steps, expected);
+  // Counter names are unique, and the diagnostics view keeps its names from step to step.
+  for (std::size_t i = 0; i < stats.counters.size(); ++i) {
+    for (std::size_t j = i + 1; j < stats.counters.size(); ++j) {
+      EXPECT_NE(stats.counters[i].name, stats.counters[j].name);
+    }
+  }
+  c->reset(path);
+  const ControlResult first = c->compute({{2.0, 6.0, 0.0}, {}, obs});
+  const std::vector<Diagnostic> names(first.diagnostics.begin(), first.diagnostics.end());
+  const ControlResult second = c->compute({{2.0, 6.0, 0.0}, first.command, obs});
+  ASSERT_EQ(second.diagnostics.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_FALSE(names[i].name.empty());
+    EXPECT_EQ(second.diagnostics[i].name, names[i].name);
+  }
+  std::size_t total = 0;
+  for (std::size_t n : c->stats().steps) total += n;
+  EXPECT_EQ(total, 2u);  // reset() restarted the count
+}
+
+TEST(ControllerRegistry, BuildsARegisteredControllerAndRefusesBadNames) {
+  // A program's own controller, registered once, is built by name like the built-in ones.
+  class Standstill final : public Controller {
+   public:
+    std::string_view name() const override { return "test-standstill"; }
+
+   private:
+    void doReset(const ReferencePath&) override {}
+    ControlResult doCompute(const ControlInput&) override {
+      return {{0.0, 0.0}, ControlStatus::Braking, {}};
+    }
+  };
+  registerController("test-standstill", [](const ControllerContext&, const ControllerSettings&) {
+    return std::unique_ptr<Controller>(std::make_unique<Standstill>());
+  });
+  const std::vector<std::string> names = controllerNames();
+  EXPECT_EQ(names.front(), "ofmpc");  // built-ins first
+  EXPECT_EQ(names.back(), "test-standstill");
+  OpenPlane plane;
+  auto c = makeController("test-standstill", ControllerContext{plane.field});
+  EXPECT_EQ(c->name(), "test-standstill");
+  EXPECT_EQ(c->compute({}).status, ControlStatus::Braking);
+  const auto message = [](std::string name) {
+    try {
+      registerController(std::move(name), [](const ControllerContext&, const ControllerSettings&) {
+        return std::unique_ptr<Controller>();
+      });
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("mppi"), "registerController: name 'mppi' is a built-in controller");
+  EXPECT_EQ(message("test-standstill"),
+            "registerController: name 'test-standstill' is already registered");
+  EXPECT_NE(message("a+b").find("is not allowed"), std::string::npos);
+  EXPECT_THROW(makeController("nope", ControllerContext{plane.field}), std::invalid_argument);
+}
+
 TEST(AllocationProbe, CountsTheAllocationsOfTheCallingThread) {
   // The probe itself: without this, a silent probe would pass every controller.
   alloc_probe::count = 0;
@@ -227,7 +351,7 @@ TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
   Pose2 pose{2.0, 6.0, 0.2};
   UnicycleCommand prev{};
   const auto step = [&] {
-    const UnicycleCommand u = c->compute({pose, prev, obs});
+    const UnicycleCommand u = c->compute({pose, prev, obs}).command;
     pose = integrateArc(pose, u, kDt);
     prev = u;
     for (ObstacleState& o : obs) o.position += o.velocity * kDt;
@@ -240,6 +364,8 @@ TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
   EXPECT_EQ(alloc_probe::count.load(), 0) << "allocations in 200 steps";
 }
 
+// Every controller of the factory, taken when the program starts (before ControllerRegistry's
+// test registers its own).
 INSTANTIATE_TEST_SUITE_P(EveryController, ControllerConformance,
                          ::testing::ValuesIn(controllerNames()),
                          [](const auto& info) {

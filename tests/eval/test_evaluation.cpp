@@ -15,6 +15,9 @@
 #include "ofnav/eval/report.hpp"
 #include "ofnav/eval/statistics.hpp"
 #include "ofnav/io/scenario_loader.hpp"
+#ifdef OFNAV_HAVE_OMPL
+#include "ofnav/ompl/rrt_star.hpp"
+#endif
 
 namespace ofnav::eval {
 namespace {
@@ -165,11 +168,13 @@ TEST(Evaluation, MppiNoiseIsSeededFromTheRunSoRunsCsvIsIdenticalForOneAndTwoThre
   EXPECT_EQ(runsCsv(one), runsCsv(two));
 }
 
-TEST(Evaluation, RrtStarNeedsNoRegistrationAndIsDeterministicAcrossThreads) {
+TEST(Evaluation, RrtStarOnceRegisteredIsDeterministicAcrossThreads) {
 #ifndef OFNAV_HAVE_OMPL
   GTEST_SKIP() << "built without OMPL: no rrt-star";
 #else
-  // The harness registers the OMPL adapter's planners itself: this test program never does.
+  // The program decides which adapters exist (the CLI's main registers them): the harness
+  // only sees the planner registry.
+  ofnav::ompl::registerPlanners();
   EXPECT_EQ(displayName(parseRunConfig("rrt-star+ofmpc")), "RRT*-OFMPC");
   const auto [one, two] =
       onOneAndTwoThreads("small_traffic.yaml", "improved-astar+ofmpc,rrt-star+ofmpc", 3, 2);

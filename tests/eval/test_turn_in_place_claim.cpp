@@ -30,7 +30,7 @@ namespace ofnav::eval {
 namespace {
 
 const std::string kRoot = OFNAV_SOURCE_DIR;
-const char* const kKeep = "controller:\n  neural_ofmpc: {keep_turn_in_place: on}\n";
+const char* const kKeep = "controller:\n  neural-ofmpc: {keep_turn_in_place: on}\n";
 
 std::shared_ptr<const ResidualMlp> shippedModel() {
   return std::make_shared<const ResidualMlp>(
@@ -65,8 +65,8 @@ TEST_F(TurnInPlaceClaim, TheStalledEpisodesReachTheGoalWithTheOption) {
       "start_goal: {mode: sampled, min_clearance_m: 0.5, min_distance_m: 15.0}\n";
   const Scenario s = io::loadScenario(write("s3_empty_keep.yaml", empty_s3 + kKeep));
   const Scenario off = io::loadScenario(write("s3_empty.yaml", empty_s3));
-  ASSERT_TRUE(s.spec().neural.keep_turn_in_place);
-  ASSERT_FALSE(off.spec().neural.keep_turn_in_place);
+  ASSERT_TRUE(s.spec().controller.neural.keep_turn_in_place);
+  ASSERT_FALSE(off.spec().controller.neural.keep_turn_in_place);
   const RunConfig config = parseRunConfig("improved-astar+neural-ofmpc");
   for (const std::size_t run : {63u, 94u, 267u, 589u, 605u, 937u, 578u}) {
     SCOPED_TRACE(run);
@@ -91,7 +91,7 @@ TEST_F(TurnInPlaceClaim, WithTheOptionEveryStaticClutteredRunReachesTheGoal) {
     text.replace(at, key.size(), "file: " + kRoot + "/maps/");
   }
   const Scenario s = io::loadScenario(write("static_cluttered_keep.yaml", text + kKeep));
-  ASSERT_TRUE(s.spec().neural.keep_turn_in_place);
+  ASSERT_TRUE(s.spec().controller.neural.keep_turn_in_place);
   EvaluationOptions o;
   o.runs = 1000;
   o.seed = 2026;

@@ -137,24 +137,51 @@ INSTANTIATE_TEST_SUITE_P(
                     {"field 'planner.rrt_star.goal_bias' (line 5): '2' is outside the allowed "
                      "range [0, 1]"}},
         BadSpecCase{"UnknownControllerKey", kHead + "controller:\n  mpc: {}\n",
-                    {"line 4: unknown key 'mpc' in 'controller' (known: ofmpc, neural_ofmpc)"}},
+                    {"line 4: unknown key 'mpc' in 'controller' (known: ofmpc, neural-ofmpc, dwa, "
+                     "rpp, mppi)"}},
         BadSpecCase{"UnknownNeuralOfmpcKey",
-                    kHead + "controller:\n  neural_ofmpc:\n    shield_steps: 3\n",
-                    {"line 5: unknown key 'shield_steps' in 'controller.neural_ofmpc' (known: "
-                     "base, cap_speed_at_nominal, keep_turn_in_place, shield, "
-                     "shield_horizon_steps, shield_static_margin_m)"}},
+                    kHead + "controller:\n  neural-ofmpc:\n    shield_steps: 3\n",
+                    {"line 5: unknown key 'shield_steps' in 'controller.neural-ofmpc' (known: "
+                     "base, shield_enabled, cap_speed_at_nominal, keep_turn_in_place, shield, "
+                     "features)"}},
+        BadSpecCase{"UnknownShieldKey",
+                    kHead + "controller:\n  neural-ofmpc:\n    shield: {steps: 3}\n",
+                    {"line 5: unknown key 'steps' in 'controller.neural-ofmpc.shield' (known: "
+                     "horizon_steps, static_margin_m, check_braking, allow_evasion, "
+                     "dwell_steps)"}},
+        BadSpecCase{"ShieldHorizonOutOfRange",
+                    kHead + "controller:\n  neural-ofmpc:\n    shield:\n      horizon_steps: 0\n",
+                    {"field 'controller.neural-ofmpc.shield.horizon_steps' (line 6): '0' is "
+                     "outside the allowed range [1, 100]"}},
         BadSpecCase{"NeuralKeepTurnNotOnOff",
-                    kHead + "controller:\n  neural_ofmpc:\n    keep_turn_in_place: 1\n",
-                    {"field 'controller.neural_ofmpc.keep_turn_in_place' (line 5): expected one "
+                    kHead + "controller:\n  neural-ofmpc:\n    keep_turn_in_place: 1\n",
+                    {"field 'controller.neural-ofmpc.keep_turn_in_place' (line 5): expected one "
                      "of on, off, got '1'"}},
         BadSpecCase{"NeuralCapNotOnOff",
-                    kHead + "controller:\n  neural_ofmpc:\n    cap_speed_at_nominal: yes\n",
-                    {"field 'controller.neural_ofmpc.cap_speed_at_nominal' (line 5): expected one "
+                    kHead + "controller:\n  neural-ofmpc:\n    cap_speed_at_nominal: yes\n",
+                    {"field 'controller.neural-ofmpc.cap_speed_at_nominal' (line 5): expected one "
                      "of on, off, got 'yes'"}},
         BadSpecCase{"NeuralBaseUnknown",
-                    kHead + "controller:\n  neural_ofmpc:\n    base: fast\n",
-                    {"field 'controller.neural_ofmpc.base' (line 5): expected one of ofmpc, "
+                    kHead + "controller:\n  neural-ofmpc:\n    base: fast\n",
+                    {"field 'controller.neural-ofmpc.base' (line 5): expected one of ofmpc, "
                      "nominal, stop_nominal, got 'fast'"}},
+        BadSpecCase{"DwaSamplesOutOfRange", kHead + "controller:\n  dwa:\n    v_samples: 0\n",
+                    {"field 'controller.dwa.v_samples' (line 5): '0' is outside the allowed "
+                     "range [1, 1000]"}},
+        BadSpecCase{"DwaRolloutLongerThanHorizon",
+                    kHead + "controller:\n  dwa:\n    horizon_s: 1\n    rollout_dt: 2\n",
+                    {"field 'controller.dwa' (line 5)",
+                     "dwa.rollout_dt = 2 is outside the allowed range [0.001, 1]"}},
+        BadSpecCase{"RppUnknownKey", kHead + "controller:\n  rpp:\n    lookahead: 1\n",
+                    {"line 5: unknown key 'lookahead' in 'controller.rpp' (known: "
+                     "desired_linear_vel, lookahead_dist,"}},
+        BadSpecCase{"MppiCriticWeightNegative",
+                    kHead + "controller:\n  mppi:\n    obstacles: {critical_weight: -1}\n",
+                    {"field 'controller.mppi.obstacles.critical_weight' (line 5): '-1' is "
+                     "outside the allowed range [0, 1e+09]"}},
+        BadSpecCase{"DuplicateControllerKey",
+                    kHead + "controller:\n  dwa:\n    w_path: 1\n    w_path: 2\n",
+                    {"line 6: key 'w_path' appears twice in 'controller.dwa'"}},
         BadSpecCase{"UnknownOfmpcKey", kHead + "controller:\n  ofmpc:\n    lookahead: 1\n",
                     {"line 5: unknown key 'lookahead' in 'controller.ofmpc' (known: lookahead_m, "
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
@@ -372,8 +399,8 @@ INSTANTIATE_TEST_SUITE_P(
                      "range [0, 10]"}},
         BadSpecCase{"OfmpcSafeMarginNegative",
                     kHead + "controller:\n  ofmpc:\n    safe_margin_m: -1\n",
-                    {"field 'controller.ofmpc' (line 5)",
-                     "ofmpc.safe_margin_m = -1 is outside the allowed range [0, 10]"}},
+                    {"field 'controller.ofmpc.safe_margin_m' (line 5): '-1' is outside the "
+                     "allowed range [0, 10]"}},
         BadSpecCase{"OfmpcLongHorizonBelowShort",
                     kHead + "controller:\n  ofmpc:\n    short_horizon_steps: 5\n"
                             "    long_horizon_steps: 3\n",
@@ -689,9 +716,9 @@ TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyIn
     const ScenarioSpec a = parseScenarioSpec(dir / (base + ".yaml"));
     const ScenarioSpec b = parseScenarioSpec(dir / (base + "_recovery.yaml"));
     EXPECT_FALSE(a.recovery.enabled);
-    EXPECT_FALSE(a.ofmpc.ignore_receding);
+    EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
     EXPECT_TRUE(b.recovery.enabled);
-    EXPECT_TRUE(b.ofmpc.ignore_receding);
+    EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
   }
 }
 
@@ -941,7 +968,7 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(s.planner.rrt_star.max_time_s, 0.5);
   EXPECT_FALSE(s.planner.rrt_star.simplify);
 
-  const OfmpcParams& c = s.ofmpc;
+  const OfmpcParams& c = s.controller.ofmpc;
   EXPECT_EQ(c.lookahead_m, 0.8);
   EXPECT_EQ(c.turn_in_place_rad, 0.9);
   EXPECT_EQ(c.heading_gain, 2.0);
@@ -1054,7 +1081,7 @@ TEST(ScenarioLoaderSpec, AbsentKeysKeepTheDefaults) {
   EXPECT_EQ(s.obstacles[1].recorded.transform.scale, 1.0);
   EXPECT_EQ(s.planner.connectivity, Connectivity::Eight);
   EXPECT_EQ(s.plan_limits.max_expansions, d.plan_limits.max_expansions);
-  EXPECT_EQ(s.ofmpc.safe_margin_m, d.ofmpc.safe_margin_m);
+  EXPECT_EQ(s.controller.ofmpc.safe_margin_m, d.controller.ofmpc.safe_margin_m);
 }
 
 TEST(ScenarioLoaderSpec, EmptySectionsKeepTheDefaults) {
@@ -1074,7 +1101,7 @@ TEST(ScenarioLoaderSpec, EmptySectionsKeepTheDefaults) {
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_EQ(s.perception.position_std_m, 0.0);
   EXPECT_EQ(s.planner.dense_spacing_m, d.planner.dense_spacing_m);
-  EXPECT_EQ(s.ofmpc.lookahead_m, d.ofmpc.lookahead_m);
+  EXPECT_EQ(s.controller.ofmpc.lookahead_m, d.controller.ofmpc.lookahead_m);
 }
 
 // --- Files relative to the scenario ------------------------------------------------------------
@@ -1312,18 +1339,46 @@ TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
       "name: t\n"
       "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
       "controller:\n"
-      "  neural_ofmpc: {base: nominal, shield: off, shield_horizon_steps: 5,\n"
-      "                 shield_static_margin_m: 0.05, cap_speed_at_nominal: on,\n"
-      "                 keep_turn_in_place: on}\n");
+      "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
+      "                 shield: {horizon_steps: 5, static_margin_m: 0.05},\n"
+      "                 cap_speed_at_nominal: on, keep_turn_in_place: on}\n");
   const ScenarioSpec s = parseScenarioSpec(file);
-  EXPECT_EQ(s.neural.base, ResidualBase::Nominal);
-  EXPECT_TRUE(s.neural.cap_speed_at_nominal);
+  EXPECT_EQ(s.controller.neural.base, ResidualBase::Nominal);
+  EXPECT_TRUE(s.controller.neural.cap_speed_at_nominal);
   EXPECT_FALSE(NeuralOfmpcParams{}.cap_speed_at_nominal);
-  EXPECT_TRUE(s.neural.keep_turn_in_place);
+  EXPECT_TRUE(s.controller.neural.keep_turn_in_place);
   EXPECT_FALSE(NeuralOfmpcParams{}.keep_turn_in_place);
-  EXPECT_FALSE(s.neural.shield_enabled);
-  EXPECT_EQ(s.neural.shield.horizon_steps, 5);
-  EXPECT_DOUBLE_EQ(s.neural.shield.static_margin_m, 0.05);
+  EXPECT_FALSE(s.controller.neural.shield_enabled);
+  EXPECT_EQ(s.controller.neural.shield.horizon_steps, 5);
+  EXPECT_DOUBLE_EQ(s.controller.neural.shield.static_margin_m, 0.05);
+}
+
+TEST(ScenarioLoaderSpec, EveryControllerIsConfiguredUnderItsFactoryName) {
+  // DWA, RPP and MPPI (a critic's group included) are read from their tables like OFMPC;
+  // keys left out keep the struct's defaults.
+  test::TempDir dir;
+  const auto file = test::writeFile(
+      dir / "s.yaml",
+      "name: t\n"
+      "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
+      "controller:\n"
+      "  ofmpc: {safe_margin_m: 0.3, braking_check: off}\n"
+      "  dwa: {v_samples: 11, w_path: 0.25}\n"
+      "  rpp: {desired_linear_vel: 0.5, use_rotate_to_heading: off}\n"
+      "  mppi: {batch_size: 500, obstacles: {repulsion_weight: 2.5}, goal: {enabled: off}}\n");
+  const ControllerSettings& c = parseScenarioSpec(file).controller;
+  EXPECT_DOUBLE_EQ(c.ofmpc.safe_margin_m, 0.3);
+  EXPECT_FALSE(c.ofmpc.braking_check);
+  EXPECT_EQ(c.dwa.v_samples, 11);
+  EXPECT_DOUBLE_EQ(c.dwa.w_path, 0.25);
+  EXPECT_EQ(c.dwa.omega_samples, DwaParams{}.omega_samples);
+  EXPECT_DOUBLE_EQ(c.rpp.desired_linear_vel, 0.5);
+  EXPECT_FALSE(c.rpp.use_rotate_to_heading);
+  EXPECT_EQ(c.mppi.batch_size, 500);
+  EXPECT_DOUBLE_EQ(c.mppi.obstacles.repulsion_weight, 2.5);
+  EXPECT_DOUBLE_EQ(c.mppi.obstacles.critical_weight, MppiParams{}.obstacles.critical_weight);
+  EXPECT_FALSE(c.mppi.goal.enabled);
+  EXPECT_TRUE(c.mppi.path_follow.enabled);
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
                                  EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
                                  EXPECT_EQ(b.obstacles[g].reaction, reaction);
                                }
-                               EXPECT_EQ(a.ofmpc.ignore_receding, b.ofmpc.ignore_receding);
+                               EXPECT_EQ(a.controller.ofmpc.ignore_receding, b.controller.ofmpc.ignore_receding);
                              });
   }
 }
@@ -83,11 +83,11 @@ TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) 
   // else.
   expectVariantOfTrainYaml("train_receding.yaml", "receding",
                            [](const ScenarioSpec& a, const ScenarioSpec& b) {
-                             EXPECT_FALSE(a.ofmpc.ignore_receding);
-                             EXPECT_TRUE(b.ofmpc.ignore_receding);
-                             EXPECT_EQ(a.ofmpc.lookahead_m, b.ofmpc.lookahead_m);
-                             EXPECT_EQ(a.ofmpc.safe_margin_m, b.ofmpc.safe_margin_m);
-                             EXPECT_EQ(a.ofmpc.braking_check, b.ofmpc.braking_check);
+                             EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
+                             EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
+                             EXPECT_EQ(a.controller.ofmpc.lookahead_m, b.controller.ofmpc.lookahead_m);
+                             EXPECT_EQ(a.controller.ofmpc.safe_margin_m, b.controller.ofmpc.safe_margin_m);
+                             EXPECT_EQ(a.controller.ofmpc.braking_check, b.controller.ofmpc.braking_check);
                              for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
                                EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
                              }
@@ -104,8 +104,8 @@ TEST(TrainingConfig, TheYieldRecoveryVariantYieldsReplansAndIgnoresRecedingObsta
                              }
                              EXPECT_FALSE(a.recovery.enabled);
                              EXPECT_TRUE(b.recovery.enabled);
-                             EXPECT_FALSE(a.ofmpc.ignore_receding);
-                             EXPECT_TRUE(b.ofmpc.ignore_receding);
+                             EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
+                             EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
                              EXPECT_EQ(a.recovery.mark_margin_m, b.recovery.mark_margin_m);
                            });
 }
@@ -113,7 +113,7 @@ TEST(TrainingConfig, TheYieldRecoveryVariantYieldsReplansAndIgnoresRecedingObsta
 TEST(TrainingConfig, TheFeatureSetIsSelectable) {
   TempDir dir;
   const auto file =
-      writeFile(dir / "t.yaml", "scenarios: [a.yaml]\nneural: {feature_set: table}\n");
+      writeFile(dir / "t.yaml", "scenarios: [a.yaml]\nneural: {features: {set: table}}\n");
   EXPECT_EQ(loadTrainingConfig(file).config.neural.features.set, FeatureSet::Table);
 }
 
@@ -164,9 +164,13 @@ TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
               HasSubstr("field 'expert.alphas[1]' (line 2): '3' is outside [0, 2]"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nexpert: {screening: magic}\n"),
               HasSubstr("expected one of contact, dsafe, got 'magic'"));
-  EXPECT_THAT(bad("scenarios: [a.yaml]\nneural: {feature_set: paper}\n"),
-              HasSubstr("field 'neural.feature_set' (line 2): expected one of lookahead, table, "
-                        "got 'paper'"));
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nneural: {features: {set: paper}}\n"),
+              HasSubstr("field 'neural.features.set' (line 2): expected one of table, "
+                        "lookahead, got 'paper'"));
+  // The neural block is the controller's own table, as in a scenario's controller block.
+  EXPECT_THAT(bad("scenarios: [a.yaml]\nneural: {shield_horizon_steps: 3}\n"),
+              HasSubstr("unknown key 'shield_horizon_steps' in 'neural' (known: base, "
+                        "shield_enabled,"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nplanner: rrt\n"),
               HasSubstr("field 'planner' (line 2): expected one of astar, sdm-astar"));
 }

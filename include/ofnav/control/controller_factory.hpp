@@ -1,8 +1,10 @@
 // Builds local controllers by the names the CLI and the evaluation configurations use
-// ("PLANNER+CONTROLLER", e.g. improved-astar+ofmpc).
+// ("PLANNER+CONTROLLER", e.g. improved-astar+ofmpc), like the planner factory: the built-in
+// controllers are core's own, and a program adds its own with registerController().
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -16,7 +18,7 @@
 
 namespace ofnav {
 
-/// Parameters of every controller the factory can build, each with its documented default.
+/// Parameters of every built-in controller, each with its documented default.
 struct ControllerSettings {
   OfmpcParams ofmpc{};
   NeuralOfmpcParams neural{};
@@ -37,12 +39,23 @@ struct ControllerContext {
   std::uint64_t seed = 0;
 };
 
-/// "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated Pure Pursuit, Nav2),
-/// "mppi" (Williams et al. 2017, configured as Nav2's MPPI controller).
-const std::vector<std::string>& controllerNames();
+/// The built-in names, "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated
+/// Pure Pursuit, Nav2), "mppi" (Williams et al. 2017, configured as Nav2's MPPI controller),
+/// then the registered ones in registration order. A copy: safe while another thread
+/// registers.
+std::vector<std::string> controllerNames();
 
 /// Throws std::invalid_argument for an unknown name (listing the known ones) or bad settings.
 std::unique_ptr<Controller> makeController(std::string_view name, const ControllerContext& context,
                                            const ControllerSettings& settings = {});
+
+/// Builds one controller; must return one whose name() is the name it was registered under.
+using ControllerBuilder = std::function<std::unique_ptr<Controller>(const ControllerContext&,
+                                                                    const ControllerSettings&)>;
+
+/// Adds a controller to the factory (thread-safe). Throws std::invalid_argument when the name
+/// is empty, "all", contains '+' or ',', is already known, or the builder is empty. Make your
+/// own registration idempotent (std::call_once).
+void registerController(std::string name, ControllerBuilder builder);
 
 }  // namespace ofnav

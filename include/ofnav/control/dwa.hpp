@@ -48,31 +48,59 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/control/controller.hpp"
 
 namespace ofnav {
 
 struct DwaParams {
-  int v_samples = 20;            ///< samples of v across the window (issue: about 20)
-  int omega_samples = 20;        ///< samples of omega across the window
-  double horizon_s = 2.5;        ///< rollout horizon [s] (issue: about 2-3 s)
-  double rollout_dt = 0.1;       ///< rollout step [s]
-  double lookahead_m = 1.0;      ///< heading target beyond the rollout's projection [m]
-  double clearance_cap_m = 1.0;  ///< clearances beyond it score the same [m]
-  double path_scale_m = 0.5;     ///< path-distance term scale [m]
-  double w_heading = 2.0;        ///< alpha
-  double w_clearance = 0.2;      ///< beta
-  double w_velocity = 1.0;       ///< gamma
-  double w_path = 0.5;           ///< ofnav's path-distance term
-  double goal_tolerance_m = 0.2; ///< [m]
-  /// "Contact" in step 2 means within this of the robot disc [m]: admissibility brakes the
-  /// robot to a stop right at the contact it predicts, so without a margin it ends touching.
+  int v_samples = 20;
+  int omega_samples = 20;
+  double horizon_s = 2.5;
+  double rollout_dt = 0.1;
+  double lookahead_m = 1.0;
+  double clearance_cap_m = 1.0;
+  double path_scale_m = 0.5;
+  double w_heading = 2.0;
+  double w_clearance = 0.2;
+  double w_velocity = 1.0;
+  double w_path = 0.5;
+  double goal_tolerance_m = 0.2;
+  /// Admissibility brakes the robot to a stop right at the contact it predicts, so without a
+  /// margin it ends touching.
   double safety_margin_m = 0.05;
-  /// The oscillation rule (DWB's OscillationCritic defaults: 0.05 m, 0.2 rad; the angle at
-  /// most pi, since the heading change is measured wrapped).
-  double oscillation_reset_dist_m = 0.05;
-  double oscillation_reset_angle_rad = 0.2;
+  double oscillation_reset_dist_m = 0.05;   // DWB's OscillationCritic default
+  double oscillation_reset_angle_rad = 0.2;  // DWB's default; at most pi (wrapped)
 
+  /// The parameter table (common/parameters.hpp).
+  template <class V>
+  void describe(V& v) {
+    v.integer({"v_samples", "", 1, 1000, "samples of v across the window"}, v_samples);
+    v.integer({"omega_samples", "", 1, 1000, "samples of omega across the window"},
+              omega_samples);
+    v.number({"horizon_s", "s", 1e-3, 100.0, "rollout horizon"}, horizon_s);
+    v.number({"rollout_dt", "s", 1e-3, 100.0, "rollout step (at most horizon_s)"}, rollout_dt);
+    v.number({"lookahead_m", "m", 0.0, 100.0, "heading target beyond the rollout's projection"},
+             lookahead_m);
+    v.number({"clearance_cap_m", "m", 1e-3, 100.0, "clearances beyond it score the same"},
+             clearance_cap_m);
+    v.number({"path_scale_m", "m", 1e-3, 100.0, "scale of the path-distance term"},
+             path_scale_m);
+    v.number({"w_heading", "", 0.0, 1e6, "Fox's alpha: heading term weight"}, w_heading);
+    v.number({"w_clearance", "", 0.0, 1e6, "Fox's beta: clearance term weight"}, w_clearance);
+    v.number({"w_velocity", "", 0.0, 1e6, "Fox's gamma: velocity term weight"}, w_velocity);
+    v.number({"w_path", "", 0.0, 1e6, "ofnav's path-distance term weight"}, w_path);
+    v.number({"goal_tolerance_m", "m", 0.0, 100.0, "inside it the command is zero"},
+             goal_tolerance_m);
+    v.number({"safety_margin_m", "m", 0.0, 10.0, "a contact is within this of the robot disc"},
+             safety_margin_m);
+    v.number({"oscillation_reset_dist_m", "m", 0.0, 100.0,
+              "motion that lifts the oscillation rule's turn lock"},
+             oscillation_reset_dist_m);
+    v.number({"oscillation_reset_angle_rad", "rad", 0.0, 3.14159265358979323846,
+              "turn that lifts the oscillation rule's turn lock"},
+             oscillation_reset_angle_rad);
+  }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
@@ -84,8 +112,6 @@ class Dwa final : public Controller {
       DwaParams params = {});
 
   std::string_view name() const override { return "dwa"; }
-  void reset(const ReferencePath& path) override;
-  UnicycleCommand compute(const ControlInput& input) override;
 
   /// What the last step decided, for tests.
   struct StepInfo {
@@ -94,10 +120,15 @@ class Dwa final : public Controller {
     double score = 0.0;         ///< the winner's
     bool escaping = false;      ///< step 5 turned the robot on the spot
     bool turn_locked = false;   ///< the oscillation rule kept the turn direction
+    bool at_goal = false;       ///< within goal_tolerance_m: braking to rest
   };
   const StepInfo& lastStep() const { return last_; }
 
  private:
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  /// The command of one step; doCompute() adds the status and the diagnostics.
+  UnicycleCommand step(const ControlInput& input);
   /// Step 5's direction: +1 (left) or -1 (right).
   int escapeDirection(const Pose2& pose, double static_margin, double progress_s) const;
 
@@ -109,6 +140,7 @@ class Dwa final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   PathProgress progress_;
   StepInfo last_;
+  std::array<Diagnostic, 4> values_{};  ///< doCompute()'s view of last_
   int escape_turn_ = 0;  ///< step 5's turn direction while it lasts (+1 left, -1 right, 0 none)
   int turn_sign_ = 0;    ///< the last chosen turn direction (+1, -1; 0 before any)
   bool turn_flipped_ = false;     ///< it flipped, and the robot has not moved or turned enough

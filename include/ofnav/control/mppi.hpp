@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/control/controller.hpp"
 #include "ofnav/control/mppi_critics.hpp"
 #include "ofnav/random/rng.hpp"
@@ -51,27 +52,25 @@
 namespace ofnav {
 
 struct MppiParams {
-  int batch_size = 1000;      ///< sampled trajectories (Nav2 recommends 1000-2000)
-  int time_steps = 56;        ///< horizon in model steps
-  double model_dt = 0.05;     ///< [s]; must equal the control period
-  double temperature = 0.3;   ///< lambda of the softmax
-  double gamma = 0.015;       ///< weight of the control-cost term
-  double vx_std = 0.2;        ///< [m/s] noise on v
-  double wz_std = 0.4;        ///< [rad/s] noise on omega
-  /// [m/s] Lower bound of the sampled and optimised v controls (Nav2's vx_min). The robot does
-  /// not reverse (UnicycleLimits::v_min = 0): a control below v_min is applied as braking to
-  /// v_min. Bounding the controls at 0 instead biases them upward (the clipped noise averages
-  /// 0.08 m/s at u = 0), and the robot could never stop: measured, it drove past the goal at
-  /// 0.16 m/s and away from it.
+  int batch_size = 1000;  // Nav2 recommends 1000-2000
+  int time_steps = 56;
+  double model_dt = 0.05;
+  double temperature = 0.3;
+  double gamma = 0.015;
+  double vx_std = 0.2;
+  double wz_std = 0.4;
+  /// Nav2's vx_min. The robot does not reverse (UnicycleLimits::v_min = 0): a control below
+  /// v_min is applied as braking to v_min. Bounding the controls at 0 instead biases them
+  /// upward (the clipped noise averages 0.08 m/s at u = 0), and the robot could never stop.
   double vx_min = -0.35;
-  int iteration_count = 1;    ///< optimisation iterations per control step
-  int retry_attempt_limit = 1;  ///< retries after every trajectory collided
-  bool savitzky_golay = true;   ///< smooth the sequence (Nav2 always does)
-  bool validate_optimal_trajectory = true;  ///< Nav2's DefaultOptimalTrajectoryValidator
-  double collision_lookahead_time_s = 2.0;  ///< [s] of the optimal trajectory it checks
-  double local_path_length_m = 3.0;  ///< reference ahead of the robot the critics see [m]
-  double path_spacing_m = 0.05;      ///< its sampling [m]
-  double goal_tolerance_m = 0.2;     ///< [m]
+  int iteration_count = 1;
+  int retry_attempt_limit = 1;
+  bool savitzky_golay = true;
+  bool validate_optimal_trajectory = true;
+  double collision_lookahead_time_s = 2.0;
+  double local_path_length_m = 3.0;
+  double path_spacing_m = 0.05;
+  double goal_tolerance_m = 0.2;
 
   mppi::ConstraintCriticParams constraint{};
   mppi::GoalCriticParams goal{};
@@ -81,6 +80,44 @@ struct MppiParams {
   mppi::ObstaclesCriticParams obstacles{};
   mppi::PreferForwardCriticParams prefer_forward{};
 
+  /// The parameter table (common/parameters.hpp); the names are Nav2's.
+  template <class V>
+  void describe(V& v) {
+    v.integer({"batch_size", "", 1, 1e6, "sampled trajectories"}, batch_size);
+    v.integer({"time_steps", "steps", 2, 10000, "horizon in model steps"}, time_steps);
+    v.number({"model_dt", "s", 1e-4, 10.0, "model step; must equal the control period"},
+             model_dt);
+    v.number({"temperature", "", 1e-6, 1e6, "lambda of the softmax"}, temperature);
+    v.number({"gamma", "", 0.0, 1e6, "weight of the control-cost term"}, gamma);
+    v.number({"vx_std", "m/s", 1e-6, 100.0, "noise on v"}, vx_std);
+    v.number({"wz_std", "rad/s", 1e-6, 100.0, "noise on omega"}, wz_std);
+    v.number({"vx_min", "m/s", -100.0, 100.0, "lower bound of the sampled v controls"}, vx_min);
+    v.integer({"iteration_count", "", 1, 100, "optimisation iterations per control step"},
+              iteration_count);
+    v.integer({"retry_attempt_limit", "", 0, 100, "retries after every trajectory collided"},
+              retry_attempt_limit);
+    v.flag({"savitzky_golay", "", 0, 1, "smooth the sequence (Nav2 always does)"},
+           savitzky_golay);
+    v.flag({"validate_optimal_trajectory", "", 0, 1,
+            "Nav2's DefaultOptimalTrajectoryValidator"},
+           validate_optimal_trajectory);
+    v.number({"collision_lookahead_time_s", "s", 0.0, 1e3,
+              "of the optimal trajectory the validator checks"},
+             collision_lookahead_time_s);
+    v.number({"local_path_length_m", "m", 0.1, 1e4, "reference ahead the critics see"},
+             local_path_length_m);
+    v.number({"path_spacing_m", "m", 1e-3, 1e4, "its sampling (at most local_path_length_m)"},
+             path_spacing_m);
+    v.number({"goal_tolerance_m", "m", 0.0, 100.0, "inside it the command is zero"},
+             goal_tolerance_m);
+    v.group({"constraint", "", 0, 0, "ConstraintCritic"}, constraint);
+    v.group({"goal", "", 0, 0, "GoalCritic"}, goal);
+    v.group({"path_follow", "", 0, 0, "PathFollowCritic"}, path_follow);
+    v.group({"path_align", "", 0, 0, "PathAlignCritic"}, path_align);
+    v.group({"path_angle", "", 0, 0, "PathAngleCritic"}, path_angle);
+    v.group({"obstacles", "", 0, 0, "ObstaclesCritic"}, obstacles);
+    v.group({"prefer_forward", "", 0, 0, "PreferForwardCritic"}, prefer_forward);
+  }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
@@ -94,9 +131,6 @@ class Mppi final : public Controller {
        std::uint64_t seed, MppiParams params = {});
 
   std::string_view name() const override { return "mppi"; }
-  /// Resets the control sequence, the command history and the noise generator (to the seed).
-  void reset(const ReferencePath& path) override;
-  UnicycleCommand compute(const ControlInput& input) override;
 
   /// What the last step did, for tests and diagnostics.
   struct StepInfo {
@@ -105,6 +139,7 @@ class Mppi final : public Controller {
     bool optimal_collides = false;  ///< the optimised sequence failed the validator
     bool braking = false;  ///< no valid sequence after the retries: the robot brakes
     double min_cost = 0.0;   ///< the best sample's cost in the last iteration
+    bool at_goal = false;    ///< within goal_tolerance_m: braking to rest
   };
   const StepInfo& lastStep() const { return last_; }
   /// The warm start for the next step: the last optimised sequence shifted by one step.
@@ -114,6 +149,11 @@ class Mppi final : public Controller {
   const mppi::Trajectories& trajectories() const { return traj_; }
 
  private:
+  /// Resets the control sequence, the command history and the noise generator (to the seed).
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  /// The command of one step; doCompute() adds the status and the diagnostics.
+  UnicycleCommand step(const ControlInput& input);
   void sampleNoise();
   void rollout(const Pose2& pose, const UnicycleCommand& previous);
   void scoreBatch(const Pose2& pose, std::span<const ObstacleState> obstacles);
@@ -135,6 +175,7 @@ class Mppi final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   PathProgress progress_;
   StepInfo last_;
+  std::array<Diagnostic, 4> values_{};  ///< doCompute()'s view of last_
 
   // The sequence u (time_steps) and the last four commands sent (Savitzky-Golay history).
   Eigen::ArrayXf seq_v_, seq_w_, smooth_v_, smooth_w_;

@@ -27,10 +27,11 @@
 #include <span>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 #include "ofnav/map/distance_field.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
-#include "ofnav/sim/unicycle.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
+#include "ofnav/world/unicycle.hpp"
 
 namespace ofnav::mppi {
 
@@ -120,6 +121,12 @@ struct ConstraintCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 4.0;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
+  }
   void validate() const;
 };
 /// weight * sum_t (max(vx - v_max, 0) + max(v_min - vx, 0)) * dt: velocities outside the
@@ -130,8 +137,16 @@ struct GoalCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 5.0;
-  /// [m] It scores when the goal distance or the remaining path is below this.
   double threshold_to_consider = 1.4;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
+    v.number({"threshold_to_consider", "m", 0.0, 1e6,
+              "it scores when the goal distance or the remaining path is below this"},
+             threshold_to_consider);
+  }
   void validate() const;
 };
 /// Near the goal, or with less than the threshold of path left: weight * mean_t |p_t - goal|.
@@ -142,8 +157,20 @@ struct PathFollowCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 5.0;
-  int offset_from_furthest = 5;        ///< path points beyond the furthest reached one
-  double threshold_to_consider = 1.4;  ///< [m] remaining path length below which it is off
+  int offset_from_furthest = 5;
+  double threshold_to_consider = 1.4;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
+    v.integer({"offset_from_furthest", "points", 0, 100000,
+               "path points beyond the furthest reached one"},
+              offset_from_furthest);
+    v.number({"threshold_to_consider", "m", 0.0, 1e6,
+              "remaining path length below which it is off"},
+             threshold_to_consider);
+  }
   void validate() const;
 };
 /// weight * |p_last - path[furthest + offset]| (the first valid point from there): pulls the
@@ -154,11 +181,31 @@ struct PathAlignCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 14.0;
-  double max_path_occupancy_ratio = 0.05;  ///< off when more of the path ahead is invalid
-  double occupancy_check_min_distance = 2.0;  ///< [m] path checked for that ratio
-  int offset_from_furthest = 20;  ///< off until the batch reaches this many points along
-  int trajectory_point_step = 4;  ///< every n-th trajectory point is compared
-  double threshold_to_consider = 0.5;  ///< [m] remaining path length below which it is off
+  double max_path_occupancy_ratio = 0.05;
+  double occupancy_check_min_distance = 2.0;
+  int offset_from_furthest = 20;
+  int trajectory_point_step = 4;
+  double threshold_to_consider = 0.5;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
+    v.number({"max_path_occupancy_ratio", "", 0.0, 1.0,
+              "off when more of the path ahead is invalid"},
+             max_path_occupancy_ratio);
+    v.number({"occupancy_check_min_distance", "m", 0.0, 1e6, "path checked for that ratio"},
+             occupancy_check_min_distance);
+    v.integer({"offset_from_furthest", "points", 0, 100000,
+               "off until the batch reaches this many points along"},
+              offset_from_furthest);
+    v.integer({"trajectory_point_step", "", 1, 100000,
+               "every n-th trajectory point is compared"},
+              trajectory_point_step);
+    v.number({"threshold_to_consider", "m", 0.0, 1e6,
+              "remaining path length below which it is off"},
+             threshold_to_consider);
+  }
   void validate() const;
 };
 /// weight * mean over strided trajectory points of the distance to the path point at the same
@@ -171,10 +218,28 @@ struct ObstaclesCriticParams {
   int power = 1;
   double critical_weight = 20.0;
   double repulsion_weight = 1.5;
-  double collision_cost = 10000.0;          ///< Nav2's example configuration
-  double collision_margin_distance = 0.1;   ///< [m] gap below which points are penalised
-  double near_goal_distance = 0.5;          ///< [m] no repulsion this close to the goal
-  double inflation_radius = 0.55;           ///< [m] repulsion for centre distances below it
+  double collision_cost = 10000.0;  // Nav2's example configuration
+  double collision_margin_distance = 0.1;
+  double near_goal_distance = 0.5;
+  double inflation_radius = 0.55;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"critical_weight", "", 0.0, 1e9, "weight of the critical (collision) cost"},
+             critical_weight);
+    v.number({"repulsion_weight", "", 0.0, 1e9, "weight of the repulsion cost"},
+             repulsion_weight);
+    v.number({"collision_cost", "", 0.0, 1e12, "cost of a colliding trajectory"},
+             collision_cost);
+    v.number({"collision_margin_distance", "m", 0.0, 100.0,
+              "gap below which points are penalised"},
+             collision_margin_distance);
+    v.number({"near_goal_distance", "m", 0.0, 1e6, "no repulsion this close to the goal"},
+             near_goal_distance);
+    v.number({"inflation_radius", "m", 0.0, 100.0, "repulsion for gaps below it"},
+             inflation_radius);
+  }
   void validate() const;
   /// Nav2's critic is checked on the costmap's cells; here the static gap near obstacles is
   /// measured exactly (DistanceField::distanceLowerBound) and far from them read from the
@@ -191,14 +256,27 @@ struct PathAngleCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 2.0;
-  int offset_from_furthest = 4;        ///< the target is this many points beyond the furthest
-  /// [m] Remaining path length below which it is off. Nav2: 0.5; ofnav: 0, because at 20
-  /// deg/s a final turn of more than about 1 rad does not fit in the 2.8 s horizon, so without a
-  /// heading term the robot stops short of the goal: on four paths ending in a turn (1 m, 0.3 m,
-  /// -2 m and 0.6 m to the side) it stalled 0.25-0.69 m from the goal in all four with 0.5, and
-  /// in two of the four (0.25 and 0.34 m) with 0.
+  int offset_from_furthest = 4;
+  /// Nav2: 0.5; ofnav: 0, because at 20 deg/s a final turn of more than about 1 rad does not fit
+  /// in the 2.8 s horizon, so without a heading term the robot stops short of the goal
+  /// (docs/baselines.md).
   double threshold_to_consider = 0.0;
-  double max_angle_to_furthest = 1.0;  ///< [rad] on only when the target is this far off
+  double max_angle_to_furthest = 1.0;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
+    v.integer({"offset_from_furthest", "points", 0, 100000,
+               "the target is this many points beyond the furthest"},
+              offset_from_furthest);
+    v.number({"threshold_to_consider", "m", 0.0, 1e6,
+              "remaining path length below which it is off"},
+             threshold_to_consider);
+    v.number({"max_angle_to_furthest", "rad", 0.0, 3.2,
+              "on only when the target is this far off the heading"},
+             max_angle_to_furthest);
+  }
   void validate() const;
 };
 /// When the robot's heading is more than max_angle_to_furthest off the direction to the path
@@ -212,7 +290,16 @@ struct PreferForwardCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 5.0;
-  double threshold_to_consider = 0.5;  ///< [m] remaining path length below which it is off
+  double threshold_to_consider = 0.5;
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
+    v.number({"threshold_to_consider", "m", 0.0, 1e6,
+              "remaining path length below which it is off"},
+             threshold_to_consider);
+  }
   void validate() const;
 };
 /// weight * sum_t max(-vx, 0) * dt (zero for a robot that cannot reverse).

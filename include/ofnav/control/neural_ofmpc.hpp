@@ -22,15 +22,17 @@
 //      fails the shield's braking check too (the policy was faster than OFMPC
 //      would have been, so OFMPC's own deceleration may come too late), the fallback is a full
 //      brake at a_max holding omega_of (ofnav's addition; documented in docs/neural_ofmpc.md).
-//      Interventions are counted (stats()).
+//      Checks, interventions and evasions are counted (stats(): shield_checks,
+//      shield_interventions, shield_evasions).
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "ofnav/control/ofmpc.hpp"
 #include "ofnav/control/safety_shield.hpp"
-#include "ofnav/learning/features.hpp"
-#include "ofnav/learning/residual_mlp.hpp"
+#include "ofnav/control/features.hpp"
+#include "ofnav/control/residual_mlp.hpp"
 
 namespace ofnav {
 
@@ -50,27 +52,44 @@ inline double residualBaseSpeed(ResidualBase base, const UnicycleCommand& u_of,
   return u_of.v;
 }
 
+inline constexpr ParamChoice<ResidualBase> kResidualBases[] = {
+    {"ofmpc", ResidualBase::Ofmpc},
+    {"nominal", ResidualBase::Nominal},
+    {"stop_nominal", ResidualBase::StopNominal}};
+
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
-  /// v <= OFMPC's nominal (curvature-feasible) speed v_nom, as the expert's labels are. Off by
-  /// default: with the shipped model it lowered success on S2 (p = 0.003; S3 within noise;
-  /// docs/neural_ofmpc.md, "The controller and its shield").
+  /// Off by default: with the shipped model it lowered success on S2 (docs/neural_ofmpc.md).
   bool cap_speed_at_nominal = false;
   /// While OFMPC turns on the spot for the geometry, send u_of unchanged: OFMPC turns (omega_of
   /// != 0), the residual's base speed is 0 (so no beta can move the robot), and either its
   /// heading error exceeds turn_in_place_rad (v_nom = 0) or, with the robot at rest, its
   /// blocked-corridor stop holds the nominal turn. There the residual could only change the
-  /// turn, and the shipped policy cancelled it: with no obstacles at all it stood turning back
-  /// and forth for the rest of the episode in 6 of 1000 runs on S3's map (once after overshooting
-  /// its goal); a first, turn-in-place-only version exposed the blocked case beside a wall. Off
-  /// by default until the model and the tables are re-made with it
-  /// (docs/neural_ofmpc.md, 2026-12-21). While it applies no shield check is made or counted,
-  /// so the reported intervention rate is over fewer checks.
+  /// turn, and the shipped policy cancelled it, turning back and forth for good
+  /// (docs/neural_ofmpc.md). Off by default until the model and the tables are re-made with
+  /// it. While it applies no shield check is made or counted.
   bool keep_turn_in_place = false;
   ShieldParams shield{};
   FeatureOptions features{};
 
+  /// The parameter table (common/parameters.hpp).
+  template <class V>
+  void describe(V& v) {
+    v.choice({"base", "", 0, 0, "the speed beta_v scales: ofmpc (the paper's v_of), nominal, "
+                                "stop_nominal (a model file's own base wins)"},
+             base, std::span<const ParamChoice<ResidualBase>>(kResidualBases));
+    v.flag({"shield_enabled", "", 0, 1, "check learned commands with the safety shield (§V)"},
+           shield_enabled);
+    v.flag({"cap_speed_at_nominal", "", 0, 1,
+            "v <= OFMPC's curvature-feasible nominal speed, as the expert's labels are"},
+           cap_speed_at_nominal);
+    v.flag({"keep_turn_in_place", "", 0, 1,
+            "send u_of unchanged while OFMPC turns on the spot for the geometry"},
+           keep_turn_in_place);
+    v.group({"shield", "", 0, 0, "the safety shield (eq. 13-14)"}, shield);
+    v.group({"features", "", 0, 0, "the policy's feature scales: the model's own"}, features);
+  }
   void validate() const;
 };
 
@@ -83,15 +102,14 @@ class NeuralOfmpc final : public Controller {
               NeuralOfmpcParams params = {});
 
   std::string_view name() const override { return "neural-ofmpc"; }
-  void reset(const ReferencePath& path) override;
-  UnicycleCommand compute(const ControlInput& input) override;
-  ControllerStats stats() const override { return stats_; }
 
   /// What the last step did, for tests and traces.
   struct StepInfo {
     UnicycleCommand ofmpc{};     ///< u_of
+    ControlStatus ofmpc_status = ControlStatus::Ok;  ///< OFMPC's status for u_of
     UnicycleCommand residual{};  ///< the learned command before the shield
     FeatureVector features = FeatureVector::Zero();
+    bool kept_ofmpc = false;  ///< keep_turn_in_place sent u_of unchanged
     bool shield_rejected = false;
     bool emergency_brake = false;  ///< u_of failed the check too: full brake
   };
@@ -99,6 +117,11 @@ class NeuralOfmpc final : public Controller {
   const Ofmpc& ofmpc() const { return ofmpc_; }
 
  private:
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  /// The command of one step; doCompute() adds the status and the diagnostics.
+  UnicycleCommand step(const ControlInput& input);
+  std::vector<ControllerCounter> counters() const override;
   Ofmpc ofmpc_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   UnicycleLimits limits_;
@@ -107,8 +130,14 @@ class NeuralOfmpc final : public Controller {
   NeuralOfmpcParams params_;
   ShieldContext shield_context_;
   FeatureContext features_;
-  ControllerStats stats_;
+  /// The shield's counts since reset(): commands checked, replaced, accepted as evasive.
+  struct ShieldCounts {
+    std::size_t checks = 0;
+    std::size_t interventions = 0;
+    std::size_t evasions = 0;
+  } shield_counts_;
   StepInfo last_;
+  std::array<Diagnostic, 4> values_{};  ///< doCompute()'s view of last_
 };
 
 }  // namespace ofnav

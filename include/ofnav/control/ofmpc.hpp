@@ -41,36 +41,79 @@
 //     docs/simulation.md.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/control/controller.hpp"
 
 namespace ofnav {
 
 struct OfmpcParams {
   // --- nominal pure pursuit ---
-  double lookahead_m = 0.6;           ///< look-ahead distance along the path [m]
-  double turn_in_place_rad = 1.0472;  ///< heading error above which v_nom = 0 (60 deg)
-  double heading_gain = 1.5;          ///< omega = gain * heading error when turning in place [1/s]
-  double goal_decel = 0.5;            ///< v_nom <= sqrt(2 * goal_decel * d_goal) [m/s^2]
-  double goal_tolerance_m = 0.2;      ///< inside it the command is zero [m]
+  double lookahead_m = 0.6;
+  double turn_in_place_rad = 1.0472;  // 60 deg
+  double heading_gain = 1.5;
+  double goal_decel = 0.5;
+  double goal_tolerance_m = 0.2;
   // --- prediction and safety (paper §IV-B, §VIII) ---
-  int short_horizon_steps = 3;   ///< a in {1, 2, 3}: rapid collision detection
-  int long_horizon_steps = 10;   ///< trajectory evaluation horizon
-  double reaction_time_s = 0.2;  ///< t_r of eq. (5) [s]
-  double emergency_decel = 1.0;  ///< a_emg of eq. (5) [m/s^2] (= the robot's a_max)
-  double safe_margin_m = 0.2;    ///< delta of eq. (4) (paper §VIII) [m]
-  double guard_zone_m = 0.5;     ///< early-warning zone beyond d_safe + delta (paper §VIII) [m]
+  int short_horizon_steps = 3;
+  int long_horizon_steps = 10;
+  double reaction_time_s = 0.2;
+  double emergency_decel = 1.0;
+  double safe_margin_m = 0.2;
+  double guard_zone_m = 0.5;
   // --- the closed-form speed law alpha(d_min, t_ca) of eq. (7) ---
-  double alpha_at_risk_edge = 0.5;    ///< alpha where clearance = delta (entering the risk zone)
-  double tca_horizon_s = 3.0;         ///< approaches closer in time than this slow further [s]
-  double alpha_min_tca = 0.3;         ///< the time factor never goes below this
-  double static_stop_margin_m = 0.0;  ///< stop when predicted static clearance < r_r + margin [m]
-  bool braking_check = true;          ///< step 5: the command's braking tail must be clear
-  bool ignore_receding = false;       ///< step 6: obstacles not closing in do not slow the robot
+  double alpha_at_risk_edge = 0.5;
+  double tca_horizon_s = 3.0;
+  double alpha_min_tca = 0.3;
+  double static_stop_margin_m = 0.0;
+  bool braking_check = true;
+  bool ignore_receding = false;
 
+  /// The parameter table (common/parameters.hpp).
+  template <class V>
+  void describe(V& v) {
+    v.number({"lookahead_m", "m", 0.05, 10.0, "look-ahead distance along the path"}, lookahead_m);
+    v.number({"turn_in_place_rad", "rad", 0.0, 3.1416,
+              "heading error above which the robot turns in place (v_nom = 0)"},
+             turn_in_place_rad);
+    v.number({"heading_gain", "1/s", 0.01, 100.0, "omega = gain * heading error in place"},
+             heading_gain);
+    v.number({"goal_decel", "m/s^2", 0.01, 100.0, "v_nom <= sqrt(2 goal_decel d_goal)"},
+             goal_decel);
+    v.number({"goal_tolerance_m", "m", 0.0, 10.0, "inside it the command is zero"},
+             goal_tolerance_m);
+    v.integer({"short_horizon_steps", "steps", 1, 10,
+               "a in {1, 2, 3} of §IV-B: the imminent-collision horizon"},
+              short_horizon_steps);
+    v.integer({"long_horizon_steps", "steps", 1, 1000,
+               "trajectory evaluation horizon (at least short_horizon_steps)"},
+              long_horizon_steps);
+    v.number({"reaction_time_s", "s", 0.0, 10.0, "t_r of eq. (5)"}, reaction_time_s);
+    v.number({"emergency_decel", "m/s^2", 0.01, 100.0, "a_emg of eq. (5) (the robot's a_max)"},
+             emergency_decel);
+    v.number({"safe_margin_m", "m", 0.0, 10.0, "delta of eq. (4) (paper §VIII)"}, safe_margin_m);
+    v.number({"guard_zone_m", "m", 0.0, 10.0,
+              "early-warning zone beyond d_safe + delta (paper §VIII)"},
+             guard_zone_m);
+    v.number({"alpha_at_risk_edge", "", 0.0, 1.0,
+              "alpha of eq. (7) where the clearance is delta"},
+             alpha_at_risk_edge);
+    v.number({"tca_horizon_s", "s", 0.0, 100.0, "approaches sooner than this slow further"},
+             tca_horizon_s);
+    v.number({"alpha_min_tca", "", 0.0, 1.0, "the floor of eq. (7)'s time factor"},
+             alpha_min_tca);
+    v.number({"static_stop_margin_m", "m", 0.0, 10.0,
+              "stop when the predicted static clearance < r_r + margin"},
+             static_stop_margin_m);
+    v.flag({"braking_check", "", 0, 1, "step 5: the command's braking tail must be clear"},
+           braking_check);
+    v.flag({"ignore_receding", "", 0, 1, "step 6: obstacles not closing in do not slow the robot"},
+           ignore_receding);
+  }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
@@ -114,8 +157,6 @@ class Ofmpc final : public Controller {
         OfmpcParams params = {});
 
   std::string_view name() const override { return "ofmpc"; }
-  void reset(const ReferencePath& path) override;
-  UnicycleCommand compute(const ControlInput& input) override;
 
   const OfmpcDiagnostics& diagnostics() const { return diag_; }
   const OfmpcParams& params() const { return params_; }
@@ -126,6 +167,10 @@ class Ofmpc final : public Controller {
   UnicycleCommand nominal(const Pose2& pose);
 
  private:
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  /// The command of one step; doCompute() adds the status and the diagnostics.
+  UnicycleCommand step(const ControlInput& input);
   bool brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const;
   /// Step 6: does `command`, held over the long horizon, close in on one of the obstacles
   /// step 6 let pass (receding_) to within d_safe at its speed?
@@ -141,6 +186,7 @@ class Ofmpc final : public Controller {
   /// Per obstacle of the current step: 1 when step 6 let it pass. Grows to the largest obstacle
   /// count seen, then never allocates again.
   std::vector<unsigned char> receding_;
+  std::array<Diagnostic, 10> values_{};  ///< doCompute()'s view of diag_
 };
 
 }  // namespace ofnav

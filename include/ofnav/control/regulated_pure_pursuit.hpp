@@ -33,34 +33,88 @@
 // the rotate-to-heading rate capped at omega_max.
 #pragma once
 
+#include <array>
 #include <string_view>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/control/controller.hpp"
 
 namespace ofnav {
 
 struct RegulatedPurePursuitParams {
-  double desired_linear_vel = 1.0;  ///< [m/s] (Nav2 0.5; the paper's v_max)
-  double lookahead_dist = 0.6;      ///< [m] fixed look-ahead when not velocity-scaled
-  double min_lookahead_dist = 0.3;  ///< [m]
-  double max_lookahead_dist = 0.9;  ///< [m]
-  double lookahead_time = 1.5;      ///< [s]
+  double desired_linear_vel = 1.0;  // Nav2 0.5; the paper's v_max
+  double lookahead_dist = 0.6;
+  double min_lookahead_dist = 0.3;
+  double max_lookahead_dist = 0.9;
+  double lookahead_time = 1.5;
   bool use_velocity_scaled_lookahead_dist = true;
   bool use_rotate_to_heading = true;
-  double rotate_to_heading_min_angle = 0.785;   ///< [rad]
-  double rotate_to_heading_angular_vel = 1.8;   ///< [rad/s], then capped at omega_max
+  double rotate_to_heading_min_angle = 0.785;
+  double rotate_to_heading_angular_vel = 1.8;
   bool use_regulated_linear_velocity_scaling = true;
-  double regulated_linear_scaling_min_radius = 0.9;  ///< [m]
-  double regulated_linear_scaling_min_speed = 0.25;  ///< [m/s]
+  double regulated_linear_scaling_min_radius = 0.9;
+  double regulated_linear_scaling_min_speed = 0.25;
   bool use_cost_regulated_linear_velocity_scaling = true;
-  double cost_scaling_dist = 0.6;  ///< [m]
+  double cost_scaling_dist = 0.6;
   double cost_scaling_gain = 1.0;
-  double approach_velocity_scaling_dist = 0.6;  ///< [m]
-  double min_approach_linear_velocity = 0.05;   ///< [m/s]
-  double max_allowed_time_to_collision_up_to_carrot = 1.0;  ///< [s]
-  bool check_dynamic_obstacles = true;  ///< ofnav: the collision check sees predicted obstacles
-  double goal_tolerance_m = 0.2;        ///< inside it the command is zero (as OFMPC's) [m]
+  double approach_velocity_scaling_dist = 0.6;
+  double min_approach_linear_velocity = 0.05;
+  double max_allowed_time_to_collision_up_to_carrot = 1.0;
+  bool check_dynamic_obstacles = true;
+  double goal_tolerance_m = 0.2;
 
+  /// The parameter table (common/parameters.hpp); the names are Nav2's.
+  template <class V>
+  void describe(V& v) {
+    constexpr double kPi = 3.14159265358979323846;
+    v.number({"desired_linear_vel", "m/s", 0.0, 100.0, "cruise speed"}, desired_linear_vel);
+    v.number({"lookahead_dist", "m", 1e-3, 100.0, "look-ahead when not velocity-scaled"},
+             lookahead_dist);
+    v.number({"min_lookahead_dist", "m", 1e-3, 100.0, "velocity-scaled look-ahead's floor"},
+             min_lookahead_dist);
+    v.number({"max_lookahead_dist", "m", 1e-3, 100.0,
+              "velocity-scaled look-ahead's ceiling (at least min_lookahead_dist)"},
+             max_lookahead_dist);
+    v.number({"lookahead_time", "s", 0.0, 100.0, "look-ahead = |v| * lookahead_time"},
+             lookahead_time);
+    v.flag({"use_velocity_scaled_lookahead_dist", "", 0, 1, "scale the look-ahead with speed"},
+           use_velocity_scaled_lookahead_dist);
+    v.flag({"use_rotate_to_heading", "", 0, 1, "turn in place toward a carrot far off heading"},
+           use_rotate_to_heading);
+    v.number({"rotate_to_heading_min_angle", "rad", 0.0, kPi, "angle that triggers it"},
+             rotate_to_heading_min_angle);
+    v.number({"rotate_to_heading_angular_vel", "rad/s", 1e-3, 100.0,
+              "its turn rate (then capped at omega_max)"},
+             rotate_to_heading_angular_vel);
+    v.flag({"use_regulated_linear_velocity_scaling", "", 0, 1, "slow down in tight curves"},
+           use_regulated_linear_velocity_scaling);
+    v.number({"regulated_linear_scaling_min_radius", "m", 0.0, 100.0,
+              "curves tighter than this slow the robot"},
+             regulated_linear_scaling_min_radius);
+    v.number({"regulated_linear_scaling_min_speed", "m/s", 0.0, 100.0,
+              "the regulated speed's floor"},
+             regulated_linear_scaling_min_speed);
+    v.flag({"use_cost_regulated_linear_velocity_scaling", "", 0, 1,
+            "slow down near static obstacles"},
+           use_cost_regulated_linear_velocity_scaling);
+    v.number({"cost_scaling_dist", "m", 1e-3, 100.0, "clearance below which it slows"},
+             cost_scaling_dist);
+    v.number({"cost_scaling_gain", "", 0.0, 100.0, "v scale = gain * clearance / dist"},
+             cost_scaling_gain);
+    v.number({"approach_velocity_scaling_dist", "m", 0.0, 100.0,
+              "remaining path below which it slows for the goal"},
+             approach_velocity_scaling_dist);
+    v.number({"min_approach_linear_velocity", "m/s", 0.0, 100.0, "the approach speed's floor"},
+             min_approach_linear_velocity);
+    v.number({"max_allowed_time_to_collision_up_to_carrot", "s", 0.0, 100.0,
+              "the collision check's horizon"},
+             max_allowed_time_to_collision_up_to_carrot);
+    v.flag({"check_dynamic_obstacles", "", 0, 1,
+            "ofnav: the collision check also sees predicted obstacles"},
+           check_dynamic_obstacles);
+    v.number({"goal_tolerance_m", "m", 0.0, 100.0, "inside it the command is zero"},
+             goal_tolerance_m);
+  }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
@@ -72,8 +126,6 @@ class RegulatedPurePursuit final : public Controller {
                        double dt, RegulatedPurePursuitParams params = {});
 
   std::string_view name() const override { return "rpp"; }
-  void reset(const ReferencePath& path) override;
-  UnicycleCommand compute(const ControlInput& input) override;
 
   /// What the last step decided, for tests.
   struct StepInfo {
@@ -82,10 +134,15 @@ class RegulatedPurePursuit final : public Controller {
     double curvature = 0.0;
     bool rotating_to_heading = false;
     bool collision_ahead = false;
+    bool at_goal = false;  ///< within goal_tolerance_m: braking to rest
   };
   const StepInfo& lastStep() const { return last_; }
 
  private:
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  /// The command of one step; doCompute() adds the status and the diagnostics.
+  UnicycleCommand step(const ControlInput& input);
   bool collisionAhead(const ControlInput& input, const UnicycleCommand& u) const;
 
   const DistanceField& field_;
@@ -96,6 +153,7 @@ class RegulatedPurePursuit final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   PathProgress progress_;
   StepInfo last_;
+  std::array<Diagnostic, 3> values_{};  ///< doCompute()'s view of last_
 };
 
 }  // namespace ofnav

@@ -28,15 +28,29 @@
 namespace ofnav {
 
 struct ShieldParams {
-  int horizon_steps = 3;         ///< the short horizon of OFMPC's imminent check (paper §IV-B)
-  double static_margin_m = 0.0;  ///< extra clearance from static obstacles [m]
-  bool check_braking = true;     ///< also require a collision-free stop after the horizon
-  bool allow_evasion = true;     ///< accept evasive commands that beat the fallback (below)
-  /// predictSeparation only: after the braking tail the robot stands still for this many
-  /// steps while the obstacles keep moving (0 = not checked). See PredictedSeparation. The
-  /// hybrid expert sets it from ExpertParams::dwell_steps; Neural-OFMPC's own shield keeps 0.
+  int horizon_steps = 3;
+  double static_margin_m = 0.0;
+  bool check_braking = true;
+  bool allow_evasion = true;
+  /// The hybrid expert sets it from ExpertParams::dwell_steps; Neural-OFMPC's shield keeps 0.
   int dwell_steps = 0;
 
+  /// The parameter table (common/parameters.hpp).
+  template <class V>
+  void describe(V& v) {
+    v.integer({"horizon_steps", "steps", 1, 100,
+               "the short horizon of OFMPC's imminent check (paper §IV-B)"},
+              horizon_steps);
+    v.number({"static_margin_m", "m", 0.0, 10.0, "extra clearance from static obstacles"},
+             static_margin_m);
+    v.flag({"check_braking", "", 0, 1, "also require a collision-free stop after the horizon"},
+           check_braking);
+    v.flag({"allow_evasion", "", 0, 1, "accept evasive commands that beat the fallback"},
+           allow_evasion);
+    v.integer({"dwell_steps", "steps", 0, 1000,
+               "predictSeparation: steps the robot stands after its braking tail (0: none)"},
+              dwell_steps);
+  }
   void validate() const;
 };
 

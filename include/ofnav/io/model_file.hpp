@@ -28,7 +28,7 @@
 #include <filesystem>
 #include <string>
 
-#include "ofnav/learning/residual_mlp.hpp"
+#include "ofnav/control/residual_mlp.hpp"
 
 namespace ofnav::io {
 

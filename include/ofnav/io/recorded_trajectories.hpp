@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "ofnav/sim/recorded_trajectories.hpp"
+#include "ofnav/world/recorded_trajectories.hpp"
 
 namespace ofnav::io {
 

@@ -49,11 +49,12 @@ class LabellingController final : public Controller {
                       std::vector<TrainingSample>& dataset);
 
   std::string_view name() const override { return "labelling"; }
-  void reset(const ReferencePath& path) override;
-  UnicycleCommand compute(const ControlInput& input) override;
-  ControllerStats stats() const override;
 
  private:
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  std::vector<ControllerCounter> counters() const override;
+
   Ofmpc ofmpc_;
   std::unique_ptr<NeuralOfmpc> policy_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};

@@ -3,10 +3,8 @@
 // The built-in planners (astar, sdm-astar, improved-astar, theta-star) are core's own. Planners
 // that need a framework core must not link (rrt-star needs OMPL) are added at run time by their
 // adapter through registerPlanner(), explicitly: the program's composition root calls the
-// adapter's registration (ofnav::ompl::registerPlanners() in the CLI's main and in the
-// evaluation harness), and from then on plannerNames() lists them and makePlanner() builds them.
-// There is deliberately no static-initialiser self-registration: a linker drops an object file of
-// a static library that nothing references, and the registration with it.
+// adapter's registration (ofnav::ompl::registerPlanners() in the CLI's main), and from then on
+// plannerNames() lists them and makePlanner() builds them (common/registry.hpp).
 #pragma once
 
 #include <functional>

@@ -20,15 +20,14 @@
 #include <string_view>
 #include <vector>
 
-#include "ofnav/control/neural_ofmpc.hpp"
-#include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/controller_factory.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/sim/episode.hpp"
-#include "ofnav/sim/recorded_trajectories.hpp"
-#include "ofnav/sim/sampling.hpp"
+#include "ofnav/world/recorded_trajectories.hpp"
+#include "ofnav/world/sampling.hpp"
 
 namespace ofnav {
 
@@ -112,8 +111,9 @@ struct ScenarioSpec {
   PerceptionNoise perception{};
   PlanLimits plan_limits{};
   PlannerSettings planner{};   ///< overrides; key_turning_nodes.robot_radius_m follows the robot
-  OfmpcParams ofmpc{};         ///< controller overrides
-  NeuralOfmpcParams neural{};  ///< Neural-OFMPC overrides (the model comes from the caller)
+  /// Every controller's parameters (`controller.<name>` in a scenario file); the model of
+  /// neural-ofmpc comes from the caller.
+  ControllerSettings controller{};
   RecoveryOptions recovery{};  ///< replanning when blocked (sim/recovery.hpp); off by default
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.

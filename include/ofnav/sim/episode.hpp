@@ -11,10 +11,10 @@
 #include "ofnav/control/controller.hpp"
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/sim/recovery.hpp"
-#include "ofnav/sim/sampling.hpp"
-#include "ofnav/sim/unicycle.hpp"
+#include "ofnav/world/sampling.hpp"
+#include "ofnav/world/unicycle.hpp"
 
 namespace ofnav {
 
@@ -45,6 +45,7 @@ struct TraceStep {
   Pose2 pose{};
   UnicycleCommand command{};
   std::vector<ObstacleState> obstacles;
+  ControlStatus status = ControlStatus::Ok;  ///< what the controller reported for `command`
 };
 
 struct EpisodeMetrics {
@@ -63,7 +64,9 @@ struct EpisodeMetrics {
   /// The commanded speed of the step that ended in a collision [m/s] (0 otherwise). A dynamic
   /// collision at 0 m/s is passive: a non-reactive obstacle walked into the stopped robot.
   double collision_speed_mps = 0.0;
-  /// The controller's safety-shield counters (Neural-OFMPC; zero for the others).
+  /// The controller's counters over the whole episode (steps by status, its own counters).
+  ControllerStats controller{};
+  /// Its safety-shield counters (Neural-OFMPC's shield_checks, ...; zero for the others).
   std::size_t shield_checks = 0;
   std::size_t shield_interventions = 0;
   std::size_t shield_evasions = 0;  ///< accepted under the evasion rule (safety_shield.hpp)

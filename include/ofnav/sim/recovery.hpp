@@ -18,7 +18,7 @@
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 namespace ofnav {
 

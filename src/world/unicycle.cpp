@@ -1,4 +1,4 @@
-#include "ofnav/sim/unicycle.hpp"
+#include "ofnav/world/unicycle.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 #include <string_view>
 #include <string>
 
-#include "ofnav/learning/features.hpp"
+#include "ofnav/control/features.hpp"
 
 namespace ofnav {
 

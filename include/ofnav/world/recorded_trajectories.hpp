@@ -10,7 +10,7 @@
 
 #include <vector>
 
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 namespace ofnav {
 

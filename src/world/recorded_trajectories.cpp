@@ -1,4 +1,4 @@
-#include "ofnav/sim/recorded_trajectories.hpp"
+#include "ofnav/world/recorded_trajectories.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "ofnav/learning/residual_mlp.hpp"
+#include "ofnav/control/residual_mlp.hpp"
 
 #include <cmath>
 #include <stdexcept>

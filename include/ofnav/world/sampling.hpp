@@ -8,7 +8,7 @@
 
 #include "ofnav/planning/planning_map.hpp"
 #include "ofnav/random/rng.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 namespace ofnav {
 

@@ -56,17 +56,43 @@ enum class FeatureSet : std::uint8_t {
   Lookahead = 2,  ///< stop gap and go gap over lookahead_steps
 };
 
+inline constexpr ParamChoice<FeatureSet> kFeatureSets[] = {{"table", FeatureSet::Table},
+                                                           {"lookahead", FeatureSet::Lookahead}};
+
+/// The features' scales. They are the model's: a policy is fed the ones it was trained on.
 struct FeatureOptions {
   FeatureSet set = FeatureSet::Lookahead;
-  double tca_scale_s = 5.0;               ///< feature 2 [s]
-  double relative_speed_scale = 1.5;      ///< features 4-5 [m/s]: v_max + the fastest obstacles
-  double lateral_scale_m = 0.5;           ///< feature 7 [m]
-  double goal_scale_m = 10.0;             ///< feature 10 [m]
-  double goal_proximity_m = 1.0;          ///< feature 11 [m]
-  double static_clearance_scale_m = 1.0;  ///< feature 14 [m]
-  int lookahead_steps = 20;               ///< Lookahead 0, 11: the expert's horizon (1 s)
-  double contact_gap_scale_m = 0.5;       ///< Lookahead 0, 11 [m]: OFMPC's guard zone
+  double tca_scale_s = 5.0;
+  double relative_speed_scale = 1.5;
+  double lateral_scale_m = 0.5;
+  double goal_scale_m = 10.0;
+  double goal_proximity_m = 1.0;
+  double static_clearance_scale_m = 1.0;
+  int lookahead_steps = 20;
+  double contact_gap_scale_m = 0.5;
 
+  /// The parameter table (common/parameters.hpp).
+  template <class V>
+  void describe(V& v) {
+    v.choice({"set", "", 0, 0, "features 0 and 11: lookahead (stop and go gaps) or table"}, set,
+             std::span<const ParamChoice<FeatureSet>>(kFeatureSets));
+    v.number({"tca_scale_s", "s", 1e-3, 1e3, "feature 2's scale"}, tca_scale_s);
+    v.number({"relative_speed_scale", "m/s", 1e-3, 1e3,
+              "features 4-5's scale: v_max + the fastest obstacles"},
+             relative_speed_scale);
+    v.number({"lateral_scale_m", "m", 1e-3, 1e3, "feature 7's scale"}, lateral_scale_m);
+    v.number({"goal_scale_m", "m", 1e-3, 1e6, "feature 10's scale"}, goal_scale_m);
+    v.number({"goal_proximity_m", "m", 0.0, 1e6, "feature 11's goal proximity (table set)"},
+             goal_proximity_m);
+    v.number({"static_clearance_scale_m", "m", 1e-3, 1e3, "feature 14's scale"},
+             static_clearance_scale_m);
+    v.integer({"lookahead_steps", "steps", 1, 400,
+               "features 0 and 11 (lookahead set): the expert's horizon"},
+              lookahead_steps);
+    v.number({"contact_gap_scale_m", "m", 1e-3, 1e3,
+              "features 0 and 11 (lookahead set): OFMPC's guard zone"},
+             contact_gap_scale_m);
+  }
   void validate() const;
 };
 

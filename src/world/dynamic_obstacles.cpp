@@ -1,4 +1,4 @@
-#include "ofnav/sim/dynamic_obstacles.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 
 #include <algorithm>
 #include <cmath>

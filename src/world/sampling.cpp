@@ -1,4 +1,4 @@
-#include "ofnav/sim/sampling.hpp"
+#include "ofnav/world/sampling.hpp"
 
 #include <cmath>
 #include <cstdint>

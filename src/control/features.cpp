@@ -1,4 +1,4 @@
-#include "ofnav/learning/features.hpp"
+#include "ofnav/control/features.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,8 +8,8 @@
 #include <string>
 
 #include "ofnav/common/validation.hpp"
-#include "ofnav/sim/dynamic_obstacles.hpp"
-#include "ofnav/sim/unicycle.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
+#include "ofnav/world/unicycle.hpp"
 
 namespace ofnav {
 
@@ -28,14 +28,7 @@ void FeatureOptions::validate() const {
     throw std::invalid_argument("features.set: unknown feature set " +
                                 std::to_string(static_cast<int>(set)));
   }
-  requireInRange(lookahead_steps, 1, 400, "features", "lookahead_steps");
-  requireInRange(contact_gap_scale_m, 1e-3, 1e3, "features", "contact_gap_scale_m");
-  requireInRange(tca_scale_s, 1e-3, 1e3, "features", "tca_scale_s");
-  requireInRange(relative_speed_scale, 1e-3, 1e3, "features", "relative_speed_scale");
-  requireInRange(lateral_scale_m, 1e-3, 1e3, "features", "lateral_scale_m");
-  requireInRange(goal_scale_m, 1e-3, 1e6, "features", "goal_scale_m");
-  requireInRange(goal_proximity_m, 0.0, 1e6, "features", "goal_proximity_m");
-  requireInRange(static_clearance_scale_m, 1e-3, 1e3, "features", "static_clearance_scale_m");
+  validateTable(*this, "features");
 }
 
 double lookaheadContactGap(const Pose2& pose, double v0, double v_target, double omega,
