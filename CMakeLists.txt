@@ -184,6 +184,7 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/command_train.cpp
     apps/ofnav/command_reproduce.cpp
     apps/ofnav/command_compare.cpp
+    apps/ofnav/command_params.cpp
   )
   target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
   # The commit the reports name (configure time; "unknown" outside a git checkout).
@@ -235,8 +236,11 @@ if(OFNAV_INSTALL)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ofnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           FILES_MATCHING PATTERN "*.hpp"
+          # Only ofnav::core is installed, so only its headers: the adapters' (and training's)
+          # libraries are not (tests/package checks that every installed header's includes are
+          # installed too).
           PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE PATTERN "eval" EXCLUDE
-          PATTERN "ompl" EXCLUDE)
+          PATTERN "ompl" EXCLUDE PATTERN "train" EXCLUDE)
   install(EXPORT ofnavTargets NAMESPACE ofnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
   configure_package_config_file(cmake/ofnavConfig.cmake.in
     ${PROJECT_BINARY_DIR}/ofnavConfig.cmake

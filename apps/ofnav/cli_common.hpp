@@ -82,5 +82,7 @@ void registerTrainCommand(CLI::App& app, Action& action);
 void registerReproduceCommand(CLI::App& app, Action& action);
 /// Registers "compare" (every configuration on identical episodes of several scenarios).
 void registerCompareCommand(CLI::App& app, Action& action);
+/// Registers "params" (every controller's parameter table, as Markdown).
+void registerParamsCommand(CLI::App& app, Action& action);
 
 }  // namespace ofnav::cli

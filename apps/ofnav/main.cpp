@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   registerTrainCommand(app, action);
   registerReproduceCommand(app, action);
   registerCompareCommand(app, action);
+  registerParamsCommand(app, action);
   setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);

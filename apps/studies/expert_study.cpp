@@ -37,7 +37,7 @@ struct RunOutcome {
   EpisodeOutcome outcome = EpisodeOutcome::Timeout;
   int steps = 0;
   bool standing = false;
-  std::string detail;  ///< --diagnose: how a dynamic collision or a timeout came about
+  std::string detail;   ///< --diagnose: how a dynamic collision or a timeout came about
   bool pinned = false;  ///< --diagnose: a timeout with a standing obstacle at the robot
 };
 
@@ -80,22 +80,21 @@ std::string describeTimeout(const EpisodeResult& ep, double dt, double robot_rad
   pinned = false;
   if (tr.empty()) return {};
   const std::size_t stop = standingSince(tr, tr.size());  // == tr.size(): it never stood
-  const Pose2& pose = ep.final_pose;  // the state after the last step
+  const Pose2& pose = ep.final_pose;                      // the state after the last step
   std::string near;
   int standing_near = 0;
   for (std::size_t i = 0; i < ep.final_obstacles.size(); ++i) {
     const ObstacleState& o = ep.final_obstacles[i];
     if (!o.present) continue;
-    const double gap =
-        (o.position - Vec2(pose.x, pose.y)).norm() - o.radius - robot_radius_m;
+    const double gap = (o.position - Vec2(pose.x, pose.y)).norm() - o.radius - robot_radius_m;
     if (gap > 0.05) continue;
     const bool stands = o.velocity.norm() < 0.01;
     standing_near += stands ? 1 : 0;
     char buf[96];
     const double bearing =
         wrapAngle(std::atan2(o.position.y() - pose.y, o.position.x() - pose.x) - pose.yaw);
-    std::snprintf(buf, sizeof buf, "%s#%zu gap %.3f m at %+.0f deg%s", near.empty() ? "" : ", ",
-                  i, gap, bearing * 180.0 / std::numbers::pi, stands ? " (standing)" : "");
+    std::snprintf(buf, sizeof buf, "%s#%zu gap %.3f m at %+.0f deg%s", near.empty() ? "" : ", ", i,
+                  gap, bearing * 180.0 / std::numbers::pi, stands ? " (standing)" : "");
     near += buf;
   }
   pinned = standing_near > 0 && stop < tr.size();
@@ -168,8 +167,12 @@ int main(int argc, char** argv) {
           runEpisode(scenario.map(), *planner, controller, inst.obstacles, inst.config, diagnose,
                      plannerOnMap(c.planner, scenario.plannerSettings()));
       RunOutcome& r = out[static_cast<std::size_t>(i)];
-      r = {true, ep.metrics.outcome, ep.metrics.steps, ep.metrics.collision_speed_mps < 0.01,
-           std::string(), false};
+      r = {true,
+           ep.metrics.outcome,
+           ep.metrics.steps,
+           ep.metrics.collision_speed_mps < 0.01,
+           std::string(),
+           false};
       if (diagnose) {
         r.detail = ep.metrics.outcome == EpisodeOutcome::Timeout
                        ? describeTimeout(ep, inst.config.dt, inst.config.robot_radius_m, r.pinned)
@@ -208,9 +211,9 @@ int main(int argc, char** argv) {
     std::printf(
         "%s: %s, %d runs, seed %llu, base %s, dwell %d, horizon %d, w_progress %g, margin %g\n",
         scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
-        static_cast<unsigned long long>(seed),
-        std::string(toString(c.neural.base)).c_str(), c.expert.dwell_steps,
-        c.expert.horizon_steps, c.expert.w_progress, c.expert.contact_margin_m);
+        static_cast<unsigned long long>(seed), std::string(toString(c.neural.base)).c_str(),
+        c.expert.dwell_steps, c.expert.horizon_steps, c.expert.w_progress,
+        c.expert.contact_margin_m);
     std::printf(
         "  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"
         "  undrawn %d  mean steps %.1f\n",

@@ -25,8 +25,8 @@ NamedRegistry<ControllerBuilder>& registry() {
             throw std::invalid_argument(
                 "controller 'neural-ofmpc' needs a model file (--model FILE)");
           }
-          return std::make_unique<NeuralOfmpc>(c.field, c.limits, c.robot_radius_m, c.dt,
-                                               s.ofmpc, s.model, s.neural);
+          return std::make_unique<NeuralOfmpc>(c.field, c.limits, c.robot_radius_m, c.dt, s.ofmpc,
+                                               s.model, s.neural);
         }},
        {"dwa",
         [](Ctx c, Set s) -> std::unique_ptr<Controller> {
@@ -34,19 +34,20 @@ NamedRegistry<ControllerBuilder>& registry() {
         }},
        {"rpp",
         [](Ctx c, Set s) -> std::unique_ptr<Controller> {
-          return std::make_unique<RegulatedPurePursuit>(c.field, c.limits, c.robot_radius_m,
-                                                        c.dt, s.rpp);
+          return std::make_unique<RegulatedPurePursuit>(c.field, c.limits, c.robot_radius_m, c.dt,
+                                                        s.rpp);
         }},
        {"mppi", [](Ctx c, Set s) -> std::unique_ptr<Controller> {
-          return std::make_unique<Mppi>(c.field, c.limits, c.robot_radius_m, c.dt, c.seed,
-                                        s.mppi);
+          return std::make_unique<Mppi>(c.field, c.limits, c.robot_radius_m, c.dt, c.seed, s.mppi);
         }}});
   return r;
 }
 
 }  // namespace
 
-std::vector<std::string> controllerNames() { return registry().names(); }
+std::vector<std::string> controllerNames() {
+  return registry().names();
+}
 
 void registerController(std::string name, ControllerBuilder builder) {
   registry().add(std::move(name), std::move(builder));

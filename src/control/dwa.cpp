@@ -84,8 +84,8 @@ UnicycleCommand Dwa::step(const ControlInput& input) {
   // The margin the robot still has: once it is already inside safety_margin_m of something
   // (it brakes to a stop right at the contact it predicts, and obstacles move), a full margin
   // would call every sample, turning on the spot included, a contact in the first step, and
-  // the robot would never move again (measured: 58 % timeouts on 100 S1 runs, many within a metre of
-  // the start). Each contact test uses the smaller of the margin and the gap the robot has now
+  // the robot would never move again (docs/baselines.md). Each contact test uses the smaller of
+  // the margin and the gap the robot has now
   // (less 1 nm for rounding): samples that keep or widen that gap stay admissible, and none may
   // close it. (With 0.1 mm instead, a robot creeping at 3 mm/s along a wall ratcheted its gap
   // down a tenth of a millimetre a step until it touched.)
@@ -172,8 +172,8 @@ UnicycleCommand Dwa::step(const ControlInput& input) {
   // (the arc the previous step's admissibility was checked on). Toward 0, not v_min: a robot
   // allowed to reverse would otherwise back into whatever made every sample inadmissible.
   if (last_.admissible == 0) {
-    return applyLimits({std::clamp(0.0, l.v_min, l.v_max), input.previous.omega}, input.previous,
-                       l, dt_);
+    return applyLimits({std::clamp(0.0, l.v_min, l.v_max), input.previous.omega}, input.previous, l,
+                       dt_);
   }
   // Fox's normalisation: each term is rescaled to [0, 1] over the admissible samples, so a term
   // that barely varies inside the small window (the speed, at 0.05 m/s per step) still counts.

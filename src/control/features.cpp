@@ -55,9 +55,9 @@ double lookaheadContactGap(const Pose2& pose, double v0, double v_target, double
       if (!o.present) continue;
       double d2 = std::numeric_limits<double>::infinity();
       for (int j = 0; j < n; ++j) {
-        d2 = std::min(d2, (r[static_cast<std::size_t>(j)] -
-                           predictConstantVelocity(o, (first + j) * dt))
-                              .squaredNorm());
+        d2 = std::min(
+            d2, (r[static_cast<std::size_t>(j)] - predictConstantVelocity(o, (first + j) * dt))
+                    .squaredNorm());
       }
       gap = std::min(gap, std::sqrt(d2) - robot_radius_m - o.radius);
     }
@@ -127,12 +127,12 @@ FeatureVector computeFeatures(const OfmpcDiagnostics& diag, const ControlInput& 
   if (scales.set == FeatureSet::Lookahead) {
     const auto gapFeature = [&](double v_target) {
       const double gap = lookaheadContactGap(pose, input.previous.v, v_target, diag.nominal.omega,
-                                             input.obstacles, context.robot_radius_m,
-                                             limits.a_max, context.dt, scales.lookahead_steps);
+                                             input.obstacles, context.robot_radius_m, limits.a_max,
+                                             context.dt, scales.lookahead_steps);
       return std::isfinite(gap) ? clamp1(gap / scales.contact_gap_scale_m) : 1.0f;
     };
-    f(0) = gapFeature(0.0);                // brake and wait
-    f(11) = gapFeature(diag.nominal.v);    // go at the nominal speed
+    f(0) = gapFeature(0.0);              // brake and wait
+    f(11) = gapFeature(diag.nominal.v);  // go at the nominal speed
   }
   return f;
 }

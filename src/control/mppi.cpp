@@ -184,10 +184,10 @@ void Mppi::buildLocalPath(std::span<const ObstacleState> obstacles) {
 
 void Mppi::scoreBatch(const Pose2& pose, std::span<const ObstacleState> obstacles) {
   costs_.setZero();
-  mppi::CriticData data{work_,  traj_,         local_path_,      field_,  clearance_,
-                        obstacles, limits_,    robot_radius_,    params_.model_dt,
-                        path_.goal(), goal_distance_, remaining_path_, std::nullopt,
-                        false};
+  mppi::CriticData data{
+      work_,        traj_,         local_path_,      field_,       clearance_,     obstacles,
+      limits_,      robot_radius_, params_.model_dt, path_.goal(), goal_distance_, remaining_path_,
+      std::nullopt, false};
   mppi::constraintCritic(params_.constraint, data, costs_);
   mppi::goalCritic(params_.goal, data, costs_);
   mppi::pathFollowCritic(params_.path_follow, data, costs_);
@@ -201,10 +201,9 @@ void Mppi::scoreBatch(const Pose2& pose, std::span<const ObstacleState> obstacle
 bool Mppi::sequenceCollides(const Pose2& pose, std::span<const ObstacleState> obstacles) const {
   // The sequence is already within the limits (constrainSequence); roll it out on exact arcs in
   // double precision and test the robot disc exactly.
-  const int steps = std::min(static_cast<int>(seq_v_.size()),
-                             static_cast<int>(std::ceil(params_.collision_lookahead_time_s /
-                                                            params_.model_dt -
-                                                        1e-9)));
+  const int steps = std::min(
+      static_cast<int>(seq_v_.size()),
+      static_cast<int>(std::ceil(params_.collision_lookahead_time_s / params_.model_dt - 1e-9)));
   Pose2 q = pose;
   for (int t = 0; t < steps; ++t) {
     q = integrateArc(q, {std::max<double>(seq_v_(t), limits_.v_min), seq_w_(t)}, params_.model_dt);
@@ -232,8 +231,8 @@ void Mppi::constrainSequence(const UnicycleCommand& previous) {
   auto v_last = static_cast<float>(previous.v), w_last = static_cast<float>(previous.omega);
   for (Eigen::Index t = 0; t < seq_v_.size(); ++t) {
     float v = std::clamp(seq_v_(t), u_min, static_cast<float>(l.v_max));
-    float w = std::clamp(seq_w_(t), static_cast<float>(-l.omega_max),
-                         static_cast<float>(l.omega_max));
+    float w =
+        std::clamp(seq_w_(t), static_cast<float>(-l.omega_max), static_cast<float>(l.omega_max));
     v = v_last + std::clamp(v - v_last, -dv, dv);
     w = w_last + std::clamp(w - w_last, -dw, dw);
     seq_v_(t) = v;
@@ -251,9 +250,9 @@ void Mppi::updateSequence(const UnicycleCommand& previous) {
               gamma_w * seq_w_(t) * (control_w_.col(t) - seq_w_(t));
   }
   last_.min_cost = costs_.minCoeff();
-  weights_ = (-(costs_ - static_cast<float>(last_.min_cost)) /
-              static_cast<float>(params_.temperature))
-                 .exp();
+  weights_ =
+      (-(costs_ - static_cast<float>(last_.min_cost)) / static_cast<float>(params_.temperature))
+          .exp();
   weights_ /= weights_.sum();
   for (Eigen::Index t = 0; t < seq_v_.size(); ++t) {
     seq_v_(t) = (control_v_.col(t) * weights_).sum();

@@ -85,7 +85,9 @@ int furthestReachedPathPoint(CriticData& data) {
   return furthest;
 }
 
-void ConstraintCriticParams::validate() const { validateTable(*this, "mppi.constraint"); }
+void ConstraintCriticParams::validate() const {
+  validateTable(*this, "mppi.constraint");
+}
 
 void constraintCritic(const ConstraintCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   if (!p.enabled) return;
@@ -101,7 +103,9 @@ void constraintCritic(const ConstraintCriticParams& p, CriticData& data, Eigen::
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void GoalCriticParams::validate() const { validateTable(*this, "mppi.goal"); }
+void GoalCriticParams::validate() const {
+  validateTable(*this, "mppi.goal");
+}
 
 void goalCritic(const GoalCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   // On near the goal (Nav2), and also once the path is nearly used up (ofnav): a robot that
@@ -123,7 +127,9 @@ void goalCritic(const GoalCriticParams& p, CriticData& data, Eigen::ArrayXf& cos
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void PathFollowCriticParams::validate() const { validateTable(*this, "mppi.path_follow"); }
+void PathFollowCriticParams::validate() const {
+  validateTable(*this, "mppi.path_follow");
+}
 
 void pathFollowCritic(const PathFollowCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   const LocalPath& path = data.path;
@@ -140,7 +146,9 @@ void pathFollowCritic(const PathFollowCriticParams& p, CriticData& data, Eigen::
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void PathAlignCriticParams::validate() const { validateTable(*this, "mppi.path_align"); }
+void PathAlignCriticParams::validate() const {
+  validateTable(*this, "mppi.path_align");
+}
 
 void pathAlignCritic(const PathAlignCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   const LocalPath& path = data.path;
@@ -195,7 +203,9 @@ void pathAlignCritic(const PathAlignCriticParams& p, CriticData& data, Eigen::Ar
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void ObstaclesCriticParams::validate() const { validateTable(*this, "mppi.obstacles"); }
+void ObstaclesCriticParams::validate() const {
+  validateTable(*this, "mppi.obstacles");
+}
 
 void obstaclesCritic(const ObstaclesCriticParams& p, CriticData& data, Eigen::ArrayXf& costs) {
   if (!p.enabled) return;
@@ -243,10 +253,10 @@ void obstaclesCritic(const ObstaclesCriticParams& p, CriticData& data, Eigen::Ar
     for (const ObstacleState& o : data.obstacles) {
       if (!o.present) continue;
       const Vec2 c = predictConstantVelocity(o, time);
-      const float ox = std::max({x_lo - static_cast<float>(c.x()), 0.0f,
-                                 static_cast<float>(c.x()) - x_hi});
-      const float oy = std::max({y_lo - static_cast<float>(c.y()), 0.0f,
-                                 static_cast<float>(c.y()) - y_hi});
+      const float ox =
+          std::max({x_lo - static_cast<float>(c.x()), 0.0f, static_cast<float>(c.x()) - x_hi});
+      const float oy =
+          std::max({y_lo - static_cast<float>(c.y()), 0.0f, static_cast<float>(c.y()) - y_hi});
       if (std::sqrt(ox * ox + oy * oy) - static_cast<float>(r + o.radius) >= zone) continue;
       const auto cx = static_cast<float>(c.x()), cy = static_cast<float>(c.y());
       const auto reach = static_cast<float>(r + o.radius);
@@ -274,7 +284,9 @@ void obstaclesCritic(const ObstaclesCriticParams& p, CriticData& data, Eigen::Ar
   }
 }
 
-void PathAngleCriticParams::validate() const { validateTable(*this, "mppi.path_angle"); }
+void PathAngleCriticParams::validate() const {
+  validateTable(*this, "mppi.path_angle");
+}
 
 void pathAngleCritic(const PathAngleCriticParams& p, const Pose2& robot, CriticData& data,
                      Eigen::ArrayXf& costs) {
@@ -305,7 +317,9 @@ void pathAngleCritic(const PathAngleCriticParams& p, const Pose2& robot, CriticD
   addWeighted(costs, cost, p.weight, p.power);
 }
 
-void PreferForwardCriticParams::validate() const { validateTable(*this, "mppi.prefer_forward"); }
+void PreferForwardCriticParams::validate() const {
+  validateTable(*this, "mppi.prefer_forward");
+}
 
 void preferForwardCritic(const PreferForwardCriticParams& p, CriticData& data,
                          Eigen::ArrayXf& costs) {

@@ -40,8 +40,8 @@ bool RegulatedPurePursuit::collisionAhead(const ControlInput& input,
                                           const UnicycleCommand& u) const {
   // Nav2's isCollisionImminent: the command held for the allowed time, checked at every step
   // (Nav2 steps by one costmap cell; dt here is 0.05 s, 5 cm at 1 m/s, finer than a cell).
-  const int steps = static_cast<int>(
-      std::ceil(params_.max_allowed_time_to_collision_up_to_carrot / dt_ - 1e-9));
+  const int steps =
+      static_cast<int>(std::ceil(params_.max_allowed_time_to_collision_up_to_carrot / dt_ - 1e-9));
   FixedTurnRollout rollout(input.pose, u.omega, dt_);
   for (int k = 1; k <= steps; ++k) {
     const Vec2 r = rollout.step(u.v);
@@ -83,11 +83,10 @@ UnicycleCommand RegulatedPurePursuit::step(const ControlInput& input) {
   }
 
   // 1. Look-ahead and carrot.
-  const double lookahead =
-      params_.use_velocity_scaled_lookahead_dist
-          ? std::clamp(std::abs(input.previous.v) * params_.lookahead_time,
-                       params_.min_lookahead_dist, params_.max_lookahead_dist)
-          : params_.lookahead_dist;
+  const double lookahead = params_.use_velocity_scaled_lookahead_dist
+                               ? std::clamp(std::abs(input.previous.v) * params_.lookahead_time,
+                                            params_.min_lookahead_dist, params_.max_lookahead_dist)
+                               : params_.lookahead_dist;
   const Vec2 carrot = path_.pointAt(progress_s + lookahead);
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const Vec2 d = carrot - p;

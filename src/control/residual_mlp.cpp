@@ -19,7 +19,8 @@ std::string_view toString(ResidualBase base) {
 }
 
 ResidualBase parseResidualBase(std::string_view name) {
-  for (const ResidualBase b : {ResidualBase::Ofmpc, ResidualBase::Nominal, ResidualBase::StopNominal}) {
+  for (const ResidualBase b :
+       {ResidualBase::Ofmpc, ResidualBase::Nominal, ResidualBase::StopNominal}) {
     if (toString(b) == name) return b;
   }
   throw std::invalid_argument("residual base: expected ofmpc, nominal or stop_nominal, got '" +

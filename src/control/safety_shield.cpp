@@ -7,10 +7,12 @@
 
 namespace ofnav {
 
-void ShieldParams::validate() const { validateTable(*this, "shield"); }
+void ShieldParams::validate() const {
+  validateTable(*this, "shield");
+}
 
-bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose,
-                        const ObstacleState& o, const ShieldContext& context, int min_steps) {
+bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose, const ObstacleState& o,
+                        const ShieldContext& context, int min_steps) {
   const Vec2 p(pose.x, pose.y);
   const double d_now = (p - o.position).norm();
   FixedTurnRollout rollout(pose, command.omega, context.dt);

@@ -251,8 +251,7 @@ class ParamKeys {
 /// choices are the table's names, and a group is a nested map read by its own table. Absent
 /// keys keep the struct's values.
 template <class P>
-void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path,
-                P& params);
+void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path, P& params);
 
 class ParamReader {
  public:
@@ -298,8 +297,7 @@ class ParamReader {
 };
 
 template <class P>
-void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path,
-                P& params) {
+void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path, P& params) {
   ParamKeys keys;
   params.describe(keys);
   r.checkKeys(node, path, keys.keys);

@@ -48,8 +48,9 @@ LabellingController::LabellingController(const DistanceField& field, UnicycleLim
     if (!model)
       throw std::invalid_argument("labelling controller: the policy driver needs a model");
     if (model->feature_set != neural_.features.set)
-      throw std::invalid_argument("labelling controller: the model's feature set differs from "
-                                  "the one the samples are labelled with");
+      throw std::invalid_argument(
+          "labelling controller: the model's feature set differs from "
+          "the one the samples are labelled with");
     policy_ = std::make_unique<NeuralOfmpc>(field, limits, robot_radius, dt, ofmpc,
                                             std::move(model), neural);
   }

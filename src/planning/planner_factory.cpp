@@ -41,7 +41,9 @@ NamedRegistry<PlannerBuilder>& registry() {
 
 }  // namespace
 
-std::vector<std::string> plannerNames() { return registry().names(); }
+std::vector<std::string> plannerNames() {
+  return registry().names();
+}
 
 void registerPlanner(std::string name, PlannerBuilder builder) {
   registry().add(std::move(name), std::move(builder));

@@ -209,8 +209,8 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
     if (is_recorded && count > static_cast<int>(recorded_[g].size())) {
       throw std::invalid_argument(
           "obstacles[" + std::to_string(g) + "].count: " + std::to_string(count) +
-          " tracks asked for, but the recorded file " + spec_.obstacles[g].recorded.file +
-          " has " + std::to_string(recorded_[g].size()) + " (count 0 takes every track)");
+          " tracks asked for, but the recorded file " + spec_.obstacles[g].recorded.file + " has " +
+          std::to_string(recorded_[g].size()) + " (count 0 takes every track)");
     }
   }
   PlanningMapOptions mo;
@@ -293,9 +293,9 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
       out.status = InstanceStatus::NoStartGoal;
       const StartGoalSampling& sg = spec_.start_goal.sampling;
       out.detail = "no start/goal pair satisfies start_goal.min_clearance_m = " +
-                   shortNumber(sg.min_clearance_m) + " and min_distance_m = " +
-                   shortNumber(sg.min_distance_m) + " in " + std::to_string(sg.max_attempts) +
-                   " attempts (max_attempts)";
+                   shortNumber(sg.min_clearance_m) +
+                   " and min_distance_m = " + shortNumber(sg.min_distance_m) + " in " +
+                   std::to_string(sg.max_attempts) + " attempts (max_attempts)";
       return out;
     }
     c.start = pair->first;
@@ -404,9 +404,8 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
         RandomWalkParams params = g.random_walk;
         params.speed_min = g.speed_min_mps;
         params.speed_max = g.speed_max_mps;
-        inst.obstacles.push_back(
-            std::make_unique<RandomWalkMotion>(*world_, s, params, root.split(1000 + index),
-                                               g.reaction));
+        inst.obstacles.push_back(std::make_unique<RandomWalkMotion>(
+            *world_, s, params, root.split(1000 + index), g.reaction));
       }
       ++index;
     }

@@ -42,8 +42,8 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
     const std::size_t before = dataset.size();
     LabellingController controller(scenario.map().distanceField(), inst.config.limits,
                                    inst.config.robot_radius_m, inst.config.dt,
-                                   scenario.spec().controller.ofmpc, config.neural, expert, config.weights,
-                                   driver, policy, dataset);
+                                   scenario.spec().controller.ofmpc, config.neural, expert,
+                                   config.weights, driver, policy, dataset);
     auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
     // A scenario with the recovery on (sim/recovery.hpp) replans with the same planner.
     const EpisodeResult ep =

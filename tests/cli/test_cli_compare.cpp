@@ -1,6 +1,7 @@
 // `ofnav compare` end to end: the outputs and their schema (the same per scenario as
 // `ofnav eval`'s), scenario names under --root, the default configurations, and bad input
 // (exit 2, a message naming the value, no output folder).
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
@@ -113,7 +114,8 @@ TEST_F(CliTest, CompareRejectsBadInputWithExitTwoAndNoOutput) {
     EXPECT_FALSE(fs::exists(out)) << c.args << ": bad input must leave no output";
   }
   // The unknown-scenario message lists the known ones.
-  EXPECT_THAT(run(base + " --scenarios s9").err, HasSubstr("s1, s1_reflect, s1_yield, s1_yield_recovery, s2, "));
+  EXPECT_THAT(run(base + " --scenarios s9").err,
+              HasSubstr("s1, s1_reflect, s1_yield, s1_yield_recovery, s2, "));
   const auto no_out = run("compare --root " + source("") + " --scenarios s1 --runs 1");
   EXPECT_EQ(no_out.code, 2);
   EXPECT_THAT(no_out.err, HasSubstr("--out"));
@@ -132,4 +134,35 @@ TEST_F(CliTest, CompareThatFailsHalfwayLeavesTheOutputFolderAsItWas) {
   EXPECT_THAT(r.err, HasSubstr((out / "s1").string()));
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
   EXPECT_EQ(readFile(out / "s1"), "x");
+}
+
+TEST_F(CliTest, ParamsPrintsEveryControllersTableAndAScenarioAcceptsItsKeys) {
+  const auto r = run("params");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi"}) {
+    EXPECT_THAT(r.out, HasSubstr(std::string("### `") + name + "`"));
+  }
+  // A row: key, unit, range, default (OfmpcParams{}.safe_margin_m), doc.
+  EXPECT_THAT(r.out, HasSubstr("| `controller.ofmpc.safe_margin_m` | m | [0, 10] | 0.2 | "
+                               "delta of eq. (4)"));
+  EXPECT_THAT(r.out, HasSubstr("| `controller.mppi.obstacles.critical_weight` |"));
+  const auto one = run("params --controller dwa");
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_THAT(one.out, HasSubstr("controller.dwa.w_path"));
+  EXPECT_THAT(one.out, ::testing::Not(HasSubstr("controller.rpp.")));
+  EXPECT_EQ(run("params --controller nope").code, 2);
+  // A printed key, written in a scenario file, is read (and a wrong value is refused there).
+  const fs::path scenario = dir_ / "s.yaml";
+  const auto write = [&](const std::string& block) {
+    std::ofstream(scenario) << readFile(source("scenarios/small_traffic.yaml")) << block;
+  };
+  write("controller:\n  dwa:\n    w_path: 0.25\n");
+  const auto good =
+      run("run --scenario " + scenario.string() + " --seed 1 --config " + "improved-astar+dwa");
+  EXPECT_NE(good.code, 2) << good.err;
+  write("controller:\n  dwa:\n    w_path: -1\n");
+  const auto bad =
+      run("run --scenario " + scenario.string() + " --seed 1 --config " + "improved-astar+dwa");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("field 'controller.dwa.w_path'"));
 }

@@ -275,12 +275,11 @@ TEST(ObstacleReaction, ReactingDiscsNeverWalkIntoAStandingRobotOverManySeeds) {
                               ofnav::ObstacleReaction::Yield}) {
     for (std::uint64_t seed = 1; seed <= 30; ++seed) {
       ofnav::Rng rng(seed);
-      const ObstacleState start{{rng.uniform(0.4, 1.2), rng.uniform(0.4, 3.6)}, {0.0, 0.0}, 0.25,
-                                true};
+      const ObstacleState start{
+          {rng.uniform(0.4, 1.2), rng.uniform(0.4, 3.6)}, {0.0, 0.0}, 0.25, true};
       std::vector<std::unique_ptr<ofnav::ObstacleMotion>> discs;
-      discs.push_back(std::make_unique<ofnav::RandomWalkMotion>(world, start,
-                                                                ofnav::RandomWalkParams{},
-                                                                rng.split(1), reaction));
+      discs.push_back(std::make_unique<ofnav::RandomWalkMotion>(
+          world, start, ofnav::RandomWalkParams{}, rng.split(1), reaction));
       discs.push_back(std::make_unique<ofnav::LinearMotion>(
           world, ObstacleState{start.position, {0.3, rng.uniform(-0.4, 0.4)}, 0.25, true},
           reaction));

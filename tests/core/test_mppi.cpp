@@ -56,8 +56,20 @@ struct Fixture {
   Fixture(Eigen::Index batch) { work.resize(batch); }
   CriticData data(const Trajectories& t, const LocalPath& p,
                   std::span<const ObstacleState> obstacles = {}) {
-    return CriticData{work, t, p, world.field, world.clearance, obstacles, UnicycleLimits{},
-                      0.12, 0.05, Vec2(0.0, 0.0), 10.0, 10.0, std::nullopt, false};
+    return CriticData{work,
+                      t,
+                      p,
+                      world.field,
+                      world.clearance,
+                      obstacles,
+                      UnicycleLimits{},
+                      0.12,
+                      0.05,
+                      Vec2(0.0, 0.0),
+                      10.0,
+                      10.0,
+                      std::nullopt,
+                      false};
   }
 };
 
@@ -255,8 +267,8 @@ TEST(MppiCritics, StaticGapsNearWallsAreExact) {
   work.resize(2);
   const Trajectories t = standing({1.875f, 1.885f}, {2.0f, 2.0f}, 1);
   const LocalPath p = straightPath(3);
-  CriticData d{work, t, p, field, clearance, {}, UnicycleLimits{}, 0.12, 0.05, Vec2(0, 0),
-               10.0, 10.0, std::nullopt, false};
+  CriticData d{work, t,    p,          field, clearance, {},           UnicycleLimits{},
+               0.12, 0.05, Vec2(0, 0), 10.0,  10.0,      std::nullopt, false};
   Eigen::ArrayXf costs = Eigen::ArrayXf::Zero(2);
   mppi::obstaclesCritic({}, d, costs);
   // Sample 0: gap 0.005 -> critical 0.095 * 20 = 1.9, repulsion 0.545 vs sample 1's none
@@ -307,7 +319,7 @@ struct Drive {
 };
 
 Drive drive(Mppi& m, const ReferencePath& path, Pose2 pose, int steps,
-          std::vector<ObstacleState> obstacles = {}) {
+            std::vector<ObstacleState> obstacles = {}) {
   m.reset(path);
   Drive run;
   UnicycleCommand prev{};
@@ -367,8 +379,8 @@ TEST(Mppi, KeepsClearOfACrossingObstacle) {
     const Vec2 o = obs[0].position + obs[0].velocity * (0.05 * static_cast<double>(k + 1));
     closest = std::min(closest, (Vec2(r.poses[k].x, r.poses[k].y) - o).norm());
   }
-  EXPECT_GT(closest, 0.37);            // the discs never touch (0.12 + 0.25)
-  EXPECT_GT(r.poses.back().x, -3.0);   // and it got past the crossing
+  EXPECT_GT(closest, 0.37);           // the discs never touch (0.12 + 0.25)
+  EXPECT_GT(r.poses.back().x, -3.0);  // and it got past the crossing
 }
 
 TEST(Mppi, BrakesWhenEveryTrajectoryCollides) {

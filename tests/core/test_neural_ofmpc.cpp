@@ -5,11 +5,11 @@
 #include <cmath>
 #include <memory>
 
-#include "ofnav/control/neural_ofmpc.hpp"
-#include "ofnav/control/safety_shield.hpp"
 #include "ofnav/control/features.hpp"
-#include "ofnav/learning/hybrid_expert.hpp"
+#include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/residual_mlp.hpp"
+#include "ofnav/control/safety_shield.hpp"
+#include "ofnav/learning/hybrid_expert.hpp"
 #include "ofnav/map/distance_field.hpp"
 #include "ofnav/random/rng.hpp"
 

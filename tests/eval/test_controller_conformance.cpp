@@ -3,6 +3,7 @@
 // runs the shipped model.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -10,8 +11,6 @@
 #include <memory>
 #include <new>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "ofnav/control/controller_factory.hpp"
 #include "ofnav/io/model_file.hpp"
@@ -43,17 +42,27 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return ::operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 #else
 #define OFNAV_ALLOC_PROBE_MALLOC 1
 extern "C" {
-void* __libc_malloc(std::size_t);                // NOLINT(bugprone-reserved-identifier)
-void* __libc_calloc(std::size_t, std::size_t);   // NOLINT(bugprone-reserved-identifier)
-void* __libc_realloc(void*, std::size_t);        // NOLINT(bugprone-reserved-identifier)
+void* __libc_malloc(std::size_t);               // NOLINT(bugprone-reserved-identifier)
+void* __libc_calloc(std::size_t, std::size_t);  // NOLINT(bugprone-reserved-identifier)
+void* __libc_realloc(void*, std::size_t);       // NOLINT(bugprone-reserved-identifier)
 void* malloc(std::size_t n) noexcept {
   if (alloc_probe::counting) ++alloc_probe::count;
   return __libc_malloc(n);
@@ -367,8 +376,7 @@ TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
 // Every controller of the factory, taken when the program starts (before ControllerRegistry's
 // test registers its own).
 INSTANTIATE_TEST_SUITE_P(EveryController, ControllerConformance,
-                         ::testing::ValuesIn(controllerNames()),
-                         [](const auto& info) {
+                         ::testing::ValuesIn(controllerNames()), [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n) {
                              if (ch == '-') ch = '_';

@@ -80,9 +80,9 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   };
   EXPECT_NE(message("dijkstra+ofmpc").find("unknown planner 'dijkstra' (known: astar"),
             std::string::npos);
-  EXPECT_NE(
-      message("astar+teb").find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi)"),
-      std::string::npos);
+  EXPECT_NE(message("astar+teb")
+                .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi)"),
+            std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc,astar+ofmpc").find("listed twice"), std::string::npos);
@@ -191,7 +191,8 @@ TEST(Evaluation, TheRecoveryReplansTheSameAtAnyThreadCountAndIsReported) {
   // s2_yield_recovery, seed 1: runs 0-5 replan 6, 4, 0, 3, 2 and 1 times with Improved
   // A*-OFMPC (the compare of docs/results.md). A replan builds its own map and planner inside
   // the episode, so nothing is shared between threads.
-  const auto [one, two] = onOneAndTwoThreads("s2_yield_recovery.yaml", "improved-astar+ofmpc", 6, 1);
+  const auto [one, two] =
+      onOneAndTwoThreads("s2_yield_recovery.yaml", "improved-astar+ofmpc", 6, 1);
   EXPECT_EQ(runsCsv(one), runsCsv(two));
   int replans = 0;
   for (const RunRecord& r : one.records) replans += r.metrics.replans;
@@ -211,8 +212,7 @@ TEST(Evaluation, ReactingObstaclesKeepThreadDeterminismAndNeverHitAStandingRobot
       onOneAndTwoThreads("s3_yield.yaml", "astar+ofmpc,improved-astar+ofmpc", 12, 5);
   EXPECT_EQ(runsCsv(one), runsCsv(two));
   for (const ConfigSummary& s : one.summaries) EXPECT_EQ(s.passive_collision_rate, 0.0);
-  EXPECT_EQ(one.reacting_groups,
-            (std::vector<std::string>{"linear: yield", "walkers: yield"}));
+  EXPECT_EQ(one.reacting_groups, (std::vector<std::string>{"linear: yield", "walkers: yield"}));
   EXPECT_NE(tableMarkdown(one).find("The groups that react to the robot never step into it "
                                     "(linear: yield, walkers: yield)"),
             std::string::npos);

@@ -13,14 +13,13 @@
 // as the other claims, not the docs' seed 1; without the option 3 of them time out) every run
 // with the option does.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
 #include <string>
-
-#include <unistd.h>
 
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/io/model_file.hpp"

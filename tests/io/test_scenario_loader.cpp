@@ -613,8 +613,9 @@ TEST(ScenarioLoaderErrors, FixedEndsMustBeOnTheMapAndClearOfObstacles) {
   EXPECT_EQ(load("  start: [1, 1]\n  goal: [50, 5]\n"),
             file + ": start_goal.goal: (50, 5) is outside the map");
   EXPECT_EQ(load("  start: [0.05, 0.05]\n  goal: [5, 5]\n"),
-            file + ": start_goal.start: (0.05, 0.05) is within the robot radius (0.12 m) of an "
-                   "obstacle");
+            file +
+                ": start_goal.start: (0.05, 0.05) is within the robot radius (0.12 m) of an "
+                "obstacle");
 }
 
 TEST(ScenarioLoaderErrors, WaypointRoutesMustMoveAndStayOnTheMap) {
@@ -711,8 +712,9 @@ TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyIn
     const std::string base = std::string(n) + "_yield";
     const std::string plain = body(dir / (base + ".yaml"));
     const std::string variant = body(dir / (base + "_recovery.yaml"));
-    EXPECT_EQ(variant, plain + "recovery:\n  enabled: on\ncontroller:\n  ofmpc:\n"
-                               "    ignore_receding: on\n");
+    EXPECT_EQ(variant, plain +
+                           "recovery:\n  enabled: on\ncontroller:\n  ofmpc:\n"
+                           "    ignore_receding: on\n");
     const ScenarioSpec a = parseScenarioSpec(dir / (base + ".yaml"));
     const ScenarioSpec b = parseScenarioSpec(dir / (base + "_recovery.yaml"));
     EXPECT_FALSE(a.recovery.enabled);
@@ -984,8 +986,8 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(c.tca_horizon_s, 2.5);
   EXPECT_EQ(c.alpha_min_tca, 0.2);
   EXPECT_EQ(c.static_stop_margin_m, 0.05);
-  EXPECT_FALSE(c.braking_check);  // default on
-  EXPECT_TRUE(c.ignore_receding);  // default off
+  EXPECT_FALSE(c.braking_check);                        // default on
+  EXPECT_TRUE(c.ignore_receding);                       // default off
   const ofnav::RecoveryOptions& recovery = s.recovery;  // every value differs from its default
   EXPECT_TRUE(recovery.enabled);
   EXPECT_EQ(recovery.blocked_after_s, 3.5);
@@ -1334,14 +1336,14 @@ namespace {
 
 TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
   test::TempDir dir;
-  const auto file = test::writeFile(
-      dir / "s.yaml",
-      "name: t\n"
-      "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
-      "controller:\n"
-      "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
-      "                 shield: {horizon_steps: 5, static_margin_m: 0.05},\n"
-      "                 cap_speed_at_nominal: on, keep_turn_in_place: on}\n");
+  const auto file =
+      test::writeFile(dir / "s.yaml",
+                      "name: t\n"
+                      "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
+                      "controller:\n"
+                      "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
+                      "                 shield: {horizon_steps: 5, static_margin_m: 0.05},\n"
+                      "                 cap_speed_at_nominal: on, keep_turn_in_place: on}\n");
   const ScenarioSpec s = parseScenarioSpec(file);
   EXPECT_EQ(s.controller.neural.base, ResidualBase::Nominal);
   EXPECT_TRUE(s.controller.neural.cap_speed_at_nominal);

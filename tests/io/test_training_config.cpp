@@ -67,31 +67,31 @@ TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
   for (const auto& [suffix, reaction] :
        {std::pair{std::string("reflect"), ObstacleReaction::Reflect},
         std::pair{std::string("yield"), ObstacleReaction::Yield}}) {
-    expectVariantOfTrainYaml("train_" + suffix + ".yaml", suffix,
-                             [&](const ScenarioSpec& a, const ScenarioSpec& b) {
-                               for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-                                 EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
-                                 EXPECT_EQ(b.obstacles[g].reaction, reaction);
-                               }
-                               EXPECT_EQ(a.controller.ofmpc.ignore_receding, b.controller.ofmpc.ignore_receding);
-                             });
+    expectVariantOfTrainYaml(
+        "train_" + suffix + ".yaml", suffix, [&](const ScenarioSpec& a, const ScenarioSpec& b) {
+          for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+            EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
+            EXPECT_EQ(b.obstacles[g].reaction, reaction);
+          }
+          EXPECT_EQ(a.controller.ofmpc.ignore_receding, b.controller.ofmpc.ignore_receding);
+        });
   }
 }
 
 TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) {
   // configs/train_receding.yaml (variant O): `controller.ofmpc.ignore_receding: on`, nothing
   // else.
-  expectVariantOfTrainYaml("train_receding.yaml", "receding",
-                           [](const ScenarioSpec& a, const ScenarioSpec& b) {
-                             EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
-                             EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
-                             EXPECT_EQ(a.controller.ofmpc.lookahead_m, b.controller.ofmpc.lookahead_m);
-                             EXPECT_EQ(a.controller.ofmpc.safe_margin_m, b.controller.ofmpc.safe_margin_m);
-                             EXPECT_EQ(a.controller.ofmpc.braking_check, b.controller.ofmpc.braking_check);
-                             for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-                               EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
-                             }
-                           });
+  expectVariantOfTrainYaml(
+      "train_receding.yaml", "receding", [](const ScenarioSpec& a, const ScenarioSpec& b) {
+        EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
+        EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
+        EXPECT_EQ(a.controller.ofmpc.lookahead_m, b.controller.ofmpc.lookahead_m);
+        EXPECT_EQ(a.controller.ofmpc.safe_margin_m, b.controller.ofmpc.safe_margin_m);
+        EXPECT_EQ(a.controller.ofmpc.braking_check, b.controller.ofmpc.braking_check);
+        for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
+          EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
+        }
+      });
 }
 
 TEST(TrainingConfig, TheYieldRecoveryVariantYieldsReplansAndIgnoresRecedingObstacles) {
@@ -129,7 +129,8 @@ TEST(TrainingConfig, TheControllersOptionsAreReadForThePolicyThatDrives) {
   const auto plain = writeFile(dir / "plain.yaml", "scenarios: [a.yaml]\n");
   EXPECT_FALSE(loadTrainingConfig(plain).config.neural.keep_turn_in_place);
   EXPECT_FALSE(loadTrainingConfig(plain).config.neural.cap_speed_at_nominal);
-  const auto bad = writeFile(dir / "bad.yaml", "scenarios: [a.yaml]\nneural: {keep_turn_in_place: yes}\n");
+  const auto bad =
+      writeFile(dir / "bad.yaml", "scenarios: [a.yaml]\nneural: {keep_turn_in_place: yes}\n");
   try {
     loadTrainingConfig(bad);
     FAIL() << "accepted";

@@ -5,6 +5,26 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${OFNAV_BINARY_DIR} --prefix 
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed: ${rc}")
 endif()
+# Install what is built, and only that: every ofnav header an installed header includes is
+# installed too, and no header of a library that is not installed (io, plot, eval, ompl, train).
+file(GLOB_RECURSE installed RELATIVE ${WORK_DIR}/prefix/include ${WORK_DIR}/prefix/include/ofnav/*.hpp)
+list(LENGTH installed count)
+if(count EQUAL 0)
+  message(FATAL_ERROR "no headers were installed")
+endif()
+foreach(h IN LISTS installed)
+  if(h MATCHES "^ofnav/(io|plot|eval|ompl|train)/")
+    message(FATAL_ERROR "installed ${h}, but its library is not installed")
+  endif()
+  file(STRINGS ${WORK_DIR}/prefix/include/${h} lines REGEX "#include [\"<]ofnav/")
+  foreach(line IN LISTS lines)
+    string(REGEX MATCH "ofnav/[^\">]+" inc "${line}")
+    if(NOT EXISTS ${WORK_DIR}/prefix/include/${inc})
+      message(FATAL_ERROR "${h} includes ${inc}, which is not installed")
+    endif()
+  endforeach()
+endforeach()
+message(STATUS "installed ${count} headers, each with its includes")
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build
                         -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
                 RESULT_VARIABLE rc)

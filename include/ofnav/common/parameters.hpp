@@ -6,8 +6,8 @@
 //
 // A struct's table:
 //   template <class V> void describe(V& v) {
-//     v.number({"lookahead_m", "m", 0.05, 10.0, "look-ahead distance along the path"}, lookahead_m);
-//     v.integer({"horizon_steps", "steps", 1, 100, "..."}, horizon_steps);
+//     v.number({"lookahead_m", "m", 0.05, 10.0, "look-ahead distance along the path"},
+//     lookahead_m); v.integer({"horizon_steps", "steps", 1, 100, "..."}, horizon_steps);
 //     v.flag({"braking_check", "", 0, 1, "..."}, braking_check);
 //     v.choice({"base", "", 0, 0, "..."}, base, kResidualBases);
 //     v.group({"shield", "", 0, 0, "..."}, shield);   // a nested struct with its own table

@@ -49,8 +49,8 @@ class NamedRegistry {
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t i = 0; i < entries_.size(); ++i) {
       if (entries_[i].first == name) {
-        throw std::invalid_argument(quoted + (i < builtin_count_ ? " is a built-in " + kind_
-                                                                 : " is already registered"));
+        throw std::invalid_argument(
+            quoted + (i < builtin_count_ ? " is a built-in " + kind_ : " is already registered"));
       }
     }
     entries_.emplace_back(std::move(name), std::move(builder));

@@ -50,8 +50,8 @@ std::unique_ptr<Controller> makeController(std::string_view name, const Controll
                                            const ControllerSettings& settings = {});
 
 /// Builds one controller; must return one whose name() is the name it was registered under.
-using ControllerBuilder = std::function<std::unique_ptr<Controller>(const ControllerContext&,
-                                                                    const ControllerSettings&)>;
+using ControllerBuilder =
+    std::function<std::unique_ptr<Controller>(const ControllerContext&, const ControllerSettings&)>;
 
 /// Adds a controller to the factory (thread-safe). Throws std::invalid_argument when the name
 /// is empty, "all", contains '+' or ',', is already known, or the builder is empty. Make your

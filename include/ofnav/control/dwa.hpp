@@ -7,11 +7,11 @@
 //      command under the acceleration limits, intersected with the command limits, sampled on a
 //      v_samples x omega_samples grid (both ends included).
 //   2. Each sample is held for horizon_s and rolled out on exact arcs every rollout_dt until the
-//      robot disc (grown by safety_margin_m) first touches a static obstacle (exact distance field test) or an obstacle
-//      disc predicted at constant velocity. It is discarded when it is not admissible in Fox's
-//      sense: the robot could not brake to a stop (at a_max) before that contact,
-//      v > sqrt(2 a_max dist(v, omega)) with dist the arc length to it, or the contact comes
-//      within the first rollout step. A contact beyond the stopping distance does not discard
+//      robot disc (grown by safety_margin_m) first touches a static obstacle (exact distance field
+//      test) or an obstacle disc predicted at constant velocity. It is discarded when it is not
+//      admissible in Fox's sense: the robot could not brake to a stop (at a_max) before that
+//      contact, v > sqrt(2 a_max dist(v, omega)) with dist the arc length to it, or the contact
+//      comes within the first rollout step. A contact beyond the stopping distance does not discard
 //      the sample (Fox's rule; discarding every arc that meets a wall within 2.5 s leaves no
 //      forward motion in a narrow passage at 20 deg/s).
 //   3. The survivors are scored (Fox's G = alpha heading + beta dist + gamma velocity; as in
@@ -33,11 +33,11 @@
 //      direction has flipped, samples turning back the other way are skipped until the robot
 //      has moved oscillation_reset_dist_m or turned oscillation_reset_angle_rad since the flip.
 //      Without it the robot, at rest with the path behind it, alternated between turning left
-//      and right and never came round (S1: 27 % timeouts; with it 16 %, success 57 -> 66 %).
+//      and right and never came round (docs/baselines.md).
 //   5. Escape (ofnav's addition): when the robot is at rest and no sample that moves is
 //      admissible, it turns on the spot at the window's edge toward the nearer heading from
 //      which it can drive forward again, until a moving sample wins. Without it the robot stood
-//      nose to the wall it had braked at until the run timed out (58 % of 100 S1 runs).
+//      nose to the wall it had braked at until the run timed out (docs/baselines.md).
 // Contact tests use the smaller of safety_margin_m and the gap the robot has now, so a robot
 // already inside the margin may keep or widen its gap (otherwise turning on the spot would be
 // a "contact in the first step" too).
@@ -69,23 +69,21 @@ struct DwaParams {
   /// Admissibility brakes the robot to a stop right at the contact it predicts, so without a
   /// margin it ends touching.
   double safety_margin_m = 0.05;
-  double oscillation_reset_dist_m = 0.05;   // DWB's OscillationCritic default
+  double oscillation_reset_dist_m = 0.05;    // DWB's OscillationCritic default
   double oscillation_reset_angle_rad = 0.2;  // DWB's default; at most pi (wrapped)
 
   /// The parameter table (common/parameters.hpp).
   template <class V>
   void describe(V& v) {
     v.integer({"v_samples", "", 1, 1000, "samples of v across the window"}, v_samples);
-    v.integer({"omega_samples", "", 1, 1000, "samples of omega across the window"},
-              omega_samples);
+    v.integer({"omega_samples", "", 1, 1000, "samples of omega across the window"}, omega_samples);
     v.number({"horizon_s", "s", 1e-3, 100.0, "rollout horizon"}, horizon_s);
     v.number({"rollout_dt", "s", 1e-3, 100.0, "rollout step (at most horizon_s)"}, rollout_dt);
     v.number({"lookahead_m", "m", 0.0, 100.0, "heading target beyond the rollout's projection"},
              lookahead_m);
     v.number({"clearance_cap_m", "m", 1e-3, 100.0, "clearances beyond it score the same"},
              clearance_cap_m);
-    v.number({"path_scale_m", "m", 1e-3, 100.0, "scale of the path-distance term"},
-             path_scale_m);
+    v.number({"path_scale_m", "m", 1e-3, 100.0, "scale of the path-distance term"}, path_scale_m);
     v.number({"w_heading", "", 0.0, 1e6, "Fox's alpha: heading term weight"}, w_heading);
     v.number({"w_clearance", "", 0.0, 1e6, "Fox's beta: clearance term weight"}, w_clearance);
     v.number({"w_velocity", "", 0.0, 1e6, "Fox's gamma: velocity term weight"}, w_velocity);
@@ -151,7 +149,7 @@ class Dwa final : public Controller {
     std::array<double, 4> terms{};  ///< heading, clearance, velocity, path
   };
   std::vector<double> obstacle_margin_;  ///< per obstacle: the contact margin this step
-  std::vector<Candidate> candidates_;  ///< v_samples x omega_samples, reused every step
+  std::vector<Candidate> candidates_;    ///< v_samples x omega_samples, reused every step
 };
 
 }  // namespace ofnav

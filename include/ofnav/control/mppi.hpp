@@ -85,8 +85,7 @@ struct MppiParams {
   void describe(V& v) {
     v.integer({"batch_size", "", 1, 1e6, "sampled trajectories"}, batch_size);
     v.integer({"time_steps", "steps", 2, 10000, "horizon in model steps"}, time_steps);
-    v.number({"model_dt", "s", 1e-4, 10.0, "model step; must equal the control period"},
-             model_dt);
+    v.number({"model_dt", "s", 1e-4, 10.0, "model step; must equal the control period"}, model_dt);
     v.number({"temperature", "", 1e-6, 1e6, "lambda of the softmax"}, temperature);
     v.number({"gamma", "", 0.0, 1e6, "weight of the control-cost term"}, gamma);
     v.number({"vx_std", "m/s", 1e-6, 100.0, "noise on v"}, vx_std);
@@ -96,10 +95,8 @@ struct MppiParams {
               iteration_count);
     v.integer({"retry_attempt_limit", "", 0, 100, "retries after every trajectory collided"},
               retry_attempt_limit);
-    v.flag({"savitzky_golay", "", 0, 1, "smooth the sequence (Nav2 always does)"},
-           savitzky_golay);
-    v.flag({"validate_optimal_trajectory", "", 0, 1,
-            "Nav2's DefaultOptimalTrajectoryValidator"},
+    v.flag({"savitzky_golay", "", 0, 1, "smooth the sequence (Nav2 always does)"}, savitzky_golay);
+    v.flag({"validate_optimal_trajectory", "", 0, 1, "Nav2's DefaultOptimalTrajectoryValidator"},
            validate_optimal_trajectory);
     v.number({"collision_lookahead_time_s", "s", 0.0, 1e3,
               "of the optimal trajectory the validator checks"},
@@ -134,12 +131,12 @@ class Mppi final : public Controller {
 
   /// What the last step did, for tests and diagnostics.
   struct StepInfo {
-    int iterations = 0;      ///< optimisation iterations run (retries included)
-    bool all_collide = false;  ///< every sampled trajectory collided (last iteration)
+    int iterations = 0;             ///< optimisation iterations run (retries included)
+    bool all_collide = false;       ///< every sampled trajectory collided (last iteration)
     bool optimal_collides = false;  ///< the optimised sequence failed the validator
-    bool braking = false;  ///< no valid sequence after the retries: the robot brakes
-    double min_cost = 0.0;   ///< the best sample's cost in the last iteration
-    bool at_goal = false;    ///< within goal_tolerance_m: braking to rest
+    bool braking = false;           ///< no valid sequence after the retries: the robot brakes
+    double min_cost = 0.0;          ///< the best sample's cost in the last iteration
+    bool at_goal = false;           ///< within goal_tolerance_m: braking to rest
   };
   const StepInfo& lastStep() const { return last_; }
   /// The warm start for the next step: the last optimised sequence shifted by one step.

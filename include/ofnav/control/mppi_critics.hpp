@@ -39,8 +39,8 @@ namespace ofnav::mppi {
 /// velocities vx(:, t), wz(:, t) are the ones applied during it, after the acceleration
 /// limits).
 struct Trajectories {
-  Eigen::ArrayXXf vx, wz;    ///< applied velocities [m/s], [rad/s]
-  Eigen::ArrayXXf x, y, yaw; ///< poses at the end of each step [m, m, rad]
+  Eigen::ArrayXXf vx, wz;     ///< applied velocities [m/s], [rad/s]
+  Eigen::ArrayXXf x, y, yaw;  ///< poses at the end of each step [m, m, rad]
   void resize(Eigen::Index batch, Eigen::Index steps);
   Eigen::Index batch() const { return x.rows(); }
   Eigen::Index steps() const { return x.cols(); }
@@ -50,8 +50,8 @@ struct Trajectories {
 /// along it (Nav2's pruned, transformed plan; Nav2's plans come at the costmap resolution,
 /// typically 0.05 m, and its critics' offsets count points, so the spacing is fixed).
 struct LocalPath {
-  Eigen::ArrayXf x, y;       ///< capacity; the first `size` entries are used [m]
-  Eigen::ArrayXf arc;        ///< arc length from the first point [m]
+  Eigen::ArrayXf x, y;              ///< capacity; the first `size` entries are used [m]
+  Eigen::ArrayXf arc;               ///< arc length from the first point [m]
   std::vector<std::uint8_t> valid;  ///< 0: an obstacle disc overlaps the robot there
   int size = 0;
 };
@@ -106,8 +106,8 @@ struct CriticData {
   double robot_radius_m = 0.12;
   double model_dt = 0.05;
   Vec2 goal{0.0, 0.0};
-  double goal_distance_m = 0.0;    ///< robot to goal, straight line [m]
-  double remaining_path_m = 0.0;   ///< path length from the robot's progress to the goal [m]
+  double goal_distance_m = 0.0;   ///< robot to goal, straight line [m]
+  double remaining_path_m = 0.0;  ///< path length from the robot's progress to the goal [m]
   std::optional<int> furthest_reached;
   bool fail = false;  ///< set by the obstacles critic when every trajectory collides
 };
@@ -167,9 +167,9 @@ struct PathFollowCriticParams {
     v.integer({"offset_from_furthest", "points", 0, 100000,
                "path points beyond the furthest reached one"},
               offset_from_furthest);
-    v.number({"threshold_to_consider", "m", 0.0, 1e6,
-              "remaining path length below which it is off"},
-             threshold_to_consider);
+    v.number(
+        {"threshold_to_consider", "m", 0.0, 1e6, "remaining path length below which it is off"},
+        threshold_to_consider);
   }
   void validate() const;
 };
@@ -191,20 +191,19 @@ struct PathAlignCriticParams {
     v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
     v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
-    v.number({"max_path_occupancy_ratio", "", 0.0, 1.0,
-              "off when more of the path ahead is invalid"},
-             max_path_occupancy_ratio);
+    v.number(
+        {"max_path_occupancy_ratio", "", 0.0, 1.0, "off when more of the path ahead is invalid"},
+        max_path_occupancy_ratio);
     v.number({"occupancy_check_min_distance", "m", 0.0, 1e6, "path checked for that ratio"},
              occupancy_check_min_distance);
     v.integer({"offset_from_furthest", "points", 0, 100000,
                "off until the batch reaches this many points along"},
               offset_from_furthest);
-    v.integer({"trajectory_point_step", "", 1, 100000,
-               "every n-th trajectory point is compared"},
+    v.integer({"trajectory_point_step", "", 1, 100000, "every n-th trajectory point is compared"},
               trajectory_point_step);
-    v.number({"threshold_to_consider", "m", 0.0, 1e6,
-              "remaining path length below which it is off"},
-             threshold_to_consider);
+    v.number(
+        {"threshold_to_consider", "m", 0.0, 1e6, "remaining path length below which it is off"},
+        threshold_to_consider);
   }
   void validate() const;
 };
@@ -228,12 +227,9 @@ struct ObstaclesCriticParams {
     v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
     v.number({"critical_weight", "", 0.0, 1e9, "weight of the critical (collision) cost"},
              critical_weight);
-    v.number({"repulsion_weight", "", 0.0, 1e9, "weight of the repulsion cost"},
-             repulsion_weight);
-    v.number({"collision_cost", "", 0.0, 1e12, "cost of a colliding trajectory"},
-             collision_cost);
-    v.number({"collision_margin_distance", "m", 0.0, 100.0,
-              "gap below which points are penalised"},
+    v.number({"repulsion_weight", "", 0.0, 1e9, "weight of the repulsion cost"}, repulsion_weight);
+    v.number({"collision_cost", "", 0.0, 1e12, "cost of a colliding trajectory"}, collision_cost);
+    v.number({"collision_margin_distance", "m", 0.0, 100.0, "gap below which points are penalised"},
              collision_margin_distance);
     v.number({"near_goal_distance", "m", 0.0, 1e6, "no repulsion this close to the goal"},
              near_goal_distance);
@@ -270,9 +266,9 @@ struct PathAngleCriticParams {
     v.integer({"offset_from_furthest", "points", 0, 100000,
                "the target is this many points beyond the furthest"},
               offset_from_furthest);
-    v.number({"threshold_to_consider", "m", 0.0, 1e6,
-              "remaining path length below which it is off"},
-             threshold_to_consider);
+    v.number(
+        {"threshold_to_consider", "m", 0.0, 1e6, "remaining path length below which it is off"},
+        threshold_to_consider);
     v.number({"max_angle_to_furthest", "rad", 0.0, 3.2,
               "on only when the target is this far off the heading"},
              max_angle_to_furthest);
@@ -296,9 +292,9 @@ struct PreferForwardCriticParams {
     v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
     v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
-    v.number({"threshold_to_consider", "m", 0.0, 1e6,
-              "remaining path length below which it is off"},
-             threshold_to_consider);
+    v.number(
+        {"threshold_to_consider", "m", 0.0, 1e6, "remaining path length below which it is off"},
+        threshold_to_consider);
   }
   void validate() const;
 };

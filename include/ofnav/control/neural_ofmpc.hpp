@@ -3,7 +3,7 @@
 // Each step:
 //   1. OFMPC computes u_of = (v_of, omega_of) (its nominal command, prediction, speed law,
 //      overrides and limits).
-//   2. The residual MLP maps the 15 features (learning/features.hpp) to (beta_v, delta_omega)
+//   2. The residual MLP maps the 15 features (control/features.hpp) to (beta_v, delta_omega)
 //      (eq. 9-12); the command is v = clamp(beta_v * v_base), omega = clamp(omega_of +
 //      delta_omega), then the acceleration limits (eq. 8). v_base is v_of by default, the
 //      paper's choice; ResidualBase::Nominal scales OFMPC's pre-modulation nominal speed
@@ -12,8 +12,8 @@
 //      The expert's labels never ask for more than OFMPC's nominal pure-pursuit speed v_nom
 //      (ExpertParams::cap_at_nominal): v_nom is the fastest speed at which the path's curvature
 //      is reachable with omega_max = 20 deg/s. The command itself is capped there only with
-//      `cap_speed_at_nominal`, off by default: with the shipped model it cost 2.4 points of
-//      success on 1000 runs of S2 and 0.8 on S3 (docs/neural_ofmpc.md, 2026-12-21).
+//      `cap_speed_at_nominal`, off by default: with the shipped model it costs success
+//      (docs/neural_ofmpc.md).
 //      With `keep_turn_in_place` (off by default) u_of is sent unchanged, without step 3,
 //      while OFMPC turns on the spot for the geometry (see the field's comment).
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
@@ -29,10 +29,10 @@
 #include <array>
 #include <memory>
 
-#include "ofnav/control/ofmpc.hpp"
-#include "ofnav/control/safety_shield.hpp"
 #include "ofnav/control/features.hpp"
+#include "ofnav/control/ofmpc.hpp"
 #include "ofnav/control/residual_mlp.hpp"
+#include "ofnav/control/safety_shield.hpp"
 
 namespace ofnav {
 
@@ -76,8 +76,9 @@ struct NeuralOfmpcParams {
   /// The parameter table (common/parameters.hpp).
   template <class V>
   void describe(V& v) {
-    v.choice({"base", "", 0, 0, "the speed beta_v scales: ofmpc (the paper's v_of), nominal, "
-                                "stop_nominal (a model file's own base wins)"},
+    v.choice({"base", "", 0, 0,
+              "the speed beta_v scales: ofmpc (the paper's v_of), nominal, "
+              "stop_nominal (a model file's own base wins)"},
              base, std::span<const ParamChoice<ResidualBase>>(kResidualBases));
     v.flag({"shield_enabled", "", 0, 1, "check learned commands with the safety shield (§V)"},
            shield_enabled);
@@ -105,9 +106,9 @@ class NeuralOfmpc final : public Controller {
 
   /// What the last step did, for tests and traces.
   struct StepInfo {
-    UnicycleCommand ofmpc{};     ///< u_of
+    UnicycleCommand ofmpc{};                         ///< u_of
     ControlStatus ofmpc_status = ControlStatus::Ok;  ///< OFMPC's status for u_of
-    UnicycleCommand residual{};  ///< the learned command before the shield
+    UnicycleCommand residual{};                      ///< the learned command before the shield
     FeatureVector features = FeatureVector::Zero();
     bool kept_ofmpc = false;  ///< keep_turn_in_place sent u_of unchanged
     bool shield_rejected = false;

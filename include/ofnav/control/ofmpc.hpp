@@ -20,7 +20,7 @@
 //     within static_stop_margin_m of one, the corridor counts as blocked and the robot brakes.
 //     The paper's static check covers only the short horizon (0.15 m at 1 m/s) while braking
 //     from 1 m/s takes 0.5 m, so without it OFMPC drives into a wall placed across its path
-//     (found by the controller conformance suite, 2026-12-13). Each accepted command's tail was
+//     (the controller conformance suite's wall case). Each accepted command's tail was
 //     clear, so braking is always safe on the next step (the DWA admissibility argument).
 //  6. Receding obstacles (ofnav's option, `ignore_receding`, off by default). The paper calls
 //     eq. (7)'s law "time-aware" but does not say what it does with an obstacle that is not
@@ -96,16 +96,14 @@ struct OfmpcParams {
     v.number({"emergency_decel", "m/s^2", 0.01, 100.0, "a_emg of eq. (5) (the robot's a_max)"},
              emergency_decel);
     v.number({"safe_margin_m", "m", 0.0, 10.0, "delta of eq. (4) (paper §VIII)"}, safe_margin_m);
-    v.number({"guard_zone_m", "m", 0.0, 10.0,
-              "early-warning zone beyond d_safe + delta (paper §VIII)"},
-             guard_zone_m);
-    v.number({"alpha_at_risk_edge", "", 0.0, 1.0,
-              "alpha of eq. (7) where the clearance is delta"},
+    v.number(
+        {"guard_zone_m", "m", 0.0, 10.0, "early-warning zone beyond d_safe + delta (paper §VIII)"},
+        guard_zone_m);
+    v.number({"alpha_at_risk_edge", "", 0.0, 1.0, "alpha of eq. (7) where the clearance is delta"},
              alpha_at_risk_edge);
     v.number({"tca_horizon_s", "s", 0.0, 100.0, "approaches sooner than this slow further"},
              tca_horizon_s);
-    v.number({"alpha_min_tca", "", 0.0, 1.0, "the floor of eq. (7)'s time factor"},
-             alpha_min_tca);
+    v.number({"alpha_min_tca", "", 0.0, 1.0, "the floor of eq. (7)'s time factor"}, alpha_min_tca);
     v.number({"static_stop_margin_m", "m", 0.0, 10.0,
               "stop when the predicted static clearance < r_r + margin"},
              static_stop_margin_m);
@@ -141,9 +139,9 @@ struct OfmpcDiagnostics {
       std::numeric_limits<double>::infinity();  ///< d_min - d_safe, critical obstacle
   double t_ca = std::numeric_limits<double>::infinity();
   int critical_obstacle = -1;
-  bool imminent = false;  ///< short-horizon collision predicted (stop override)
-  bool risk = false;      ///< eq. (4) on the long horizon
-  bool blocked = false;   ///< static obstacle on the short horizon (stop override)
+  bool imminent = false;          ///< short-horizon collision predicted (stop override)
+  bool risk = false;              ///< eq. (4) on the long horizon
+  bool blocked = false;           ///< static obstacle on the short horizon (stop override)
   bool turning_in_place = false;  ///< step 1: heading error > turn_in_place_rad, v_nom = 0
   double static_clearance = std::numeric_limits<double>::infinity();  ///< along the prediction
   double progress_s = 0.0;  ///< arc length reached on the reference path

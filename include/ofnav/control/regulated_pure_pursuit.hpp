@@ -91,12 +91,12 @@ struct RegulatedPurePursuitParams {
     v.number({"regulated_linear_scaling_min_radius", "m", 0.0, 100.0,
               "curves tighter than this slow the robot"},
              regulated_linear_scaling_min_radius);
-    v.number({"regulated_linear_scaling_min_speed", "m/s", 0.0, 100.0,
-              "the regulated speed's floor"},
-             regulated_linear_scaling_min_speed);
-    v.flag({"use_cost_regulated_linear_velocity_scaling", "", 0, 1,
-            "slow down near static obstacles"},
-           use_cost_regulated_linear_velocity_scaling);
+    v.number(
+        {"regulated_linear_scaling_min_speed", "m/s", 0.0, 100.0, "the regulated speed's floor"},
+        regulated_linear_scaling_min_speed);
+    v.flag(
+        {"use_cost_regulated_linear_velocity_scaling", "", 0, 1, "slow down near static obstacles"},
+        use_cost_regulated_linear_velocity_scaling);
     v.number({"cost_scaling_dist", "m", 1e-3, 100.0, "clearance below which it slows"},
              cost_scaling_dist);
     v.number({"cost_scaling_gain", "", 0.0, 100.0, "v scale = gain * clearance / dist"},

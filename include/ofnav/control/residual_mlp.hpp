@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
-#include <string_view>
 #include <string>
+#include <string_view>
 
 #include "ofnav/control/features.hpp"
 
@@ -25,7 +25,7 @@ enum class ResidualBase : std::uint8_t {
   Nominal,  ///< v = beta_v * v_nom, OFMPC's speed before its safety modulation
   /// v_of, but v_nom while one of OFMPC's stop overrides holds (imminent collision or blocked
   /// corridor): the paper's base wherever it can move the robot, the nominal one where no
-  /// beta could (issue 4's stop case, applied only to the stop).
+  /// beta could (the nominal base, applied only to the stop).
   StopNominal,
 };
 

@@ -14,9 +14,8 @@
 // With OFMPC's `ignore_receding` on, an obstacle the command recedes from (commandRecedesFrom)
 // is exempt from the d_safe test, as it is from OFMPC's speed scaling: otherwise the shield
 // vetoes OFMPC's own command to drive away from an obstacle standing inside d_safe, and the
-// robot brakes beside it for good (measured with the recovery of sim/recovery.hpp, 2026-12-18:
-// Neural-OFMPC's shield replaced 53 % of the commands on s2_yield). Contact is still checked
-// along the braking tail.
+// robot brakes beside it for good (docs/simulation.md). Contact is still checked along the
+// braking tail.
 // Otherwise the caller falls back to the OFMPC command, which keeps its own stop overrides.
 #pragma once
 
@@ -66,8 +65,8 @@ struct ShieldContext {
 /// (exact arcs), never brings the robot closer to `o` than it is now, neither to its
 /// constant-velocity prediction nor to where it stands now: the receding test of OFMPC's step 6
 /// (`OfmpcParams::ignore_receding`), made on the command itself.
-bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose,
-                        const ObstacleState& o, const ShieldContext& context, int min_steps = 0);
+bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose, const ObstacleState& o,
+                        const ShieldContext& context, int min_steps = 0);
 
 /// True when the shield accepts `command` from `pose` (see above).
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,

@@ -35,16 +35,11 @@ struct RrtStarOptions {
   /// (Karaman & Frazzoli 2011, with d = 2). OMPL's default 1.1; >= 1 keeps RRT* asymptotically
   /// optimal.
   double rewire_factor = 1.1;
-  /// Iteration (sample) budget: the deterministic stop. Measured on this 2-core VM with other
-  /// builds running (docs/baselines.md, 2026-12-13, 20 seeds): 1500 iterations took a median
-  /// of 46 ms (at most 51) on the bundled cluttered map and 48 ms (at most 87) on the office
-  /// map, so the default ends well inside the 0.2 s cap; 3000 took 121 and 154 ms (at most
-  /// 234), too close to it. More iterations barely shorten the simplified path (cluttered:
-  /// median 15.634 m at 1500, 15.632 m at 3000) but find the office's doors more often (17 and
-  /// 18 of 20 seeds).
+  /// Iteration (sample) budget: the deterministic stop. The default ends well inside the 0.2 s
+  /// cap on the bundled maps; twice as many barely shorten the simplified path
+  /// (docs/baselines.md).
   std::size_t iterations = 1500;
-  /// Cap [s] on the planning thread's CPU time (issue 5: "time-bounded, default around 0.2 s";
-  /// CPU rather than wall-clock time, see above).
+  /// Cap [s] on the planning thread's CPU time (CPU rather than wall-clock time, see above).
   double max_time_s = 0.2;
   /// Run OMPL's PathSimplifier on the RRT* path (vertex reduction, shortcutting, collapsing
   /// close vertices), with its random choices seeded from the request too.

@@ -24,8 +24,8 @@
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
-#include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/sim/episode.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/world/recorded_trajectories.hpp"
 #include "ofnav/world/sampling.hpp"
 
@@ -110,7 +110,7 @@ struct ScenarioSpec {
   std::vector<ObstacleGroupSpec> obstacles;
   PerceptionNoise perception{};
   PlanLimits plan_limits{};
-  PlannerSettings planner{};   ///< overrides; key_turning_nodes.robot_radius_m follows the robot
+  PlannerSettings planner{};  ///< overrides; key_turning_nodes.robot_radius_m follows the robot
   /// Every controller's parameters (`controller.<name>` in a scenario file); the model of
   /// neural-ofmpc comes from the caller.
   ControllerSettings controller{};

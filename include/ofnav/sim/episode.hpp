@@ -11,8 +11,8 @@
 #include "ofnav/control/controller.hpp"
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
-#include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/sim/recovery.hpp"
+#include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/world/sampling.hpp"
 #include "ofnav/world/unicycle.hpp"
 
@@ -30,7 +30,7 @@ struct EpisodeConfig {
   Pose2 start{};
   Vec2 goal{0.0, 0.0};
   PlanLimits plan_limits{};
-  std::uint64_t plan_seed = 0;  ///< PlanRequest::seed of the one plan (randomised planners)
+  std::uint64_t plan_seed = 0;        ///< PlanRequest::seed of the one plan (randomised planners)
   PerceptionNoise perception{};       ///< none by default: the paper assumes perfect perception
   std::uint64_t perception_seed = 0;  ///< seeds the perception noise stream
   RecoveryOptions recovery{};  ///< replanning when blocked; off by default (sim/recovery.hpp)

@@ -30,10 +30,10 @@ struct RecoveryOptions {
   /// (EpisodeConfig::validate).
   double blocked_after_s = 2.0;
   double stopped_speed_mps = 0.01;
-  /// An obstacle is marked when it is slower than this [m/s] (>= 1 mm/s) and its disc is within `near_m`
-  /// of the robot's disc. OFMPC comes to rest before a disc standing ahead once its nominal
-  /// arc's 10 steps (0.5 m at 1 m/s) end within d_safe(1 m/s) = 1.07 m of it: 1.57 m between
-  /// centres, a gap of 1.2 m. 1.5 m covers that.
+  /// An obstacle is marked when it is slower than this [m/s] (>= 1 mm/s) and its disc is within
+  /// `near_m` of the robot's disc. OFMPC comes to rest before a disc standing ahead once its
+  /// nominal arc's 10 steps (0.5 m at 1 m/s) end within d_safe(1 m/s) = 1.07 m of it: 1.57 m
+  /// between centres, a gap of 1.2 m. 1.5 m covers that.
   double standing_speed_mps = 0.05;
   double near_m = 1.5;
   /// Added to a marked obstacle's radius [m]: room for it to shift while the robot passes.
