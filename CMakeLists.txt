@@ -117,6 +117,7 @@ if(OFNAV_BUILD_APPS)
     src/io/format_error.cpp
     src/io/file_text.cpp
     src/io/yaml_util.cpp
+    src/io/yaml_layers.cpp
     src/io/scenario_loader.cpp
     src/io/model_file.cpp
     src/io/training_config.cpp

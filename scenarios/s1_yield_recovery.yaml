@@ -5,36 +5,9 @@
 #   - controller.ofmpc.ignore_receding: OFMPC (and Neural-OFMPC's base and shield) does not
 #     slow for, or veto, motion away from an obstacle, so the robot can leave it.
 # The same run seed gives the same map, start, goal and initial obstacles as s1_yield.yaml.
+base: s1_yield.yaml
 name: s1_yield_recovery
 description: Cluttered static map with narrow passages and a few dynamic obstacles; the obstacles wait while their next step would run into the robot; a robot blocked next to standing obstacles replans around them, and OFMPC does not slow for obstacles it drives away from.
-map:
-  generator:
-    kind: random
-    width_m: 30
-    height_m: 20
-    resolution: 0.2   # paper §VIII
-    seed: 3
-    density: 0.22
-dt: 0.05
-max_steps: 12000
-goal_tolerance_m: 0.2
-robot:
-  radius_m: 0.12
-  v_max: 1.0
-  omega_max: 0.3490658503988659   # 20 deg/s
-start_goal:
-  mode: sampled
-  min_clearance_m: 0.5
-  min_distance_m: 15.0
-obstacles:
-  - name: walkers
-    model: random_walk
-    reaction: yield
-    count: 3
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    spawn:
-      keep_out_m: 2.0
 recovery:
   enabled: on
 controller:

@@ -2,31 +2,10 @@
 # s2.yaml's, so the same run seed gives the same map, start, goal and initial obstacles.
 # The paper does not say whether its obstacles can walk into a robot that stands still;
 # every failure it reports is a timeout. docs/scenarios.md compares the three readings.
+base: s2.yaml
 name: s2_yield
 description: Warehouse aisles with moderate traffic crossing the route; the obstacles wait while their next step would run into the robot.
-map:
-  file: ../maps/warehouse.yaml
-start_goal:
-  mode: sampled
-  min_clearance_m: 0.5
-  min_distance_m: 15.0
-obstacles:
-  - name: crossers
-    model: linear
-    reaction: yield
-    count: 5
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    heading: crossing
-    crossing_spread_deg: 30
-    spawn:
-      near_route_m: 3.0
-      keep_out_m: 2.0
-  - name: walkers
-    model: random_walk
-    reaction: yield
-    count: 3
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    spawn:
-      keep_out_m: 2.0
+obstacles[0]:
+  reaction: yield
+obstacles[1]:
+  reaction: yield

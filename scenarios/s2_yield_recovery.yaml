@@ -5,34 +5,9 @@
 #   - controller.ofmpc.ignore_receding: OFMPC (and Neural-OFMPC's base and shield) does not
 #     slow for, or veto, motion away from an obstacle, so the robot can leave it.
 # The same run seed gives the same map, start, goal and initial obstacles as s2_yield.yaml.
+base: s2_yield.yaml
 name: s2_yield_recovery
 description: Warehouse aisles with moderate traffic crossing the route; the obstacles wait while their next step would run into the robot; a robot blocked next to standing obstacles replans around them, and OFMPC does not slow for obstacles it drives away from.
-map:
-  file: ../maps/warehouse.yaml
-start_goal:
-  mode: sampled
-  min_clearance_m: 0.5
-  min_distance_m: 15.0
-obstacles:
-  - name: crossers
-    model: linear
-    reaction: yield
-    count: 5
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    heading: crossing
-    crossing_spread_deg: 30
-    spawn:
-      near_route_m: 3.0
-      keep_out_m: 2.0
-  - name: walkers
-    model: random_walk
-    reaction: yield
-    count: 3
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    spawn:
-      keep_out_m: 2.0
 recovery:
   enabled: on
 controller:

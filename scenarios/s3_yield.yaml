@@ -2,34 +2,10 @@
 # s3.yaml's, so the same run seed gives the same map, start, goal and initial obstacles.
 # The paper does not say whether its obstacles can walk into a robot that stands still;
 # every failure it reports is a timeout. docs/scenarios.md compares the three readings.
+base: s3.yaml
 name: s3_yield
 description: Cluttered generated map with dense linear and random-walk traffic; the obstacles wait while their next step would run into the robot.
-map:
-  generator:
-    kind: random
-    width_m: 30
-    height_m: 20
-    resolution: 0.2
-    seed: 21
-    density: 0.10
-start_goal:
-  mode: sampled
-  min_clearance_m: 0.5
-  min_distance_m: 15.0
-obstacles:
-  - name: linear
-    model: linear
-    reaction: yield
-    count: 8
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    spawn:
-      keep_out_m: 2.0
-  - name: walkers
-    model: random_walk
-    reaction: yield
-    count: 8
-    speed_mps: [0.2, 0.5]
-    radius_m: 0.25
-    spawn:
-      keep_out_m: 2.0
+obstacles[0]:
+  reaction: yield
+obstacles[1]:
+  reaction: yield

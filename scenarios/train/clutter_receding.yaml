@@ -3,14 +3,8 @@
 # Never used for evaluation.
 # Training scenario (never used for evaluation): narrow passages and a few walkers, like S1 but
 # on its own generated map.
+base: clutter.yaml
 name: train_clutter_receding
-map:
-  generator: {kind: random, width_m: 30, height_m: 20, resolution: 0.2, seed: 101, density: 0.18}
-start_goal: {mode: sampled, min_clearance_m: 0.5, min_distance_m: 15.0}
-obstacles:
-  - {name: walkers, model: random_walk, count: 4, speed_mps: [0.2, 0.5], radius_m: 0.25,
-     spawn: {keep_out_m: 2.0}}
-
 controller:
   ofmpc:
     ignore_receding: on

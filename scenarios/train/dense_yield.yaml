@@ -3,12 +3,9 @@
 # for configs/train_yield.yaml (variant N in docs/neural_ofmpc.md). Never used for evaluation.
 # Training scenario (never used for evaluation): dense mixed traffic, like S3 but on its own
 # generated map.
+base: dense.yaml
 name: train_dense_yield
-map:
-  generator: {kind: random, width_m: 30, height_m: 20, resolution: 0.2, seed: 103, density: 0.08}
-start_goal: {mode: sampled, min_clearance_m: 0.5, min_distance_m: 15.0}
-obstacles:
-  - {name: linear, model: linear, reaction: yield, count: 8, speed_mps: [0.2, 0.5], radius_m: 0.25,
-     spawn: {keep_out_m: 2.0}}
-  - {name: walkers, model: random_walk, reaction: yield, count: 8, speed_mps: [0.2, 0.5], radius_m: 0.25,
-     spawn: {keep_out_m: 2.0}}
+obstacles[0]:
+  reaction: yield
+obstacles[1]:
+  reaction: yield

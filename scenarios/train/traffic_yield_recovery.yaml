@@ -1,15 +1,8 @@
 # Training only: scenarios/train/traffic_yield.yaml with the recovery and OFMPC's ignore_receding
 # on (as scenarios/s*_yield_recovery.yaml), for configs/train_yield_recovery.yaml (variant P
 # in docs/neural_ofmpc.md). Never used for evaluation.
+base: traffic_yield.yaml
 name: train_traffic_yield_recovery
-map:
-  generator: {kind: corridors, width_m: 30, height_m: 20, resolution: 0.2, seed: 102}
-start_goal: {mode: sampled, min_clearance_m: 0.5, min_distance_m: 15.0}
-obstacles:
-  - {name: crossers, model: linear, reaction: yield, count: 6, speed_mps: [0.2, 0.5], radius_m: 0.25,
-     heading: crossing, spawn: {near_route_m: 3.0, keep_out_m: 2.0}}
-  - {name: walkers, model: random_walk, reaction: yield, count: 3, speed_mps: [0.2, 0.5], radius_m: 0.25,
-     spawn: {keep_out_m: 2.0}}
 recovery:
   enabled: on
 controller:

@@ -362,14 +362,10 @@ void readRecovery(const Reader& r, const YAML::Node& n, ScenarioSpec& s) {
 }  // namespace
 
 ScenarioSpec parseScenarioSpec(const fs::path& file) {
-  const std::string text = detail::readWholeFile(file, "scenario");
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
-  }
-  const Reader r(file);
+  // `base:` (yaml_layers.hpp): the file may build on another and give only what differs.
+  const detail::LayeredYaml layers = detail::loadLayeredYaml(file, "scenario");
+  YAML::Node doc = layers.doc;  // non-const: a missing key reads as undefined, not invalid
+  const Reader r(layers);
   if (!doc.IsMap()) {
     throw FormatError(file, "", "expected a map of scenario keys, got " + describe(doc));
   }

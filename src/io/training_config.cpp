@@ -51,17 +51,13 @@ void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
 }  // namespace
 
 TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
-  const std::string text = detail::readWholeFile(file, "training config");
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
-  }
+  // `base:` (yaml_layers.hpp): the file may build on another and give only what differs.
+  const detail::LayeredYaml layers = detail::loadLayeredYaml(file, "training config");
+  YAML::Node doc = layers.doc;  // non-const: a missing key reads as undefined, not invalid
   if (!doc.IsMap()) {
     throw FormatError(file, "", "expected a map of training keys, got " + describe(doc));
   }
-  const Reader r(file);
+  const Reader r(layers);
   r.checkKeys(doc, "",
               {"episodes", "max_steps", "seed", "planner", "scenarios", "expert", "weights",
                "trainer", "neural"});
@@ -82,7 +78,7 @@ TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
       r.fail(q, sc[i], "expected a file name, got " + describe(sc[i]));
     }
     const std::filesystem::path f = sc[i].Scalar();
-    out.scenarios.push_back(f.is_absolute() ? f : file.parent_path() / f);
+    out.scenarios.push_back(f.is_absolute() ? f : r.fileOf(sc[i]).parent_path() / f);
   }
   readExpert(r, doc["expert"], c.expert);
   const YAML::Node w = doc["weights"];

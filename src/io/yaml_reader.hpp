@@ -20,6 +20,7 @@
 #include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 #include "ofnav/io/format_error.hpp"
+#include "yaml_layers.hpp"
 #include "yaml_util.hpp"
 
 namespace ofnav::io::detail {
@@ -29,10 +30,19 @@ namespace ofnav::io::detail {
 class YamlReader {
  public:
   explicit YamlReader(std::filesystem::path file) : file_(std::move(file)) {}
+  /// A reader over a merged document (yaml_layers.hpp): errors name, and relative paths resolve
+  /// against, the file each node came from. `layers` must outlive the reader.
+  explicit YamlReader(const LayeredYaml& layers)
+      : file_(layers.sources.back().second), layers_(&layers) {}
+
+  /// The file `node` came from.
+  std::filesystem::path fileOf(const YAML::Node& node) const {
+    return layers_ ? layers_->fileOf(node) : file_;
+  }
 
   [[noreturn]] void fail(const std::string& path, const YAML::Node& node,
                          const std::string& message) const {
-    throw FormatError(file_, "field '" + path + "'" + markSuffix(node.Mark()), message);
+    throw FormatError(fileOf(node), "field '" + path + "'" + markSuffix(node.Mark()), message);
   }
 
   /// Rejects keys outside `known` and requires `node` to be a map (or absent).
@@ -50,7 +60,7 @@ class YamlReader {
       // yaml-cpp keeps the first of two equal keys and drops the second without a word.
       if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
         const std::string where = path.empty() ? "at the top level" : "in '" + path + "'";
-        throw FormatError(file_, "line " + std::to_string(kv.first.Mark().line + 1),
+        throw FormatError(fileOf(kv.first), "line " + std::to_string(kv.first.Mark().line + 1),
                           "key '" + key + "' appears twice " + where);
       }
       seen.push_back(key);
@@ -60,7 +70,7 @@ class YamlReader {
         std::string list;
         for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
         const std::string where = path.empty() ? "at the top level" : "in '" + path + "'";
-        throw FormatError(file_, "line " + std::to_string(kv.first.Mark().line + 1),
+        throw FormatError(fileOf(kv.first), "line " + std::to_string(kv.first.Mark().line + 1),
                           "unknown key '" + key + "' " + where + " (known: " + list + ")");
       }
     }
@@ -206,7 +216,7 @@ class YamlReader {
       fail(join(path, key), node, "expected a file name, got " + describe(node));
     }
     const std::filesystem::path f = node.Scalar();
-    return f.is_absolute() ? f : file_.parent_path() / f;
+    return f.is_absolute() ? f : fileOf(node).parent_path() / f;
   }
 
   const std::filesystem::path& path() const { return file_; }
@@ -223,6 +233,7 @@ class YamlReader {
   }
 
   std::filesystem::path file_;
+  const LayeredYaml* layers_ = nullptr;
 };
 
 /// The keys of a parameter table, in its order.

@@ -692,8 +692,8 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
 }
 
 TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTwoSwitches) {
-  // scenarios/sN_yield_recovery.yaml: sN_yield.yaml's text (comments, name and description
-  // aside) followed by `recovery: enabled: on` and OFMPC's `ignore_receding: on`, nothing else.
+  // scenarios/sN_yield_recovery.yaml: `base: sN_yield.yaml` (comments, name and description
+  // aside) and `recovery: enabled: on` and OFMPC's `ignore_receding: on`, nothing else.
   const fs::path dir = fs::path(OFNAV_SOURCE_DIR) / "scenarios";
   const auto body = [](const fs::path& f) {
     std::ifstream in(f);
@@ -712,9 +712,13 @@ TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyIn
     const std::string base = std::string(n) + "_yield";
     const std::string plain = body(dir / (base + ".yaml"));
     const std::string variant = body(dir / (base + "_recovery.yaml"));
-    EXPECT_EQ(variant, plain +
-                           "recovery:\n  enabled: on\ncontroller:\n  ofmpc:\n"
-                           "    ignore_receding: on\n");
+    // The variant is its base and the two switches, written as an override (`base:`).
+    EXPECT_EQ(variant, "base: " + base +
+                           ".yaml\nrecovery:\n  enabled: on\ncontroller:\n"
+                           "  ofmpc:\n    ignore_receding: on\n");
+    EXPECT_THAT(plain, HasSubstr("base: " + std::string(n) +
+                                 ".yaml\nobstacles[0]:\n"
+                                 "  reaction: yield\n"));
     const ScenarioSpec a = parseScenarioSpec(dir / (base + ".yaml"));
     const ScenarioSpec b = parseScenarioSpec(dir / (base + "_recovery.yaml"));
     EXPECT_FALSE(a.recovery.enabled);
@@ -722,6 +726,79 @@ TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyIn
     EXPECT_TRUE(b.recovery.enabled);
     EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
   }
+}
+
+// --- base: overrides ------------------------------------------------------------------------
+
+TEST(ScenarioLoaderBase, AFileBuildsOnItsBaseAndGivesOnlyWhatDiffers) {
+  TempDir dir;
+  fs::create_directories(dir / "shared");
+  writeFile(dir / "shared" / "base.yaml",
+            "name: base\n"
+            "map: {generator: {kind: random, width_m: 10, height_m: 8, seed: 4}}\n"
+            "robot: {radius_m: 0.2, v_max: 0.8}\n"
+            "obstacles:\n"
+            "  - {name: a, model: linear, count: 2}\n"
+            "  - {name: b, model: random_walk, count: 1}\n");
+  const fs::path file = writeFile(dir / "variant.yaml",
+                                  "base: shared/base.yaml\n"
+                                  "name: variant\n"
+                                  "robot: {v_max: 0.5}\n"
+                                  "obstacles[1]:\n"
+                                  "  reaction: yield\n"
+                                  "  count: 3\n");
+  const ScenarioSpec s = parseScenarioSpec(file);
+  EXPECT_EQ(s.name, "variant");
+  EXPECT_DOUBLE_EQ(s.robot_radius_m, 0.2);  // the base's, merged key by key
+  EXPECT_DOUBLE_EQ(s.limits.v_max, 0.5);    // the variant's
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].count, 2);
+  EXPECT_EQ(s.obstacles[0].reaction, ObstacleReaction::None);
+  EXPECT_EQ(s.obstacles[1].name, "b");
+  EXPECT_EQ(s.obstacles[1].count, 3);
+  EXPECT_EQ(s.obstacles[1].reaction, ObstacleReaction::Yield);
+  ASSERT_TRUE(s.map.generator.has_value());
+  EXPECT_EQ(s.map.generator->seed, 4u);
+}
+
+TEST(ScenarioLoaderBase, PathsResolveAndErrorsPointToTheFileThatWroteTheKey) {
+  TempDir dir;
+  fs::create_directories(dir / "a");
+  // A map file named by the base resolves against the base's folder, not the variant's.
+  writeFile(dir / "a" / "base.yaml", "name: b\nmap: {file: grid.yaml}\nrobot: {v_max: 0.8}\n");
+  const fs::path file = writeFile(dir / "v.yaml", "base: a/base.yaml\nname: v\n");
+  EXPECT_EQ(fs::path(parseScenarioSpec(file).map.file), dir / "a" / "grid.yaml");
+  // A bad value in the base names the base and its line; one in the variant names the variant.
+  writeFile(dir / "a" / "bad.yaml", "name: b\nmap: {file: grid.yaml}\nrobot: {v_max: -1}\n");
+  const fs::path v1 = writeFile(dir / "v1.yaml", "base: a/bad.yaml\nname: v1\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(v1); }),
+              HasSubstr((dir / "a" / "bad.yaml").string() + ": field 'robot.v_max' (line 3)"));
+  const fs::path v2 = writeFile(dir / "v2.yaml", "base: a/base.yaml\nname: v2\nrobot: {v_mx: 1}\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(v2); }),
+              HasSubstr(v2.string() + ": line 3: unknown key 'v_mx' in 'robot'"));
+}
+
+TEST(ScenarioLoaderBase, RefusesLoopsMissingElementsAndDuplicateKeys) {
+  TempDir dir;
+  const fs::path a = writeFile(dir / "a.yaml", "base: b.yaml\nname: a\n");
+  writeFile(dir / "b.yaml", "base: a.yaml\nname: b\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(a); }),
+              HasSubstr("field 'base' (line 1): 'a.yaml' is this file's own base"));
+  writeFile(dir / "base.yaml",
+            "name: base\nmap: {generator: {kind: random}}\n"
+            "obstacles:\n  - {model: linear, count: 1}\n");
+  const fs::path past =
+      writeFile(dir / "past.yaml", "base: base.yaml\nobstacles[1]:\n  reaction: yield\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(past); }),
+              HasSubstr("line 2: 'obstacles[1]': the base's 'obstacles' has no element 1"));
+  const fs::path none = writeFile(dir / "none.yaml", "base: base.yaml\nwalls[0]: 1\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(none); }),
+              HasSubstr("'walls[0]': the base has no sequence 'walls'"));
+  const fs::path twice = writeFile(dir / "twice.yaml", "base: base.yaml\nname: x\nname: y\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(twice); }),
+              HasSubstr("line 3: key 'name' appears twice at the top level"));
+  const fs::path missing = writeFile(dir / "missing.yaml", "base: nowhere.yaml\n");
+  EXPECT_THAT(formatErrorOf([&] { parseScenarioSpec(missing); }), HasSubstr("nowhere.yaml"));
 }
 
 // --- Every key lands in the spec ---------------------------------------------------------------
