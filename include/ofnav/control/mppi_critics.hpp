@@ -117,14 +117,20 @@ struct CriticData {
 /// batch reaches. Computed once per scoring and cached in data.furthest_reached.
 int furthestReachedPathPoint(CriticData& data);
 
+/// The fields every critic's table starts with: on/off and Nav2's cost power.
+template <class V>
+void describeCritic(V& v, bool& enabled, int& power) {
+  v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
+  v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+}
+
 struct ConstraintCriticParams {
   bool enabled = true;
   int power = 1;
   double weight = 4.0;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
   }
   void validate() const;
@@ -140,8 +146,7 @@ struct GoalCriticParams {
   double threshold_to_consider = 1.4;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
     v.number({"threshold_to_consider", "m", 0.0, 1e6,
               "it scores when the goal distance or the remaining path is below this"},
@@ -161,8 +166,7 @@ struct PathFollowCriticParams {
   double threshold_to_consider = 1.4;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
     v.integer({"offset_from_furthest", "points", 0, 100000,
                "path points beyond the furthest reached one"},
@@ -188,8 +192,7 @@ struct PathAlignCriticParams {
   double threshold_to_consider = 0.5;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
     v.number(
         {"max_path_occupancy_ratio", "", 0.0, 1.0, "off when more of the path ahead is invalid"},
@@ -223,8 +226,7 @@ struct ObstaclesCriticParams {
   double inflation_radius = 0.55;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"critical_weight", "", 0.0, 1e9, "weight of the critical (collision) cost"},
              critical_weight);
     v.number({"repulsion_weight", "", 0.0, 1e9, "weight of the repulsion cost"}, repulsion_weight);
@@ -260,8 +262,7 @@ struct PathAngleCriticParams {
   double max_angle_to_furthest = 1.0;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
     v.integer({"offset_from_furthest", "points", 0, 100000,
                "the target is this many points beyond the furthest"},
@@ -289,8 +290,7 @@ struct PreferForwardCriticParams {
   double threshold_to_consider = 0.5;
   template <class V>
   void describe(V& v) {
-    v.flag({"enabled", "", 0, 1, "score with this critic"}, enabled);
-    v.integer({"power", "", 1, 8, "costs += (weight * cost)^power"}, power);
+    describeCritic(v, enabled, power);
     v.number({"weight", "", 0.0, 1e9, "critic weight"}, weight);
     v.number(
         {"threshold_to_consider", "m", 0.0, 1e6, "remaining path length below which it is off"},
