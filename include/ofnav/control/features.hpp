@@ -4,13 +4,16 @@
 // The paper names the feature groups but not their definitions; this is ofnav's choice, each
 // entry normalised to about [-1, 1] (docs/neural_ofmpc.md lists them with their scales):
 //
+// clang-format off
 //   #   feature                                           normalisation
 //   0   imminent-collision flag (1-3 step horizon)        0 / 1
 //   1   risk flag d_min <= d_safe + delta (10 steps)      0 / 1
-//   2   time to closest approach of the critical obst.    clamp(t_ca / tca_scale_s, 0, 1); 1 if
-//   none 3   predicted clearance (d_min - d_safe) / guard      clamp to [-1, 1]; 1 if none 4-5
-//   critical obstacle's velocity relative to the      R(-yaw) (v_o - v_r) / relative_speed_scale,
-//       robot, in the robot frame (x ahead, y left)       each clamped to [-1, 1]; 0 if none
+//   2   time to closest approach of the critical obst.    clamp(t_ca / tca_scale_s, 0, 1);
+//                                                         1 if none
+//   3   predicted clearance (d_min - d_safe) / guard      clamp to [-1, 1]; 1 if none
+//   4-5 critical obstacle's velocity relative to the      R(-yaw) (v_o - v_r) /
+//       robot, in the robot frame (x ahead, y left)       relative_speed_scale, each clamped
+//                                                         to [-1, 1]; 0 if none
 //   6   heading error to the path tangent / pi            in [-1, 1]
 //   7   signed lateral deviation (left of the path > 0)   / lateral_scale_m, clamped to [-1, 1]
 //   8   v / v_max (the command applied last step)         [0, 1]
@@ -20,6 +23,7 @@
 //   12-13 bearing of the critical obstacle in the robot   sin, cos; (0, 0) if none
 //       frame
 //   14  static clearance along OFMPC's predicted motion   / static_clearance_scale_m, clamp [0, 1]
+// clang-format on
 //
 // The "most critical obstacle" is the one with the smallest predicted clearance on the long
 // horizon (OfmpcDiagnostics::critical_obstacle). Entry 14 replaces the paper's "binary episode
