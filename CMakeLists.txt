@@ -208,7 +208,7 @@ if(OFNAV_BUILD_APPS)
   target_compile_options(ofnav PRIVATE -Wall -Wextra)
   set_target_properties(ofnav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-  # Studies behind the documented parameter choices (docs/planners.md).
+  # Studies behind the documented parameter choices (docs/experiments/).
   add_executable(ofnav_sdm_study apps/studies/sdm_mode_study.cpp)
   target_link_libraries(ofnav_sdm_study PRIVATE ofnav_core ofnav_io fmt::fmt)
   set_target_properties(ofnav_sdm_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,4 +1,4 @@
-// Per-step cost of the local controllers (docs/benchmarks.md): OFMPC (also with its
+// Per-step cost of the local controllers (docs/experiments/benchmarks.md): OFMPC (also with its
 // ignore_receding option), Neural-OFMPC and the peer baselines RPP, DWA and MPPI with 1, 10 and
 // 50 obstacles around the robot on a 512 x 512 map.
 #include <benchmark/benchmark.h>

@@ -1,5 +1,6 @@
 // Query-time micro-benchmarks: ofnav's astar, sdm-astar and improved-astar against the Boost
-// Graph Library's astar_search on the same 512 x 512 grids, in the same run (docs/benchmarks.md).
+// Graph Library's astar_search on the same 512 x 512 grids, in the same run
+// (docs/experiments/benchmarks.md).
 //
 // One benchmark iteration runs the whole fixed query set (kQueries start/goal pairs) once, in
 // order; "Time" is therefore the time of kQueries queries and the t/query counter divides it out.

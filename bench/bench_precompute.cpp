@@ -1,6 +1,6 @@
 // The one-off per-map work, timed at 128^2 ... 1024^2 cells to show it is O(cells)
-// (docs/benchmarks.md). One iteration builds the object once; Complexity(oN) fits time = k * N
-// with N = cells, and t/cell is the CPU time divided by the cell count.
+// (docs/experiments/benchmarks.md). One iteration builds the object once; Complexity(oN)
+// fits time = k * N with N = cells, and t/cell is the CPU time divided by the cell count.
 
 #include <benchmark/benchmark.h>
 

@@ -14,12 +14,14 @@ expert:                      # the hybrid expert (paper §VI-A, eq. 15-16)
   horizon_steps: 20          # 1 s at 20 Hz
   screening: contact         # multi-step collision check (contact | dsafe)
   contact_margin_m: 0.1
-  dwell_steps: 0             # stand-still check after the stop; measured no gain (docs/neural_ofmpc.md)
+  dwell_steps: 0             # stand-still check after the stop; measured no gain
+                             # (docs/experiments/neural_ofmpc_study.md)
   lateral_scale_m: 0.5
   w_tracking: 1.0
   w_clearance: 1.0
   w_smoothness: 0.1
-  w_progress: 3.0            # chosen on the training scenarios (docs/neural_ofmpc.md)
+  w_progress: 3.0            # chosen on the training scenarios
+                             # (docs/experiments/neural_ofmpc_study.md)
 weights:                     # per-sample weights of the Huber loss (eq. 17)
   critical: 2.0
   manoeuvre: 1.0

@@ -1,4 +1,4 @@
-# Variant O (docs/neural_ofmpc.md): configs/train.yaml on the training scenarios with OFMPC's
+# Variant O (docs/experiments/neural_ofmpc_study.md): configs/train.yaml on the training scenarios with OFMPC's
 # ignore_receding option on (docs/simulation.md). `ofnav train --config configs/train_receding.yaml --seed 1 --out DIR`.
 base: train.yaml
 scenarios:                   # training scenarios only; evaluation scenarios are never used

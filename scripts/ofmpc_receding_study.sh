@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# OFMPC's `ignore_receding` option (docs/simulation.md, "Receding obstacles"): every paper
-# scenario and its reacting variants, with the option off (the shipped scenario files) and on
-# (the same files with `controller: {ofmpc: {ignore_receding: on}}` added), on the same run
-# seeds, for A*-OFMPC, Improved A*-OFMPC and Improved A*-Neural-OFMPC (the shipped model unless
-# MODEL is given).
+# OFMPC's `ignore_receding` option (docs/experiments/receding_and_recovery.md, "Receding
+# obstacles"): every paper scenario and its reacting variants, with the option off (the shipped
+# scenario files) and on (the same files with `controller: {ofmpc: {ignore_receding: on}}`
+# added), on the same run seeds, for A*-OFMPC, Improved A*-OFMPC and Improved A*-Neural-OFMPC
+# (the shipped model unless MODEL is given).
 # Prints one Markdown table. Usage: scripts/ofmpc_receding_study.sh [RUNS] [SEED] [MODEL]
 # (MODEL: the Neural-OFMPC model file, models/neural_ofmpc.ofnn by default).
 set -euo pipefail

@@ -9,7 +9,7 @@
 #   - Fig. 2 (both configurations on run 0 of the Table I evaluation) as out/fig2_*.png;
 #   - `ofnav reproduce`: Tables I-II and Figs. 1-5 with the shipped Neural-OFMPC model, and
 #     out/reproduce/REPORT.md with the paper's numbers beside ofnav's.
-# docs/results.md records what this printed and compares it with the paper.
+# docs/experiments/reproduction.md records what this printed and compares it with the paper.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${OFNAV_JOBS:-2}"

@@ -20,7 +20,7 @@ endif()
 if(OFNAV_BUILD_APPS)
   file(GLOB OFNAV_IO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
   add_executable(ofnav_io_tests ${OFNAV_IO_TEST_SOURCES})
-  target_link_libraries(ofnav_io_tests PRIVATE ofnav::io ofnav::core GTest::gmock GTest::gtest GTest::gtest_main)
+  target_link_libraries(ofnav_io_tests PRIVATE ofnav::io ofnav::core yaml-cpp GTest::gmock GTest::gtest GTest::gtest_main)
   target_compile_definitions(ofnav_io_tests PRIVATE
     OFNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(ofnav_io_tests DISCOVERY_TIMEOUT 120)

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "ofnav/io/model_file.hpp"
+#include "ofnav/io/scenario_loader.hpp"
 
 #ifndef OFNAV_GIT_COMMIT
 #define OFNAV_GIT_COMMIT "unknown"
@@ -115,6 +116,12 @@ std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& 
                                             const std::string& file) {
   if (!eval::needsModel(configs)) return nullptr;
   return std::make_shared<const ResidualMlp>(io::loadResidualModel(file));
+}
+
+int printScenarioConfig(const std::filesystem::path& file) {
+  const std::string yaml = io::resolvedScenarioYaml(file);
+  fmt::print("# the resolved configuration of {}\n{}", file.string(), yaml);
+  return kExitOk;
 }
 
 std::filesystem::path resolveScenario(const std::string& name, const std::filesystem::path& root,

@@ -54,6 +54,14 @@ std::shared_ptr<const ResidualMlp> modelFor(const std::vector<eval::RunConfig>& 
 std::filesystem::path resolveScenario(const std::string& name, const std::filesystem::path& root,
                                       const std::string& option);
 
+/// `--print-config`: prints the fully resolved scenario (io::resolvedScenarioYaml: every key
+/// with the value it takes, defaults included, `base:` merged) on stdout, runs nothing, and
+/// returns kExitOk. Throws io::FormatError on a bad file, as loading it would.
+inline constexpr const char* kPrintConfigHelp =
+    "Print the fully resolved configuration (every key with the value it takes, defaults "
+    "included, base: merged) as YAML and exit without running";
+int printScenarioConfig(const std::filesystem::path& file);
+
 /// A one-line progress bar on stderr, redrawn in place (EvaluationOptions::progress).
 void drawProgress(std::size_t done, std::size_t total);
 

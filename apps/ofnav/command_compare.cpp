@@ -34,6 +34,7 @@ struct CompareArgs {
   std::string out;
   bool quiet = false;
   bool list_configs = false;
+  bool print_config = false;
 };
 
 std::string joinedNames(const std::vector<eval::RunConfig>& configs) {
@@ -167,6 +168,15 @@ int compareCommand(const CompareArgs& a) {
     for (const auto& c : configs) fmt::print("{}\t{}\n", c.name, eval::displayName(c));
     return kExitOk;
   }
+  if (a.print_config) {
+    // One YAML document a scenario, in the order given.
+    const std::vector<ScenarioInput> inputs = loadScenarios(a.scenarios, a.root);
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      if (i > 0) fmt::print("---\n");
+      printScenarioConfig(inputs[i].file);
+    }
+    return kExitOk;
+  }
   // Everything that can be bad input is checked before anything is run or written.
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
   if (a.out.empty()) throw InputError("--out: required (the folder for the tables and figures)");
@@ -240,7 +250,8 @@ void registerCompareCommand(CLI::App& app, Action& action) {
   CLI::App* c = app.add_subcommand(
       "compare",
       "Run every configuration on identical episodes of several scenarios: one table and one "
-      "overlay figure per scenario, OUT/summary.json and OUT/COMPARE.md (docs/results.md).");
+      "overlay figure per scenario, OUT/summary.json and OUT/COMPARE.md "
+      "(docs/experiments/controller_comparison.md).");
   c->add_option("--scenarios", a->scenarios,
                 "Comma-separated scenario names (ROOT/scenarios/NAME.yaml) or .yaml paths")
       ->capture_default_str();
@@ -269,6 +280,7 @@ void registerCompareCommand(CLI::App& app, Action& action) {
                 "Output folder: COMPARE.md, summary.json and per scenario NAME/table.md, "
                 "runs.csv, timings.csv, summary.json, paths.png");
   c->add_flag("--quiet", a->quiet, "No progress output on stderr");
+  c->add_flag("--print-config", a->print_config, kPrintConfigHelp);
   c->callback([a, &action] { action = [a] { return compareCommand(*a); }; });
 }
 

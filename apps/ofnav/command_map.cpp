@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "ofnav/io/map_loader.hpp"
@@ -44,8 +44,8 @@ std::vector<std::string> cellRows(const OccupancyGrid& g) {
 /// The numeric `map generate` flags: each is the MapGeneratorOptions field of that name with
 /// '-' for '_', so a field's validation message can name its flag.
 constexpr std::array<const char*, 11> kGenerateNumberFlags = {
-    "--width-m",      "--height-m",     "--resolution",       "--density",
-    "--obstacle-min-m", "--obstacle-max-m", "--room-min-m",     "--door-width-m",
+    "--width-m",          "--height-m",         "--resolution", "--density",
+    "--obstacle-min-m",   "--obstacle-max-m",   "--room-min-m", "--door-width-m",
     "--corridor-width-m", "--wall-thickness-m", "--block-m"};
 
 bool isGenerateNumberFlag(const std::string& flag) {

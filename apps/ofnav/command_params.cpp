@@ -60,8 +60,9 @@ std::string table(const std::string& name, P params) {
 void registerParamsCommand(CLI::App& app, Action& action) {
   auto only = std::make_shared<std::string>();
   CLI::App* c = app.add_subcommand(
-      "params", "Print every controller's parameters (scenario keys controller.NAME.*) as "
-                "Markdown tables: unit, range, default, what each does (docs/controllers.md)");
+      "params",
+      "Print every controller's parameters (scenario keys controller.NAME.*) as "
+      "Markdown tables: unit, range, default, what each does (docs/controllers.md)");
   c->add_option("--controller", *only, "Only this controller")
       ->check(CLI::IsMember({"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi"}));
   c->callback([&action, only] {

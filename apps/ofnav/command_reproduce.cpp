@@ -111,37 +111,44 @@ void episodeFigure(const Scenario& scenario, const eval::RunConfig& config, std:
                             png);
 }
 
-int reproduceCommand(const ReproduceArgs& a) {
-  const fs::path root = a.root, out = a.out;
-  if (fs::exists(out) && !fs::is_directory(out)) {
-    throw InputError("--out: '" + a.out + "' exists and is not a folder");
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const Scenario s1 = io::loadScenario(root / "scenarios/s1.yaml");
-  const Scenario s2 = io::loadScenario(root / "scenarios/s2.yaml");
-  const Scenario s3 = io::loadScenario(root / "scenarios/s3.yaml");
-  // The same scenarios with obstacles that react to the robot (docs/scenarios.md): the paper
-  // does not say whether its obstacles can walk into a robot that stands still.
-  // The last: the yielding scenarios with the recovery and OFMPC's ignore_receding on
-  // (docs/simulation.md, "Recovery"), beyond the paper.
-  const std::string reactions[] = {"reflect", "yield", "yield_recovery"};
-  std::vector<Scenario> reacting;  // s1, s2, s3 for each reaction, in that order
-  for (const std::string& reaction : reactions) {
+/// Everything `reproduce` reads, read before anything is written: bad input exits 2 with
+/// nothing written.
+struct ReproduceInputs {
+  ReproduceInputs(Scenario a, Scenario b, Scenario c)
+      : s1(std::move(a)), s2(std::move(b)), s3(std::move(c)) {}
+  Scenario s1, s2, s3;
+  std::vector<Scenario> reacting;            ///< s1, s2, s3 for each reaction, in kReactions' order
+  std::shared_ptr<const ResidualMlp> model;  ///< the shipped model (none with --train)
+#ifdef OFNAV_HAVE_TORCH
+  io::TrainingConfigFile training;
+  std::vector<Scenario> training_scenarios;
+#endif
+};
+
+/// The same scenarios with obstacles that react to the robot (docs/scenarios.md): the paper
+/// does not say whether its obstacles can walk into a robot that stands still. The last: the
+/// yielding scenarios with the recovery and OFMPC's ignore_receding on (docs/simulation.md,
+/// "Recovery"), beyond the paper.
+constexpr const char* kReactions[] = {"reflect", "yield", "yield_recovery"};
+
+ReproduceInputs readInputs(const ReproduceArgs& a) {
+  const fs::path root = a.root;
+  ReproduceInputs in{io::loadScenario(root / "scenarios/s1.yaml"),
+                     io::loadScenario(root / "scenarios/s2.yaml"),
+                     io::loadScenario(root / "scenarios/s3.yaml")};
+  for (const char* reaction : kReactions) {
     for (const char* s : {"s1", "s2", "s3"}) {
-      reacting.push_back(io::loadScenario(root / "scenarios" / fmt::format("{}_{}.yaml", s, reaction)));
+      in.reacting.push_back(
+          io::loadScenario(root / "scenarios" / fmt::format("{}_{}.yaml", s, reaction)));
     }
   }
-  // Everything that can be bad input is read before the output folder is created.
-  std::shared_ptr<const ResidualMlp> model;
-  std::string training_note;
-  if (!a.train) model = std::make_shared<const ResidualMlp>(io::loadResidualModel(a.model));
+  if (!a.train) in.model = std::make_shared<const ResidualMlp>(io::loadResidualModel(a.model));
 #ifdef OFNAV_HAVE_TORCH
-  io::TrainingConfigFile tc;
-  std::vector<Scenario> train_scenarios;
   if (a.train) {
-    tc = io::loadTrainingConfig(root / "configs/train.yaml");
-    tc.config.seed = a.seed;
-    for (const auto& f : tc.scenarios) train_scenarios.push_back(io::loadScenario(f));
+    in.training = io::loadTrainingConfig(root / "configs/train.yaml");
+    in.training.config.seed = a.seed;
+    for (const auto& f : in.training.scenarios)
+      in.training_scenarios.push_back(io::loadScenario(f));
   }
 #else
   if (a.train) {
@@ -150,56 +157,79 @@ int reproduceCommand(const ReproduceArgs& a) {
         "installs libtorch-dev; rebuild with -DOFNAV_WITH_TORCH=ON)");
   }
 #endif
-  io::AtomicOutputGroup outputs;
-  outputs.createFolder(out);  // names the folder that cannot be made, and undoes it on failure
+  return in;
+}
+
+/// The model the tables run: retrained from scratch with --train (writing the model, its
+/// learning curve and Fig. 3), else the shipped one (copying its Fig. 3 when it has one).
+/// Returns the report's line on where the model came from.
+std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in,
+                         io::AtomicOutputGroup& outputs) {
+  const fs::path out = a.out;
   if (a.train) {
 #ifdef OFNAV_HAVE_TORCH
     std::vector<const Scenario*> ptrs;
-    for (const auto& s : train_scenarios) ptrs.push_back(&s);
-    fmt::print(stderr, "reproduce: training {} learning episodes\n", tc.config.episodes);
-    train::LearningResult lr = train::runLearningLoop(ptrs, tc.config);
+    for (const auto& s : in.training_scenarios) ptrs.push_back(&s);
+    fmt::print(stderr, "reproduce: training {} learning episodes\n", in.training.config.episodes);
+    train::LearningResult lr = train::runLearningLoop(ptrs, in.training.config);
     lr.model.commit = gitCommit();
     outputs.write(out / "neural_ofmpc.ofnn", io::serializeResidualModel(lr.model));
     outputs.write(out / "learning_curve.csv", learningCurveCsv(lr));
     renderLearningCurvesFor(lr, outputs.add(out / "fig3_learning_curves.png"));
-    model = std::make_shared<const ResidualMlp>(lr.model);
-    training_note = fmt::format("retrained from scratch with configs/train.yaml, seed {}", a.seed);
+    in.model = std::make_shared<const ResidualMlp>(lr.model);
+    return fmt::format("retrained from scratch with configs/train.yaml, seed {}", a.seed);
 #endif
-  } else {
-    training_note =
-        fmt::format("the shipped model {} (trained at commit {}, seed {})", a.model,
-                    model->commit.empty() ? "unknown" : model->commit, model->training_seed);
-    const fs::path curve = fs::path(a.model).parent_path() / "learning_curve.png";
-    if (fs::exists(curve)) {
-      fs::copy_file(curve, outputs.add(out / "fig3_learning_curves.png"),
-                    fs::copy_options::overwrite_existing);
-    }
   }
+  const fs::path curve = fs::path(a.model).parent_path() / "learning_curve.png";
+  if (fs::exists(curve)) {
+    fs::copy_file(curve, outputs.add(out / "fig3_learning_curves.png"),
+                  fs::copy_options::overwrite_existing);
+  }
+  return fmt::format("the shipped model {} (trained at commit {}, seed {})", a.model,
+                     in.model->commit.empty() ? "unknown" : in.model->commit,
+                     in.model->training_seed);
+}
 
+/// Table I (S1) and Table II (S2, S3), then each again on the reacting scenarios; every table's
+/// runs are written as CSV.
+struct ReproduceTables {
+  std::vector<eval::RunConfig> t1, t2;  ///< the configurations of Table I and of Table II
+  eval::EvaluationResult r1, r2, r3;
+  std::vector<eval::EvaluationResult> reacting;  ///< in ReproduceInputs::reacting's order
+};
+
+ReproduceTables runTables(const ReproduceArgs& a, const ReproduceInputs& in,
+                          io::AtomicOutputGroup& outputs) {
+  const fs::path out = a.out;
   eval::EvaluationOptions eo;
   eo.runs = a.runs;
   eo.seed = a.seed;
   eo.threads = a.threads;
-  eo.model = model;
-  const auto t1 = eval::parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");
-  const auto t2 = eval::parseRunConfigs("improved-astar+ofmpc,improved-astar+neural-ofmpc");
+  eo.model = in.model;
+  ReproduceTables t;
+  t.t1 = eval::parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");
+  t.t2 = eval::parseRunConfigs("improved-astar+ofmpc,improved-astar+neural-ofmpc");
   fmt::print(stderr, "reproduce: Table I on S1, Table II on S2 and S3 ({} runs each)\n", a.runs);
-  const eval::EvaluationResult r1 = eval::evaluate(s1, t1, eo);
-  const eval::EvaluationResult r2 = eval::evaluate(s2, t2, eo);
-  const eval::EvaluationResult r3 = eval::evaluate(s3, t2, eo);
-  outputs.write(out / "table1_s1_runs.csv", eval::runsCsv(r1));
-  outputs.write(out / "table2_s2_runs.csv", eval::runsCsv(r2));
-  outputs.write(out / "table2_s3_runs.csv", eval::runsCsv(r3));
-  std::vector<eval::EvaluationResult> reacting_results;
-  for (std::size_t i = 0; i < reacting.size(); ++i) {
-    reacting_results.push_back(eval::evaluate(reacting[i], i % 3 == 0 ? t1 : t2, eo));
-    const std::string name = reacting[i].spec().name;
+  t.r1 = eval::evaluate(in.s1, t.t1, eo);
+  t.r2 = eval::evaluate(in.s2, t.t2, eo);
+  t.r3 = eval::evaluate(in.s3, t.t2, eo);
+  outputs.write(out / "table1_s1_runs.csv", eval::runsCsv(t.r1));
+  outputs.write(out / "table2_s2_runs.csv", eval::runsCsv(t.r2));
+  outputs.write(out / "table2_s3_runs.csv", eval::runsCsv(t.r3));
+  for (std::size_t i = 0; i < in.reacting.size(); ++i) {
+    t.reacting.push_back(eval::evaluate(in.reacting[i], i % 3 == 0 ? t.t1 : t.t2, eo));
+    const std::string name = in.reacting[i].spec().name;
     outputs.write(out / fmt::format("table{}_{}_runs.csv", i % 3 == 0 ? 1 : 2, name),
-                  eval::runsCsv(reacting_results.back()));
+                  eval::runsCsv(t.reacting.back()));
   }
+  return t;
+}
 
-  // Figures. Fig. 1: the three planners on the office map; Fig. 2: run 0 of Table I under both
-  // planners; Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC.
+/// Fig. 1: the three planners on the office map; Fig. 2: run 0 of Table I under both planners;
+/// Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC.
+void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const ReproduceTables& t,
+                   io::AtomicOutputGroup& outputs) {
+  const fs::path root = a.root, out = a.out;
   {
     const OccupancyGrid grid = io::loadMap(root / "maps/office.yaml");
     PlanningMapOptions mo;
@@ -218,15 +248,25 @@ int reproduceCommand(const ReproduceArgs& a) {
                            outputs.add(out / "fig1_paths.png"));
   }
   const std::uint64_t run0 = runSeed(a.seed, 0);
-  episodeFigure(s1, t1[0], run0, model, outputs.add(out / "fig2a_astar_ofmpc.png"));
-  episodeFigure(s1, t1[1], run0, model, outputs.add(out / "fig2b_improved_astar_ofmpc.png"));
-  episodeFigure(s2, t2[0], run0, model, outputs.add(out / "fig4a_s2_ofmpc.png"));
-  episodeFigure(s2, t2[1], run0, model, outputs.add(out / "fig4b_s2_neural_ofmpc.png"));
-  episodeFigure(s3, t2[0], run0, model, outputs.add(out / "fig5a_s3_ofmpc.png"));
-  episodeFigure(s3, t2[1], run0, model, outputs.add(out / "fig5b_s3_neural_ofmpc.png"));
+  const auto& model = in.model;
+  episodeFigure(in.s1, t.t1[0], run0, model, outputs.add(out / "fig2a_astar_ofmpc.png"));
+  episodeFigure(in.s1, t.t1[1], run0, model, outputs.add(out / "fig2b_improved_astar_ofmpc.png"));
+  episodeFigure(in.s2, t.t2[0], run0, model, outputs.add(out / "fig4a_s2_ofmpc.png"));
+  episodeFigure(in.s2, t.t2[1], run0, model, outputs.add(out / "fig4b_s2_neural_ofmpc.png"));
+  episodeFigure(in.s3, t.t2[0], run0, model, outputs.add(out / "fig5a_s3_ofmpc.png"));
+  episodeFigure(in.s3, t.t2[1], run0, model, outputs.add(out / "fig5b_s3_neural_ofmpc.png"));
+}
 
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// DIR/REPORT.md: the tables beside the paper's numbers, and the figures.
+std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
+                           const ReproduceTables& t, const std::string& training_note,
+                           double seconds) {
+  const fs::path out = a.out;
+  const auto& r1 = t.r1;
+  const auto& r2 = t.r2;
+  const auto& r3 = t.r3;
+  const auto& reacting = in.reacting;
+  const auto& reacting_results = t.reacting;
   std::string md;
   md += "# ofnav reproduction report\n\n";
   md += fmt::format(
@@ -238,7 +278,8 @@ int reproduceCommand(const ReproduceArgs& a) {
       a.runs, a.seed, a.train ? " --train" : "");
   md +=
       "The paper's columns are its own numbers (Python on an Intel Core i9, its own maps and "
-      "step length); ofnav's are measured here. docs/results.md explains the differences.\n\n";
+      "step length); ofnav's are measured here. docs/experiments/reproduction.md explains the "
+      "differences.\n\n";
   md += "## Table I — S1: A*-OFMPC vs Improved A*-OFMPC\n\n" +
         comparison(r1, kPaperT1Astar, kPaperT1Improved);
   md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r1) +
@@ -289,6 +330,24 @@ int reproduceCommand(const ReproduceArgs& a) {
   md +=
       "Fig. 5 — S3, run 0, (a) Improved A*-OFMPC and (b) Improved A*-Neural-OFMPC:\n\n"
       "| (a) | (b) |\n|---|---|\n| ![](fig5a_s3_ofmpc.png) | ![](fig5b_s3_neural_ofmpc.png) |\n";
+  return md;
+}
+
+int reproduceCommand(const ReproduceArgs& a) {
+  const fs::path out = a.out;
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw InputError("--out: '" + a.out + "' exists and is not a folder");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  ReproduceInputs in = readInputs(a);
+  io::AtomicOutputGroup outputs;
+  outputs.createFolder(out);  // names the folder that cannot be made, and undoes it on failure
+  const std::string training_note = prepareModel(a, in, outputs);
+  const ReproduceTables tables = runTables(a, in, outputs);
+  renderFigures(a, in, tables, outputs);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string md = reportMarkdown(a, in, tables, training_note, seconds);
   outputs.write(out / "REPORT.md", md);
   outputs.commit();
   fmt::print("{}", md);

@@ -5,8 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <utility>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "cli_common.hpp"
 #include "ofnav/eval/evaluation.hpp"
@@ -92,9 +92,11 @@ struct RunArgs {
   std::string config = "improved-astar+ofmpc";
   std::string png, trace;
   bool json = false;
+  bool print_config = false;
 };
 
 int runCommand(const RunArgs& a) {
+  if (a.print_config) return printScenarioConfig(a.scenario);
   // Checked before the episode runs, as `ofnav plan` does.
   if (!a.png.empty() && fs::path(a.png).extension() != ".png") {
     throw InputError("--png: expected a path ending in .png, got '" + a.png + "'");
@@ -104,8 +106,8 @@ int runCommand(const RunArgs& a) {
     throw InputError("--png and --trace name the same file '" + a.png +
                      "': one would overwrite the other");
   }
-  for (const auto& [flag, file] : {std::pair<const char*, const std::string&>{"--png", a.png},
-                                   {"--trace", a.trace}}) {
+  for (const auto& [flag, file] :
+       {std::pair<const char*, const std::string&>{"--png", a.png}, {"--trace", a.trace}}) {
     if (file.empty()) continue;
     const fs::path p(file);
     const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
@@ -183,9 +185,11 @@ struct EvalArgs {
   int threads = 0;
   std::string out;
   bool quiet = false;
+  bool print_config = false;
 };
 
 int evalCommand(const EvalArgs& a) {
+  if (a.print_config) return printScenarioConfig(a.scenario);
   const std::vector<eval::RunConfig> configs = eval::parseRunConfigs(a.configs);
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
   if (!a.out.empty() && fs::exists(a.out) && !fs::is_directory(a.out)) {
@@ -235,6 +239,7 @@ void registerRunCommands(CLI::App& app, Action& action) {
   run->add_option("--png", run_args->png, "Write the paper's Fig. 2 for this episode");
   run->add_option("--trace", run_args->trace, "Write the per-step trace as JSON");
   run->add_flag("--json", run_args->json, "Print the metrics as JSON");
+  run->add_flag("--print-config", run_args->print_config, kPrintConfigHelp);
   run->add_option("--model", run_args->model, "Neural-OFMPC model file (.ofnn)")
       ->capture_default_str();
   run->callback([run_args, &action] { action = [run_args] { return runCommand(*run_args); }; });
@@ -243,7 +248,7 @@ void registerRunCommands(CLI::App& app, Action& action) {
   CLI::App* ev = app.add_subcommand(
       "eval",
       "Run paired seeded episodes of a scenario for several configurations in parallel and "
-      "print a Table I analogue (docs/results.md).");
+      "print a Table I analogue (docs/cli.md).");
   ev->add_option("--scenario", eval_args->scenario, "Scenario file (docs/scenarios.md)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -262,6 +267,7 @@ void registerRunCommands(CLI::App& app, Action& action) {
   ev->add_option("--out", eval_args->out,
                  "Folder for runs.csv, timings.csv, table.md and summary.json");
   ev->add_flag("--quiet", eval_args->quiet, "No progress bar");
+  ev->add_flag("--print-config", eval_args->print_config, kPrintConfigHelp);
   ev->add_option("--model", eval_args->model, "Neural-OFMPC model file (.ofnn)")
       ->capture_default_str();
   ev->callback([eval_args, &action] { action = [eval_args] { return evalCommand(*eval_args); }; });

@@ -30,6 +30,7 @@ struct TrainArgs {
   std::string commit;
   int episodes = 0;  ///< 0: the config's
   bool quiet = false;
+  bool print_config = false;
 };
 
 }  // namespace
@@ -93,6 +94,16 @@ void renderLearningCurvesFor(const train::LearningResult& r, const std::filesyst
 #endif
 
 namespace {
+
+/// `--print-config`: needs no libtorch.
+int printTrainingConfig(const TrainArgs& a) {
+  std::vector<std::pair<std::string, std::string>> overrides;
+  if (a.seed_given) overrides.emplace_back("seed", std::to_string(a.seed));
+  if (a.episodes > 0) overrides.emplace_back("episodes", std::to_string(a.episodes));
+  fmt::print("# the resolved configuration of {}\n{}", a.config,
+             io::resolvedTrainingConfigYaml(a.config, overrides));
+  return kExitOk;
+}
 
 #ifdef OFNAV_HAVE_TORCH
 int trainCommand(const TrainArgs& a) {
@@ -179,8 +190,8 @@ void registerTrainCommand(CLI::App& app, Action& action) {
   t->add_option("--episodes", a->episodes, "Learning episodes (overrides the config's)")
       ->check(CLI::Range(1, 100000));
   t->add_option(
-      "--commit", a->commit,
-      "Project commit recorded in the model file (default: the commit ofnav was built at)")
+       "--commit", a->commit,
+       "Project commit recorded in the model file (default: the commit ofnav was built at)")
       // Checked before training, not after it: the model file holds at most 256 bytes.
       ->check(CLI::Validator(
           [](const std::string& v) {
@@ -189,7 +200,13 @@ void registerTrainCommand(CLI::App& app, Action& action) {
           },
           "TEXT (<= 256 chars)"));
   t->add_flag("--quiet", a->quiet, "No per-episode progress on stderr");
-  t->callback([a, &action] { action = [a] { return trainCommand(*a); }; });
+  t->add_flag("--print-config", a->print_config,
+              "Print the fully resolved training configuration (every key with the value it "
+              "takes, defaults, base: and --seed/--episodes applied) as YAML and exit without "
+              "training");
+  t->callback([a, &action] {
+    action = [a] { return a->print_config ? printTrainingConfig(*a) : trainCommand(*a); };
+  });
 }
 
 }  // namespace ofnav::cli

@@ -1,6 +1,7 @@
 // Drives episodes with the hybrid expert itself (the labelling controller with the expert as
 // driver), or with a trained policy, on any scenario: the measurements behind the expert's
-// documented parameters (docs/neural_ofmpc.md, "Hybrid expert and the choices measured").
+// documented parameters (docs/experiments/neural_ofmpc_study.md, "Hybrid expert: the choices
+// measured").
 //
 //   build/ofnav_expert_study --scenario scenarios/s2.yaml --runs 100 --seed 1
 //       [--config configs/train.yaml] [--dwell N] [--horizon N] [--margin M]

@@ -1,4 +1,5 @@
-// The measurements behind MPPI's documented departures from Nav2 (docs/baselines.md, "MPPI"):
+// The measurements behind MPPI's documented departures from Nav2
+// (docs/experiments/controller_studies.md, "MPPI: the departures from Nav2"):
 //   1. cruise speed on an empty straight path at Nav2's defaults, with gamma = 0 and with a
 //      path-follow weight of 20 (the gamma term's drag);
 //   2. how far from the goal MPPI stalls on paths that end in a turn, with the path-angle

@@ -4,8 +4,9 @@
 //
 //   build/ofnav_sdm_study [--queries N] [--seed S] maps/office.yaml maps/cluttered.yaml ...
 //
-// Prints one Markdown table (docs/planners.md quotes it). Queries are drawn with ofnav::Rng from
-// the seed among traversable cells at least 10 m apart; unreachable pairs are redrawn.
+// Prints one Markdown table (docs/experiments/planner_studies.md quotes it). Queries are drawn
+// with ofnav::Rng from the seed among traversable cells at least 10 m apart; unreachable pairs
+// are redrawn.
 #include <fmt/core.h>
 
 #include <cstdlib>

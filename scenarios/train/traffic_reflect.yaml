@@ -1,5 +1,5 @@
 # Training only: scenarios/train/traffic.yaml with obstacles that bounce off the robot (reaction: reflect),
-# for configs/train_reflect.yaml (variant M in docs/neural_ofmpc.md). Never used for evaluation.
+# for configs/train_reflect.yaml (variant M in docs/experiments/neural_ofmpc_study.md). Never used for evaluation.
 # Training scenario (never used for evaluation): traffic crossing the route in aisles, like S2
 # but on its own generated warehouse.
 base: traffic.yaml

@@ -1,6 +1,6 @@
 # Training only: scenarios/train/traffic_yield.yaml with the recovery and OFMPC's ignore_receding
 # on (as scenarios/s*_yield_recovery.yaml), for configs/train_yield_recovery.yaml (variant P
-# in docs/neural_ofmpc.md). Never used for evaluation.
+# in docs/experiments/neural_ofmpc_study.md). Never used for evaluation.
 base: traffic_yield.yaml
 name: train_traffic_yield_recovery
 recovery:

@@ -70,47 +70,100 @@ UnicycleCommand Dwa::step(const ControlInput& input) {
     last_.at_goal = true;
     return applyLimits({0.0, 0.0}, input.previous, l, dt_);
   }
+  const Window window = dynamicWindow(input.previous);
+  const double static_margin = contactMargins(p, input);
+  const bool turn_locked = turnLocked(p, pose.yaw);
+  last_.turn_locked = turn_locked;
+  rolloutSamples(input, window, static_margin, progress_s, turn_locked);
+  // Nothing admissible: brake toward a stop as hard as the limits allow along the current arc
+  // (the arc the previous step's admissibility was checked on). Toward 0, not v_min: a robot
+  // allowed to reverse would otherwise back into whatever made every sample inadmissible.
+  if (last_.admissible == 0) {
+    return applyLimits({std::clamp(0.0, l.v_min, l.v_max), input.previous.omega}, input.previous, l,
+                       dt_);
+  }
+  UnicycleCommand best = bestSample();
+  // 5. Escape (ofnav's addition): the robot is at rest, every sample that moves is
+  // inadmissible, and the scores keep it facing the wall it stopped at (the heading term aims
+  // at the path ahead, often across a corner). Nothing in steps 1-4 can change that, so it
+  // would stand until the run times out (docs/experiments/controller_studies.md). It turns on the
+  // spot, at the edge of the window, toward the nearer heading from which the robot can drive
+  // forward again, and keeps that direction until a moving sample wins (PythonRobotics'
+  // dynamic_window_approach.py turns at full rate when stuck for the same reason; Nav2 leaves it to
+  // its recovery behaviours). Turning on the spot keeps the disc where it is, so it is as safe as
+  // standing: v = 0 exactly, also for a robot allowed to reverse (v_lo < 0 there, and every
+  // reversing sample was just found inadmissible). While the oscillation rule holds the turn
+  // direction, the escape turns that way too.
+  constexpr double kAtRest = 1e-9;  // [m/s]
+  if (std::abs(best.v) <= kAtRest && std::abs(input.previous.v) <= kAtRest &&
+      last_.admissible_moving == 0 && l.omega_max > 0.0) {
+    if (escape_turn_ == 0) {
+      escape_turn_ = turn_locked ? turn_sign_ : escapeDirection(pose, static_margin, progress_s);
+    }
+    last_.escaping = true;
+    best = {std::clamp(0.0, window.v_lo, window.v_hi),
+            escape_turn_ > 0 ? window.w_hi : window.w_lo};
+  } else if (std::abs(best.v) > kAtRest) {
+    escape_turn_ = 0;
+  }
+  recordTurn(best, p, pose.yaw);
+  // The window already respects the limits; applyLimits only removes rounding.
+  return applyLimits(best, input.previous, l, dt_);
+}
 
+Dwa::Window Dwa::dynamicWindow(const UnicycleCommand& previous) const {
   // 1. The dynamic window (eq. 8's reachable set) within the command limits.
-  const double v_lo = std::max(l.v_min, input.previous.v - l.a_max * dt_);
-  const double v_hi = std::max(v_lo, std::min(l.v_max, input.previous.v + l.a_max * dt_));
-  const double w_lo = std::max(-l.omega_max, input.previous.omega - l.alpha_max * dt_);
-  const double w_hi =
-      std::max(w_lo, std::min(l.omega_max, input.previous.omega + l.alpha_max * dt_));
-  const auto sample = [](double lo, double hi, int i, int n) {
-    return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
-  };
-  const int steps = static_cast<int>(std::ceil(params_.horizon_s / params_.rollout_dt - 1e-9));
+  const UnicycleLimits& l = limits_;
+  const double v_lo = std::max(l.v_min, previous.v - l.a_max * dt_);
+  const double v_hi = std::max(v_lo, std::min(l.v_max, previous.v + l.a_max * dt_));
+  const double w_lo = std::max(-l.omega_max, previous.omega - l.alpha_max * dt_);
+  const double w_hi = std::max(w_lo, std::min(l.omega_max, previous.omega + l.alpha_max * dt_));
+  return {v_lo, v_hi, w_lo, w_hi};
+}
+
+double Dwa::contactMargins(const Vec2& p, const ControlInput& input) {
   // The margin the robot still has: once it is already inside safety_margin_m of something
   // (it brakes to a stop right at the contact it predicts, and obstacles move), a full margin
   // would call every sample, turning on the spot included, a contact in the first step, and
-  // the robot would never move again (docs/baselines.md). Each contact test uses the smaller of
-  // the margin and the gap the robot has now
-  // (less 1 nm for rounding): samples that keep or widen that gap stay admissible, and none may
-  // close it. (With 0.1 mm instead, a robot creeping at 3 mm/s along a wall ratcheted its gap
-  // down a tenth of a millimetre a step until it touched.)
+  // the robot would never move again (docs/experiments/controller_studies.md). Each contact test
+  // uses the smaller of the margin and the gap the robot has now (less 1 nm for rounding): samples
+  // that keep or widen that gap stay admissible, and none may close it. (With 0.1 mm instead, a
+  // robot creeping at 3 mm/s along a wall ratcheted its gap down a tenth of a millimetre a step
+  // until it touched.)
   const auto marginFor = [&](double gap_now) {
     return std::min(params_.safety_margin_m, std::max(0.0, gap_now - 1e-9));
   };
-  const double static_margin = marginFor(field_.obstacleDistance(p) - robot_radius_);
   obstacle_margin_.clear();  // capacity kept: no allocation once it has seen this many
   for (const ObstacleState& o : input.obstacles) {
     obstacle_margin_.push_back(marginFor((p - o.position).norm() - robot_radius_ - o.radius));
   }
+  return marginFor(field_.obstacleDistance(p) - robot_radius_);
+}
 
+bool Dwa::turnLocked(const Vec2& p, double yaw) {
   // Oscillation (Nav2 DWB's OscillationCritic, on the turn rate): after the turn direction
   // flipped, flipping it back is not allowed until the robot has moved or turned enough.
   if (turn_flipped_ &&
       ((p - turn_anchor_).norm() >= params_.oscillation_reset_dist_m ||
-       std::abs(wrapAngle(pose.yaw - turn_anchor_yaw_)) >= params_.oscillation_reset_angle_rad)) {
+       std::abs(wrapAngle(yaw - turn_anchor_yaw_)) >= params_.oscillation_reset_angle_rad)) {
     turn_flipped_ = false;
   }
-  const bool turn_locked = turn_flipped_;
-  last_.turn_locked = turn_locked;
+  return turn_flipped_;
+}
+
+void Dwa::rolloutSamples(const ControlInput& input, const Window& window, double static_margin,
+                         double progress_s, bool turn_locked) {
+  const Pose2& pose = input.pose;
+  const Vec2 p(pose.x, pose.y);
+  const UnicycleLimits& l = limits_;
+  const auto sample = [](double lo, double hi, int i, int n) {
+    return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
+  };
+  const int steps = static_cast<int>(std::ceil(params_.horizon_s / params_.rollout_dt - 1e-9));
   for (int i = 0; i < params_.v_samples; ++i) {
-    const double v = sample(v_lo, v_hi, i, params_.v_samples);
+    const double v = sample(window.v_lo, window.v_hi, i, params_.v_samples);
     for (int j = 0; j < params_.omega_samples; ++j) {
-      const double w = sample(w_lo, w_hi, j, params_.omega_samples);
+      const double w = sample(window.w_lo, window.w_hi, j, params_.omega_samples);
       if (turn_locked && w * turn_sign_ < -1e-3) continue;  // oscillation: no turning back yet
       // 2. Roll out to the first contact (static: the exact isClear test; dynamic: the discs
       // predicted at constant velocity). The clearance term uses the field's cheap bilinear
@@ -148,7 +201,7 @@ UnicycleCommand Dwa::step(const ControlInput& input) {
       clearance = std::max(clearance, 0.0);
       ++last_.admissible;
       if (v != 0.0) ++last_.admissible_moving;
-      // 3. The score's terms, each in [0, 1] before the window normalisation below.
+      // 3. The score's terms, each in [0, 1] before the window normalisation of step 4.
       const int reached = contact_step > 0 ? contact_step : steps;
       const double yaw_end = pose.yaw + w * params_.rollout_dt * reached;
       const auto end_proj =
@@ -168,15 +221,12 @@ UnicycleCommand Dwa::step(const ControlInput& input) {
                     1.0 - std::min(end_proj.distance, params_.path_scale_m) / params_.path_scale_m};
     }
   }
-  // Nothing admissible: brake toward a stop as hard as the limits allow along the current arc
-  // (the arc the previous step's admissibility was checked on). Toward 0, not v_min: a robot
-  // allowed to reverse would otherwise back into whatever made every sample inadmissible.
-  if (last_.admissible == 0) {
-    return applyLimits({std::clamp(0.0, l.v_min, l.v_max), input.previous.omega}, input.previous, l,
-                       dt_);
-  }
-  // Fox's normalisation: each term is rescaled to [0, 1] over the admissible samples, so a term
-  // that barely varies inside the small window (the speed, at 0.05 m/s per step) still counts.
+}
+
+UnicycleCommand Dwa::bestSample() {
+  // 4. Fox's normalisation: each term is rescaled to [0, 1] over the admissible samples, so a
+  // term that barely varies inside the small window (the speed, at 0.05 m/s per step) still
+  // counts.
   const auto n = static_cast<std::size_t>(last_.admissible);
   std::array<double, 4> lo, hi;
   lo.fill(std::numeric_limits<double>::infinity());
@@ -198,45 +248,24 @@ UnicycleCommand Dwa::step(const ControlInput& input) {
       // A term equal over the window does not discriminate (and scores 0 for everyone).
       if (range > 1e-12) score += weight[t] * (candidates_[c].terms[t] - lo[t]) / range;
     }
-    if (score > best_score) {  // 4. strict: ties keep the first sample
+    if (score > best_score) {  // strict: ties keep the first sample
       best_score = score;
       best = candidates_[c].command;
     }
   }
   last_.score = best_score;
-  // 5. Escape (ofnav's addition): the robot is at rest, every sample that moves is
-  // inadmissible, and the scores keep it facing the wall it stopped at (the heading term aims
-  // at the path ahead, often across a corner). Nothing in steps 1-4 can change that, so it
-  // would stand until the run times out (58 % timeouts on 100 S1 runs before this rule).
-  // It turns on the spot, at the edge of the window, toward the nearer heading from which
-  // the robot can drive forward again, and keeps that direction until a moving sample wins
-  // (PythonRobotics' dynamic_window_approach.py turns at full rate when stuck for the same
-  // reason; Nav2 leaves it to its recovery behaviours). Turning on the spot keeps the disc
-  // where it is, so it is as safe as standing: v = 0 exactly, also for a robot allowed to
-  // reverse (v_lo < 0 there, and every reversing sample was just found inadmissible). While
-  // the oscillation rule holds the turn direction, the escape turns that way too.
-  constexpr double kAtRest = 1e-9;  // [m/s]
-  if (std::abs(best.v) <= kAtRest && std::abs(input.previous.v) <= kAtRest &&
-      last_.admissible_moving == 0 && l.omega_max > 0.0) {
-    if (escape_turn_ == 0) {
-      escape_turn_ = turn_locked ? turn_sign_ : escapeDirection(pose, static_margin, progress_s);
-    }
-    last_.escaping = true;
-    best = {std::clamp(0.0, v_lo, v_hi), escape_turn_ > 0 ? w_hi : w_lo};
-  } else if (std::abs(best.v) > kAtRest) {
-    escape_turn_ = 0;
+  return best;
+}
+
+void Dwa::recordTurn(const UnicycleCommand& chosen, const Vec2& p, double yaw) {
+  const int sign = chosen.omega > 1e-3 ? 1 : (chosen.omega < -1e-3 ? -1 : 0);
+  if (sign == 0) return;
+  if (turn_sign_ != 0 && sign != turn_sign_) {
+    turn_flipped_ = true;
+    turn_anchor_ = p;
+    turn_anchor_yaw_ = yaw;
   }
-  const int sign = best.omega > 1e-3 ? 1 : (best.omega < -1e-3 ? -1 : 0);
-  if (sign != 0) {
-    if (turn_sign_ != 0 && sign != turn_sign_) {
-      turn_flipped_ = true;
-      turn_anchor_ = p;
-      turn_anchor_yaw_ = pose.yaw;
-    }
-    turn_sign_ = sign;
-  }
-  // The window already respects the limits; applyLimits only removes rounding.
-  return applyLimits(best, input.previous, l, dt_);
+  turn_sign_ = sign;
 }
 
 int Dwa::escapeDirection(const Pose2& pose, double static_margin, double progress_s) const {

@@ -77,7 +77,8 @@ class Reader {
   const std::string& bytes() const { return b_; }
   [[noreturn]] void fail(const std::string& field, const std::string& message) const {
     // The checksum field's own errors already say what is wrong with it.
-    throw FormatError(file_, "field '" + field + "'", field == "checksum" ? message : message + note_);
+    throw FormatError(file_, "field '" + field + "'",
+                      field == "checksum" ? message : message + note_);
   }
   /// Appended to every later error: a field that fails its check in a file whose checksum
   /// does not match either is damage, not a model from another build.
@@ -183,8 +184,8 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
   if (version >= 3) {
     const auto base = r.get<std::uint32_t>("residual_base");
     if (base > static_cast<std::uint32_t>(ResidualBase::StopNominal)) {
-      r.fail("residual_base", "expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got " +
-                                  std::to_string(base));
+      r.fail("residual_base",
+             "expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got " + std::to_string(base));
     }
     m.residual_base = static_cast<ResidualBase>(base);
   }

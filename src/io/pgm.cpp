@@ -243,8 +243,8 @@ std::uint32_t pngCrc32(std::string_view bytes) {  // ISO 3309 CRC-32, as PNG chu
 // the PLTE chunk is padded to 256 entries of one sentinel colour that no real entry has; a
 // decoded pixel of that colour used an index beyond the palette.
 struct PaletteGuard {
-  std::string patched;       ///< the file with its PLTE padded (empty: nothing to guard)
-  std::size_t entries = 0;   ///< the palette's own length
+  std::string patched;      ///< the file with its PLTE padded (empty: nothing to guard)
+  std::size_t entries = 0;  ///< the palette's own length
   unsigned char sentinel[3] = {0, 0, 0};
 };
 

@@ -173,8 +173,7 @@ RosMapMetadata parseMetadata(const fs::path& yaml_file, const YAML::Node& doc) {
   // Upper bound: 1e308 m/cell made the map's extent infinite (accepted, then every plan on it
   // failed with a message naming nothing). No real map has cells larger than a kilometre.
   if (!(meta.resolution > 0.0 && meta.resolution <= 1000.0)) {
-    reader.fail("resolution", res.Mark(),
-                "must be in (0, 1000] [m/cell], got " + describe(res));
+    reader.fail("resolution", res.Mark(), "must be in (0, 1000] [m/cell], got " + describe(res));
   }
   meta.origin = reader.origin(fields.at("origin"));
   meta.negate = reader.negate(fields.at("negate"));

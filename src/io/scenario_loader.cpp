@@ -81,7 +81,6 @@ MapSpec readMap(const Reader& r, const YAML::Node& node) {
 void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "robot";
   r.checkKeys(node, p, {"radius_m", "v_max", "omega_max", "a_max", "alpha_max"});
-  if (!node.IsDefined()) return;
   s.robot_radius_m = r.number(node, p, "radius_m", s.robot_radius_m, 1e-3, 100);
   s.limits.v_max = r.number(node, p, "v_max", s.limits.v_max, 1e-3, 100);
   s.limits.omega_max = r.number(node, p, "omega_max", s.limits.omega_max, 1e-3, 100);
@@ -93,7 +92,6 @@ void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "start_goal";
   r.checkKeys(node, p,
               {"mode", "start", "goal", "min_clearance_m", "min_distance_m", "max_attempts"});
-  if (!node.IsDefined()) return;
   StartGoalSpec& sg = s.start_goal;
   sg.mode = r.choice(node, p, "mode", "sampled", {"sampled", "fixed"}) == "fixed"
                 ? StartGoalMode::Fixed
@@ -152,11 +150,15 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
   g.count =
       static_cast<int>(r.integer(node, p, "count", recorded ? 0 : 1, recorded ? 0 : 1, 10000));
   // Random walks share RandomWalkParams' speed limit (10 m/s); the others allow 20 m/s.
-  const auto speed = r.range(node, p, "speed_mps", {g.speed_min_mps, g.speed_max_mps},
-                             g.model == MotionModel::Waypoints ? 1e-3 : 0.0,
-                             g.model == MotionModel::RandomWalk ? 10.0 : 20.0);
-  g.speed_min_mps = speed.first;
-  g.speed_max_mps = speed.second;
+  // (Each key below is read only for the models it applies to, so that the resolved
+  // configuration, --print-config, reads back.)
+  if (!recorded) {
+    const auto speed = r.range(node, p, "speed_mps", {g.speed_min_mps, g.speed_max_mps},
+                               g.model == MotionModel::Waypoints ? 1e-3 : 0.0,
+                               g.model == MotionModel::RandomWalk ? 10.0 : 20.0);
+    g.speed_min_mps = speed.first;
+    g.speed_max_mps = speed.second;
+  }
   g.radius_m = r.number(node, p, "radius_m", g.radius_m, 0.01, 10);
 
   const auto onlyFor = [&](const char* key, MotionModel model) {
@@ -177,8 +179,10 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
            "only applies to model: linear or random_walk (this group is " +
                std::string(toString(g.model)) + ", replayed as given)");
   }
-  g.reaction = *obstacleReactionFromString(
-      r.choice(node, p, "reaction", "none", {"none", "reflect", "yield"}));
+  if (g.model == MotionModel::Linear || g.model == MotionModel::RandomWalk) {
+    g.reaction = *obstacleReactionFromString(
+        r.choice(node, p, "reaction", "none", {"none", "reflect", "yield"}));
+  }
   if (recorded) {
     for (const char* k : {"speed_mps", "spawn"}) {
       if (node[k].IsDefined()) {
@@ -189,24 +193,28 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
 
   const YAML::Node sp = node["spawn"];
   r.checkKeys(sp, p + ".spawn", {"region", "near_route_m", "keep_out_m", "separation_m"});
-  if (sp.IsDefined()) {
+  if (!recorded) {
     const std::string q = p + ".spawn";
-    if (sp["region"].IsDefined()) g.spawn.region = readRegion(r, sp["region"], q + ".region");
+    if (sp.IsDefined() && sp["region"].IsDefined()) {
+      g.spawn.region = readRegion(r, sp["region"], q + ".region");
+    }
     g.spawn.near_route_m = r.number(sp, q, "near_route_m", g.spawn.near_route_m, 0, kBig);
     g.spawn.keep_out_m = r.number(sp, q, "keep_out_m", g.spawn.keep_out_m, 0, kBig);
     g.spawn.separation_m = r.number(sp, q, "separation_m", g.spawn.separation_m, 0, kBig);
   }
-  g.heading = r.choice(node, p, "heading", "uniform", {"uniform", "crossing"}) == "crossing"
-                  ? HeadingMode::Crossing
-                  : HeadingMode::Uniform;
-  g.crossing_spread_rad =
-      r.number(node, p, "crossing_spread_deg", g.crossing_spread_rad / kDegToRad, 0, 180) *
-      kDegToRad;
+  if (g.model == MotionModel::Linear) {
+    g.heading = r.choice(node, p, "heading", "uniform", {"uniform", "crossing"}) == "crossing"
+                    ? HeadingMode::Crossing
+                    : HeadingMode::Uniform;
+    g.crossing_spread_rad =
+        r.number(node, p, "crossing_spread_deg", g.crossing_spread_rad / kDegToRad, 0, 180) *
+        kDegToRad;
+  }
 
   const YAML::Node rw = node["random_walk"];
   r.checkKeys(rw, p + ".random_walk",
               {"turn_rate_std", "turn_reversion", "speed_std", "speed_reversion"});
-  if (rw.IsDefined()) {
+  if (g.model == MotionModel::RandomWalk) {
     const std::string q = p + ".random_walk";
     RandomWalkParams& w = g.random_walk;
     // The ranges of RandomWalkParams::validate(), checked here so the error has the line.
@@ -239,7 +247,7 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
     o.file = r.file(rec, q, "file").string();
     o.seconds_per_frame_id =
         r.number(rec, q, "seconds_per_frame_id", o.seconds_per_frame_id, 1e-6, 1e6);
-    if (rec["offset"].IsDefined()) o.transform.offset = r.point(rec["offset"], q + ".offset");
+    o.transform.offset = r.point(rec, q, "offset", o.transform.offset);
     o.transform.rotation = r.number(rec, q, "rotation_deg", 0.0, -360, 360) * kDegToRad;
     o.transform.scale = r.number(rec, q, "scale", 1.0, 1e-6, 1e6);
     const auto t = r.range(rec, q, "start_time_s", {0.0, 0.0}, 0.0, kBig);
@@ -260,9 +268,9 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   r.checkKeys(node, p,
               {"connectivity", "dense_spacing_m", "max_time_s", "max_expansions", "sdm",
                "key_turning_nodes", "rrt_star"});
-  if (!node.IsDefined()) return;
   PlannerSettings& o = s.planner;
-  const auto connectivity = r.integer(node, p, "connectivity", 8, 4, 8);
+  const auto connectivity =
+      r.integer(node, p, "connectivity", o.connectivity == Connectivity::Four ? 4 : 8, 4, 8);
   if (connectivity != 4 && connectivity != 8) {
     r.fail(p + ".connectivity", node["connectivity"],
            "expected 4 or 8, got " + describe(node["connectivity"]));
@@ -274,21 +282,10 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   s.plan_limits.max_expansions = static_cast<std::size_t>(
       r.integer(node, p, "max_expansions", static_cast<std::int64_t>(s.plan_limits.max_expansions),
                 1, std::int64_t{1} << 50));
-  const YAML::Node sdm = node["sdm"];
-  r.checkKeys(sdm, p + ".sdm", {"safety_distance_m", "weight", "mode", "heuristic_weight"});
-  if (sdm.IsDefined()) {
-    const std::string q = p + ".sdm";
-    o.sdm.safety_distance_m =
-        r.number(sdm, q, "safety_distance_m", o.sdm.safety_distance_m, 0, 100);
-    o.sdm.weight = r.number(sdm, q, "weight", o.sdm.weight, 0, 1e6);
-    o.sdm.mode = r.choice(sdm, q, "mode", "accumulated", {"accumulated", "priority"}) == "priority"
-                     ? SdmMode::Priority
-                     : SdmMode::Accumulated;
-    o.sdm.heuristic_weight = r.number(sdm, q, "heuristic_weight", o.sdm.heuristic_weight, 1.0, 10);
-  }
+  detail::readParams(r, Reader::child(node, "sdm"), p + ".sdm", o.sdm);
   const YAML::Node ktn = node["key_turning_nodes"];
   r.checkKeys(ktn, p + ".key_turning_nodes", {"margin_m", "sample_step_m"});
-  if (ktn.IsDefined()) {
+  {
     const std::string q = p + ".key_turning_nodes";
     o.key_turning_nodes.margin_m =
         r.number(ktn, q, "margin_m", o.key_turning_nodes.margin_m, 0, 100);
@@ -298,7 +295,7 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const YAML::Node rrt = node["rrt_star"];
   r.checkKeys(rrt, p + ".rrt_star",
               {"range_m", "goal_bias", "rewire_factor", "iterations", "max_time_s", "simplify"});
-  if (rrt.IsDefined()) {
+  {
     const std::string q = p + ".rrt_star";
     RrtStarOptions& t = o.rrt_star;
     t.range_m = r.number(rrt, q, "range_m", t.range_m, 0, 1e6);
@@ -318,10 +315,9 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
 void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "controller";
   r.checkKeys(node, p, {"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi"});
-  if (!node.IsDefined() || node.IsNull()) return;
   ControllerSettings& c = s.controller;
   const auto read = [&](const char* name, auto& params) {
-    const YAML::Node n = node[name];
+    const YAML::Node n = Reader::child(node, name);
     const std::string q = p + "." + name;
     detail::readParams(r, n, q, params);
     try {
@@ -340,32 +336,25 @@ void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
 /// `recovery:` (sim/recovery.hpp): replanning around obstacles standing next to a blocked robot.
 void readRecovery(const Reader& r, const YAML::Node& n, ScenarioSpec& s) {
   const std::string q = "recovery";
-  r.checkKeys(n, q,
-              {"enabled", "blocked_after_s", "stopped_speed_mps", "standing_speed_mps", "near_m",
-               "mark_margin_m", "max_replans"});
-  if (!n.IsDefined() || n.IsNull()) return;
+  detail::checkParamKeys<RecoveryOptions>(r, n, q);
   // A block that configures the recovery must say whether it is on: settings under an omitted
   // `enabled` would otherwise be ignored without a word.
-  if (!n["enabled"].IsDefined()) {
+  if (n.IsDefined() && !n.IsNull() && !n["enabled"].IsDefined()) {
     r.fail(q, n, "missing 'enabled: on' or 'enabled: off' (the other keys would be ignored)");
   }
-  RecoveryOptions& o = s.recovery;
-  o.enabled = r.onOff(n, q, "enabled", o.enabled);
-  o.blocked_after_s = r.number(n, q, "blocked_after_s", o.blocked_after_s, 0, 1e6);
-  o.stopped_speed_mps = r.number(n, q, "stopped_speed_mps", o.stopped_speed_mps, 0, 100);
-  o.standing_speed_mps = r.number(n, q, "standing_speed_mps", o.standing_speed_mps, 1e-3, 100);
-  o.near_m = r.number(n, q, "near_m", o.near_m, 0, 100);
-  o.mark_margin_m = r.number(n, q, "mark_margin_m", o.mark_margin_m, 0, 100);
-  o.max_replans = static_cast<int>(r.integer(n, q, "max_replans", o.max_replans, 0, 1'000'000));
+  detail::readParams(r, n, q, s.recovery);
 }
 
 }  // namespace
 
-ScenarioSpec parseScenarioSpec(const fs::path& file) {
+namespace {
+
+ScenarioSpec parseSpec(const fs::path& file, detail::ResolvedConfig* resolved) {
   // `base:` (yaml_layers.hpp): the file may build on another and give only what differs.
   const detail::LayeredYaml layers = detail::loadLayeredYaml(file, "scenario");
   YAML::Node doc = layers.doc;  // non-const: a missing key reads as undefined, not invalid
-  const Reader r(layers);
+  Reader r(layers);
+  r.recordInto(resolved);
   if (!doc.IsMap()) {
     throw FormatError(file, "", "expected a map of scenario keys, got " + describe(doc));
   }
@@ -390,10 +379,10 @@ ScenarioSpec parseScenarioSpec(const fs::path& file) {
   }
   const YAML::Node per = doc["perception"];
   r.checkKeys(per, "perception", {"position_std_m", "velocity_std_mps"});
-  if (per.IsDefined()) {
-    s.perception.position_std_m = r.number(per, "perception", "position_std_m", 0.0, 0, 100);
-    s.perception.velocity_std_mps = r.number(per, "perception", "velocity_std_mps", 0.0, 0, 100);
-  }
+  s.perception.position_std_m =
+      r.number(per, "perception", "position_std_m", s.perception.position_std_m, 0, 100);
+  s.perception.velocity_std_mps =
+      r.number(per, "perception", "velocity_std_mps", s.perception.velocity_std_mps, 0, 100);
   readPlanner(r, doc["planner"], s);
   readController(r, doc["controller"], s);
   readRecovery(r, doc["recovery"], s);
@@ -403,6 +392,18 @@ ScenarioSpec parseScenarioSpec(const fs::path& file) {
     throw FormatError(file, "", e.what());
   }
   return s;
+}
+
+}  // namespace
+
+ScenarioSpec parseScenarioSpec(const fs::path& file) {
+  return parseSpec(file, nullptr);
+}
+
+std::string resolvedScenarioYaml(const fs::path& file) {
+  detail::ResolvedConfig resolved;
+  parseSpec(file, &resolved);
+  return resolved.yaml();
 }
 
 Scenario loadScenario(const fs::path& file) {

@@ -18,8 +18,7 @@ void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
               {"alphas", "omega_candidates", "horizon_steps", "dwell_steps", "screening",
                "contact_margin_m", "lateral_scale_m", "w_tracking", "w_clearance", "w_smoothness",
                "w_progress"});
-  if (!n.IsDefined()) return;
-  if (n["alphas"].IsDefined()) {
+  if (n.IsDefined() && n["alphas"].IsDefined()) {
     const YAML::Node a = n["alphas"];
     if (!a.IsSequence() || a.size() == 0) {
       r.fail("expert.alphas", a,
@@ -33,6 +32,7 @@ void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
       e.alphas.push_back(v);
     }
   }
+  r.record("expert.alphas", detail::numberSequence(e.alphas));
   e.omega_candidates =
       static_cast<int>(r.integer(n, p, "omega_candidates", e.omega_candidates, 1, 1001));
   e.horizon_steps = static_cast<int>(r.integer(n, p, "horizon_steps", e.horizon_steps, 1, 200));
@@ -50,14 +50,17 @@ void readExpert(const Reader& r, const YAML::Node& n, ExpertParams& e) {
 
 }  // namespace
 
-TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
+namespace {
+
+TrainingConfigFile loadConfig(const std::filesystem::path& file, detail::ResolvedConfig* resolved) {
   // `base:` (yaml_layers.hpp): the file may build on another and give only what differs.
   const detail::LayeredYaml layers = detail::loadLayeredYaml(file, "training config");
   YAML::Node doc = layers.doc;  // non-const: a missing key reads as undefined, not invalid
   if (!doc.IsMap()) {
     throw FormatError(file, "", "expected a map of training keys, got " + describe(doc));
   }
-  const Reader r(layers);
+  Reader r(layers);
+  r.recordInto(resolved);
   r.checkKeys(doc, "",
               {"episodes", "max_steps", "seed", "planner", "scenarios", "expert", "weights",
                "trainer", "neural"});
@@ -79,23 +82,15 @@ TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
     }
     const std::filesystem::path f = sc[i].Scalar();
     out.scenarios.push_back(f.is_absolute() ? f : r.fileOf(sc[i]).parent_path() / f);
+    r.record(
+        q, YAML::Node(std::filesystem::absolute(out.scenarios.back()).lexically_normal().string()));
   }
   readExpert(r, doc["expert"], c.expert);
-  const YAML::Node w = doc["weights"];
-  r.checkKeys(w, "weights",
-              {"critical", "manoeuvre", "manoeuvre_beta", "manoeuvre_omega_fraction"});
-  if (w.IsDefined()) {
-    SampleWeights& s = c.weights;
-    s.critical = r.number(w, "weights", "critical", s.critical, 0, 1e3);
-    s.manoeuvre = r.number(w, "weights", "manoeuvre", s.manoeuvre, 0, 1e3);
-    s.manoeuvre_beta = r.number(w, "weights", "manoeuvre_beta", s.manoeuvre_beta, 0, 2);
-    s.manoeuvre_omega_fraction =
-        r.number(w, "weights", "manoeuvre_omega_fraction", s.manoeuvre_omega_fraction, 0, 1);
-  }
+  detail::readParams(r, doc["weights"], "weights", c.weights);
   const YAML::Node t = doc["trainer"];
   r.checkKeys(t, "trainer",
               {"epochs", "batch_size", "learning_rate", "validation_fraction", "huber_delta"});
-  if (t.IsDefined()) {
+  {
     TrainerOptions& o = c.trainer;
     o.epochs = static_cast<int>(r.integer(t, "trainer", "epochs", o.epochs, 1, 100000));
     o.batch_size =
@@ -113,6 +108,21 @@ TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
     throw FormatError(file, "", e.what());
   }
   return out;
+}
+
+}  // namespace
+
+TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file) {
+  return loadConfig(file, nullptr);
+}
+
+std::string resolvedTrainingConfigYaml(
+    const std::filesystem::path& file,
+    const std::vector<std::pair<std::string, std::string>>& overrides) {
+  detail::ResolvedConfig resolved;
+  loadConfig(file, &resolved);
+  for (const auto& [key, value] : overrides) resolved.set(key, YAML::Node(value));
+  return resolved.yaml();
 }
 
 }  // namespace ofnav::io

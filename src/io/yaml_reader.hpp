@@ -35,6 +35,24 @@ class YamlReader {
   explicit YamlReader(const LayeredYaml& layers)
       : file_(layers.sources.back().second), layers_(&layers) {}
 
+  /// Records every value the accessors below return, defaults included, into `resolved`
+  /// (nullptr: none). `resolved` must outlive the reader.
+  void recordInto(ResolvedConfig* resolved) { resolved_ = resolved; }
+  /// Records `value` at `path` (for values read without these accessors).
+  void record(const std::string& path, const YAML::Node& value) const {
+    if (resolved_) resolved_->set(path, value);
+  }
+  void record(const std::string& path, double value) const {
+    if (resolved_) resolved_->set(path, YAML::Node(yamlNumber(value)));
+  }
+
+  /// parent[key], or an undefined node when `parent` is missing or not a map (yaml-cpp throws
+  /// on indexing a missing node's child), so a missing section reads as all defaults.
+  static YAML::Node child(const YAML::Node& parent, std::string_view key) {
+    if (!parent.IsDefined() || !parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    return parent[std::string(key)];
+  }
+
   /// The file `node` came from.
   std::filesystem::path fileOf(const YAML::Node& node) const {
     return layers_ ? layers_->fileOf(node) : file_;
@@ -91,78 +109,103 @@ class YamlReader {
   /// Like number(), but `.inf` (YAML's infinity) is accepted and returned as +inf.
   double numberOrInfinity(const YAML::Node& parent, const std::string& path, std::string_view key,
                           double fallback, double lo) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
+    const YAML::Node node = child(parent, key);
     const std::string p = join(path, key);
-    if (node.IsScalar()) {
-      const std::optional<double> v = parseYamlNumber(node.Scalar());
-      if (v && std::isinf(*v) && *v > 0) return *v;
+    double v = fallback;
+    if (node.IsDefined()) {
+      const std::optional<double> inf =
+          node.IsScalar() ? parseYamlNumber(node.Scalar()) : std::optional<double>();
+      if (inf && std::isinf(*inf) && *inf > 0) {
+        v = *inf;
+      } else {
+        v = number(node, p);
+        if (v < lo) fail(p, node, outOfRange(node, lo, std::numeric_limits<double>::infinity()));
+      }
     }
-    const double v = number(node, p);
-    if (v < lo) fail(p, node, outOfRange(node, lo, std::numeric_limits<double>::infinity()));
+    record(p, v);
     return v;
   }
 
   /// The number at `key` if present (checked against [lo, hi]), else `fallback`.
   double number(const YAML::Node& parent, const std::string& path, std::string_view key,
                 double fallback, double lo, double hi) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
+    const YAML::Node node = child(parent, key);
     const std::string p = join(path, key);
-    const double v = number(node, p);
-    if (v < lo || v > hi) fail(p, node, outOfRange(node, lo, hi));
+    double v = fallback;
+    if (node.IsDefined()) {
+      v = number(node, p);
+      if (v < lo || v > hi) fail(p, node, outOfRange(node, lo, hi));
+    }
+    record(p, v);
     return v;
   }
 
   std::int64_t integer(const YAML::Node& parent, const std::string& path, std::string_view key,
                        std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
+    const YAML::Node node = child(parent, key);
     const std::string p = join(path, key);
-    const double v = number(node, p);
-    if (v != std::floor(v) || std::abs(v) > 9e15) {
-      fail(p, node, "expected an integer, got " + describe(node));
+    std::int64_t out = fallback;
+    if (node.IsDefined()) {
+      const double v = number(node, p);
+      if (v != std::floor(v) || std::abs(v) > 9e15) {
+        fail(p, node, "expected an integer, got " + describe(node));
+      }
+      if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
+        fail(p, node, outOfRange(node, static_cast<double>(lo), static_cast<double>(hi)));
+      }
+      out = static_cast<std::int64_t>(v);
     }
-    if (v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
-      fail(p, node, outOfRange(node, static_cast<double>(lo), static_cast<double>(hi)));
-    }
-    return static_cast<std::int64_t>(v);
+    record(p, YAML::Node(std::to_string(out)));
+    return out;
   }
 
   std::uint64_t seed(const YAML::Node& parent, const std::string& path, std::string_view key,
                      std::uint64_t fallback) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
+    const YAML::Node node = child(parent, key);
     const std::string p = join(path, key);
-    std::uint64_t v = 0;
-    const std::string text = node.IsScalar() ? node.Scalar() : "";
-    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
-      fail(p, node, "expected an unsigned 64-bit integer, got " + describe(node));
+    std::uint64_t v = fallback;
+    if (node.IsDefined()) {
+      const std::string text = node.IsScalar() ? node.Scalar() : "";
+      const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+        fail(p, node, "expected an unsigned 64-bit integer, got " + describe(node));
+      }
     }
+    record(p, YAML::Node(std::to_string(v)));
     return v;
   }
 
   std::string string(const YAML::Node& parent, const std::string& path, std::string_view key,
                      const std::string& fallback) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
-    if (!node.IsScalar()) fail(join(path, key), node, "expected text, got " + describe(node));
-    return node.Scalar();
+    const YAML::Node node = child(parent, key);
+    std::string v = fallback;
+    if (node.IsDefined()) {
+      if (!node.IsScalar()) fail(join(path, key), node, "expected text, got " + describe(node));
+      v = node.Scalar();
+    }
+    record(join(path, key), YAML::Node(v));
+    return v;
   }
 
   /// One of `choices`, else an error listing them.
   std::string choice(const YAML::Node& parent, const std::string& path, std::string_view key,
                      const std::string& fallback,
                      std::initializer_list<std::string_view> choices) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
+    const YAML::Node node = child(parent, key);
+    const std::string p = join(path, key);
+    if (!node.IsDefined()) {
+      record(p, YAML::Node(fallback));
+      return fallback;
+    }
     std::string list;
     for (std::string_view c : choices) {
-      if (node.IsScalar() && node.Scalar() == c) return std::string(c);
+      if (node.IsScalar() && node.Scalar() == c) {
+        record(p, YAML::Node(std::string(c)));
+        return std::string(c);
+      }
       list += (list.empty() ? "" : ", ") + std::string(c);
     }
-    fail(join(path, key), node, "expected one of " + list + ", got " + describe(node));
+    fail(p, node, "expected one of " + list + ", got " + describe(node));
   }
 
   /// A switch written `on` or `off` (the error is choice()'s).
@@ -181,6 +224,7 @@ class YamlReader {
     for (std::size_t i = 0; i < n; ++i) {
       out.push_back(number(node[i], path + "[" + std::to_string(i) + "]"));
     }
+    record(path, numberSequence(out));
     return out;
   }
 
@@ -188,35 +232,53 @@ class YamlReader {
     const auto v = numbers(node, path, 2, "[x, y]");
     return {v[0], v[1]};
   }
+  /// The point at `key` if present, else `fallback`.
+  Vec2 point(const YAML::Node& parent, const std::string& path, std::string_view key,
+             const Vec2& fallback) const {
+    const YAML::Node node = child(parent, key);
+    if (node.IsDefined()) return point(node, join(path, key));
+    record(join(path, key), numberSequence({fallback.x(), fallback.y()}));
+    return fallback;
+  }
 
   /// A scalar (lo = hi) or a sequence [lo, hi] with lo <= hi, both in [min, max].
   std::pair<double, double> range(const YAML::Node& parent, const std::string& path,
                                   std::string_view key, std::pair<double, double> fallback,
                                   double min, double max) const {
-    const YAML::Node node = parent[std::string(key)];
-    if (!node.IsDefined()) return fallback;
+    const YAML::Node node = child(parent, key);
     const std::string p = join(path, key);
-    std::pair<double, double> r;
-    if (node.IsScalar()) {
-      r.first = r.second = number(node, p);
-    } else {
-      const auto v = numbers(node, p, 2, "a number or a range [lo, hi]");
-      r = {v[0], v[1]};
-      if (r.first > r.second) fail(p, node, "range " + describe(node) + " has lo > hi");
+    std::pair<double, double> r = fallback;
+    if (node.IsDefined()) {
+      if (node.IsScalar()) {
+        r.first = r.second = number(node, p);
+      } else {
+        const auto v = numbers(node, p, 2, "a number or a range [lo, hi]");
+        r = {v[0], v[1]};
+        if (r.first > r.second) fail(p, node, "range " + describe(node) + " has lo > hi");
+      }
+      if (r.first < min || r.second > max) fail(p, node, outOfRange(node, min, max));
     }
-    if (r.first < min || r.second > max) fail(p, node, outOfRange(node, min, max));
+    if (r.first == r.second) {
+      record(p, r.first);
+    } else {
+      record(p, numberSequence({r.first, r.second}));
+    }
     return r;
   }
 
   std::filesystem::path file(const YAML::Node& parent, const std::string& path,
                              std::string_view key) const {
-    const YAML::Node node = parent[std::string(key)];
+    const YAML::Node node = child(parent, key);
     if (!node.IsDefined()) fail(join(path, key), parent, "missing: a file name is required");
     if (!node.IsScalar() || node.Scalar().empty()) {
       fail(join(path, key), node, "expected a file name, got " + describe(node));
     }
     const std::filesystem::path f = node.Scalar();
-    return f.is_absolute() ? f : fileOf(node).parent_path() / f;
+    const std::filesystem::path resolved = f.is_absolute() ? f : fileOf(node).parent_path() / f;
+    // Recorded absolute: the printed configuration reads back from any folder.
+    record(join(path, key),
+           YAML::Node(std::filesystem::absolute(resolved).lexically_normal().string()));
+    return resolved;
   }
 
   const std::filesystem::path& path() const { return file_; }
@@ -234,6 +296,7 @@ class YamlReader {
 
   std::filesystem::path file_;
   const LayeredYaml* layers_ = nullptr;
+  ResolvedConfig* resolved_ = nullptr;
 };
 
 /// The keys of a parameter table, in its order.
@@ -283,22 +346,28 @@ class ParamReader {
   }
   template <class E>
   void choice(const ParamInfo& info, E& value, std::span<const ParamChoice<E>> choices) {
-    const YAML::Node n = node_[std::string(info.name)];
-    if (!n.IsDefined()) return;
+    const YAML::Node n = YamlReader::child(node_, info.name);
+    const std::string p = YamlReader::join(path_, info.name);
+    if (!n.IsDefined()) {
+      for (const auto& c : choices) {
+        if (c.value == value) r_.record(p, YAML::Node(std::string(c.name)));
+      }
+      return;
+    }
     std::string list;
     for (const auto& c : choices) {
       if (n.IsScalar() && n.Scalar() == c.name) {
         value = c.value;
+        r_.record(p, YAML::Node(std::string(c.name)));
         return;
       }
       list += (list.empty() ? "" : ", ") + std::string(c.name);
     }
-    r_.fail(YamlReader::join(path_, info.name), n,
-            "expected one of " + list + ", got " + describe(n));
+    r_.fail(p, n, "expected one of " + list + ", got " + describe(n));
   }
   template <class P>
   void group(const ParamInfo& info, P& nested) {
-    readParams(r_, node_[std::string(info.name)], YamlReader::join(path_, info.name), nested);
+    readParams(r_, YamlReader::child(node_, info.name), YamlReader::join(path_, info.name), nested);
   }
 
  private:
@@ -307,12 +376,20 @@ class ParamReader {
   std::string path_;
 };
 
+/// Rejects keys outside P's table (readParams' first step, for loaders with checks of their own
+/// to make before reading).
 template <class P>
-void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path, P& params) {
+void checkParamKeys(const YamlReader& r, const YAML::Node& node, const std::string& path) {
+  P params{};
   ParamKeys keys;
   params.describe(keys);
   r.checkKeys(node, path, keys.keys);
-  if (!node.IsDefined() || node.IsNull()) return;
+}
+
+template <class P>
+void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path, P& params) {
+  checkParamKeys<P>(r, node, path);
+  // A missing or empty block reads as the struct's values (and records them).
   ParamReader reader(r, node, path);
   params.describe(reader);
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <string_view>
 
@@ -79,6 +80,55 @@ std::optional<double> parseYamlNumber(std::string text) {
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec != std::errc() || ptr != end) return std::nullopt;
   return value;
+}
+
+std::string yamlNumber(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
+  return std::string(buf, r.ptr);
+}
+
+YAML::Node numberSequence(const std::vector<double>& values) {
+  YAML::Node seq(YAML::NodeType::Sequence);
+  for (double v : values) seq.push_back(yamlNumber(v));
+  seq.SetStyle(YAML::EmitterStyle::Flow);
+  return seq;
+}
+
+void ResolvedConfig::set(const std::string& path, const YAML::Node& value) {
+  // Walks "a.b[2].c" from the root, making maps and sequences on the way. Node::reset rebinds
+  // the cursor; assignment would overwrite the node it points at.
+  YAML::Node cur;
+  cur.reset(root_);
+  std::size_t i = 0;
+  while (i < path.size()) {
+    if (path[i] == '.') ++i;
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      const std::size_t index = std::stoul(path.substr(i + 1, close - i - 1));
+      if (!cur.IsSequence()) cur = YAML::Node(YAML::NodeType::Sequence);
+      while (cur.size() <= index) cur.push_back(YAML::Node(YAML::NodeType::Map));
+      YAML::Node next = cur[index];
+      cur.reset(next);
+      i = close + 1;
+      continue;
+    }
+    const std::size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (!cur.IsMap()) cur = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = cur[key];
+    cur.reset(next);
+    i = end == std::string::npos ? path.size() : end;
+  }
+  cur = value;
+}
+
+std::string ResolvedConfig::yaml() const {
+  YAML::Emitter out;
+  out << root_;
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace ofnav::io::detail

@@ -8,10 +8,7 @@
 namespace ofnav {
 
 void SampleWeights::validate() const {
-  requireInRange(critical, 0.0, 1e3, "weights", "critical");
-  requireInRange(manoeuvre, 0.0, 1e3, "weights", "manoeuvre");
-  requireInRange(manoeuvre_beta, 0.0, 2.0, "weights", "manoeuvre_beta");
-  requireInRange(manoeuvre_omega_fraction, 0.0, 1.0, "weights", "manoeuvre_omega_fraction");
+  validateTable(*this, "weights");
 }
 
 float SampleWeights::weightOf(const OfmpcDiagnostics& diag, const ExpertLabel& label) const {

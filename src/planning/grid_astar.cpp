@@ -1,13 +1,12 @@
 #include "ofnav/planning/grid_astar.hpp"
 
-#include "ofnav/common/validation.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "ofnav/common/validation.hpp"
 #include "ofnav/planning/path_utils.hpp"
 
 namespace ofnav {
@@ -37,16 +36,7 @@ std::string_view toString(PlanStatus status) {
 }
 
 void SdmOptions::validate() const {
-  // 100 m, as in scenario files: a window wider than any map means the same at any size.
-  requireInRange(safety_distance_m, 0.0, 100.0, "sdm", "safety_distance_m");
-  if (!(std::isfinite(weight) && weight >= 0.0)) {
-    throw std::invalid_argument("sdm.weight must be finite and >= 0, got " +
-                                std::to_string(weight));
-  }
-  if (!(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0 && heuristic_weight <= 10.0)) {
-    throw std::invalid_argument("sdm.heuristic_weight must be in [1, 10], got " +
-                                std::to_string(heuristic_weight));
-  }
+  validateTable(*this, "sdm");
 }
 
 void GridAStarOptions::validate() const {
@@ -172,21 +162,23 @@ GridAStar::HeapEntry GridAStar::heapPop() {
 }
 
 PlanResult GridAStar::plan(const PlanRequest& request) {
+  return timedGridPlan(
+      map_, request,
+      [&](const Cell& start_cell, const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
+        return search(request, start_cell, goal_cell, t0);
+      });
+}
+
+PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
+                             const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
   using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
   PlanResult result;
-  auto finish = [&](PlanStatus s) -> PlanResult {
+  const auto finish = [&result](PlanStatus s) {
     result.status = s;
-    result.stats.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return result;
   };
-
   const OccupancyGrid& grid = map_.grid();
   const auto& limits = request.limits;
-  const GridEndpoints endpoints = gridEndpoints(map_, request);
-  if (endpoints.status != PlanStatus::Success) return finish(endpoints.status);
-  const Cell& start_cell = endpoints.start;
-  const Cell& goal_cell = endpoints.goal;
 
   const int W = padded_width_;
   const double res = grid.resolution();

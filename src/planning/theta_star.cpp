@@ -35,20 +35,23 @@ bool ThetaStar::lineOfSight(std::uint32_t a, std::uint32_t b) const {
 }
 
 PlanResult ThetaStar::plan(const PlanRequest& request) {
+  return timedGridPlan(
+      map_, request,
+      [&](const Cell& start_cell, const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
+        return search(request, start_cell, goal_cell, t0);
+      });
+}
+
+PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
+                             const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
   using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
   PlanResult result;
-  const auto finish = [&](PlanStatus s) {
+  const auto finish = [&result](PlanStatus s) {
     result.status = s;
-    result.stats.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return result;
   };
   const OccupancyGrid& grid = map_.grid();
   const PlanLimits& limits = request.limits;
-  const GridEndpoints endpoints = gridEndpoints(map_, request);
-  if (endpoints.status != PlanStatus::Success) return finish(endpoints.status);
-  const Cell& start_cell = endpoints.start;
-  const Cell& goal_cell = endpoints.goal;
 
   if (stamp_ == 0xffffffffu) {
     std::fill(seen_.begin(), seen_.end(), 0u);

@@ -235,18 +235,19 @@ void validate(const std::vector<ComparisonRun>& runs, const OccupancyGrid& grid,
   }
 }
 
-}  // namespace
+// --- The figure's steps: collect, lay out, draw -------------------------------------------------
 
-void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<ComparisonRun>& runs,
-                            const Vec2& start, const Vec2& goal,
-                            const ComparisonFigureOptions& options,
-                            const std::filesystem::path& png_file) {
-  const Target target{png_file, kKind};
-  validate(runs, grid, start, goal, options, target);
+/// The run whose obstacles are drawn: the longest run that did not time out (a timeout's
+/// wandering would bury the map under tracks), else the longest. Reacting obstacles go elsewhere
+/// in each run, and the longest run's tracks would then be one run's among many: the first run
+/// that did not time out (the first listed, by convention the method under study) gives them
+/// instead, and the legend names it.
+struct ObstacleSource {
+  std::size_t run = 0;
+  bool same_in_every_run = true;
+};
 
-  // --- Data --------------------------------------------------------------------------------------
-  // The obstacles' source: the longest run that did not time out (a timeout's wandering would
-  // bury the map under tracks), else the longest.
+ObstacleSource obstacleSource(const std::vector<ComparisonRun>& runs) {
   std::size_t source = runs.size();
   for (int pass = 0; pass < 2 && source == runs.size(); ++pass) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -255,9 +256,6 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
       if (source == runs.size() || endTime(r) > endTime(runs[source].result)) source = i;
     }
   }
-  // Reacting obstacles went elsewhere in each run; the longest run's tracks would then be one
-  // run's among many, burying the map. The first run that did not time out (the first listed,
-  // by convention the method under study) gives them instead, and the legend names it.
   const bool same_obstacles = sameObstaclesInEveryRun(runs, runs[source].result);
   if (!same_obstacles) {
     for (int pass = 0, found = 0; pass < 2 && !found; ++pass) {
@@ -270,106 +268,138 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
       }
     }
   }
-  const EpisodeResult& source_run = runs[source].result;
-  const double interval = options.time_marker_interval_s > 0.0
-                              ? options.time_marker_interval_s
-                              : niceLength(std::max(endTime(source_run), 1e-3) / kAutoMarks);
-  const std::vector<std::vector<TimedPoint>> tracks = obstacleTrails(source_run);
+  return {source, same_obstacles};
+}
 
-  // Distinct global paths, in order of first appearance, with the planners that produced them.
-  struct GlobalPath {
-    std::string label;
-    const std::vector<Vec2>* points;
-  };
-  std::vector<GlobalPath> global_paths;
+/// A distinct global path, with the planner that produced it.
+struct GlobalPath {
+  std::string label;
+  const std::vector<Vec2>* points;
+};
+
+/// What the figure draws besides the runs themselves.
+struct ComparisonData {
+  ObstacleSource source;
+  double interval = 0;  // time marks' spacing [s]
+  std::vector<std::vector<TimedPoint>> tracks;
+  std::vector<GlobalPath> global_paths;  // in order of first appearance
+  bool any_collision = false, any_timeout = false;
+};
+
+ComparisonData collectComparison(const std::vector<ComparisonRun>& runs,
+                                 const ComparisonFigureOptions& options) {
+  ComparisonData d;
+  d.source = obstacleSource(runs);
+  const EpisodeResult& source_run = runs[d.source.run].result;
+  d.interval = options.time_marker_interval_s > 0.0
+                   ? options.time_marker_interval_s
+                   : niceLength(std::max(endTime(source_run), 1e-3) / kAutoMarks);
+  d.tracks = obstacleTrails(source_run);
   for (const auto& run : runs) {
     const auto& pts = run.result.reference.dense.empty() ? run.result.reference.waypoints
                                                          : run.result.reference.dense;
     if (pts.size() < 2) continue;
-    const bool known = std::any_of(global_paths.begin(), global_paths.end(), [&](const auto& g) {
-      return g.label == run.planner_label || *g.points == pts;
-    });
-    if (!known) global_paths.push_back({run.planner_label, &pts});
+    const bool known = std::any_of(
+        d.global_paths.begin(), d.global_paths.end(),
+        [&](const auto& g) { return g.label == run.planner_label || *g.points == pts; });
+    if (!known) d.global_paths.push_back({run.planner_label, &pts});
   }
-
-  const bool any_collision = std::any_of(runs.begin(), runs.end(), [](const auto& r) {
+  d.any_collision = std::any_of(runs.begin(), runs.end(), [](const auto& r) {
     return isCollision(r.result.metrics.outcome);
   });
-  const bool any_timeout = std::any_of(runs.begin(), runs.end(), [](const auto& r) {
+  d.any_timeout = std::any_of(runs.begin(), runs.end(), [](const auto& r) {
     return r.result.metrics.outcome == EpisodeOutcome::Timeout;
   });
+  return d;
+}
 
-  // --- Geometry ------------------------------------------------------------------------------
-  auto [F, map_w, map_h, L, mcr, title_h, title_w] =
-      mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
+/// A legend row below the runs.
+struct KeyRow {
+  enum Kind { GlobalPathRow, Track, TimeMark, Collision, Timeout, Start, Goal } kind;
+  std::string text;
+  std::size_t index = 0;
+};
+
+/// Where everything goes: the map as in every map figure, the legend right of it.
+struct ComparisonLayout {
+  MapFigureSetup map;  // the map's frame, size and layout, and the measuring context
+  std::vector<KeyRow> key;
+  LegendMetrics M;
+  double sub_font = 0, run_row = 0, section_gap = 0;
+  double legend_x = 0, legend_y = 0, legend_w = 0, legend_h = 0;
+  double bar_len_m = 0;
+  ImageSize size;
+};
+
+ComparisonLayout layoutComparison(const OccupancyGrid& grid, const std::vector<ComparisonRun>& runs,
+                                  const ComparisonData& d, const ComparisonFigureOptions& options,
+                                  const Target& target) {
+  ComparisonLayout y;
+  y.map = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
+  const Frame& F = y.map.frame;
+  const Layout& L = y.map.layout;
+  const int map_w = y.map.map_w, map_h = y.map.map_h;
+  cairo_t* mcr = y.map.measure.get();
 
   // Legend rows: the runs (label in bold, outcome below it in the regular face), then the key.
-  struct KeyRow {
-    enum Kind { GlobalPathRow, Track, TimeMark, Collision, Timeout, Start, Goal } kind;
-    std::string text;
-    std::size_t index = 0;
-  };
-  std::vector<KeyRow> key;
-  for (std::size_t k = 0; k < global_paths.size(); ++k)
-    key.push_back({KeyRow::GlobalPathRow, "global path: " + global_paths[k].label, k});
-  if (!tracks.empty()) {
+  for (std::size_t k = 0; k < d.global_paths.size(); ++k)
+    y.key.push_back({KeyRow::GlobalPathRow, "global path: " + d.global_paths[k].label, k});
+  if (!d.tracks.empty()) {
     // Reacting obstacles went elsewhere in the other runs: say whose run the tracks are from.
     const std::string whose =
-        same_obstacles ? std::string() : " in " + runs[source].label + "'s run";
-    key.push_back(
-        {KeyRow::Track, fmt::format("obstacle track{} (dot every {:g} s)", whose, interval)});
+        d.source.same_in_every_run ? std::string() : " in " + runs[d.source.run].label + "'s run";
+    y.key.push_back(
+        {KeyRow::Track, fmt::format("obstacle track{} (dot every {:g} s)", whose, d.interval)});
   }
   // (tracks of obstacles that never came near a robot are fainter and undotted)
-  key.push_back({KeyRow::TimeMark, fmt::format("robot every {:g} s", interval)});
-  if (any_collision) key.push_back({KeyRow::Collision, "collision"});
-  if (any_timeout) key.push_back({KeyRow::Timeout, "timeout"});
-  key.push_back({KeyRow::Start, "start"});
-  key.push_back({KeyRow::Goal, "goal"});
+  y.key.push_back({KeyRow::TimeMark, fmt::format("robot every {:g} s", d.interval)});
+  if (d.any_collision) y.key.push_back({KeyRow::Collision, "collision"});
+  if (d.any_timeout) y.key.push_back({KeyRow::Timeout, "timeout"});
+  y.key.push_back({KeyRow::Start, "start"});
+  y.key.push_back({KeyRow::Goal, "goal"});
 
-  const LegendMetrics M = legendMetrics(L);
-  const double sub_font = 0.8 * L.font;
-  const double run_row = M.row + 1.15 * sub_font;  // two lines: label, outcome
-  const double section_gap = 0.6 * M.row;
+  y.M = legendMetrics(L);
+  y.sub_font = 0.8 * L.font;
+  y.run_row = y.M.row + 1.15 * y.sub_font;  // two lines: label, outcome
+  y.section_gap = 0.6 * y.M.row;
   double label_w = 0.0;
   for (const auto& run : runs) {
-    setFont(mcr.get(), L.font, true);
-    label_w = std::max(label_w, textWidth(mcr.get(), run.label));
-    setFont(mcr.get(), sub_font);
-    label_w = std::max(label_w, textWidth(mcr.get(), outcomeText(run.result)));
+    setFont(mcr, L.font, true);
+    label_w = std::max(label_w, textWidth(mcr, run.label));
+    setFont(mcr, y.sub_font);
+    label_w = std::max(label_w, textWidth(mcr, outcomeText(run.result)));
   }
-  setFont(mcr.get(), L.font);
-  for (const auto& k : key) label_w = std::max(label_w, textWidth(mcr.get(), k.text));
-  const double legend_w = legendWidth(M, label_w);
-  const double legend_h = legendHeight(M, key.size(), L) + runs.size() * run_row + section_gap;
-  const double legend_x = F.x0 + map_w + std::round(28.0 * L.s);
-  const double legend_y = F.y0;
+  setFont(mcr, L.font);
+  for (const auto& k : y.key) label_w = std::max(label_w, textWidth(mcr, k.text));
+  y.legend_w = legendWidth(y.M, label_w);
+  y.legend_h = legendHeight(y.M, y.key.size(), L) + runs.size() * y.run_row + y.section_gap;
+  y.legend_x = F.x0 + map_w + std::round(28.0 * L.s);
+  y.legend_y = F.y0;
 
-  const double bar_len_m = niceLength((F.xmax - F.xmin) / 5.0);
-  const ImageSize size =
-      sideBoxFigureSize(F, map_h, L, legend_x + legend_w, legend_y + legend_h, title_w, target);
+  y.bar_len_m = niceLength((F.xmax - F.xmin) / 5.0);
+  y.size = sideBoxFigureSize(F, map_h, L, y.legend_x + y.legend_w, y.legend_y + y.legend_h,
+                             y.map.title_w, target);
+  return y;
+}
 
-  // --- Draw --------------------------------------------------------------------------------------
-  const Canvas canvas = makeCanvas(size.width, size.height, target);
-  cairo_t* cr = canvas.context.get();
-  SurfacePtr img = mapImage(grid, target);
-  drawMap(cr, grid, img.get(), F);
-
-  cairo_save(cr);  // lines, discs and dots are clipped to the map; end marks are not
-  cairo_rectangle(cr, F.x0, F.y0, map_w, map_h);
-  cairo_clip(cr);
-
-  // Obstacle tracks: faint, fainter still (and without time dots) for the obstacles that never
-  // came near a robot, so that the encounters stand out.
-  for (std::size_t j = 0; j < tracks.size(); ++j) {
+/// Obstacle tracks: faint, fainter still (and without time dots) for the obstacles that never
+/// came near a robot, so that the encounters stand out.
+void drawTracks(cairo_t* cr, const std::vector<ComparisonRun>& runs, const ComparisonData& d,
+                const Frame& F, const Layout& L) {
+  for (std::size_t j = 0; j < d.tracks.size(); ++j) {
     const bool near = interacts(j, runs);
     setTrailStyle(cr, L, near ? kTrackAlpha : kQuietTrackAlpha);
-    trailPath(cr, tracks[j], F);
+    trailPath(cr, d.tracks[j], F);
     cairo_stroke(cr);
     if (!near) continue;
-    for (const auto& m : timeMarkers(tracks[j], interval))
+    for (const auto& m : timeMarkers(d.tracks[j], d.interval))
       drawTrailDot(cr, F.px(m.p.x()), F.py(m.p.y()), L, 0.7);
   }
-  // The obstacle each collided run hit, where it was then.
+}
+
+/// The obstacle each collided run hit, where it was then, in the run's colour.
+void drawHitObstacles(cairo_t* cr, const std::vector<ComparisonRun>& runs, const Frame& F,
+                      const Layout& L) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const EpisodeResult& r = runs[i].result;
     if (r.metrics.outcome != EpisodeOutcome::CollisionDynamic || r.collided_obstacle < 0 ||
@@ -386,14 +416,13 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
     cairo_set_line_width(cr, 2.5 * L.s);
     cairo_stroke(cr);
   }
-  // Global paths.
-  for (std::size_t k = 0; k < global_paths.size(); ++k) {
-    polyline(cr, *global_paths[k].points, F);
-    setGlobalPathStyle(cr, k, L);
-    cairo_stroke(cr);
-  }
-  // Executed paths, each over a white casing; the first run (by convention the method under
-  // study) last, so that it is on top.
+}
+
+/// Executed paths, each over a white casing; the first run (by convention the method under
+/// study) last, so that it is on top. Returns each run's timed points.
+std::vector<std::vector<TimedPoint>> drawExecutedPaths(cairo_t* cr,
+                                                       const std::vector<ComparisonRun>& runs,
+                                                       const Frame& F, const Layout& L) {
   std::vector<std::vector<TimedPoint>> trails(runs.size());
   for (std::size_t i = runs.size(); i-- > 0;) {
     if (runs[i].result.trace.empty()) continue;
@@ -413,18 +442,13 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
     cairo_set_line_width(cr, L.line_w);
     cairo_stroke(cr);
   }
-  drawMapOutline(cr, grid, F, L);
-  // Time marks above every path.
-  for (std::size_t i = runs.size(); i-- > 0;) {
-    for (const auto& m : timeMarkers(trails[i], interval)) {
-      drawRunMarker(cr, kMarkers[i % kMarkers.size()], runColour(i), F.px(m.p.x()), F.py(m.p.y()),
-                    0.85 * L.marker_r, L);
-    }
-  }
-  cairo_restore(cr);
+  return trails;
+}
 
-  drawStartAndGoal(cr, start, goal, F, map_w, L);
-  // Where the runs that did not reach the goal ended.
+/// Where the runs that did not reach the goal ended: a cross for a collision, a ring for a
+/// timeout.
+void drawRunEnds(cairo_t* cr, const std::vector<ComparisonRun>& runs, const Frame& F,
+                 const Layout& L) {
   const double end_mark = 13.0 * L.s;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const EpisodeResult& r = runs[i].result;
@@ -434,68 +458,112 @@ void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<Compari
     if (r.metrics.outcome == EpisodeOutcome::Timeout)
       drawTimeoutRing(cr, runColour(i), x, y, end_mark, L);
   }
+}
 
-  drawTitle(cr, options.title, title_w, F, map_w, L);
-
-  // Legend.
-  {
-    drawLegendBox(cr, legend_x, legend_y, legend_w, legend_h);
-    const double sx = legend_x + M.pad;
-    const double tx = sx + M.sample_w + M.sample_gap;
-    const double cx = sx + 0.5 * M.sample_w;
-    double y = legendRowY(M, legend_y, 0, L);
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      drawRunSample(cr, i, sx, sx + M.sample_w, y, L);
-      setFont(cr, L.font, true);
-      drawText(cr, runs[i].label, tx, y, false, L.s);
-      setFont(cr, sub_font);
-      drawText(cr, outcomeText(runs[i].result), tx, y + 1.15 * sub_font, false, L.s);
-      y += run_row;
+void drawComparisonLegend(cairo_t* cr, const std::vector<ComparisonRun>& runs,
+                          const ComparisonLayout& lay) {
+  const Layout& L = lay.map.layout;
+  const LegendMetrics& M = lay.M;
+  drawLegendBox(cr, lay.legend_x, lay.legend_y, lay.legend_w, lay.legend_h);
+  const double sx = lay.legend_x + M.pad;
+  const double tx = sx + M.sample_w + M.sample_gap;
+  const double cx = sx + 0.5 * M.sample_w;
+  double y = legendRowY(M, lay.legend_y, 0, L);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    drawRunSample(cr, i, sx, sx + M.sample_w, y, L);
+    setFont(cr, L.font, true);
+    drawText(cr, runs[i].label, tx, y, false, L.s);
+    setFont(cr, lay.sub_font);
+    drawText(cr, outcomeText(runs[i].result), tx, y + 1.15 * lay.sub_font, false, L.s);
+    y += lay.run_row;
+  }
+  y += lay.section_gap;
+  for (const auto& k : lay.key) {
+    switch (k.kind) {
+      case KeyRow::GlobalPathRow:
+        cairo_new_path(cr);
+        cairo_move_to(cr, sx, y);
+        cairo_line_to(cr, sx + M.sample_w, y);
+        setGlobalPathStyle(cr, k.index, L);
+        cairo_stroke(cr);
+        break;
+      case KeyRow::Track:
+        cairo_new_path(cr);
+        cairo_move_to(cr, sx, y);
+        cairo_line_to(cr, sx + M.sample_w, y);
+        setTrailStyle(cr, L, kTrackAlpha);
+        cairo_stroke(cr);
+        drawTrailDot(cr, cx, y, L, 0.7);
+        break;
+      case KeyRow::TimeMark:
+        for (std::size_t m = 0; m < std::min<std::size_t>(runs.size(), 3); ++m) {
+          drawRunMarker(cr, kMarkers[m], kInk, sx + (m + 0.5) * M.sample_w / 3.0, y,
+                        0.85 * L.marker_r, L);
+        }
+        break;
+      case KeyRow::Collision:
+        drawCollisionMarker(cr, cx, y, 0.3 * L.font, L, kInk);
+        break;
+      case KeyRow::Timeout:
+        drawTimeoutRing(cr, kInk, cx, y, 0.32 * L.font, L);
+        break;
+      case KeyRow::Start:
+        drawStartMarker(cr, cx, y, L);
+        break;
+      case KeyRow::Goal:
+        drawGoalMarker(cr, cx, y, L);
+        break;
     }
-    y += section_gap;
-    for (const auto& k : key) {
-      switch (k.kind) {
-        case KeyRow::GlobalPathRow:
-          cairo_new_path(cr);
-          cairo_move_to(cr, sx, y);
-          cairo_line_to(cr, sx + M.sample_w, y);
-          setGlobalPathStyle(cr, k.index, L);
-          cairo_stroke(cr);
-          break;
-        case KeyRow::Track:
-          cairo_new_path(cr);
-          cairo_move_to(cr, sx, y);
-          cairo_line_to(cr, sx + M.sample_w, y);
-          setTrailStyle(cr, L, kTrackAlpha);
-          cairo_stroke(cr);
-          drawTrailDot(cr, cx, y, L, 0.7);
-          break;
-        case KeyRow::TimeMark:
-          for (std::size_t m = 0; m < std::min<std::size_t>(runs.size(), 3); ++m) {
-            drawRunMarker(cr, kMarkers[m], kInk, sx + (m + 0.5) * M.sample_w / 3.0, y,
-                          0.85 * L.marker_r, L);
-          }
-          break;
-        case KeyRow::Collision:
-          drawCollisionMarker(cr, cx, y, 0.3 * L.font, L, kInk);
-          break;
-        case KeyRow::Timeout:
-          drawTimeoutRing(cr, kInk, cx, y, 0.32 * L.font, L);
-          break;
-        case KeyRow::Start:
-          drawStartMarker(cr, cx, y, L);
-          break;
-        case KeyRow::Goal:
-          drawGoalMarker(cr, cx, y, L);
-          break;
-      }
-      setFont(cr, L.font);
-      drawText(cr, k.text, tx, y, false, L.s);
-      y += M.row;
+    setFont(cr, L.font);
+    drawText(cr, k.text, tx, y, false, L.s);
+    y += M.row;
+  }
+}
+
+}  // namespace
+
+void renderComparisonFigure(const OccupancyGrid& grid, const std::vector<ComparisonRun>& runs,
+                            const Vec2& start, const Vec2& goal,
+                            const ComparisonFigureOptions& options,
+                            const std::filesystem::path& png_file) {
+  const Target target{png_file, kKind};
+  validate(runs, grid, start, goal, options, target);
+  const ComparisonData d = collectComparison(runs, options);
+  const ComparisonLayout lay = layoutComparison(grid, runs, d, options, target);
+  const Frame& F = lay.map.frame;
+  const Layout& L = lay.map.layout;
+
+  const Canvas canvas = makeCanvas(lay.size.width, lay.size.height, target);
+  cairo_t* cr = canvas.context.get();
+  SurfacePtr img = mapImage(grid, target);
+  drawMap(cr, grid, img.get(), F);
+
+  cairo_save(cr);  // lines, discs and dots are clipped to the map; end marks are not
+  cairo_rectangle(cr, F.x0, F.y0, lay.map.map_w, lay.map.map_h);
+  cairo_clip(cr);
+  drawTracks(cr, runs, d, F, L);
+  drawHitObstacles(cr, runs, F, L);
+  for (std::size_t k = 0; k < d.global_paths.size(); ++k) {
+    polyline(cr, *d.global_paths[k].points, F);
+    setGlobalPathStyle(cr, k, L);
+    cairo_stroke(cr);
+  }
+  const auto trails = drawExecutedPaths(cr, runs, F, L);
+  drawMapOutline(cr, grid, F, L);
+  // Time marks above every path.
+  for (std::size_t i = runs.size(); i-- > 0;) {
+    for (const auto& m : timeMarkers(trails[i], d.interval)) {
+      drawRunMarker(cr, kMarkers[i % kMarkers.size()], runColour(i), F.px(m.p.x()), F.py(m.p.y()),
+                    0.85 * L.marker_r, L);
     }
   }
+  cairo_restore(cr);
 
-  drawScaleBar(cr, bar_len_m, F, map_h, L);
+  drawStartAndGoal(cr, start, goal, F, lay.map.map_w, L);
+  drawRunEnds(cr, runs, F, L);
+  drawTitle(cr, options.title, lay.map.title_w, F, lay.map.map_w, L);
+  drawComparisonLegend(cr, runs, lay);
+  drawScaleBar(cr, lay.bar_len_m, F, lay.map.map_h, L);
   writePng(cr, canvas.surface.get(), target);
 }
 

@@ -192,15 +192,11 @@ SurfacePtr colourBarImage(int w, int h, const Target& target) {
   return img;
 }
 
-}  // namespace
+// --- The figure's steps: validate, collect, lay out, draw ---------------------------------------
 
-void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result, const Vec2& start,
-                         const Vec2& goal, const EpisodeFigureOptions& options,
-                         const std::filesystem::path& png_file) {
-  const Target target{png_file, kKind};
+void validateEpisode(const OccupancyGrid& grid, const EpisodeResult& result, const Vec2& start,
+                     const Vec2& goal, const EpisodeFigureOptions& options, const Target& target) {
   const auto& trace = result.trace;
-
-  // --- Validate the input --------------------------------------------------------------------
   if (trace.empty()) invalid(target, "the episode has no trace (run it with keep_trace = true)");
   if (grid.width() <= 0 || grid.height() <= 0 || grid.cellCount() == 0)
     invalid(target, "the map is empty");
@@ -242,22 +238,35 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
       }
     }
   }
+}
 
-  // --- Data --------------------------------------------------------------------------------------
+/// What the figure draws, taken from the episode: the robot's and each obstacle's timed points
+/// (the final state appended at t_end), the obstacles' final states and the one hit.
+struct EpisodeData {
+  std::vector<TimedPoint> robot;
+  std::vector<std::vector<TimedPoint>> trails;
+  const std::vector<ObstacleState>* final_obstacles = nullptr;
+  bool collision = false;
+  int hit = -1;  // index into final_obstacles, or -1
+  const std::vector<Vec2>* reference = nullptr;
+};
+
+EpisodeData collectEpisode(const EpisodeResult& result) {
+  const auto& trace = result.trace;
+  EpisodeData d;
   const double t_end =
       std::max(std::isfinite(result.final_time_s) ? result.final_time_s : 0.0, trace.back().t);
-  std::vector<TimedPoint> robot;
-  robot.reserve(trace.size() + 1);
-  for (const auto& st : trace) robot.push_back({st.t, position(st.pose), true});
-  robot.push_back({t_end, position(result.final_pose), true});
+  d.robot.reserve(trace.size() + 1);
+  for (const auto& st : trace) d.robot.push_back({st.t, position(st.pose), true});
+  d.robot.push_back({t_end, position(result.final_pose), true});
 
-  const std::vector<ObstacleState>& final_obstacles =
-      result.final_obstacles.empty() ? trace.back().obstacles : result.final_obstacles;
-  std::size_t n_obstacles = final_obstacles.size();
+  d.final_obstacles =
+      result.final_obstacles.empty() ? &trace.back().obstacles : &result.final_obstacles;
+  std::size_t n_obstacles = d.final_obstacles->size();
   for (const auto& st : trace) n_obstacles = std::max(n_obstacles, st.obstacles.size());
-  std::vector<std::vector<TimedPoint>> trails(n_obstacles);
+  d.trails.resize(n_obstacles);
   for (std::size_t j = 0; j < n_obstacles; ++j) {
-    auto& tr = trails[j];
+    auto& tr = d.trails[j];
     for (const auto& st : trace) {
       if (j < st.obstacles.size())
         tr.push_back({st.t, st.obstacles[j].position, st.obstacles[j].present});
@@ -267,75 +276,95 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
       tr.push_back({t_end, o.position, o.present});
     }
   }
-  const bool collision = isCollision(result.metrics.outcome);
-  const int hit = (collision && result.collided_obstacle >= 0 &&
-                   static_cast<std::size_t>(result.collided_obstacle) < final_obstacles.size())
-                      ? result.collided_obstacle
-                      : -1;
-  const std::vector<Vec2>& reference =
-      result.reference.dense.empty() ? result.reference.waypoints : result.reference.dense;
+  d.collision = isCollision(result.metrics.outcome);
+  d.hit = (d.collision && result.collided_obstacle >= 0 &&
+           static_cast<std::size_t>(result.collided_obstacle) < d.final_obstacles->size())
+              ? result.collided_obstacle
+              : -1;
+  d.reference =
+      result.reference.dense.empty() ? &result.reference.waypoints : &result.reference.dense;
+  return d;
+}
 
-  // --- Geometry ------------------------------------------------------------------------------
-  auto [F, map_w, map_h, L, mcr, title_h, title_w] =
-      mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
+/// Where everything goes (see the layout at the top of this file).
+struct EpisodeLayout {
+  MapFigureSetup map;  // the map's frame, size and layout, and the measuring context
+  // colour bar
+  double cb_x = 0, cb_y = 0;
+  int cb_w = 0, cb_h = 0;
+  double tick_len = 0, tick_font = 0, tick_label_x = 0;
+  std::vector<double> ticks;
+  std::string axis_label = "speed [m/s]";
+  double axis_label_w = 0, axis_label_cx = 0;
+  // legend
+  std::vector<std::string> legend_labels;
+  LegendMetrics M;
+  double legend_x = 0, legend_y = 0, legend_w = 0, legend_h = 0;
+  double bar_len_m = 0;
+  int img_w = 0, img_h = 0;
+};
+
+EpisodeLayout layoutEpisode(const OccupancyGrid& grid, const EpisodeResult& result,
+                            const EpisodeData& d, const EpisodeFigureOptions& options,
+                            const Target& target) {
+  EpisodeLayout y;
+  y.map = mapFigureSetup(grid, options.pixels_per_metre, options.title, target);
+  const Frame& F = y.map.frame;
+  const Layout& L = y.map.layout;
+  const int map_w = y.map.map_w, map_h = y.map.map_h;
+  cairo_t* mcr = y.map.measure.get();
 
   // Colour bar.
-  const double cb_x = F.x0 + map_w + std::round(28.0 * L.s);
-  const int cb_w = static_cast<int>(std::round(24.0 * L.s));
-  const double cb_y = F.y0;
-  const int cb_h = std::max(map_h, static_cast<int>(std::round(240.0 * L.s)));
-  const double tick_len = 6.0 * L.s;
-  const double tick_font = 0.85 * L.font;
-  const double tick_label_x = cb_x + cb_w + tick_len + 4.0 * L.s;
-  const std::vector<double> ticks = speedTicks(options.speed_max_mps);
-  setFont(mcr.get(), tick_font);
+  y.cb_x = F.x0 + map_w + std::round(28.0 * L.s);
+  y.cb_w = static_cast<int>(std::round(24.0 * L.s));
+  y.cb_y = F.y0;
+  y.cb_h = std::max(map_h, static_cast<int>(std::round(240.0 * L.s)));
+  y.tick_len = 6.0 * L.s;
+  y.tick_font = 0.85 * L.font;
+  y.tick_label_x = y.cb_x + y.cb_w + y.tick_len + 4.0 * L.s;
+  y.ticks = speedTicks(options.speed_max_mps);
+  setFont(mcr, y.tick_font);
   double tick_label_w = 0.0;
-  for (double v : ticks) tick_label_w = std::max(tick_label_w, textWidth(mcr.get(), speedLabel(v)));
-  const std::string axis_label = "speed [m/s]";
-  setFont(mcr.get(), L.font);
-  const double axis_label_w = textWidth(mcr.get(), axis_label);
-  const double axis_label_cx = tick_label_x + tick_label_w + 10.0 * L.s + 0.5 * L.font;
-  const double cb_right = axis_label_cx + 0.5 * L.font;
+  for (double v : y.ticks) tick_label_w = std::max(tick_label_w, textWidth(mcr, speedLabel(v)));
+  setFont(mcr, L.font);
+  y.axis_label_w = textWidth(mcr, y.axis_label);
+  y.axis_label_cx = y.tick_label_x + tick_label_w + 10.0 * L.s + 0.5 * L.font;
+  const double cb_right = y.axis_label_cx + 0.5 * L.font;
 
-  // Legend.
-  // The recovery's paths (sim/recovery.hpp) are drawn as the reference is; the legend counts them.
+  // Legend. The recovery's paths (sim/recovery.hpp) are drawn as the reference is; the legend
+  // counts them.
   const std::size_t n_replans = result.replanned.size();
-  std::vector<std::string> legend_labels = {
+  y.legend_labels = {
       n_replans == 0 ? std::string("reference")
                      : fmt::format("reference + {} replan{}", n_replans, n_replans == 1 ? "" : "s"),
       "executed path", "obstacle trail"};
-  if (collision) legend_labels.push_back("collision");
-  const LegendMetrics M = legendMetrics(L);
-  setFont(mcr.get(), L.font);
+  if (d.collision) y.legend_labels.push_back("collision");
+  y.M = legendMetrics(L);
+  setFont(mcr, L.font);
   double label_w = 0.0;
-  for (const auto& s : legend_labels) label_w = std::max(label_w, textWidth(mcr.get(), s));
-  const double legend_w = legendWidth(M, label_w);
-  const double legend_h = legendHeight(M, legend_labels.size(), L);
-  const double legend_x = std::round(cb_right + 28.0 * L.s);
-  const double legend_y = F.y0;
+  for (const auto& s : y.legend_labels) label_w = std::max(label_w, textWidth(mcr, s));
+  y.legend_w = legendWidth(y.M, label_w);
+  y.legend_h = legendHeight(y.M, y.legend_labels.size(), L);
+  y.legend_x = std::round(cb_right + 28.0 * L.s);
+  y.legend_y = F.y0;
 
-  const double bar_len_m = niceLength((F.xmax - F.xmin) / 5.0);
+  y.bar_len_m = niceLength((F.xmax - F.xmin) / 5.0);
   const double img_w_d =
-      std::ceil(std::max(legend_x + legend_w + L.margin, F.x0 + title_w + L.margin));
-  const double img_h_d =
-      std::ceil(std::max({F.y0 + map_h + scaleBarTopGap(L) + scaleBarBlockHeight(L) + L.margin,
-                          cb_y + cb_h + 0.6 * tick_font + L.margin, legend_y + legend_h + L.margin,
-                          cb_y + 0.5 * (cb_h + axis_label_w) + L.margin}));
+      std::ceil(std::max(y.legend_x + y.legend_w + L.margin, F.x0 + y.map.title_w + L.margin));
+  const double img_h_d = std::ceil(
+      std::max({F.y0 + map_h + scaleBarTopGap(L) + scaleBarBlockHeight(L) + L.margin,
+                y.cb_y + y.cb_h + 0.6 * y.tick_font + L.margin, y.legend_y + y.legend_h + L.margin,
+                y.cb_y + 0.5 * (y.cb_h + y.axis_label_w) + L.margin}));
   checkImageSize(img_w_d, img_h_d, target);
+  y.img_w = static_cast<int>(img_w_d);
+  y.img_h = static_cast<int>(img_h_d);
+  return y;
+}
 
-  // --- Draw --------------------------------------------------------------------------------------
-  const Canvas canvas = makeCanvas(static_cast<int>(img_w_d), static_cast<int>(img_h_d), target);
-  cairo_t* cr = canvas.context.get();
-
-  SurfacePtr img = mapImage(grid, target);
-  drawMap(cr, grid, img.get(), F);
-
-  // Lines, discs and time dots are clipped to the map (markers and labels are not).
-  cairo_save(cr);
-  cairo_rectangle(cr, F.x0, F.y0, map_w, map_h);
-  cairo_clip(cr);
-
-  // Reference, dashed, under everything else.
+/// The reference and the recovery's replanned paths, dashed, under everything else.
+void drawReferences(cairo_t* cr, const EpisodeResult& result, const EpisodeData& d, const Frame& F,
+                    const Layout& L) {
+  const std::vector<Vec2>& reference = *d.reference;
   if (reference.size() >= 2) {
     polyline(cr, reference, F);
     setReferenceStyle(cr, L);
@@ -350,173 +379,212 @@ void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result,
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0.0);
   }
+}
 
-  // Obstacle trails, broken where an obstacle is absent.
-  for (const auto& tr : trails) {
+/// Obstacle trails (broken where an obstacle is absent), final discs at their true radius with
+/// the one hit last so that it is on top, and the trails' time markers, which it returns.
+std::vector<std::vector<TimeMarker>> drawObstacles(cairo_t* cr, const EpisodeData& d,
+                                                   double marker_interval_s, const Frame& F,
+                                                   const Layout& L) {
+  for (const auto& tr : d.trails) {
     trailPath(cr, tr, F);
     setTrailStyle(cr, L);
     cairo_stroke(cr);
   }
-  // Final discs at their true radius; the one hit last, so that it is on top.
+  const auto& final_obstacles = *d.final_obstacles;
   for (std::size_t j = 0; j < final_obstacles.size(); ++j) {
     const auto& o = final_obstacles[j];
-    if (!o.present || static_cast<int>(j) == hit) continue;
+    if (!o.present || static_cast<int>(j) == d.hit) continue;
     drawObstacleDisc(cr, F.px(o.position.x()), F.py(o.position.y()), o.radius * F.ppm, false, L);
   }
-  if (hit >= 0) {
-    const auto& o = final_obstacles[static_cast<std::size_t>(hit)];
+  if (d.hit >= 0) {
+    const auto& o = final_obstacles[static_cast<std::size_t>(d.hit)];
     drawObstacleDisc(cr, F.px(o.position.x()), F.py(o.position.y()), o.radius * F.ppm, true, L);
   }
-  // Obstacle time markers.
-  std::vector<std::vector<TimeMarker>> trail_markers(trails.size());
-  for (std::size_t j = 0; j < trails.size(); ++j) {
-    trail_markers[j] = timeMarkers(trails[j], options.trail_marker_interval_s);
+  std::vector<std::vector<TimeMarker>> trail_markers(d.trails.size());
+  for (std::size_t j = 0; j < d.trails.size(); ++j) {
+    trail_markers[j] = timeMarkers(d.trails[j], marker_interval_s);
     for (const auto& m : trail_markers[j]) drawTrailDot(cr, F.px(m.p.x()), F.py(m.p.y()), L);
   }
-  drawMapOutline(cr, grid, F, L);
+  return trail_markers;
+}
 
-  // Executed path: one segment per step, coloured by its command's speed; consecutive segments
-  // of the same colour are stroked together so that their joins are clean.
-  {
-    cairo_set_dash(cr, nullptr, 0, 0.0);
-    cairo_set_line_width(cr, L.line_w);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    std::uint32_t run_colour = 0;
-    bool in_run = false;
-    auto flush = [&] {
-      if (!in_run) return;
-      const Rgb c{((run_colour >> 16) & 0xFF) / 255.0, ((run_colour >> 8) & 0xFF) / 255.0,
-                  (run_colour & 0xFF) / 255.0};
-      setColour(cr, c);
-      cairo_stroke(cr);
-      in_run = false;
-    };
-    for (std::size_t i = 0; i < trace.size(); ++i) {
-      const Vec2 a = robot[i].p;
-      const Vec2 b = robot[i + 1].p;
-      const std::uint32_t c = pack(viridis(std::abs(trace[i].command.v) / options.speed_max_mps));
-      if (!in_run || c != run_colour) {
-        flush();
-        cairo_new_path(cr);
-        cairo_move_to(cr, F.px(a.x()), F.py(a.y()));
-        run_colour = c;
-        in_run = true;
-      }
-      cairo_line_to(cr, F.px(b.x()), F.py(b.y()));
+/// The executed path: one segment per step, coloured by its command's speed; consecutive
+/// segments of the same colour are stroked together so that their joins are clean.
+void drawExecutedPath(cairo_t* cr, const std::vector<TraceStep>& trace,
+                      const std::vector<TimedPoint>& robot, double speed_max_mps, const Frame& F,
+                      const Layout& L) {
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+  cairo_set_line_width(cr, L.line_w);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  std::uint32_t run_colour = 0;
+  bool in_run = false;
+  auto flush = [&] {
+    if (!in_run) return;
+    const Rgb c{((run_colour >> 16) & 0xFF) / 255.0, ((run_colour >> 8) & 0xFF) / 255.0,
+                (run_colour & 0xFF) / 255.0};
+    setColour(cr, c);
+    cairo_stroke(cr);
+    in_run = false;
+  };
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    const Vec2 a = robot[i].p;
+    const Vec2 b = robot[i + 1].p;
+    const std::uint32_t c = pack(viridis(std::abs(trace[i].command.v) / speed_max_mps));
+    if (!in_run || c != run_colour) {
+      flush();
+      cairo_new_path(cr);
+      cairo_move_to(cr, F.px(a.x()), F.py(a.y()));
+      run_colour = c;
+      in_run = true;
     }
-    flush();
+    cairo_line_to(cr, F.px(b.x()), F.py(b.y()));
   }
+  flush();
+}
 
-  const std::vector<TimeMarker> robot_markers = timeMarkers(robot, options.trail_marker_interval_s);
+/// Time labels, sparingly: the robot's first, then each obstacle's; a marker is labelled only
+/// when it is at least 4 font sizes from every label placed before, and the label fits the map.
+void drawTimeLabels(cairo_t* cr, const std::vector<TimeMarker>& robot_markers,
+                    const std::vector<std::vector<TimeMarker>>& trail_markers,
+                    const EpisodeLayout& y) {
+  const Frame& F = y.map.frame;
+  const Layout& L = y.map.layout;
+  const double label_font = 0.62 * L.font;
+  const double min_dist = 4.0 * L.font;
+  setFont(cr, label_font);
+  std::vector<Vec2> placed;
+  auto place = [&](const TimeMarker& m) {
+    const Vec2 p{F.px(m.p.x()), F.py(m.p.y())};
+    for (const auto& q : placed) {
+      if ((p - q).norm() < min_dist) return;
+    }
+    const std::string text = timeLabel(m.t);
+    const double w = textWidth(cr, text);
+    const double off = trailDotRadius(L) + 3.0 * L.s;
+    double x = p.x() + off;
+    if (x + w > F.x0 + y.map.map_w) x = p.x() - off - w;
+    double cy = p.y() - off - 0.4 * label_font;
+    if (cy - 0.6 * label_font < F.y0) cy = p.y() + off + 0.4 * label_font;
+    if (x < F.x0 || cy + 0.6 * label_font > F.y0 + y.map.map_h) return;
+    drawText(cr, text, x, cy, true, 0.6 * L.s);
+    placed.push_back(p);
+  };
+  for (const auto& m : robot_markers) place(m);
+  for (const auto& markers : trail_markers) {
+    for (const auto& m : markers) place(m);
+  }
+}
+
+/// The colour bar with its frame, ticks, tick labels and axis label.
+void drawSpeedBar(cairo_t* cr, const EpisodeLayout& y, double speed_max_mps, const Target& target) {
+  const Layout& L = y.map.layout;
+  SurfacePtr bar = colourBarImage(y.cb_w, y.cb_h, target);
+  cairo_set_source_surface(cr, bar.get(), y.cb_x, y.cb_y);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_new_path(cr);
+  cairo_rectangle(cr, y.cb_x, y.cb_y, y.cb_w, y.cb_h);
+  cairo_fill(cr);
+  cairo_new_path(cr);
+  cairo_rectangle(cr, y.cb_x - 0.5, y.cb_y - 0.5, y.cb_w + 1.0, y.cb_h + 1.0);
+  setColour(cr, kInk);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+  setFont(cr, y.tick_font);
+  for (double v : y.ticks) {
+    const double py = y.cb_y + y.cb_h * (1.0 - v / speed_max_mps);
+    cairo_new_path(cr);
+    cairo_move_to(cr, y.cb_x + y.cb_w, py);
+    cairo_line_to(cr, y.cb_x + y.cb_w + y.tick_len, py);
+    setColour(cr, kInk);
+    cairo_set_line_width(cr, 1.5 * L.s);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    cairo_stroke(cr);
+    drawText(cr, speedLabel(v), y.tick_label_x, py, false, L.s);
+  }
+  cairo_save(cr);
+  cairo_translate(cr, y.axis_label_cx, y.cb_y + 0.5 * y.cb_h);
+  cairo_rotate(cr, -kPi / 2);
+  setFont(cr, L.font);
+  drawText(cr, y.axis_label, -0.5 * y.axis_label_w, 0.0, false, L.s);
+  cairo_restore(cr);
+}
+
+void drawEpisodeLegend(cairo_t* cr, const EpisodeLayout& y, bool collision) {
+  const Layout& L = y.map.layout;
+  const LegendMetrics& M = y.M;
+  drawLegendBox(cr, y.legend_x, y.legend_y, y.legend_w, y.legend_h);
+  const double sx = y.legend_x + M.pad;
+  const double tx = sx + M.sample_w + M.sample_gap;
+  auto row_y = [&](std::size_t r) { return legendRowY(M, y.legend_y, r, L); };
+  // reference
+  cairo_new_path(cr);
+  cairo_move_to(cr, sx, row_y(0));
+  cairo_line_to(cr, sx + M.sample_w, row_y(0));
+  setReferenceStyle(cr, L);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+  // executed path
+  gradientLine(cr, sx, sx + M.sample_w, row_y(1), L.line_w);
+  // obstacle trail
+  cairo_new_path(cr);
+  cairo_move_to(cr, sx, row_y(2));
+  cairo_line_to(cr, sx + M.sample_w, row_y(2));
+  setTrailStyle(cr, L);
+  cairo_stroke(cr);
+  drawTrailDot(cr, sx + 0.5 * M.sample_w, row_y(2), L);
+  if (collision) {
+    drawCollisionMarker(cr, sx + 0.5 * M.sample_w, row_y(3), 0.3 * L.font, L);
+  }
+  setFont(cr, L.font);
+  for (std::size_t r = 0; r < y.legend_labels.size(); ++r) {
+    drawText(cr, y.legend_labels[r], tx, row_y(r), false, L.s);
+  }
+}
+
+}  // namespace
+
+void renderEpisodeFigure(const OccupancyGrid& grid, const EpisodeResult& result, const Vec2& start,
+                         const Vec2& goal, const EpisodeFigureOptions& options,
+                         const std::filesystem::path& png_file) {
+  const Target target{png_file, kKind};
+  validateEpisode(grid, result, start, goal, options, target);
+  const EpisodeData d = collectEpisode(result);
+  const EpisodeLayout y = layoutEpisode(grid, result, d, options, target);
+  const Frame& F = y.map.frame;
+  const Layout& L = y.map.layout;
+
+  const Canvas canvas = makeCanvas(y.img_w, y.img_h, target);
+  cairo_t* cr = canvas.context.get();
+  SurfacePtr img = mapImage(grid, target);
+  drawMap(cr, grid, img.get(), F);
+
+  // Lines, discs and time dots are clipped to the map (markers and labels are not).
+  cairo_save(cr);
+  cairo_rectangle(cr, F.x0, F.y0, y.map.map_w, y.map.map_h);
+  cairo_clip(cr);
+  drawReferences(cr, result, d, F, L);
+  const auto trail_markers = drawObstacles(cr, d, options.trail_marker_interval_s, F, L);
+  drawMapOutline(cr, grid, F, L);
+  drawExecutedPath(cr, result.trace, d.robot, options.speed_max_mps, F, L);
+  const std::vector<TimeMarker> robot_markers =
+      timeMarkers(d.robot, options.trail_marker_interval_s);
   for (const auto& m : robot_markers) drawRobotDot(cr, F.px(m.p.x()), F.py(m.p.y()), L);
-  cairo_restore(cr);  // the markers below are not clipped
+  cairo_restore(cr);
 
-  drawStartAndGoal(cr, start, goal, F, map_w, L);
-
+  drawStartAndGoal(cr, start, goal, F, y.map.map_w, L);
   const double robot_px = std::max(options.robot_radius_m * F.ppm, 3.0 * L.s);
   drawRobotFootprint(cr, result.final_pose, robot_px, F, L);
-  if (collision) {
+  if (d.collision) {
     drawCollisionMarker(cr, F.px(result.final_pose.x), F.py(result.final_pose.y),
                         collisionArm(robot_px, L), L);
   }
-
-  // Time labels, sparingly: the robot's first, then each obstacle's; a marker is labelled only
-  // when it is at least 4 font sizes from every label placed before, and the label fits the map.
-  {
-    const double label_font = 0.62 * L.font;
-    const double min_dist = 4.0 * L.font;
-    setFont(cr, label_font);
-    std::vector<Vec2> placed;
-    auto place = [&](const TimeMarker& m) {
-      const Vec2 p{F.px(m.p.x()), F.py(m.p.y())};
-      for (const auto& q : placed) {
-        if ((p - q).norm() < min_dist) return;
-      }
-      const std::string text = timeLabel(m.t);
-      const double w = textWidth(cr, text);
-      const double off = trailDotRadius(L) + 3.0 * L.s;
-      double x = p.x() + off;
-      if (x + w > F.x0 + map_w) x = p.x() - off - w;
-      double cy = p.y() - off - 0.4 * label_font;
-      if (cy - 0.6 * label_font < F.y0) cy = p.y() + off + 0.4 * label_font;
-      if (x < F.x0 || cy + 0.6 * label_font > F.y0 + map_h) return;
-      drawText(cr, text, x, cy, true, 0.6 * L.s);
-      placed.push_back(p);
-    };
-    for (const auto& m : robot_markers) place(m);
-    for (const auto& markers : trail_markers) {
-      for (const auto& m : markers) place(m);
-    }
-  }
-
-  drawTitle(cr, options.title, title_w, F, map_w, L);
-
-  // Colour bar with its frame, ticks, tick labels and axis label.
-  {
-    SurfacePtr bar = colourBarImage(cb_w, cb_h, target);
-    cairo_set_source_surface(cr, bar.get(), cb_x, cb_y);
-    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-    cairo_new_path(cr);
-    cairo_rectangle(cr, cb_x, cb_y, cb_w, cb_h);
-    cairo_fill(cr);
-    cairo_new_path(cr);
-    cairo_rectangle(cr, cb_x - 0.5, cb_y - 0.5, cb_w + 1.0, cb_h + 1.0);
-    setColour(cr, kInk);
-    cairo_set_line_width(cr, 1.0);
-    cairo_stroke(cr);
-    setFont(cr, tick_font);
-    for (double v : ticks) {
-      const double y = cb_y + cb_h * (1.0 - v / options.speed_max_mps);
-      cairo_new_path(cr);
-      cairo_move_to(cr, cb_x + cb_w, y);
-      cairo_line_to(cr, cb_x + cb_w + tick_len, y);
-      setColour(cr, kInk);
-      cairo_set_line_width(cr, 1.5 * L.s);
-      cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-      cairo_stroke(cr);
-      drawText(cr, speedLabel(v), tick_label_x, y, false, L.s);
-    }
-    cairo_save(cr);
-    cairo_translate(cr, axis_label_cx, cb_y + 0.5 * cb_h);
-    cairo_rotate(cr, -kPi / 2);
-    setFont(cr, L.font);
-    drawText(cr, axis_label, -0.5 * axis_label_w, 0.0, false, L.s);
-    cairo_restore(cr);
-  }
-
-  // Legend.
-  {
-    drawLegendBox(cr, legend_x, legend_y, legend_w, legend_h);
-    const double sx = legend_x + M.pad;
-    const double tx = sx + M.sample_w + M.sample_gap;
-    auto row_y = [&](std::size_t r) { return legendRowY(M, legend_y, r, L); };
-    // reference
-    cairo_new_path(cr);
-    cairo_move_to(cr, sx, row_y(0));
-    cairo_line_to(cr, sx + M.sample_w, row_y(0));
-    setReferenceStyle(cr, L);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0.0);
-    // executed path
-    gradientLine(cr, sx, sx + M.sample_w, row_y(1), L.line_w);
-    // obstacle trail
-    cairo_new_path(cr);
-    cairo_move_to(cr, sx, row_y(2));
-    cairo_line_to(cr, sx + M.sample_w, row_y(2));
-    setTrailStyle(cr, L);
-    cairo_stroke(cr);
-    drawTrailDot(cr, sx + 0.5 * M.sample_w, row_y(2), L);
-    if (collision) {
-      drawCollisionMarker(cr, sx + 0.5 * M.sample_w, row_y(3), 0.3 * L.font, L);
-    }
-    setFont(cr, L.font);
-    for (std::size_t r = 0; r < legend_labels.size(); ++r) {
-      drawText(cr, legend_labels[r], tx, row_y(r), false, L.s);
-    }
-  }
-
-  drawScaleBar(cr, bar_len_m, F, map_h, L);
+  drawTimeLabels(cr, robot_markers, trail_markers, y);
+  drawTitle(cr, options.title, y.map.title_w, F, y.map.map_w, L);
+  drawSpeedBar(cr, y, options.speed_max_mps, target);
+  drawEpisodeLegend(cr, y, d.collision);
+  drawScaleBar(cr, y.bar_len_m, F, y.map.map_h, L);
 
   writePng(cr, canvas.surface.get(), target);
 }

@@ -336,16 +336,10 @@ void drawTextCentred(cairo_t* cr, const std::string& text, double cx, double cy,
   drawText(cr, text, cx - 0.5 * textWidth(cr, text), cy, false, s);
 }
 
-void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int panel_y, int W,
-               int H, const Style& st) {
-  const double s = st.s;
-  cairo_save(cr);
-  cairo_rectangle(cr, panel_x, panel_y, W, H);
-  cairo_clip(cr);
-  const double pw = a.ax1 - a.ax0;
-  const double ph = a.ay1 - a.ay0;
+using SeriesRuns = std::vector<std::vector<std::vector<Pixel>>>;
 
-  // Grid lines (on pixel centres) inside the plot area.
+/// Grid lines (on pixel centres) inside the plot area.
+void drawGridLines(cairo_t* cr, const Axes& a) {
   cairo_set_dash(cr, nullptr, 0, 0.0);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   cairo_set_line_width(cr, 1.0);
@@ -364,11 +358,14 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
     cairo_line_to(cr, a.ax1, y);
   }
   cairo_stroke(cr);
+}
 
-  // Series, clipped to the plot area.
-  std::vector<std::vector<std::vector<Pixel>>> all_runs;
-  all_runs.reserve(p.series.size());
-  for (const auto& ser : p.series) all_runs.push_back(seriesRuns(ser, a));
+/// The series, clipped to the plot area: lines through each run of drawable points, and markers
+/// (at most kMaxMarkersPerSeries a series, evenly strided).
+void drawSeries(cairo_t* cr, const ChartPanel& p, const Axes& a, const SeriesRuns& all_runs,
+                const Style& st) {
+  const double pw = a.ax1 - a.ax0;
+  const double ph = a.ay1 - a.ay0;
   cairo_save(cr);
   cairo_rectangle(cr, a.ax0, a.ay0, pw, ph);
   cairo_clip(cr);
@@ -402,8 +399,13 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
     cairo_fill(cr);
   }
   cairo_restore(cr);
+}
 
-  // Frame just outside the plot area, ticks and tick labels.
+/// The frame just outside the plot area, the ticks and their labels.
+void drawFrameAndTicks(cairo_t* cr, const Axes& a, const Style& st) {
+  const double s = st.s;
+  const double pw = a.ax1 - a.ax0;
+  const double ph = a.ay1 - a.ay0;
   setColour(cr, kInk);
   cairo_set_line_width(cr, 1.0);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
@@ -433,8 +435,14 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
     cairo_stroke(cr);
     drawTextRight(cr, t.label, a.ax0 - st.tick_len - 3.0 * s, y, s);
   }
+}
 
-  // Axis labels and panel title.
+/// The axis labels and the panel's title.
+void drawAxisLabels(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int panel_y,
+                    const Style& st) {
+  const double s = st.s;
+  const double pw = a.ax1 - a.ax0;
+  const double ph = a.ay1 - a.ay0;
   setFont(cr, st.label_font);
   if (!p.x_label.empty()) {
     drawTextCentred(cr, p.x_label, a.ax0 + 0.5 * pw,
@@ -453,8 +461,12 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
     const double x = std::max(panel_x + 8.0 * s, a.ax0 + 0.5 * (pw - w));
     drawText(cr, p.title, x, panel_y + 22.0 * s, false, s);
   }
+}
 
-  // Legend, in the corner crossed by the fewest segments.
+/// The legend (with more than one series), in the corner crossed by the fewest segments.
+void drawPanelLegend(cairo_t* cr, const ChartPanel& p, const Axes& a, const SeriesRuns& all_runs,
+                     const Style& st) {
+  const double s = st.s;
   if (p.series.size() > 1) {
     setFont(cr, st.legend_font);
     double label_w = 0.0;
@@ -513,6 +525,21 @@ void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int
       drawText(cr, p.series[k].label, tx, cy, false, s);
     }
   }
+}
+
+void drawPanel(cairo_t* cr, const ChartPanel& p, const Axes& a, int panel_x, int panel_y, int W,
+               int H, const Style& st) {
+  cairo_save(cr);
+  cairo_rectangle(cr, panel_x, panel_y, W, H);
+  cairo_clip(cr);
+  drawGridLines(cr, a);
+  SeriesRuns all_runs;
+  all_runs.reserve(p.series.size());
+  for (const auto& ser : p.series) all_runs.push_back(seriesRuns(ser, a));
+  drawSeries(cr, p, a, all_runs, st);
+  drawFrameAndTicks(cr, a, st);
+  drawAxisLabels(cr, p, a, panel_x, panel_y, st);
+  drawPanelLegend(cr, p, a, all_runs, st);
   cairo_restore(cr);
 }
 

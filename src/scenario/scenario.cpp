@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -263,13 +264,146 @@ PlannerSettings Scenario::plannerSettings() const {
   return s;
 }
 
-InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
-  InstanceResult out;
-  EpisodeInstance& inst = out.instance;
-  inst.run_seed = run_seed;
-  const Rng root(run_seed);
+namespace {
 
-  EpisodeConfig& c = inst.config;
+/// Places one run's obstacles, group by group, from the placement stream; a disc present at
+/// t = 0 keeps clear of the robot's start and goal and of every disc placed before it.
+class ObstaclePlacer {
+ public:
+  ObstaclePlacer(const PlanningMap& map, const StaticWorld& world, const Rng& root,
+                 const EpisodeConfig& c, std::vector<std::unique_ptr<ObstacleMotion>>& out)
+      : map_(map),
+        world_(world),
+        root_(root),
+        placement_(root.split(1)),
+        c_(c),
+        start_(c.start.x, c.start.y),
+        out_(out) {}
+
+  /// Each place*() returns the index in its group of the obstacle that found no free spawn point
+  /// within kSpawnAttempts draws, if one did not.
+
+  /// Recorded tracks: a seeded uniform subset of `count` tracks (all if count is 0), started at
+  /// a common seeded time offset.
+  std::optional<int> placeRecorded(const ObstacleGroupSpec& g,
+                                   const std::vector<RecordedTrack>& tracks) {
+    std::vector<std::size_t> chosen(tracks.size());
+    std::iota(chosen.begin(), chosen.end(), std::size_t{0});
+    if (g.count > 0 && static_cast<std::size_t>(g.count) < chosen.size()) {
+      // Seeded partial Fisher-Yates: a uniform subset of `count` tracks, kept in id order.
+      for (std::size_t i = 0; i < static_cast<std::size_t>(g.count); ++i) {
+        const auto j = static_cast<std::size_t>(placement_.uniformInt(
+            static_cast<std::int64_t>(i), static_cast<std::int64_t>(chosen.size()) - 1));
+        std::swap(chosen[i], chosen[j]);
+      }
+      chosen.resize(static_cast<std::size_t>(g.count));
+      std::sort(chosen.begin(), chosen.end());
+    }
+    const double t0 =
+        g.recorded.start_time_max_s > g.recorded.start_time_min_s
+            ? placement_.uniform(g.recorded.start_time_min_s, g.recorded.start_time_max_s)
+            : g.recorded.start_time_min_s;
+    for (std::size_t ti : chosen) {
+      auto motion =
+          std::make_unique<RecordedMotion>(tracks[ti], g.radius_m, t0, g.recorded.max_gap_s);
+      // A pedestrian already on the robot's start disc at t = 0 is dropped for this run:
+      // obstacles never spawn overlapping the robot.
+      const ObstacleState& s = motion->state();
+      if (s.present && (s.position - start_).norm() < c_.robot_radius_m + g.radius_m) continue;
+      if (s.present) placed_.push_back(s);
+      out_.push_back(std::move(motion));
+      ++index_;
+    }
+    return std::nullopt;
+  }
+
+  /// Waypoint routes: each obstacle at a seeded speed and a seeded start along the route
+  /// travelled there and back.
+  std::optional<int> placeWaypoints(const ObstacleGroupSpec& g) {
+    double route = 0.0;
+    for (std::size_t i = 1; i < g.waypoints.size(); ++i) {
+      route += (g.waypoints[i] - g.waypoints[i - 1]).norm();
+    }
+    for (int k = 0; k < g.count; ++k) {
+      const double speed = placement_.uniform(g.speed_min_mps, g.speed_max_mps);
+      std::unique_ptr<WaypointMotion> motion;
+      for (int attempt = 0; attempt < kSpawnAttempts && !motion; ++attempt) {
+        auto m = std::make_unique<WaypointMotion>(g.waypoints, speed, g.radius_m,
+                                                  placement_.uniform(0.0, 2.0 * route));
+        if (clearOfOthers(g, m->state().position)) motion = std::move(m);
+      }
+      if (!motion) return k;
+      placed_.push_back(motion->state());
+      out_.push_back(std::move(motion));
+      ++index_;
+    }
+    return std::nullopt;
+  }
+
+  /// Linear and random-walk obstacles: a free point of the spawn region, a seeded speed and a
+  /// seeded heading (uniform, or across the start-goal line for `crossing`).
+  std::optional<int> placeSpawned(const ObstacleGroupSpec& g) {
+    const SpawnRegion box = spawnBox(g.spawn, start_, c_.goal);
+    for (int k = 0; k < g.count; ++k) {
+      const auto acceptable = [&](const Vec2& q) {
+        return (g.spawn.near_route_m <= 0.0 ||
+                distanceToSegment(q, start_, c_.goal) <= g.spawn.near_route_m) &&
+               clearOfOthers(g, q);
+      };
+      const std::optional<Vec2> p = drawSpawnPoint(map_, box, g.radius_m, acceptable, placement_);
+      if (!p) return k;
+      ObstacleState s;
+      s.position = *p;
+      s.radius = g.radius_m;
+      const double speed = placement_.uniform(g.speed_min_mps, g.speed_max_mps);
+      double heading = placement_.uniform(0.0, 2.0 * kPi);
+      if (g.model == MotionModel::Linear && g.heading == HeadingMode::Crossing) {
+        const Vec2 d = c_.goal - start_;
+        const double side = placement_.uniform01() < 0.5 ? 0.5 * kPi : -0.5 * kPi;
+        heading = std::atan2(d.y(), d.x()) + side +
+                  placement_.uniform(-g.crossing_spread_rad, g.crossing_spread_rad);
+      }
+      s.velocity = speed * Vec2(std::cos(heading), std::sin(heading));
+      placed_.push_back(s);
+      if (g.model == MotionModel::Linear) {
+        out_.push_back(std::make_unique<LinearMotion>(world_, s, g.reaction));
+      } else {
+        RandomWalkParams params = g.random_walk;
+        params.speed_min = g.speed_min_mps;
+        params.speed_max = g.speed_max_mps;
+        // Each walker draws from a stream of its own, named by its index in the run.
+        out_.push_back(std::make_unique<RandomWalkMotion>(world_, s, params,
+                                                          root_.split(1000 + index_), g.reaction));
+      }
+      ++index_;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  bool clearOfOthers(const ObstacleGroupSpec& g, const Vec2& p) const {
+    for (const ObstacleState& o : placed_) {
+      if ((p - o.position).norm() < o.radius + g.radius_m + g.spawn.separation_m) return false;
+    }
+    const double robot_keep = c_.robot_radius_m + g.radius_m + g.spawn.keep_out_m;
+    return (p - start_).norm() >= robot_keep && (p - c_.goal).norm() >= robot_keep;
+  }
+
+  const PlanningMap& map_;
+  const StaticWorld& world_;
+  const Rng& root_;
+  Rng placement_;
+  const EpisodeConfig& c_;
+  const Vec2 start_;
+  std::vector<std::unique_ptr<ObstacleMotion>>& out_;
+  std::vector<ObstacleState> placed_;  // discs present at t = 0, to keep them apart
+  std::uint64_t index_ = 0;            // obstacles placed so far, over all groups
+};
+
+}  // namespace
+
+EpisodeConfig Scenario::episodeConfig(const Rng& root) const {
+  EpisodeConfig c;
   c.dt = spec_.dt;
   c.max_steps = spec_.max_steps;
   c.goal_tolerance_m = spec_.goal_tolerance_m;
@@ -282,6 +416,16 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
   // A stream of its own, so seeding the planner changes none of the other draws (and the grid
   // planners' runs stay bit-identical).
   c.plan_seed = root.split(3).next();
+  return c;
+}
+
+InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
+  InstanceResult out;
+  EpisodeInstance& inst = out.instance;
+  inst.run_seed = run_seed;
+  const Rng root(run_seed);
+  EpisodeConfig& c = inst.config;
+  c = episodeConfig(root);
 
   if (spec_.start_goal.mode == StartGoalMode::Fixed) {
     c.start = spec_.start_goal.start;
@@ -301,113 +445,24 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
     c.start = pair->first;
     c.goal = pair->second;
   }
-  const Vec2 start(c.start.x, c.start.y);
 
-  Rng placement = root.split(1);
-  std::vector<ObstacleState> placed;  // discs present at t = 0, to keep them apart
-  std::uint64_t index = 0;
+  ObstaclePlacer placer(*map_, *world_, root, c, inst.obstacles);
   for (std::size_t gi = 0; gi < spec_.obstacles.size(); ++gi) {
     const ObstacleGroupSpec& g = spec_.obstacles[gi];
-    const double robot_keep = c.robot_radius_m + g.radius_m + g.spawn.keep_out_m;
-    const auto clearOfOthers = [&](const Vec2& p) {
-      for (const ObstacleState& o : placed) {
-        if ((p - o.position).norm() < o.radius + g.radius_m + g.spawn.separation_m) return false;
-      }
-      return (p - start).norm() >= robot_keep && (p - c.goal).norm() >= robot_keep;
-    };
-    const auto fail = [&](int k) {
+    std::optional<int> failed;
+    if (g.model == MotionModel::Recorded) {
+      failed = placer.placeRecorded(g, recorded_[gi]);
+    } else if (g.model == MotionModel::Waypoints) {
+      failed = placer.placeWaypoints(g);
+    } else {
+      failed = placer.placeSpawned(g);
+    }
+    if (failed) {
       out.status = InstanceStatus::NoSpawnPoint;
       out.detail = "obstacles[" + g.name + "]: no free spawn point for obstacle " +
-                   std::to_string(k) + " after " + std::to_string(kSpawnAttempts) + " draws";
+                   std::to_string(*failed) + " after " + std::to_string(kSpawnAttempts) + " draws";
       inst.obstacles.clear();
-      return std::move(out);
-    };
-
-    if (g.model == MotionModel::Recorded) {
-      const std::vector<RecordedTrack>& tracks = recorded_[gi];
-      std::vector<std::size_t> chosen(tracks.size());
-      std::iota(chosen.begin(), chosen.end(), std::size_t{0});
-      if (g.count > 0 && static_cast<std::size_t>(g.count) < chosen.size()) {
-        // Seeded partial Fisher-Yates: a uniform subset of `count` tracks, kept in id order.
-        for (std::size_t i = 0; i < static_cast<std::size_t>(g.count); ++i) {
-          const auto j = static_cast<std::size_t>(placement.uniformInt(
-              static_cast<std::int64_t>(i), static_cast<std::int64_t>(chosen.size()) - 1));
-          std::swap(chosen[i], chosen[j]);
-        }
-        chosen.resize(static_cast<std::size_t>(g.count));
-        std::sort(chosen.begin(), chosen.end());
-      }
-      const double t0 =
-          g.recorded.start_time_max_s > g.recorded.start_time_min_s
-              ? placement.uniform(g.recorded.start_time_min_s, g.recorded.start_time_max_s)
-              : g.recorded.start_time_min_s;
-      for (std::size_t ti : chosen) {
-        auto motion =
-            std::make_unique<RecordedMotion>(tracks[ti], g.radius_m, t0, g.recorded.max_gap_s);
-        // A pedestrian already on the robot's start disc at t = 0 is dropped for this run:
-        // obstacles never spawn overlapping the robot.
-        const ObstacleState& s = motion->state();
-        if (s.present && (s.position - start).norm() < c.robot_radius_m + g.radius_m) continue;
-        if (s.present) placed.push_back(s);
-        inst.obstacles.push_back(std::move(motion));
-        ++index;
-      }
-      continue;
-    }
-
-    if (g.model == MotionModel::Waypoints) {
-      double route = 0.0;
-      for (std::size_t i = 1; i < g.waypoints.size(); ++i) {
-        route += (g.waypoints[i] - g.waypoints[i - 1]).norm();
-      }
-      for (int k = 0; k < g.count; ++k) {
-        const double speed = placement.uniform(g.speed_min_mps, g.speed_max_mps);
-        std::unique_ptr<WaypointMotion> motion;
-        for (int attempt = 0; attempt < kSpawnAttempts && !motion; ++attempt) {
-          auto m = std::make_unique<WaypointMotion>(g.waypoints, speed, g.radius_m,
-                                                    placement.uniform(0.0, 2.0 * route));
-          if (clearOfOthers(m->state().position)) motion = std::move(m);
-        }
-        if (!motion) return fail(k);
-        placed.push_back(motion->state());
-        inst.obstacles.push_back(std::move(motion));
-        ++index;
-      }
-      continue;
-    }
-
-    const SpawnRegion box = spawnBox(g.spawn, start, c.goal);
-    for (int k = 0; k < g.count; ++k) {
-      const auto acceptable = [&](const Vec2& q) {
-        return (g.spawn.near_route_m <= 0.0 ||
-                distanceToSegment(q, start, c.goal) <= g.spawn.near_route_m) &&
-               clearOfOthers(q);
-      };
-      const std::optional<Vec2> p = drawSpawnPoint(*map_, box, g.radius_m, acceptable, placement);
-      if (!p) return fail(k);
-      ObstacleState s;
-      s.position = *p;
-      s.radius = g.radius_m;
-      const double speed = placement.uniform(g.speed_min_mps, g.speed_max_mps);
-      double heading = placement.uniform(0.0, 2.0 * kPi);
-      if (g.model == MotionModel::Linear && g.heading == HeadingMode::Crossing) {
-        const Vec2 d = c.goal - start;
-        const double side = placement.uniform01() < 0.5 ? 0.5 * kPi : -0.5 * kPi;
-        heading = std::atan2(d.y(), d.x()) + side +
-                  placement.uniform(-g.crossing_spread_rad, g.crossing_spread_rad);
-      }
-      s.velocity = speed * Vec2(std::cos(heading), std::sin(heading));
-      placed.push_back(s);
-      if (g.model == MotionModel::Linear) {
-        inst.obstacles.push_back(std::make_unique<LinearMotion>(*world_, s, g.reaction));
-      } else {
-        RandomWalkParams params = g.random_walk;
-        params.speed_min = g.speed_min_mps;
-        params.speed_max = g.speed_max_mps;
-        inst.obstacles.push_back(std::make_unique<RandomWalkMotion>(
-            *world_, s, params, root.split(1000 + index), g.reaction));
-      }
-      ++index;
+      return out;
     }
   }
   return out;

@@ -11,13 +11,7 @@
 namespace ofnav {
 
 void RecoveryOptions::validate() const {
-  requireInRange(blocked_after_s, 0.0, 1e6, "recovery", "blocked_after_s");
-  requireInRange(stopped_speed_mps, 0.0, 100.0, "recovery", "stopped_speed_mps");
-  // 0 would mark nothing (an obstacle is marked when strictly slower): at least 1 mm/s.
-  requireInRange(standing_speed_mps, 1e-3, 100.0, "recovery", "standing_speed_mps");
-  requireInRange(near_m, 0.0, 100.0, "recovery", "near_m");
-  requireInRange(mark_margin_m, 0.0, 100.0, "recovery", "mark_margin_m");
-  requireInRange(max_replans, 0, 1e6, "recovery", "max_replans");
+  validateTable(*this, "recovery");
 }
 
 void RecoveryOptions::validateFor(double v_max) const {

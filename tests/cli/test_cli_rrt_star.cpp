@@ -36,7 +36,8 @@ TEST_F(CliTest, PlanAllIncludesRrtStarWithMetricsAndFigure) {
   ASSERT_EQ(text.code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr("rrt-star"));
   // The same seed gives the same path; --seed changes it. (Seeds 1 and 2 find the office's
-  // doors within the default 1500 iterations; seed 3 does not: docs/baselines.md.)
+  // doors within the default 1500 iterations; seed 3 does not:
+  // docs/experiments/planner_studies.md.)
   const auto once = run(base + " --planner rrt-star --json --seed 1");
   const auto again = run(base + " --planner rrt-star --json --seed 1");
   const auto other = run(base + " --planner rrt-star --json --seed 2");

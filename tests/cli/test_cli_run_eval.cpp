@@ -116,6 +116,49 @@ TEST_F(CliTest, EvalRunsCsvIsIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(a, b);
 }
 
+// --print-config prints a scenario the loader reads back: evaluating the printed file gives the
+// same runs as the original (S2 with reacting obstacles and the recovery: base:, every section
+// and most defaults), and it runs nothing and writes nothing.
+TEST_F(CliTest, PrintConfigPrintsAScenarioThatRunsTheSame) {
+  const std::string scenario = source("scenarios/s2_yield_recovery.yaml");
+  const RunResult printed =
+      run("eval --scenario " + scenario + " --print-config --out " + (dir_ / "never").string());
+  ASSERT_EQ(printed.code, 0) << printed.err;
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+  EXPECT_THAT(printed.out, HasSubstr("recovery:\n  enabled: on\n"));
+  EXPECT_THAT(printed.out, HasSubstr("  mppi:\n    batch_size: 1000\n"));
+  writeText(dir_ / "printed.yaml", printed.out);
+  const std::string tail = " --runs 4 --seed 3 --configs improved-astar+ofmpc,improved-astar+dwa";
+  ASSERT_EQ(run("eval --scenario " + scenario + tail + " --out " + (dir_ / "a").string()).code, 0);
+  ASSERT_EQ(run("eval --scenario " + (dir_ / "printed.yaml").string() + tail + " --out " +
+                (dir_ / "b").string())
+                .code,
+            0);
+  const std::string a = readFile(dir_ / "a" / "runs.csv"), b = readFile(dir_ / "b" / "runs.csv");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  // run and compare print the same document.
+  EXPECT_EQ(run("run --scenario " + scenario + " --print-config").out, printed.out);
+  const RunResult compared = run("compare --scenarios " + scenario + "," +
+                                 source("scenarios/s1.yaml") + " --print-config");
+  ASSERT_EQ(compared.code, 0) << compared.err;
+  EXPECT_THAT(compared.out, HasSubstr(printed.out + "---\n# the resolved configuration of "));
+  // A bad file is bad input, as without the flag.
+  writeText(dir_ / "bad.yaml", "name: t\nmap: {generator: {kind: random}}\ndt: -1\n");
+  const RunResult bad = run("eval --scenario " + (dir_ / "bad.yaml").string() + " --print-config");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("dt"));
+}
+
+TEST_F(CliTest, TrainPrintConfigNeedsNoTrainingAndAppliesTheOverrides) {
+  const RunResult r = run("train --config " + source("configs/train.yaml") +
+                          " --seed 5 --episodes 2 --print-config --out " + (dir_ / "m").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\nseed: 5\n"));
+  EXPECT_THAT(r.out, HasSubstr("episodes: 2\n"));
+  EXPECT_FALSE(fs::exists(dir_ / "m"));
+}
+
 TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
   writeText(dir_ / "small.yaml", kSmallScenario);
   const std::string small = (dir_ / "small.yaml").string();

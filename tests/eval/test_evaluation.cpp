@@ -189,8 +189,8 @@ TEST(Evaluation, RrtStarOnceRegisteredIsDeterministicAcrossThreads) {
 
 TEST(Evaluation, TheRecoveryReplansTheSameAtAnyThreadCountAndIsReported) {
   // s2_yield_recovery, seed 1: runs 0-5 replan 6, 4, 0, 3, 2 and 1 times with Improved
-  // A*-OFMPC (the compare of docs/results.md). A replan builds its own map and planner inside
-  // the episode, so nothing is shared between threads.
+  // A*-OFMPC (the compare of docs/experiments/controller_comparison.md). A replan builds its
+  // own map and planner inside the episode, so nothing is shared between threads.
   const auto [one, two] =
       onOneAndTwoThreads("s2_yield_recovery.yaml", "improved-astar+ofmpc", 6, 1);
   EXPECT_EQ(runsCsv(one), runsCsv(two));

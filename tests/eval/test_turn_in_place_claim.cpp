@@ -99,7 +99,8 @@ TEST_F(TurnInPlaceClaim, WithTheOptionEveryStaticClutteredRunReachesTheGoal) {
   EXPECT_EQ(r.summaries.at(0).success_rate, 1.0)
       << r.summaries.at(0).timeout_rate * 1000 << " timeouts";
   // (Without the option 3 of these 1000 runs time out, runs 54, 148 and 469: measured on
-  // 2026-12-21 and documented in docs/neural_ofmpc.md, not re-run here to keep the test short.)
+  // 2026-12-21 and documented in docs/experiments/neural_ofmpc_study.md, not re-run here to
+  // keep the test short.)
 }
 
 }  // namespace

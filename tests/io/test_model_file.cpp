@@ -114,12 +114,13 @@ INSTANTIATE_TEST_SUITE_P(
                      reseal(b);
                    },
                    "field 'version': format version 1, this build reads versions 2 and 3"},
-        Corruption{"UnknownResidualBase",
-                   [](std::string& b) {
-                     b[kBaseOffset] = 5;
-                     reseal(b);
-                   },
-                   "field 'residual_base': expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got 5"},
+        Corruption{
+            "UnknownResidualBase",
+            [](std::string& b) {
+              b[kBaseOffset] = 5;
+              reseal(b);
+            },
+            "field 'residual_base': expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got 5"},
         Corruption{"UnknownFeatureSet",
                    [](std::string& b) {
                      b[kFeatureSetOffset] = 7;
@@ -143,8 +144,7 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"FlippedShapeByte", [](std::string& b) { b[kShapeOffset] ^= 0x01; },
                    "field 'layer_shape[0]': expected 64 x 15, got 65 x 15 (and the checksum does "
                    "not match: the file is corrupted or cut short)"},
-        Corruption{"TruncatedNamesTheBrokenSeal",
-                   [](std::string& b) { b.resize(b.size() - 100); },
+        Corruption{"TruncatedNamesTheBrokenSeal", [](std::string& b) { b.resize(b.size() - 100); },
                    "(and the checksum does not match: the file is corrupted or cut short)"},
         Corruption{"FlippedWeightByte", [](std::string& b) { b[kWeightsOffset + 1001] ^= 0x40; },
                    "field 'checksum': mismatch: the file is corrupted"},
@@ -198,7 +198,7 @@ TEST(ModelFile, RefusesToWriteAnInvalidModel) {
 
 TEST(ModelFile, TheShippedModelRecordsWhatItWasTrainedOn) {
   // models/neural_ofmpc.ofnn: `ofnav train --config configs/train.yaml --seed 1` at a2c8c55,
-  // re-serialised as version 3 with its base recorded (docs/neural_ofmpc.md).
+  // re-serialised as version 3 with its base recorded (docs/experiments/neural_ofmpc_study.md).
   const ResidualMlp m =
       loadResidualModel(std::string(OFNAV_SOURCE_DIR) + "/models/neural_ofmpc.ofnn");
   EXPECT_EQ(m.residual_base, ResidualBase::Ofmpc);

@@ -33,9 +33,10 @@ TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
   for (const auto& s : f.scenarios) EXPECT_TRUE(std::filesystem::exists(s)) << s;
 }
 
-// A variant configuration (docs/neural_ofmpc.md) is configs/train.yaml on other training
-// scenarios: every training setting the same, and its i-th scenario the i-th of train.yaml
-// with `_SUFFIX` added to the name, the same obstacle groups, and what `differs` checks.
+// A variant configuration (docs/experiments/neural_ofmpc_study.md) is configs/train.yaml on
+// other training scenarios: every training setting the same, and its i-th scenario the i-th of
+// train.yaml with `_SUFFIX` added to the name, the same obstacle groups, and what `differs`
+// checks.
 template <typename Differs>
 void expectVariantOfTrainYaml(const std::string& file, const std::string& suffix, Differs differs) {
   SCOPED_TRACE(file);

@@ -33,11 +33,12 @@
 //      direction has flipped, samples turning back the other way are skipped until the robot
 //      has moved oscillation_reset_dist_m or turned oscillation_reset_angle_rad since the flip.
 //      Without it the robot, at rest with the path behind it, alternated between turning left
-//      and right and never came round (docs/baselines.md).
+//      and right and never came round (docs/experiments/controller_studies.md).
 //   5. Escape (ofnav's addition): when the robot is at rest and no sample that moves is
 //      admissible, it turns on the spot at the window's edge toward the nearer heading from
 //      which it can drive forward again, until a moving sample wins. Without it the robot stood
-//      nose to the wall it had braked at until the run timed out (docs/baselines.md).
+//      nose to the wall it had braked at until the run timed out
+//      (docs/experiments/controller_studies.md).
 // Contact tests use the smaller of safety_margin_m and the gap the robot has now, so a robot
 // already inside the margin may keep or widen its gap (otherwise turning on the spot would be
 // a "contact in the first step" too).
@@ -127,6 +128,23 @@ class Dwa final : public Controller {
   ControlResult doCompute(const ControlInput& input) override;
   /// The command of one step; doCompute() adds the status and the diagnostics.
   UnicycleCommand step(const ControlInput& input);
+  /// Step 1: the velocities reachable in one control period, within the limits.
+  struct Window {
+    double v_lo, v_hi, w_lo, w_hi;
+  };
+  Window dynamicWindow(const UnicycleCommand& previous) const;
+  /// The contact margins of this step (static, returned; per obstacle, in obstacle_margin_).
+  double contactMargins(const Vec2& p, const ControlInput& input);
+  /// The oscillation rule: is the turn direction still locked after a flip?
+  bool turnLocked(const Vec2& p, double yaw);
+  /// Steps 2-3: rolls out every sample of the window and keeps the admissible ones, with their
+  /// score terms, in candidates_[0, last_.admissible).
+  void rolloutSamples(const ControlInput& input, const Window& window, double static_margin,
+                      double progress_s, bool turn_locked);
+  /// Step 4: the best admissible sample after Fox's normalisation of each term.
+  UnicycleCommand bestSample();
+  /// Remembers the chosen turn direction for the oscillation rule.
+  void recordTurn(const UnicycleCommand& chosen, const Vec2& p, double yaw);
   /// Step 5's direction: +1 (left) or -1 (right).
   int escapeDirection(const Pose2& pose, double static_margin, double progress_s) const;
 

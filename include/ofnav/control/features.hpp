@@ -29,10 +29,11 @@
 // horizon (OfmpcDiagnostics::critical_obstacle). Entry 14 replaces the paper's "binary episode
 // outcome indicator", which is not known while an episode runs.
 //
-// FeatureSet::Lookahead (the default, chosen by measurement in docs/neural_ofmpc.md) replaces
-// the two flags that repeat other entries, 0 (imminent: OFMPC's stop, already implied by 3) and
-// 11 (goal proximity: a threshold on 10), with what the hybrid expert's go-or-wait decision
-// depends on and the critical-obstacle entries cannot show, because it involves every obstacle:
+// FeatureSet::Lookahead (the default, chosen by measurement in
+// docs/experiments/neural_ofmpc_study.md) replaces the two flags that repeat other entries, 0
+// (imminent: OFMPC's stop, already implied by 3) and 11 (goal proximity: a threshold on 10),
+// with what the hybrid expert's go-or-wait decision depends on and the critical-obstacle
+// entries cannot show, because it involves every obstacle:
 //   0   stop gap: the smallest contact gap (distance - r_r - r_o) to any obstacle over
 //       lookahead_steps while the robot brakes at a_max from its current speed and stays
 //       stopped, / contact_gap_scale_m, clamped to [-1, 1]; 1 if none

@@ -13,7 +13,7 @@
 //      (ExpertParams::cap_at_nominal): v_nom is the fastest speed at which the path's curvature
 //      is reachable with omega_max = 20 deg/s. The command itself is capped there only with
 //      `cap_speed_at_nominal`, off by default: with the shipped model it costs success
-//      (docs/neural_ofmpc.md).
+//      (docs/experiments/neural_ofmpc_study.md).
 //      With `keep_turn_in_place` (off by default) u_of is sent unchanged, without step 3,
 //      while OFMPC turns on the spot for the geometry (see the field's comment).
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
@@ -60,15 +60,16 @@ inline constexpr ParamChoice<ResidualBase> kResidualBases[] = {
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
-  /// Off by default: with the shipped model it lowered success on S2 (docs/neural_ofmpc.md).
+  /// Off by default: with the shipped model it lowered success on S2
+  /// (docs/experiments/neural_ofmpc_study.md).
   bool cap_speed_at_nominal = false;
   /// While OFMPC turns on the spot for the geometry, send u_of unchanged: OFMPC turns (omega_of
   /// != 0), the residual's base speed is 0 (so no beta can move the robot), and either its
   /// heading error exceeds turn_in_place_rad (v_nom = 0) or, with the robot at rest, its
   /// blocked-corridor stop holds the nominal turn. There the residual could only change the
   /// turn, and the shipped policy cancelled it, turning back and forth for good
-  /// (docs/neural_ofmpc.md). Off by default until the model and the tables are re-made with
-  /// it. While it applies no shield check is made or counted.
+  /// (docs/experiments/neural_ofmpc_study.md). Off by default until the model and the tables
+  /// are re-made with it. While it applies no shield check is made or counted.
   bool keep_turn_in_place = false;
   ShieldParams shield{};
   FeatureOptions features{};

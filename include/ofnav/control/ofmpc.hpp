@@ -38,7 +38,7 @@
 //     of its disc) and diagnostics().imminent is set (the policy's feature 0). With the option
 //     on, step 4's own stop also keeps the nominal turn when the robot is at rest (previous
 //     v = 0), so a robot stopped beside a standing obstacle turns towards a way out. Measured in
-//     docs/simulation.md.
+//     docs/experiments/receding_and_recovery.md.
 #pragma once
 
 #include <array>

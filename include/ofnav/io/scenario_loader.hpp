@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "ofnav/scenario/scenario.hpp"
 
@@ -17,6 +18,11 @@ namespace ofnav::io {
 /// `recorded.file` come back resolved). Throws FormatError naming the file, the line and the
 /// field.
 ScenarioSpec parseScenarioSpec(const std::filesystem::path& file);
+
+/// The fully resolved scenario (`--print-config`): every key the loader reads, with the value
+/// it takes (defaults included, `base:` merged, file names absolute), as a YAML document that
+/// loads to the same spec. Throws FormatError as parseScenarioSpec does.
+std::string resolvedScenarioYaml(const std::filesystem::path& file);
 
 /// The spec plus its map and recorded tracks. Throws FormatError (naming the scenario, or the
 /// map/recorded file at fault).

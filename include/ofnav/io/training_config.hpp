@@ -5,6 +5,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "ofnav/learning/learning_config.hpp"
@@ -18,5 +20,13 @@ struct TrainingConfigFile {
 
 /// Throws FormatError.
 TrainingConfigFile loadTrainingConfig(const std::filesystem::path& file);
+
+/// The fully resolved training configuration (`--print-config`): every key with the value it
+/// takes, defaults included, `base:` merged and scenario files absolute, as a YAML document that
+/// loads to the same configuration. `overrides` (dotted key, value) replace what the file says,
+/// as the command line's do (`ofnav train --seed`). Throws FormatError.
+std::string resolvedTrainingConfigYaml(
+    const std::filesystem::path& file,
+    const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 }  // namespace ofnav::io

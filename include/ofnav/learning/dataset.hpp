@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/learning/hybrid_expert.hpp"
 
@@ -27,6 +28,16 @@ struct SampleWeights {
   double manoeuvre_beta = 0.25;
   double manoeuvre_omega_fraction = 0.25;
 
+  template <class V>
+  void describe(V& v) {
+    v.number({"critical", "", 0.0, 1e3, "added to a collision-critical sample's weight"}, critical);
+    v.number({"manoeuvre", "", 0.0, 1e3, "added to an avoidance manoeuvre's weight"}, manoeuvre);
+    v.number({"manoeuvre_beta", "", 0.0, 2.0, "a label with |beta - 1| above this is a manoeuvre"},
+             manoeuvre_beta);
+    v.number({"manoeuvre_omega_fraction", "", 0.0, 1.0,
+              "a label with |delta_omega| above this fraction of delta_omega_max is a manoeuvre"},
+             manoeuvre_omega_fraction);
+  }
   void validate() const;
   float weightOf(const OfmpcDiagnostics& diag, const ExpertLabel& label) const;
 };

@@ -34,8 +34,9 @@ enum class ExpertScreening : std::uint8_t {
   /// Multi-step collision check (paper §VI-A): over the horizon and the braking tail the robot
   /// stays clear of static obstacles and at least contact_margin_m from every obstacle disc.
   Contact,
-  /// The shield's literal check (d >= d_safe(v), eq. 13). Measured in docs/neural_ofmpc.md:
-  /// it rewards stopping (d_safe grows with v), so its labels are as conservative as OFMPC.
+  /// The shield's literal check (d >= d_safe(v), eq. 13). Measured in
+  /// docs/experiments/neural_ofmpc_study.md: it rewards stopping (d_safe grows with v), so its
+  /// labels are as conservative as OFMPC.
   DSafe,
 };
 
@@ -47,7 +48,8 @@ struct ExpertParams {
   ExpertScreening screening = ExpertScreening::Contact;
   double contact_margin_m = 0.1;  ///< Contact screening: required gap to obstacle discs [m]
   /// Steps the robot must be able to stand at the end of the braking tail without an obstacle
-  /// (constant velocity) walking into it; 0 = not checked (docs/neural_ofmpc.md, "Dwell").
+  /// (constant velocity) walking into it; 0 = not checked (docs/experiments/neural_ofmpc_study.md,
+  /// "Dwell").
   /// Contact screening requires contact_margin_m while standing too; DSafe screening, which
   /// has no margin, requires no contact (standing gap > 0).
   int dwell_steps = 0;
@@ -59,7 +61,8 @@ struct ExpertParams {
   double w_tracking = 1.0;
   double w_clearance = 1.0;
   double w_smoothness = 0.1;
-  double w_progress = 3.0;  ///< chosen on the training scenarios (docs/neural_ofmpc.md)
+  double w_progress = 3.0;  ///< chosen on the training scenarios
+                            ///< (docs/experiments/neural_ofmpc_study.md)
 
   void validate() const;
 };

@@ -7,6 +7,7 @@
 // nodes on open maps.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/planning/key_turning_nodes.hpp"
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
@@ -40,17 +42,33 @@ struct SdmOptions {
   double safety_distance_m = 0.4;
   /// Weight a of eq. (1) [m of path length per penalised cell].
   double weight = 1.0;
-  /// Accumulated by default: measured in docs/planners.md, only it keeps paths off walls.
+  /// Accumulated by default: measured in docs/experiments/planner_studies.md, only it keeps paths
+  /// off walls.
   SdmMode mode = SdmMode::Accumulated;
   /// w in F = G + w*H, in Accumulated mode (plain astar and the literal Priority mode use
   /// w = 1). The penalty makes steps near obstacles cost res + a while H still counts res per
   /// step, so with w = 1 the search degrades towards Dijkstra in clutter (2.4x the expansions
   /// of plain A* on the bundled cluttered map, about 4.5x on a 512 x 512 map at 20 % clutter).
-  /// w = 1.5 bounds the penalised cost at 1.5x its optimum; measured in docs/planners.md it
-  /// keeps the clearance gain, and the improved path's length within 0.7 %, while expanding
-  /// fewer nodes than plain A* (timings in docs/benchmarks.md).
+  /// w = 1.5 bounds the penalised cost at 1.5x its optimum; measured in
+  /// docs/experiments/planner_studies.md it keeps the clearance gain, and the improved path's
+  /// length within 0.7 %, while expanding fewer nodes than plain A* (timings in
+  /// docs/experiments/benchmarks.md).
   double heuristic_weight = 1.5;
 
+  static constexpr ParamChoice<SdmMode> kModes[] = {{"accumulated", SdmMode::Accumulated},
+                                                    {"priority", SdmMode::Priority}};
+  template <class V>
+  void describe(V& v) {
+    // 100 m, as in scenario files: a window wider than any map means the same at any size.
+    v.number({"safety_distance_m", "m", 0.0, 100.0, "safety distance L of eq. (2)"},
+             safety_distance_m);
+    v.number({"weight", "m/cell", 0.0, 1e6, "weight a of eq. (1), path length per penalised cell"},
+             weight);
+    v.choice({"mode", "", 0, 0, "how the penalty enters the search"}, mode,
+             std::span<const ParamChoice<SdmMode>>(kModes));
+    v.number({"heuristic_weight", "", 1.0, 10.0, "w in F = G + w*H (accumulated mode)"},
+             heuristic_weight);
+  }
   void validate() const;
 };
 
@@ -79,6 +97,9 @@ class GridAStar final : public GlobalPlanner {
   const SafetyDistanceMatrix& safetyDistanceMatrix() const { return sdm_; }
 
  private:
+  /// plan() on valid endpoints (timedGridPlan checks them and times the call).
+  PlanResult search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
+                    std::chrono::steady_clock::time_point t0);
   // The search runs in a padded index space: the grid surrounded by a one-cell ring of
   // non-traversable cells, so neighbour indices are cur + offset with no bounds checks.
   struct HeapEntry {

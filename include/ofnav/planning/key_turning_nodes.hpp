@@ -21,9 +21,9 @@ struct KeyTurningNodeOptions {
   double robot_radius_m = 0.12;
   /// Extra clearance required of shortcut segments [m]. Default: the paper's safe-zone margin
   /// delta = 0.2 m, so a shortcut keeps r_r + delta = 0.32 m from walls (exactly: see
-  /// PlanningMap::segmentFree). Measured in docs/planners.md: with 0.05 m the shortcuts cut
-  /// corners closer than plain A* does; with 0.2 m the improved path keeps more clearance than
-  /// plain A* on every bundled map, for 0.5-3 more waypoints.
+  /// PlanningMap::segmentFree). Measured in docs/experiments/planner_studies.md: with 0.05 m
+  /// the shortcuts cut corners closer than plain A* does; with 0.2 m the improved path keeps
+  /// more clearance than plain A* on every bundled map, for 0.5-3 more waypoints.
   double margin_m = 0.2;
   /// Sample spacing of the segment check [m]; 0 uses resolution / 4.
   double sample_step_m = 0.0;

@@ -4,6 +4,7 @@
 // robot. Building it is O(cells); planners built on it never rescan the map.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -61,6 +62,24 @@ struct GridEndpoints {
   Cell goal{};
 };
 GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request);
+
+/// A grid planner's plan(): checks the endpoints (gridEndpoints), runs
+/// `search(start, goal, t0)` on valid ones, t0 being when plan() began (for
+/// PlanLimits::max_time_s), and stamps the result with the wall time it took.
+template <class Search>
+PlanResult timedGridPlan(const PlanningMap& map, const PlanRequest& request, Search&& search) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GridEndpoints endpoints = gridEndpoints(map, request);
+  PlanResult result;
+  if (endpoints.status == PlanStatus::Success) {
+    result = search(endpoints.start, endpoints.goal, t0);
+  } else {
+    result.status = endpoints.status;
+  }
+  result.stats.time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
 
 /// Labels of the 8-connected components of the traversable cells under the grid planners' move
 /// rule (no corner cutting), -1 on cells that are not traversable: two cells have the same label

@@ -37,7 +37,7 @@ struct RrtStarOptions {
   double rewire_factor = 1.1;
   /// Iteration (sample) budget: the deterministic stop. The default ends well inside the 0.2 s
   /// cap on the bundled maps; twice as many barely shorten the simplified path
-  /// (docs/baselines.md).
+  /// (docs/experiments/planner_studies.md).
   std::size_t iterations = 1500;
   /// Cap [s] on the planning thread's CPU time (CPU rather than wall-clock time, see above).
   double max_time_s = 0.2;

@@ -160,6 +160,9 @@ class Scenario {
   InstanceResult instantiate(std::uint64_t run_seed) const;
 
  private:
+  /// The episode's settings from the spec, with the perception and planner seeds of `root`.
+  EpisodeConfig episodeConfig(const Rng& root) const;
+
   ScenarioSpec spec_;
   std::unique_ptr<PlanningMap> map_;
   std::unique_ptr<StaticWorld> world_;

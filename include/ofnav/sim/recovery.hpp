@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
@@ -40,6 +41,28 @@ struct RecoveryOptions {
   double mark_margin_m = 0.1;
   int max_replans = 20;  ///< per episode
 
+  template <class V>
+  void describe(V& v) {
+    v.flag({"enabled", "", 0, 1, "replan around obstacles standing next to a blocked robot"},
+           enabled);
+    v.number({"blocked_after_s", "s", 0.0, 1e6,
+              "how long the commanded speed stays at or below stopped_speed_mps before the "
+              "robot counts as blocked"},
+             blocked_after_s);
+    v.number({"stopped_speed_mps", "m/s", 0.0, 100.0,
+              "speed at or below which the robot counts as stopped (below v_max)"},
+             stopped_speed_mps);
+    // 0 would mark nothing (an obstacle is marked when strictly slower): at least 1 mm/s.
+    v.number({"standing_speed_mps", "m/s", 1e-3, 100.0,
+              "an obstacle slower than this counts as standing"},
+             standing_speed_mps);
+    v.number({"near_m", "m", 0.0, 100.0,
+              "a standing obstacle whose disc is this close to the robot's is marked"},
+             near_m);
+    v.number({"mark_margin_m", "m", 0.0, 100.0, "added to a marked obstacle's radius"},
+             mark_margin_m);
+    v.integer({"max_replans", "", 0, 1e6, "replans per episode at most"}, max_replans);
+  }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
   /// validate(), and (when enabled) stopped_speed_mps below the robot's `v_max`: otherwise the
