@@ -4,8 +4,8 @@
 set -euo pipefail
 
 packages=(
-  # toolchain
-  build-essential cmake pkg-config git
+  # toolchain; ccache keeps a fresh clone's rebuild cheap (scripts/test.sh uses it when present)
+  build-essential cmake pkg-config git ccache
   # core
   libeigen3-dev
   # formats and output adapters

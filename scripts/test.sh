@@ -8,12 +8,25 @@ jobs="${OFNAV_JOBS:-2}"
 
 scripts/install-deps.sh
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+# ccache, when present, with paths taken relative to this clone: a fresh clone elsewhere hits
+# the cache a previous clone filled.
+# The sanitizer build has debug info: its paths are mapped to the clone's root, or ccache would
+# hash the build folder's path into every entry.
+launcher=()
+asan_flags=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  asan_flags=("-DCMAKE_CXX_FLAGS=-fdebug-prefix-map=$PWD=.")
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOFNAV_SANITIZE=ON \
-  -DOFNAV_BUILD_APPS=OFF -DOFNAV_BUILD_BENCHMARKS=OFF -DOFNAV_INSTALL=OFF
+  -DOFNAV_BUILD_APPS=OFF -DOFNAV_BUILD_BENCHMARKS=OFF -DOFNAV_INSTALL=OFF "${launcher[@]}" \
+  "${asan_flags[@]}"
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"

@@ -1,6 +1,6 @@
-// `ofnav compare`: every configuration on identical episodes of several scenarios (issue 5,
-// the peer baselines): one Table I analogue and one overlay figure per scenario, a summary.json
-// and DIR/COMPARE.md. Paired like `ofnav eval`: run i of every configuration uses runSeed(seed,
+// `ofnav compare`: every configuration on identical episodes of several scenarios (ofnav's
+// controllers and the peer baselines): one Table I analogue and one overlay figure per scenario,
+// a summary.json and DIR/COMPARE.md. Paired like `ofnav eval`: run i of every configuration uses runSeed(seed,
 // i), so the configurations meet the same start, goal and obstacles.
 #include <fmt/core.h>
 #include <unistd.h>

@@ -1,7 +1,6 @@
 #include "ofnav/planning/grid_astar.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -95,8 +94,6 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 // an independent Dijkstra, and `ofnav plan --scen` against Moving AI's optimal lengths.
 constexpr double kTieBreak = 1e-10;
 
-constexpr double kUnlimitedTimeS = 365.0 * 24.0 * 3600.0;
-
 template <class Entry>
 inline bool heapLess(const Entry& a, const Entry& b) {
   return a.key < b.key;
@@ -162,16 +159,14 @@ GridAStar::HeapEntry GridAStar::heapPop() {
 }
 
 PlanResult GridAStar::plan(const PlanRequest& request) {
-  return timedGridPlan(
-      map_, request,
-      [&](const Cell& start_cell, const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
-        return search(request, start_cell, goal_cell, t0);
-      });
+  return timedGridPlan(map_, request,
+                       [&](const Cell& start, const Cell& goal, const PlanDeadline& d) {
+                         return search(request, start, goal, d);
+                       });
 }
 
 PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
-                             const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
-  using Clock = std::chrono::steady_clock;
+                             const Cell& goal_cell, const PlanDeadline& deadline) {
   PlanResult result;
   const auto finish = [&result](PlanStatus s) {
     result.status = s;
@@ -233,9 +228,6 @@ PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
   const int neighbours = eight ? 8 : 4;
   const double step_cost[2] = {res, res * kSqrt2};
   // Budgets beyond a year are "no budget": converting them to clock ticks would overflow.
-  const bool timed = limits.max_time_s < kUnlimitedTimeS;
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(timed ? limits.max_time_s : 0.0));
   const std::uint8_t* cls = cell_class_.data();
   NodeState* nodes = nodes_.data();
 
@@ -252,7 +244,7 @@ PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
     }
     if (result.stats.expansions >= limits.max_expansions) return finish(PlanStatus::IterationLimit);
     ++result.stats.expansions;
-    if (timed && (result.stats.expansions & 1023u) == 0 && Clock::now() > deadline) {
+    if ((result.stats.expansions & 1023u) == 0 && deadline.passed()) {
       return finish(PlanStatus::TimeLimit);
     }
     const int col = top.col;

@@ -1,7 +1,6 @@
 #include "ofnav/planning/theta_star.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <queue>
@@ -35,16 +34,14 @@ bool ThetaStar::lineOfSight(std::uint32_t a, std::uint32_t b) const {
 }
 
 PlanResult ThetaStar::plan(const PlanRequest& request) {
-  return timedGridPlan(
-      map_, request,
-      [&](const Cell& start_cell, const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
-        return search(request, start_cell, goal_cell, t0);
-      });
+  return timedGridPlan(map_, request,
+                       [&](const Cell& start, const Cell& goal, const PlanDeadline& d) {
+                         return search(request, start, goal, d);
+                       });
 }
 
 PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
-                             const Cell& goal_cell, std::chrono::steady_clock::time_point t0) {
-  using Clock = std::chrono::steady_clock;
+                             const Cell& goal_cell, const PlanDeadline& deadline) {
   PlanResult result;
   const auto finish = [&result](PlanStatus s) {
     result.status = s;
@@ -89,9 +86,6 @@ PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
   seen_[start] = stamp_;
   open.push({heuristic(start), 0.0, start});
   ++result.stats.generated;
-  const bool timed = limits.max_time_s < 3.15e7;
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(timed ? limits.max_time_s : 0.0));
   static constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   bool found = false;
@@ -107,7 +101,7 @@ PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
     }
     if (result.stats.expansions >= limits.max_expansions) return finish(PlanStatus::IterationLimit);
     ++result.stats.expansions;
-    if (timed && (result.stats.expansions & 1023u) == 0 && Clock::now() > deadline) {
+    if ((result.stats.expansions & 1023u) == 0 && deadline.passed()) {
       return finish(PlanStatus::TimeLimit);
     }
     const int col = static_cast<int>(cur % w), row = static_cast<int>(cur / w);

@@ -7,7 +7,6 @@
 // nodes on open maps.
 #pragma once
 
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -99,7 +98,7 @@ class GridAStar final : public GlobalPlanner {
  private:
   /// plan() on valid endpoints (timedGridPlan checks them and times the call).
   PlanResult search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
-                    std::chrono::steady_clock::time_point t0);
+                    const PlanDeadline& deadline);
   // The search runs in a padded index space: the grid surrounded by a one-cell ring of
   // non-traversable cells, so neighbour indices are cur + offset with no bounds checks.
   struct HeapEntry {

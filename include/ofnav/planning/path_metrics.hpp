@@ -1,4 +1,4 @@
-// Path-quality metrics reported for every planner (issue #2 §3).
+// Path-quality metrics reported for every planner.
 #pragma once
 
 #include <cstddef>

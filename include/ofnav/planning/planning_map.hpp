@@ -63,16 +63,32 @@ struct GridEndpoints {
 };
 GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request);
 
+/// PlanLimits::max_time_s counted from `t0`; none for +inf or more than a year.
+class PlanDeadline {
+ public:
+  using Clock = std::chrono::steady_clock;
+  PlanDeadline(Clock::time_point t0, double max_time_s)
+      : timed_(max_time_s < 365.0 * 24.0 * 3600.0),
+        at_(t0 + std::chrono::duration_cast<Clock::duration>(
+                     std::chrono::duration<double>(timed_ ? max_time_s : 0.0))) {}
+  /// Reads the clock: a search asks every 1024 expansions.
+  bool passed() const { return timed_ && Clock::now() > at_; }
+
+ private:
+  bool timed_;
+  Clock::time_point at_;
+};
+
 /// A grid planner's plan(): checks the endpoints (gridEndpoints), runs
-/// `search(start, goal, t0)` on valid ones, t0 being when plan() began (for
-/// PlanLimits::max_time_s), and stamps the result with the wall time it took.
+/// `search(start, goal, deadline)` on valid ones, and stamps the result with the wall time the
+/// whole call took.
 template <class Search>
 PlanResult timedGridPlan(const PlanningMap& map, const PlanRequest& request, Search&& search) {
   const auto t0 = std::chrono::steady_clock::now();
   const GridEndpoints endpoints = gridEndpoints(map, request);
   PlanResult result;
   if (endpoints.status == PlanStatus::Success) {
-    result = search(endpoints.start, endpoints.goal, t0);
+    result = search(endpoints.start, endpoints.goal, PlanDeadline(t0, request.limits.max_time_s));
   } else {
     result.status = endpoints.status;
   }

@@ -9,7 +9,6 @@
 // breaks. Like the grid planners it never cuts a blocked corner on a diagonal step.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -34,7 +33,7 @@ class ThetaStar final : public GlobalPlanner {
  private:
   /// plan() on valid endpoints (timedGridPlan checks them and times the call).
   PlanResult search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
-                    std::chrono::steady_clock::time_point t0);
+                    const PlanDeadline& deadline);
   bool lineOfSight(std::uint32_t a, std::uint32_t b) const;
 
   const PlanningMap& map_;

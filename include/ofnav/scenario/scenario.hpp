@@ -1,6 +1,6 @@
 // Scenarios: everything that defines a family of episodes (map, robot, timing, start/goal rule,
 // obstacle groups, perception, planner and controller parameters), and the seeded construction
-// of one episode from a run seed (issue #3 §2).
+// of one episode from a run seed.
 //
 // Pairing: an episode depends only on the scenario and the run seed — never on the planner or
 // controller under test — so every configuration evaluated on a run seed meets the same start,

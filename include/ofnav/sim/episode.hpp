@@ -1,5 +1,5 @@
 // One episode: plan once, then run the control loop in the dynamic world until the robot
-// reaches the goal, collides, or runs out of steps (paper §VIII; issue #3 §4).
+// reaches the goal, collides, or runs out of steps (paper §VIII).
 #pragma once
 
 #include <cstddef>

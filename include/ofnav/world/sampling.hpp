@@ -1,5 +1,5 @@
 // Seeded sampling of episode set-ups: start/goal pairs in free space and obstacle spawn points,
-// plus the optional perception noise (issue #3 §1). Every function takes its Rng explicitly.
+// plus the optional perception noise. Every function takes its Rng explicitly.
 #pragma once
 
 #include <optional>
