@@ -47,7 +47,7 @@ void GridAStarOptions::validate() const {
 }
 
 GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::string name)
-    : map_(map), options_(std::move(options)), name_(std::move(name)) {
+    : GridPlanner(map), options_(std::move(options)), name_(std::move(name)) {
   options_.validate();
   if (name_.empty()) {
     name_ = options_.key_turning_nodes ? "improved-astar" : options_.sdm ? "sdm-astar" : "astar";
@@ -158,20 +158,9 @@ GridAStar::HeapEntry GridAStar::heapPop() {
   return top;
 }
 
-PlanResult GridAStar::plan(const PlanRequest& request) {
-  return timedGridPlan(map_, request,
-                       [&](const Cell& start, const Cell& goal, const PlanDeadline& d) {
-                         return search(request, start, goal, d);
-                       });
-}
-
-PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
-                             const Cell& goal_cell, const PlanDeadline& deadline) {
-  PlanResult result;
-  const auto finish = [&result](PlanStatus s) {
-    result.status = s;
-    return result;
-  };
+PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
+                             const Cell& goal_cell, const PlanDeadline& deadline,
+                             PlanResult& result) {
   const OccupancyGrid& grid = map_.grid();
   const auto& limits = request.limits;
 
@@ -242,10 +231,10 @@ PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
       found = true;
       break;
     }
-    if (result.stats.expansions >= limits.max_expansions) return finish(PlanStatus::IterationLimit);
+    if (result.stats.expansions >= limits.max_expansions) return PlanStatus::IterationLimit;
     ++result.stats.expansions;
     if ((result.stats.expansions & 1023u) == 0 && deadline.passed()) {
-      return finish(PlanStatus::TimeLimit);
+      return PlanStatus::TimeLimit;
     }
     const int col = top.col;
     const int row = top.row;
@@ -277,7 +266,7 @@ PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
       }
     }
   }
-  if (!found) return finish(PlanStatus::NoPath);
+  if (!found) return PlanStatus::NoPath;
 
   // Reconstruct the cell path, start to goal.
   std::vector<Cell>& cells = result.path.cells;
@@ -307,7 +296,7 @@ PlanResult GridAStar::search(const PlanRequest& request, const Cell& start_cell,
   }
   result.path.waypoints = std::move(points);
   result.path.dense = densify(result.path.waypoints, options_.dense_spacing_m);
-  return finish(PlanStatus::Success);
+  return PlanStatus::Success;
 }
 
 }  // namespace ofnav

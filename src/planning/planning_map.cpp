@@ -53,6 +53,19 @@ bool PlanningMap::segmentFree(const Vec2& a, const Vec2& b, double radius, doubl
   }
 }
 
+PlanResult GridPlanner::plan(const PlanRequest& request) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GridEndpoints endpoints = gridEndpoints(map_, request);
+  PlanResult result;
+  result.status = endpoints.status == PlanStatus::Success
+                      ? search(request, endpoints.start, endpoints.goal,
+                               PlanDeadline(t0, request.limits.max_time_s), result)
+                      : endpoints.status;
+  result.stats.time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
 GridEndpoints gridEndpoints(const PlanningMap& map, const PlanRequest& request) {
   GridEndpoints e;
   const auto refuse = [&](PlanStatus s) {

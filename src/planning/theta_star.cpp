@@ -16,7 +16,7 @@ void ThetaStarOptions::validate() const {
 }
 
 ThetaStar::ThetaStar(const PlanningMap& map, ThetaStarOptions options)
-    : map_(map), options_(options) {
+    : GridPlanner(map), options_(options) {
   options_.validate();
   const std::size_t n = map_.grid().cellCount();
   g_.assign(n, 0.0);
@@ -33,20 +33,9 @@ bool ThetaStar::lineOfSight(std::uint32_t a, std::uint32_t b) const {
   return map_.segmentFree(pa, pb, map_.options().inflation_radius_m);
 }
 
-PlanResult ThetaStar::plan(const PlanRequest& request) {
-  return timedGridPlan(map_, request,
-                       [&](const Cell& start, const Cell& goal, const PlanDeadline& d) {
-                         return search(request, start, goal, d);
-                       });
-}
-
-PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
-                             const Cell& goal_cell, const PlanDeadline& deadline) {
-  PlanResult result;
-  const auto finish = [&result](PlanStatus s) {
-    result.status = s;
-    return result;
-  };
+PlanStatus ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
+                             const Cell& goal_cell, const PlanDeadline& deadline,
+                             PlanResult& result) {
   const OccupancyGrid& grid = map_.grid();
   const PlanLimits& limits = request.limits;
 
@@ -99,10 +88,10 @@ PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
       found = true;
       break;
     }
-    if (result.stats.expansions >= limits.max_expansions) return finish(PlanStatus::IterationLimit);
+    if (result.stats.expansions >= limits.max_expansions) return PlanStatus::IterationLimit;
     ++result.stats.expansions;
     if ((result.stats.expansions & 1023u) == 0 && deadline.passed()) {
-      return finish(PlanStatus::TimeLimit);
+      return PlanStatus::TimeLimit;
     }
     const int col = static_cast<int>(cur % w), row = static_cast<int>(cur / w);
     const std::uint32_t par = parent_[cur];
@@ -131,7 +120,7 @@ PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
       ++result.stats.generated;
     }
   }
-  if (!found) return finish(PlanStatus::NoPath);
+  if (!found) return PlanStatus::NoPath;
   std::vector<std::uint32_t> chain;
   for (std::uint32_t i = goal;; i = parent_[i]) {
     chain.push_back(i);
@@ -149,7 +138,7 @@ PlanResult ThetaStar::search(const PlanRequest& request, const Cell& start_cell,
   result.stats.search_cost = g_[goal];
   result.path.waypoints = points;
   result.path.dense = densify(points, options_.dense_spacing_m);
-  return finish(PlanStatus::Success);
+  return PlanStatus::Success;
 }
 
 }  // namespace ofnav

@@ -83,22 +83,20 @@ struct GridAStarOptions {
   void validate() const;
 };
 
-class GridAStar final : public GlobalPlanner {
+class GridAStar final : public GridPlanner {
  public:
   /// `map` must outlive the planner. Builds the SDM table once here when enabled.
   GridAStar(const PlanningMap& map, GridAStarOptions options, std::string name = "");
 
   std::string_view name() const override { return name_; }
-  PlanResult plan(const PlanRequest& request) override;
 
   const GridAStarOptions& options() const { return options_; }
   /// The SDM table (empty unless options().sdm is set).
   const SafetyDistanceMatrix& safetyDistanceMatrix() const { return sdm_; }
 
  private:
-  /// plan() on valid endpoints (timedGridPlan checks them and times the call).
-  PlanResult search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
-                    const PlanDeadline& deadline);
+  PlanStatus search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
+                    const PlanDeadline& deadline, PlanResult& result) override;
   // The search runs in a padded index space: the grid surrounded by a one-cell ring of
   // non-traversable cells, so neighbour indices are cur + offset with no bounds checks.
   struct HeapEntry {
@@ -117,7 +115,6 @@ class GridAStar final : public GlobalPlanner {
   };
   enum CellClass : std::uint8_t { kBlocked = 0, kFree = 1, kPenalised = 2 };
 
-  const PlanningMap& map_;
   GridAStarOptions options_;
   std::string name_;
   SafetyDistanceMatrix sdm_;

@@ -79,23 +79,22 @@ class PlanDeadline {
   Clock::time_point at_;
 };
 
-/// A grid planner's plan(): checks the endpoints (gridEndpoints), runs
-/// `search(start, goal, deadline)` on valid ones, and stamps the result with the wall time the
-/// whole call took.
-template <class Search>
-PlanResult timedGridPlan(const PlanningMap& map, const PlanRequest& request, Search&& search) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const GridEndpoints endpoints = gridEndpoints(map, request);
-  PlanResult result;
-  if (endpoints.status == PlanStatus::Success) {
-    result = search(endpoints.start, endpoints.goal, PlanDeadline(t0, request.limits.max_time_s));
-  } else {
-    result.status = endpoints.status;
-  }
-  result.stats.time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
-}
+/// A planner searching a PlanningMap's grid (A*, SDM-A*, Improved A*, Theta*): plan() checks
+/// the endpoints (gridEndpoints), leaves valid ones to search(), and stamps the result with the
+/// wall time the whole call took.
+class GridPlanner : public GlobalPlanner {
+ public:
+  PlanResult plan(const PlanRequest& request) final;
+
+ protected:
+  /// `map` must outlive the planner.
+  explicit GridPlanner(const PlanningMap& map) : map_(map) {}
+  /// Fills `result` (path and search statistics) and returns its status.
+  virtual PlanStatus search(const PlanRequest& request, const Cell& start, const Cell& goal,
+                            const PlanDeadline& deadline, PlanResult& result) = 0;
+
+  const PlanningMap& map_;
+};
 
 /// Labels of the 8-connected components of the traversable cells under the grid planners' move
 /// rule (no corner cutting), -1 on cells that are not traversable: two cells have the same label

@@ -23,20 +23,17 @@ struct ThetaStarOptions {
   void validate() const;
 };
 
-class ThetaStar final : public GlobalPlanner {
+class ThetaStar final : public GridPlanner {
  public:
   /// `map` must outlive the planner.
   explicit ThetaStar(const PlanningMap& map, ThetaStarOptions options = {});
   std::string_view name() const override { return "theta-star"; }
-  PlanResult plan(const PlanRequest& request) override;
 
  private:
-  /// plan() on valid endpoints (timedGridPlan checks them and times the call).
-  PlanResult search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
-                    const PlanDeadline& deadline);
+  PlanStatus search(const PlanRequest& request, const Cell& start_cell, const Cell& goal_cell,
+                    const PlanDeadline& deadline, PlanResult& result) override;
   bool lineOfSight(std::uint32_t a, std::uint32_t b) const;
 
-  const PlanningMap& map_;
   ThetaStarOptions options_;
   // Per-cell search state, reused across queries (stamped, never cleared).
   std::vector<double> g_;
