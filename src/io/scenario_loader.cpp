@@ -47,28 +47,10 @@ MapSpec readMap(const Reader& r, const YAML::Node& node) {
   }
   const YAML::Node g = node["generator"];
   const std::string p = "map.generator";
-  r.checkKeys(g, p,
-              {"kind", "width_m", "height_m", "resolution", "seed", "border_walls", "density",
-               "obstacle_min_m", "obstacle_max_m", "room_min_m", "door_width_m", "corridor_width_m",
-               "wall_thickness_m", "block_m"});
+  detail::checkParamKeys<MapGeneratorOptions>(r, g, p);
   if (!g.IsMap()) r.fail(p, g, "expected a map of generator options, got " + describe(g));
   MapGeneratorOptions o;
-  const std::string kind =
-      r.choice(g, p, "kind", "random", {"random", "rooms", "maze", "corridors"});
-  o.kind = mapKindFromString(kind);
-  o.width_m = r.number(g, p, "width_m", o.width_m, 0.2, 2000);
-  o.height_m = r.number(g, p, "height_m", o.height_m, 0.2, 2000);
-  o.resolution = r.number(g, p, "resolution", o.resolution, 0.005, 10);
-  o.seed = r.seed(g, p, "seed", o.seed);
-  o.border_walls = r.integer(g, p, "border_walls", o.border_walls ? 1 : 0, 0, 1) == 1;
-  o.density = r.number(g, p, "density", o.density, 0, 0.9);
-  o.obstacle_min_m = r.number(g, p, "obstacle_min_m", o.obstacle_min_m, 0, kBig);
-  o.obstacle_max_m = r.number(g, p, "obstacle_max_m", o.obstacle_max_m, 0, kBig);
-  o.room_min_m = r.number(g, p, "room_min_m", o.room_min_m, 0, kBig);
-  o.door_width_m = r.number(g, p, "door_width_m", o.door_width_m, 0, kBig);
-  o.corridor_width_m = r.number(g, p, "corridor_width_m", o.corridor_width_m, 0, kBig);
-  o.wall_thickness_m = r.number(g, p, "wall_thickness_m", o.wall_thickness_m, 0, kBig);
-  o.block_m = r.number(g, p, "block_m", o.block_m, 0, kBig);
+  detail::readParamValues(r, g, p, o);
   try {
     o.validate();
   } catch (const std::invalid_argument& e) {
@@ -79,26 +61,26 @@ MapSpec readMap(const Reader& r, const YAML::Node& node) {
 }
 
 void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
-  const std::string p = "robot";
-  r.checkKeys(node, p, {"radius_m", "v_max", "omega_max", "a_max", "alpha_max"});
-  s.robot_radius_m = r.number(node, p, "radius_m", s.robot_radius_m, 1e-3, 100);
-  s.limits.v_max = r.number(node, p, "v_max", s.limits.v_max, 1e-3, 100);
-  s.limits.omega_max = r.number(node, p, "omega_max", s.limits.omega_max, 1e-3, 100);
-  s.limits.a_max = r.number(node, p, "a_max", s.limits.a_max, 1e-3, 1000);
-  s.limits.alpha_max = r.number(node, p, "alpha_max", s.limits.alpha_max, 1e-3, 1000);
+  RobotBlock robot{s.robot_radius_m, s.limits};
+  detail::readParams(r, node, "robot", robot);
+  s.robot_radius_m = robot.radius_m;
+  s.limits = robot.limits;
 }
 
 void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "start_goal";
-  r.checkKeys(node, p,
-              {"mode", "start", "goal", "min_clearance_m", "min_distance_m", "max_attempts"});
+  const std::vector<std::string_view> sampling = detail::paramKeys<StartGoalSampling>();
+  std::vector<std::string_view> keys{"mode", "start", "goal"};
+  keys.insert(keys.end(), sampling.begin(), sampling.end());
+  r.checkKeys(node, p, keys);
   StartGoalSpec& sg = s.start_goal;
   sg.mode = r.choice(node, p, "mode", "sampled", {"sampled", "fixed"}) == "fixed"
                 ? StartGoalMode::Fixed
                 : StartGoalMode::Sampled;
   if (sg.mode == StartGoalMode::Fixed) {
-    for (const char* k : {"min_clearance_m", "min_distance_m", "max_attempts"}) {
-      if (node[k].IsDefined()) r.fail(p + "." + k, node[k], "only applies to mode: sampled");
+    for (std::string_view k : sampling) {
+      const YAML::Node n = Reader::child(node, k);
+      if (n.IsDefined()) r.fail(p + "." + std::string(k), n, "only applies to mode: sampled");
     }
     const YAML::Node st = node["start"], gl = node["goal"];
     if (!st.IsDefined()) r.fail(p + ".start", node, "missing (mode: fixed needs start and goal)");
@@ -120,11 +102,7 @@ void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   for (const char* k : {"start", "goal"}) {
     if (node[k].IsDefined()) r.fail(p + "." + k, node[k], "only applies to mode: fixed");
   }
-  StartGoalSampling& o = sg.sampling;
-  o.min_clearance_m = r.number(node, p, "min_clearance_m", o.min_clearance_m, 0, kBig);
-  o.min_distance_m = r.number(node, p, "min_distance_m", o.min_distance_m, 0, kBig);
-  o.max_attempts =
-      static_cast<int>(r.integer(node, p, "max_attempts", o.max_attempts, 1, 100'000'000));
+  detail::readParamValues(r, node, p, sg.sampling);
 }
 
 SpawnRegion readRegion(const Reader& r, const YAML::Node& node, const std::string& p) {
@@ -211,17 +189,8 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
         kDegToRad;
   }
 
-  const YAML::Node rw = node["random_walk"];
-  r.checkKeys(rw, p + ".random_walk",
-              {"turn_rate_std", "turn_reversion", "speed_std", "speed_reversion"});
   if (g.model == MotionModel::RandomWalk) {
-    const std::string q = p + ".random_walk";
-    RandomWalkParams& w = g.random_walk;
-    // The ranges of RandomWalkParams::validate(), checked here so the error has the line.
-    w.turn_rate_std = r.number(rw, q, "turn_rate_std", w.turn_rate_std, 0, 10);
-    w.turn_reversion = r.number(rw, q, "turn_reversion", w.turn_reversion, 1e-3, 100);
-    w.speed_std = r.number(rw, q, "speed_std", w.speed_std, 0, 10);
-    w.speed_reversion = r.number(rw, q, "speed_reversion", w.speed_reversion, 1e-3, 100);
+    detail::readParams(r, Reader::child(node, "random_walk"), p + ".random_walk", g.random_walk);
   }
 
   if (g.model == MotionModel::Waypoints) {
@@ -283,30 +252,9 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
       r.integer(node, p, "max_expansions", static_cast<std::int64_t>(s.plan_limits.max_expansions),
                 1, std::int64_t{1} << 50));
   detail::readParams(r, Reader::child(node, "sdm"), p + ".sdm", o.sdm);
-  const YAML::Node ktn = node["key_turning_nodes"];
-  r.checkKeys(ktn, p + ".key_turning_nodes", {"margin_m", "sample_step_m"});
-  {
-    const std::string q = p + ".key_turning_nodes";
-    o.key_turning_nodes.margin_m =
-        r.number(ktn, q, "margin_m", o.key_turning_nodes.margin_m, 0, 100);
-    o.key_turning_nodes.sample_step_m =
-        r.number(ktn, q, "sample_step_m", o.key_turning_nodes.sample_step_m, 0, 100);
-  }
-  const YAML::Node rrt = node["rrt_star"];
-  r.checkKeys(rrt, p + ".rrt_star",
-              {"range_m", "goal_bias", "rewire_factor", "iterations", "max_time_s", "simplify"});
-  {
-    const std::string q = p + ".rrt_star";
-    RrtStarOptions& t = o.rrt_star;
-    t.range_m = r.number(rrt, q, "range_m", t.range_m, 0, 1e6);
-    t.goal_bias = r.number(rrt, q, "goal_bias", t.goal_bias, 0, 1);
-    t.rewire_factor = r.number(rrt, q, "rewire_factor", t.rewire_factor, 1, 100);
-    t.iterations = static_cast<std::size_t>(
-        r.integer(rrt, q, "iterations", static_cast<std::int64_t>(t.iterations), 1, 1'000'000'000));
-    t.max_time_s = r.number(rrt, q, "max_time_s", t.max_time_s, 1e-6, 3600);
-    t.simplify =
-        r.choice(rrt, q, "simplify", t.simplify ? "true" : "false", {"true", "false"}) == "true";
-  }
+  detail::readParams(r, Reader::child(node, "key_turning_nodes"), p + ".key_turning_nodes",
+                     o.key_turning_nodes);
+  detail::readParams(r, Reader::child(node, "rrt_star"), p + ".rrt_star", o.rrt_star);
 }
 
 /// `controller.<name>`: each controller's parameters, read through its table
@@ -377,12 +325,7 @@ ScenarioSpec parseSpec(const fs::path& file, detail::ResolvedConfig* resolved) {
     }
     for (std::size_t i = 0; i < obs.size(); ++i) s.obstacles.push_back(readGroup(r, obs[i], i));
   }
-  const YAML::Node per = doc["perception"];
-  r.checkKeys(per, "perception", {"position_std_m", "velocity_std_mps"});
-  s.perception.position_std_m =
-      r.number(per, "perception", "position_std_m", s.perception.position_std_m, 0, 100);
-  s.perception.velocity_std_mps =
-      r.number(per, "perception", "velocity_std_mps", s.perception.velocity_std_mps, 0, 100);
+  detail::readParams(r, doc["perception"], "perception", s.perception);
   readPlanner(r, doc["planner"], s);
   readController(r, doc["controller"], s);
   readRecovery(r, doc["recovery"], s);

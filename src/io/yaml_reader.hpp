@@ -309,6 +309,8 @@ class ParamKeys {
     keys.push_back(info.name);
   }
   void flag(const ParamInfo& info, bool&) { keys.push_back(info.name); }
+  void seed(const ParamInfo& info, std::uint64_t&) { keys.push_back(info.name); }
+  void numbers(const ParamInfo& info, std::vector<double>&) { keys.push_back(info.name); }
   template <class E>
   void choice(const ParamInfo& info, E&, std::span<const ParamChoice<E>>) {
     keys.push_back(info.name);
@@ -344,6 +346,33 @@ class ParamReader {
   void flag(const ParamInfo& info, bool& value) {
     value = r_.onOff(node_, path_, info.name, value);
   }
+  void seed(const ParamInfo& info, std::uint64_t& value) {
+    value = r_.seed(node_, path_, info.name, value);
+  }
+  /// A non-empty list of numbers, each in [lo, hi].
+  void numbers(const ParamInfo& info, std::vector<double>& values) {
+    const YAML::Node n = YamlReader::child(node_, info.name);
+    const std::string p = YamlReader::join(path_, info.name);
+    if (n.IsDefined()) {
+      if (!n.IsSequence() || n.size() == 0) {
+        r_.fail(p, n,
+                "expected a non-empty list of numbers in [" + fmtNumber(info.lo) + ", " +
+                    fmtNumber(info.hi) + "], got " + describe(n));
+      }
+      values.clear();
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        const std::string q = p + "[" + std::to_string(i) + "]";
+        const double v = r_.number(n[i], q);
+        if (v < info.lo || v > info.hi) {
+          r_.fail(q, n[i],
+                  describe(n[i]) + " is outside [" + fmtNumber(info.lo) + ", " +
+                      fmtNumber(info.hi) + "]");
+        }
+        values.push_back(v);
+      }
+    }
+    r_.record(p, numberSequence(values));
+  }
   template <class E>
   void choice(const ParamInfo& info, E& value, std::span<const ParamChoice<E>> choices) {
     const YAML::Node n = YamlReader::child(node_, info.name);
@@ -371,27 +400,46 @@ class ParamReader {
   }
 
  private:
+  static std::string fmtNumber(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
   const YamlReader& r_;
   YAML::Node node_;
   std::string path_;
 };
 
+/// The keys of P's table, in its order.
+template <class P>
+std::vector<std::string_view> paramKeys() {
+  P params{};
+  ParamKeys keys;
+  params.describe(keys);
+  return keys.keys;
+}
+
 /// Rejects keys outside P's table (readParams' first step, for loaders with checks of their own
 /// to make before reading).
 template <class P>
 void checkParamKeys(const YamlReader& r, const YAML::Node& node, const std::string& path) {
-  P params{};
-  ParamKeys keys;
-  params.describe(keys);
-  r.checkKeys(node, path, keys.keys);
+  r.checkKeys(node, path, paramKeys<P>());
+}
+
+/// readParams' second step alone, for a block that holds keys of its own beside the table's
+/// (the caller checks the keys).
+template <class P>
+void readParamValues(const YamlReader& r, const YAML::Node& node, const std::string& path,
+                     P& params) {
+  // A missing or empty block reads as the struct's values (and records them).
+  ParamReader reader(r, node, path);
+  params.describe(reader);
 }
 
 template <class P>
 void readParams(const YamlReader& r, const YAML::Node& node, const std::string& path, P& params) {
   checkParamKeys<P>(r, node, path);
-  // A missing or empty block reads as the struct's values (and records them).
-  ParamReader reader(r, node, path);
-  params.describe(reader);
+  readParamValues(r, node, path, params);
 }
 
 }  // namespace ofnav::io::detail

@@ -10,18 +10,8 @@
 namespace ofnav {
 
 void ExpertParams::validate() const {
-  if (alphas.empty()) throw std::invalid_argument("expert.alphas: at least one value");
-  for (double a : alphas) requireInRange(a, 0.0, 2.0, "expert", "alphas[]");
-  requireInRange(omega_candidates, 1, 1001, "expert", "omega_candidates");
+  validateTable(*this, "expert");
   requireInRange(delta_omega_max, 0.0, 100.0, "expert", "delta_omega_max");
-  requireInRange(horizon_steps, 1, 200, "expert", "horizon_steps");
-  requireInRange(contact_margin_m, 0.0, 10.0, "expert", "contact_margin_m");
-  requireInRange(dwell_steps, 0, 1000, "expert", "dwell_steps");
-  requireInRange(lateral_scale_m, 1e-3, 100.0, "expert", "lateral_scale_m");
-  requireInRange(w_tracking, 0.0, 1e6, "expert", "w_tracking");
-  requireInRange(w_clearance, 0.0, 1e6, "expert", "w_clearance");
-  requireInRange(w_smoothness, 0.0, 1e6, "expert", "w_smoothness");
-  requireInRange(w_progress, 0.0, 1e6, "expert", "w_progress");
 }
 
 ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,

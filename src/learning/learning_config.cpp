@@ -8,11 +8,7 @@
 namespace ofnav {
 
 void TrainerOptions::validate() const {
-  requireInRange(epochs, 1, 100000, "trainer", "epochs");
-  requireInRange(batch_size, 1, 1 << 20, "trainer", "batch_size");
-  requireInRange(learning_rate, 1e-8, 10.0, "trainer", "learning_rate");
-  requireInRange(validation_fraction, 0.0, 0.9, "trainer", "validation_fraction");
-  requireInRange(huber_delta, 1e-6, 100.0, "trainer", "huber_delta");
+  validateTable(*this, "trainer");
 }
 
 void LearningConfig::validate() const {

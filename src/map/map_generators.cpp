@@ -208,11 +208,10 @@ void generateCorridors(OccupancyGrid& g, const MapGeneratorOptions& o, Rng& rng)
 }  // namespace
 
 void MapGeneratorOptions::validate() const {
-  // The resolution first: the other ranges are relative to it.
-  requireRange(resolution, 1e-3, 100.0, "resolution");
+  validateTable(*this, "");
+  // Every size at least one cell.
   requireRange(width_m, resolution, 1e5, "width_m");
   requireRange(height_m, resolution, 1e5, "height_m");
-  requireRange(density, 0.0, 0.9, "density");
   requireRange(obstacle_min_m, resolution, 1e4, "obstacle_min_m");
   requireRange(obstacle_max_m, obstacle_min_m, 1e4, "obstacle_max_m");
   requireRange(room_min_m, resolution, 1e4, "room_min_m");

@@ -4,20 +4,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "ofnav/common/validation.hpp"
 #include "ofnav/planning/planning_map.hpp"
 
 namespace ofnav {
 
 void KeyTurningNodeOptions::validate() const {
-  auto check = [](double v, const char* field) {
-    if (!(std::isfinite(v) && v >= 0.0)) {
-      throw std::invalid_argument(std::string("KeyTurningNodeOptions.") + field +
-                                  " must be finite and >= 0, got " + std::to_string(v));
-    }
-  };
-  check(robot_radius_m, "robot_radius_m");
-  check(margin_m, "margin_m");
-  check(sample_step_m, "sample_step_m");
+  validateTable(*this, "key_turning_nodes");
+  requireInRange(robot_radius_m, 0.0, 100.0, "key_turning_nodes", "robot_radius_m");
 }
 
 std::vector<std::size_t> removeCollinear(const std::vector<Cell>& cells) {

@@ -120,10 +120,7 @@ void LinearMotion::advance(double dt, const RobotDisc* robot) {
 void RandomWalkParams::validate() const {
   requireRange(speed_min, 0.0, 10.0, "speed_min");
   requireRange(speed_max, speed_min, 10.0, "speed_max");
-  requireRange(turn_rate_std, 0.0, 10.0, "turn_rate_std");
-  requireRange(turn_reversion, 1e-3, 100.0, "turn_reversion");
-  requireRange(speed_std, 0.0, 10.0, "speed_std");
-  requireRange(speed_reversion, 1e-3, 100.0, "speed_reversion");
+  validateTable(*this, "random_walk");
 }
 
 RandomWalkMotion::RandomWalkMotion(const StaticWorld& world, ObstacleState initial,

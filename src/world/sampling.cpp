@@ -9,9 +9,7 @@
 namespace ofnav {
 
 void StartGoalSampling::validate() const {
-  requireInRange(min_clearance_m, 0.0, 100.0, "start_goal", "min_clearance_m");
-  requireInRange(min_distance_m, 0.0, 1e5, "start_goal", "min_distance_m");
-  requireInRange(max_attempts, 1, 1e8, "start_goal", "max_attempts");
+  validateTable(*this, "start_goal");
 }
 
 std::optional<std::pair<Pose2, Vec2>> sampleStartGoal(const PlanningMap& map,
@@ -67,8 +65,7 @@ std::optional<Vec2> sampleSpawnPoint(const PlanningMap& map, const SpawnRegion& 
 }
 
 void PerceptionNoise::validate() const {
-  requireInRange(position_std_m, 0.0, 100.0, "perception", "position_std_m");
-  requireInRange(velocity_std_mps, 0.0, 100.0, "perception", "velocity_std_mps");
+  validateTable(*this, "perception");
 }
 
 ObstacleState PerceptionNoise::perceive(const ObstacleState& truth, Rng& rng) const {

@@ -11,10 +11,6 @@ namespace ofnav {
 
 namespace {
 
-void requireRange(double value, double lo, double hi, const char* field) {
-  requireInRange(value, lo, hi, "robot", field);
-}
-
 // sin(x)/x, with its Taylor series near 0 where the quotient loses precision.
 double sinc(double x) {
   if (std::abs(x) < 1e-4) return 1.0 - x * x / 6.0;
@@ -24,11 +20,8 @@ double sinc(double x) {
 }  // namespace
 
 void UnicycleLimits::validate() const {
-  requireRange(v_max, 0.0, 100.0, "v_max");
-  requireRange(v_min, -v_max, v_max, "v_min");
-  requireRange(omega_max, 0.0, 100.0, "omega_max");
-  requireRange(a_max, 1e-6, 1e3, "a_max");
-  requireRange(alpha_max, 1e-6, 1e3, "alpha_max");
+  validateTable(*this, "robot");
+  requireInRange(v_min, -v_max, v_max, "robot", "v_min");
 }
 
 Pose2 integrateArc(const Pose2& pose, const UnicycleCommand& command, double dt) {

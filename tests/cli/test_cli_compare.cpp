@@ -3,6 +3,9 @@
 // (exit 2, a message naming the value, no output folder).
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_test_support.hpp"
 #include "ofnav/control/controller_factory.hpp"
@@ -134,6 +137,38 @@ TEST_F(CliTest, CompareThatFailsHalfwayLeavesTheOutputFolderAsItWas) {
   EXPECT_THAT(r.err, HasSubstr((out / "s1").string()));
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
   EXPECT_EQ(readFile(out / "s1"), "x");
+}
+
+TEST_F(CliTest, ParamsTablesInTheDocsAreTheCommandsOutput) {
+  // The reference tables are generated (scripts/update-param-docs.sh); a table changed in a
+  // struct's describe() without regenerating them fails here.
+  for (const auto& [args, doc] : std::vector<std::pair<std::string, std::string>>{
+           {"params", "docs/controllers.md"},
+           {"params --tables scenario", "docs/scenarios.md"},
+           {"params --tables training", "docs/file_formats.md"}}) {
+    const auto r = run(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_THAT(readFile(source(doc)), HasSubstr(r.out))
+        << doc << " is not `ofnav " << args << "`'s output: run scripts/update-param-docs.sh";
+  }
+}
+
+TEST_F(CliTest, ParamsBlocksOfScenarioAndTrainingFiles) {
+  const auto robot = run("params --block robot");
+  ASSERT_EQ(robot.code, 0) << robot.err;
+  // Key, unit, range, default (ScenarioSpec{}.robot_radius_m = 0.12, paper §VIII), doc.
+  EXPECT_THAT(robot.out, HasSubstr("| `robot.radius_m` | m | [0.001, 100] | 0.12 | "));
+  EXPECT_THAT(robot.out, ::testing::Not(HasSubstr("map.generator")));
+  const auto expert = run("params --block expert");
+  ASSERT_EQ(expert.code, 0) << expert.err;
+  EXPECT_THAT(expert.out, HasSubstr("| `expert.alphas` |  | non-empty list, each in [0, 2] | "
+                                    "[0, 0.25, 0.5, 0.75, 1, 1.25, 1.5, 1.75, 2] |"));
+  // A '|' inside a doc is escaped, so the row keeps its five cells.
+  const auto weights = run("params --block weights");
+  EXPECT_THAT(weights.out, HasSubstr("\\|beta - 1\\|"));
+  const auto bad = run("params --tables nope");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(bad.out.empty());
 }
 
 TEST_F(CliTest, ParamsPrintsEveryControllersTableAndAScenarioAcceptsItsKeys) {

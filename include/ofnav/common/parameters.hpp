@@ -11,13 +11,19 @@
 //     v.flag({"braking_check", "", 0, 1, "..."}, braking_check);
 //     v.choice({"base", "", 0, 0, "..."}, base, kResidualBases);
 //     v.group({"shield", "", 0, 0, "..."}, shield);   // a nested struct with its own table
+//     v.numbers({"alphas", "", 0.0, 2.0, "..."}, alphas);  // a non-empty list, each in range
+//     v.seed({"seed", "", 0, 0, "..."}, seed);             // any unsigned 64-bit integer
 //   }
+// Fields a caller derives (e.g. from the robot) stay out of the table; validate() checks them.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ofnav/common/validation.hpp"
 
@@ -62,6 +68,16 @@ class ParamValidator {
     requireInRange(value, info.lo, info.hi, group_, info.name);
   }
   void flag(const ParamInfo&, bool) {}
+  void seed(const ParamInfo&, std::uint64_t) {}
+  void numbers(const ParamInfo& info, const std::vector<double>& values) {
+    if (values.empty()) {
+      throw std::invalid_argument(prefix() + std::string(info.name) + ": at least one value");
+    }
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      requireInRange(values[i], info.lo, info.hi, group_,
+                     std::string(info.name) + "[" + std::to_string(i) + "]");
+    }
+  }
   template <class E>
   void choice(const ParamInfo&, E, std::span<const ParamChoice<E>>) {}
   template <class P>
@@ -72,6 +88,7 @@ class ParamValidator {
   }
 
  private:
+  std::string prefix() const { return group_.empty() ? "" : group_ + "."; }
   std::string group_;
 };
 

@@ -40,6 +40,12 @@ enum class ExpertScreening : std::uint8_t {
   DSafe,
 };
 
+inline constexpr ParamChoice<ExpertScreening> kExpertScreenings[] = {
+    {"contact", ExpertScreening::Contact}, {"dsafe", ExpertScreening::DSafe}};
+
+/// The expert's parameters. delta_omega_max (from the robot's omega_max), base and
+/// cap_at_nominal (from the controller being trained) are set by the caller, so they are not in
+/// the table.
 struct ExpertParams {
   std::vector<double> alphas{0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0};
   int omega_candidates = 11;  ///< delta_omega evenly across [-delta_omega_max, delta_omega_max]
@@ -64,6 +70,29 @@ struct ExpertParams {
   double w_progress = 3.0;  ///< chosen on the training scenarios
                             ///< (docs/experiments/neural_ofmpc_study.md)
 
+  /// The table of a training configuration's `expert` block.
+  template <class V>
+  void describe(V& v) {
+    v.numbers({"alphas", "", 0.0, 2.0, "speed factors of the candidates (beta on v_base)"}, alphas);
+    v.integer({"omega_candidates", "", 1, 1001,
+               "turn offsets evenly across [-delta_omega_max, delta_omega_max]"},
+              omega_candidates);
+    v.integer({"horizon_steps", "steps", 1, 200, "forward-simulation horizon"}, horizon_steps);
+    v.integer({"dwell_steps", "steps", 0, 1000,
+               "steps the robot must be able to stand after braking; 0: not checked"},
+              dwell_steps);
+    v.choice({"screening", "", 0, 0, "how unsafe candidates are discarded"}, screening,
+             std::span<const ParamChoice<ExpertScreening>>(kExpertScreenings));
+    v.number({"contact_margin_m", "m", 0.0, 10.0, "contact screening: gap to obstacle discs"},
+             contact_margin_m);
+    v.number({"lateral_scale_m", "m", 1e-3, 100.0, "scale of the lateral tracking error"},
+             lateral_scale_m);
+    v.number({"w_tracking", "", 0.0, 1e6, "weight of path tracking"}, w_tracking);
+    v.number({"w_clearance", "", 0.0, 1e6, "weight of obstacle clearance"}, w_clearance);
+    v.number({"w_smoothness", "", 0.0, 1e6, "weight of command smoothness"}, w_smoothness);
+    v.number({"w_progress", "", 0.0, 1e6, "weight of progress along the path"}, w_progress);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
 

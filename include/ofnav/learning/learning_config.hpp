@@ -18,8 +18,21 @@ struct TrainerOptions {
   double learning_rate = 1e-3;       ///< Adam (paper §VI-B)
   double validation_fraction = 0.2;  ///< 80/20 split (paper §VI-B)
   double huber_delta = 0.2;          ///< eq. (17); the targets lie in [-1, 1]
-  std::uint64_t seed = 1;            ///< weight initialisation and shuffling
+  /// Weight initialisation and shuffling; the learning loop sets it per episode from the
+  /// configuration's seed, so it is not in the table.
+  std::uint64_t seed = 1;
 
+  /// The table of a training configuration's `trainer` block.
+  template <class V>
+  void describe(V& v) {
+    v.integer({"epochs", "", 1, 100000, "passes over the dataset per retraining"}, epochs);
+    v.integer({"batch_size", "", 1, 1 << 20, "samples per Adam step"}, batch_size);
+    v.number({"learning_rate", "", 1e-8, 10.0, "Adam's step size"}, learning_rate);
+    v.number({"validation_fraction", "", 0.0, 0.9, "share of the dataset held out"},
+             validation_fraction);
+    v.number({"huber_delta", "", 1e-6, 100.0, "Huber loss threshold (eq. 17)"}, huber_delta);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
 

@@ -10,6 +10,7 @@
 
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 
 namespace ofnav {
@@ -17,7 +18,7 @@ namespace ofnav {
 class PlanningMap;
 
 struct KeyTurningNodeOptions {
-  /// Robot radius r_r [m] (paper §VIII: 0.12 m).
+  /// Robot radius r_r [m] (paper §VIII: 0.12 m). Set from the robot, so not in the table.
   double robot_radius_m = 0.12;
   /// Extra clearance required of shortcut segments [m]. Default: the paper's safe-zone margin
   /// delta = 0.2 m, so a shortcut keeps r_r + delta = 0.32 m from walls (exactly: see
@@ -28,6 +29,17 @@ struct KeyTurningNodeOptions {
   /// Sample spacing of the segment check [m]; 0 uses resolution / 4.
   double sample_step_m = 0.0;
 
+  /// The table of a scenario's `planner.key_turning_nodes` block.
+  template <class V>
+  void describe(V& v) {
+    v.number({"margin_m", "m", 0.0, 100.0,
+              "clearance beyond the robot radius required of shortcut segments"},
+             margin_m);
+    v.number({"sample_step_m", "m", 0.0, 100.0,
+              "sample spacing of the segment check; 0: resolution / 4"},
+             sample_step_m);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
 

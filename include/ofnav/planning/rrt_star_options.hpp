@@ -20,10 +20,16 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
+
+#include "ofnav/common/parameters.hpp"
 
 namespace ofnav {
 
 struct RrtStarOptions {
+  /// `simplify` is written true or false in scenario files.
+  static constexpr ParamChoice<bool> kTrueFalse[] = {{"true", true}, {"false", false}};
+
   /// RRT*'s steering range [m]: a new vertex is at most this far from its nearest tree vertex.
   /// 0 keeps OMPL's own default, 20 % of the map's diagonal (tools::SelfConfig::
   /// configurePlannerRange; 7.2 m on the bundled 30 m x 20 m cluttered map).
@@ -45,9 +51,24 @@ struct RrtStarOptions {
   /// close vertices), with its random choices seeded from the request too.
   bool simplify = true;
   /// Spacing of Path::dense [m]. The factory sets it from PlannerSettings::dense_spacing_m, as
-  /// for every planner.
+  /// for every planner, so it is not in the table.
   double dense_spacing_m = 0.1;
 
+  /// The table of a scenario's `planner.rrt_star` block.
+  template <class V>
+  void describe(V& v) {
+    v.number({"range_m", "m", 0.0, 1e6, "steering range; 0: OMPL's 20 % of the map diagonal"},
+             range_m);
+    v.number({"goal_bias", "", 0.0, 1.0, "probability of sampling the goal"}, goal_bias);
+    v.number({"rewire_factor", "", 1.0, 100.0, "scales the k-nearest rewiring neighbourhood"},
+             rewire_factor);
+    v.integer({"iterations", "samples", 1, 1e9, "sample budget: the deterministic stop"},
+              iterations);
+    v.number({"max_time_s", "s", 1e-6, 3600.0, "cap on the planning thread's CPU time"},
+             max_time_s);
+    v.choice({"simplify", "", 0, 0, "run OMPL's PathSimplifier on the path"}, simplify,
+             std::span<const ParamChoice<bool>>(kTrueFalse));
+  }
   /// Throws std::invalid_argument naming the field, its value and the allowed range.
   void validate() const;
 };

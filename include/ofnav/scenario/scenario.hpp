@@ -97,6 +97,19 @@ struct MapSpec {
   UnknownCells unknown = UnknownCells::Occupied;
 };
 
+/// The table of a scenario's `robot` block: the disc's radius, then UnicycleLimits' own table.
+/// The loader reads it into ScenarioSpec::robot_radius_m and ScenarioSpec::limits.
+struct RobotBlock {
+  double radius_m = 0.12;  ///< paper §VIII
+  UnicycleLimits limits{};
+  template <class V>
+  void describe(V& v) {
+    v.number({"radius_m", "m", 1e-3, 100.0, "radius r_r of the robot's disc (paper: 0.12 m)"},
+             radius_m);
+    limits.describe(v);
+  }
+};
+
 struct ScenarioSpec {
   std::string name;
   std::string description;
@@ -104,7 +117,7 @@ struct ScenarioSpec {
   double dt = 0.05;  ///< [s]
   int max_steps = 12000;
   double goal_tolerance_m = 0.2;
-  double robot_radius_m = 0.12;
+  double robot_radius_m = RobotBlock{}.radius_m;
   UnicycleLimits limits{};
   StartGoalSpec start_goal{};
   std::vector<ObstacleGroupSpec> obstacles;

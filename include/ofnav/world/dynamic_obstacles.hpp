@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 #include "ofnav/map/distance_field.hpp"
 #include "ofnav/random/rng.hpp"
@@ -127,6 +128,19 @@ struct RandomWalkParams {
   double speed_std = 0.08;       ///< stationary standard deviation [m/s]
   double speed_reversion = 0.5;  ///< [1/s]
 
+  /// The table of a group's `random_walk` block; the speed range is the group's `speed_mps`.
+  template <class V>
+  void describe(V& v) {
+    v.number({"turn_rate_std", "rad/s", 0.0, 10.0, "stationary std of the OU turn rate"},
+             turn_rate_std);
+    v.number({"turn_reversion", "1/s", 1e-3, 100.0, "reversion rate of the turn rate to 0"},
+             turn_reversion);
+    v.number({"speed_std", "m/s", 0.0, 10.0, "stationary std of the OU speed"}, speed_std);
+    v.number({"speed_reversion", "1/s", 1e-3, 100.0,
+              "reversion rate of the speed to the middle of its range"},
+             speed_reversion);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
 

@@ -17,6 +17,18 @@ struct StartGoalSampling {
   double min_distance_m = 15.0;  ///< straight-line start-goal distance [m] (routes >= 15 m)
   int max_attempts = 10000;
 
+  /// The table of a scenario's `start_goal` block in `mode: sampled`.
+  template <class V>
+  void describe(V& v) {
+    v.number({"min_clearance_m", "m", 0.0, 100.0,
+              "start and goal at least this far from static obstacles"},
+             min_clearance_m);
+    v.number({"min_distance_m", "m", 0.0, 1e5, "straight-line start-goal distance at least"},
+             min_distance_m);
+    v.integer({"max_attempts", "", 1, 1e8, "draws before the episode counts as not drawn"},
+              max_attempts);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
 
@@ -45,6 +57,15 @@ struct PerceptionNoise {
   double position_std_m = 0.0;
   double velocity_std_mps = 0.0;
 
+  /// The table of a scenario's `perception` block.
+  template <class V>
+  void describe(V& v) {
+    v.number({"position_std_m", "m", 0.0, 100.0, "std of the noise on obstacle positions"},
+             position_std_m);
+    v.number({"velocity_std_mps", "m/s", 0.0, 100.0, "std of the noise on obstacle velocities"},
+             velocity_std_mps);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
   bool enabled() const { return position_std_m > 0.0 || velocity_std_mps > 0.0; }
   /// A noisy copy of what the world holds; each component gets independent N(0, std^2) noise.

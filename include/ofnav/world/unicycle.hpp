@@ -5,6 +5,7 @@
 // drift off the circle a constant command should follow.
 #pragma once
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 
 namespace ofnav {
@@ -28,6 +29,17 @@ struct UnicycleLimits {
   /// omega_max in 0.35 s.
   double alpha_max = 1.0;
 
+  /// The table of a scenario's `robot` block (v_min is not configurable: no controller
+  /// reverses).
+  template <class V>
+  void describe(V& v) {
+    v.number({"v_max", "m/s", 1e-3, 100.0, "top forward speed (paper: 1 m/s)"}, v_max);
+    v.number({"omega_max", "rad/s", 1e-3, 100.0, "top turn rate (paper: 20 deg/s = 0.349 rad/s)"},
+             omega_max);
+    v.number({"a_max", "m/s^2", 1e-3, 1000.0, "speed change per step at most a_max dt (eq. 8)"}, a_max);
+    v.number({"alpha_max", "rad/s^2", 1e-3, 1000.0, "turn-rate change per step at most alpha_max dt"},
+             alpha_max);
+  }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
 };
