@@ -52,6 +52,7 @@ add_library(ofnav_core
   src/sim/episode.cpp
   src/sim/recovery.cpp
   src/world/sampling.cpp
+  src/world/obstacle_future.cpp
   src/control/reference_path.cpp
   src/control/ofmpc.cpp
   src/control/controller.cpp
@@ -62,6 +63,7 @@ add_library(ofnav_core
   src/control/regulated_pure_pursuit.cpp
   src/control/mppi_critics.cpp
   src/control/mppi.cpp
+  src/control/oracle.cpp
   src/control/features.cpp
   src/control/residual_mlp.cpp
   src/learning/hybrid_expert.cpp

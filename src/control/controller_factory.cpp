@@ -37,8 +37,19 @@ NamedRegistry<ControllerBuilder>& registry() {
           return std::make_unique<RegulatedPurePursuit>(c.field, c.limits, c.robot_radius_m, c.dt,
                                                         s.rpp);
         }},
-       {"mppi", [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+       {"mppi",
+        [](Ctx c, Set s) -> std::unique_ptr<Controller> {
           return std::make_unique<Mppi>(c.field, c.limits, c.robot_radius_m, c.dt, c.seed, s.mppi);
+        }},
+       {"oracle", [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          if (!c.obstacle_future) {
+            throw std::invalid_argument(
+                "controller 'oracle' needs the obstacles' true future: it runs only in the "
+                "evaluation harness (ofnav run, eval, compare), on traffic that does not react "
+                "to the robot");
+          }
+          return std::make_unique<Oracle>(c.field, c.limits, c.robot_radius_m, c.dt,
+                                          c.goal_tolerance_m, c.obstacle_future(), s.oracle);
         }}});
   return r;
 }

@@ -16,6 +16,7 @@
 
 #include "ofnav/eval/statistics.hpp"
 #include "ofnav/random/rng.hpp"
+#include "ofnav/world/obstacle_future.hpp"
 
 namespace ofnav::eval {
 
@@ -95,6 +96,24 @@ bool needsModel(const std::vector<RunConfig>& configs) {
   return false;
 }
 
+void requireRobotIndependentTraffic(const Scenario& scenario) {
+  for (const ObstacleGroupSpec& g : scenario.spec().obstacles) {
+    if (g.reaction != ObstacleReaction::None) {
+      throw std::invalid_argument(
+          "scenario '" + scenario.spec().name + "': obstacle group '" + g.name +
+          "' reacts to the robot (reaction: " + std::string(toString(g.reaction)) +
+          "), so its future depends on what the robot does and the oracle cannot be given it");
+    }
+  }
+}
+
+bool robotIndependentTraffic(const Scenario& scenario) {
+  for (const ObstacleGroupSpec& g : scenario.spec().obstacles) {
+    if (g.reaction != ObstacleReaction::None) return false;
+  }
+  return true;
+}
+
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
                                  std::uint64_t run_seed, bool keep_trace,
                                  std::shared_ptr<const ResidualMlp> model) {
@@ -108,9 +127,16 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
   // A sampling controller's noise gets its own stream of the run seed (so its draws never
   // repeat the scenario's), the same for every configuration of the run.
-  const ControllerContext context{scenario.map().distanceField(), inst.config.limits,
-                                  inst.config.robot_radius_m, inst.config.dt,
-                                  Rng(run_seed).split(kControllerNoiseStream).next()};
+  ControllerContext context{scenario.map().distanceField(), inst.config.limits,
+                            inst.config.robot_radius_m, inst.config.dt,
+                            Rng(run_seed).split(kControllerNoiseStream).next(),
+                            inst.config.goal_tolerance_m, {}};
+  // The oracle's future: the same run seed's obstacles, drawn again and stepped on their own.
+  context.obstacle_future = [&scenario, run_seed, dt = inst.config.dt] {
+    requireRobotIndependentTraffic(scenario);
+    InstanceResult copy = scenario.instantiate(run_seed);
+    return std::make_unique<ObstacleFuture>(std::move(copy.instance.obstacles), dt);
+  };
   ControllerSettings settings = scenario.spec().controller;
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
@@ -125,6 +151,9 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   if (options.threads < 0) throw std::invalid_argument("evaluate: threads must be >= 0");
   if (needsModel(configs) && !options.model) {
     throw std::invalid_argument("evaluate: a neural-ofmpc configuration needs a model");
+  }
+  for (const RunConfig& c : configs) {
+    if (c.controller == "oracle") requireRobotIndependentTraffic(scenario);
   }
   const auto t0 = std::chrono::steady_clock::now();
 

@@ -262,7 +262,7 @@ void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
 /// spans fields.
 void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const std::string p = "controller";
-  r.checkKeys(node, p, {"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi"});
+  r.checkKeys(node, p, {"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi", "oracle"});
   ControllerSettings& c = s.controller;
   const auto read = [&](const char* name, auto& params) {
     const YAML::Node n = Reader::child(node, name);
@@ -279,6 +279,7 @@ void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   read("dwa", c.dwa);
   read("rpp", c.rpp);
   read("mppi", c.mppi);
+  read("oracle", c.oracle);
 }
 
 /// `recovery:` (sim/recovery.hpp): replanning around obstacles standing next to a blocked robot.

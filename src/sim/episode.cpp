@@ -76,7 +76,7 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
                               : o->state());
     }
     const auto t0 = Clock::now();
-    const ControlResult control = controller.compute({pose, previous, perceived});
+    const ControlResult control = controller.compute({pose, previous, perceived, k});
     const UnicycleCommand u = control.command;
     const double step_time = std::chrono::duration<double>(Clock::now() - t0).count();
     m.step_times_s.push_back(step_time);

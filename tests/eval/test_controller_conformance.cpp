@@ -14,6 +14,7 @@
 
 #include "ofnav/control/controller_factory.hpp"
 #include "ofnav/io/model_file.hpp"
+#include "ofnav/world/obstacle_future.hpp"
 
 // Allocation counting for DoesNotAllocatePerStepAfterWarmUp: this test binary (all of
 // ofnav_eval_tests, not only this file) interposes malloc, calloc and realloc, so while
@@ -91,10 +92,31 @@ std::shared_ptr<const ResidualMlp> shippedModel() {
   return model;
 }
 
-std::unique_ptr<Controller> build(const std::string& name, const DistanceField& field) {
+/// An obstacle that keeps its velocity, as drive() moves them (no reflection): the oracle's
+/// future of drive()'s world.
+class ConstantVelocity final : public ObstacleMotion {
+ public:
+  explicit ConstantVelocity(ObstacleState s) : state_(s) {}
+  const ObstacleState& state() const override { return state_; }
+
+ private:
+  void advance(double dt, const RobotDisc*) override { state_.position += state_.velocity * dt; }
+  ObstacleState state_;
+};
+
+/// `obstacles`: what drive() will move, for the controllers that are told the future (oracle).
+std::unique_ptr<Controller> build(const std::string& name, const DistanceField& field,
+                                  std::vector<ObstacleState> obstacles = {}) {
   ControllerSettings settings;
   settings.model = shippedModel();
-  return makeController(name, ControllerContext{field, UnicycleLimits{}, kRadius, kDt}, settings);
+  ControllerContext context{field, UnicycleLimits{}, kRadius, kDt, 0, 0.2, {}};
+  context.obstacle_future = [obstacles] {
+    std::vector<std::unique_ptr<ObstacleMotion>> motions;
+    for (const ObstacleState& o : obstacles)
+      motions.push_back(std::make_unique<ConstantVelocity>(o));
+    return std::make_unique<ObstacleFuture>(std::move(motions), kDt);
+  };
+  return makeController(name, context, settings);
 }
 
 /// An open 24 m x 12 m plane (the border is not an obstacle).
@@ -119,7 +141,7 @@ Drive drive(Controller& controller, const ReferencePath& path, Pose2 start, int 
   UnicycleCommand prev{};
   std::vector<ObstacleState> obs(obstacles.begin(), obstacles.end());
   for (int k = 0; k < steps; ++k) {
-    const ControlResult result = controller.compute({pose, prev, obs});
+    const ControlResult result = controller.compute({pose, prev, obs, k});
     const UnicycleCommand u = result.command;
     d.commands.push_back(u);
     d.statuses.push_back(result.status);
@@ -152,7 +174,7 @@ TEST_P(ControllerConformance, NeverExceedsTheVelocityAndAccelerationLimits) {
   const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
   const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true},
                                        {{14.0, 3.0}, {0.0, 0.3}, 0.25, true}};
-  auto c = build(GetParam(), plane.field);
+  auto c = build(GetParam(), plane.field, obs);
   const Drive d = drive(*c, path, {2.0, 6.0, 0.3}, 1500, obs);
   constexpr double kTol = 1e-9;
   UnicycleCommand prev{};
@@ -192,8 +214,8 @@ TEST_P(ControllerConformance, IsDeterministic) {
   OpenPlane plane;
   const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
   const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true}};
-  auto a = build(GetParam(), plane.field);
-  auto b = build(GetParam(), plane.field);
+  auto a = build(GetParam(), plane.field, obs);
+  auto b = build(GetParam(), plane.field, obs);
   const Drive da = drive(*a, path, {2.0, 6.0, 0.0}, 600, obs);
   const Drive db = drive(*b, path, {2.0, 6.0, 0.0}, 600, obs);
   ASSERT_EQ(da.commands.size(), db.commands.size());
@@ -241,7 +263,7 @@ TEST_P(ControllerConformance, BrakingStatusesNeverSpeedUp) {
   const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true},
                                        {{14.0, 3.0}, {0.0, 0.3}, 0.25, true}};
   auto on_wall = build(GetParam(), wall);
-  auto in_traffic = build(GetParam(), plane.field);
+  auto in_traffic = build(GetParam(), plane.field, obs);
   std::size_t braking = 0;
   for (const Drive& d : {drive(*on_wall, path, {2.0, 6.0, 0.0}, 800),
                          drive(*in_traffic, path, {2.0, 6.0, 0.3}, 1500, obs)}) {
@@ -262,7 +284,7 @@ TEST_P(ControllerConformance, CountsEveryStepByStatusAndResetsTheCount) {
   OpenPlane plane;
   const ReferencePath path({{2.0, 6.0}, {20.0, 6.0}});
   const std::vector<ObstacleState> obs{{{8.0, 9.0}, {0.0, -0.4}, 0.25, true}};
-  auto c = build(GetParam(), plane.field);
+  auto c = build(GetParam(), plane.field, obs);
   const Drive d = drive(*c, path, {2.0, 6.0, 0.0}, 300, obs);
   const ControllerStats stats = c->stats();
   std::array<std::size_t, kControlStatusCount> expected{};
@@ -355,20 +377,25 @@ TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
   const ReferencePath path({{2.0, 6.0}, {10.0, 6.0}, {14.0, 9.0}});
   std::vector<ObstacleState> obs{{{6.0, 8.0}, {0.0, -0.4}, 0.25, true},
                                  {{11.0, 4.0}, {0.0, 0.3}, 0.25, true}};
-  auto c = build(GetParam(), plane.field);
+  if (GetParam() == "oracle") {
+    GTEST_SKIP() << "the oracle is for evaluation only: its search buffers and the future it "
+                    "is told grow with the episode";
+  }
+  auto c = build(GetParam(), plane.field, obs);
   c->reset(path);
   Pose2 pose{2.0, 6.0, 0.2};
   UnicycleCommand prev{};
+  int k = 0;
   const auto step = [&] {
-    const UnicycleCommand u = c->compute({pose, prev, obs}).command;
+    const UnicycleCommand u = c->compute({pose, prev, obs, k++}).command;
     pose = integrateArc(pose, u, kDt);
     prev = u;
     for (ObstacleState& o : obs) o.position += o.velocity * kDt;
   };
-  for (int k = 0; k < 5; ++k) step();  // warm-up
+  for (int i = 0; i < 5; ++i) step();  // warm-up
   alloc_probe::count = 0;
   alloc_probe::counting = true;
-  for (int k = 0; k < 200; ++k) step();
+  for (int i = 0; i < 200; ++i) step();
   alloc_probe::counting = false;
   EXPECT_EQ(alloc_probe::count.load(), 0) << "allocations in 200 steps";
 }

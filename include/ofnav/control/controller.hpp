@@ -24,6 +24,9 @@ struct ControlInput {
   Pose2 pose{};                              ///< robot pose [m, m, rad]
   UnicycleCommand previous{};                ///< the command applied at the previous step
   std::span<const ObstacleState> obstacles;  ///< perceived dynamic obstacles
+  /// The control step since the episode began (its time is step * dt); a controller reset
+  /// mid-episode (the recovery's new path) sees the count go on.
+  int step = 0;
 };
 
 /// What a controller decided at one step, beside its command.

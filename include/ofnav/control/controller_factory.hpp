@@ -14,6 +14,7 @@
 #include "ofnav/control/mppi.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/oracle.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
 
 namespace ofnav {
@@ -25,6 +26,7 @@ struct ControllerSettings {
   DwaParams dwa{};
   RegulatedPurePursuitParams rpp{};
   MppiParams mppi{};
+  OracleParams oracle{};  ///< the evaluation-only clairvoyant controller
   /// The residual network of "neural-ofmpc" (io::loadResidualModel); required for it.
   std::shared_ptr<const ResidualMlp> model;
 };
@@ -37,11 +39,18 @@ struct ControllerContext {
   double dt = 0.05;
   /// Seeds a sampling controller's noise (mppi); the harness derives it from the run seed.
   std::uint64_t seed = 0;
+  /// The episode's goal tolerance [m] (the oracle ends its search branches there).
+  double goal_tolerance_m = 0.2;
+  /// The true future of the episode's obstacles, for the evaluation-only `oracle`
+  /// (world/obstacle_future.hpp). Empty when the caller has none to give; it throws when the
+  /// obstacles' future depends on the robot. Called only by controllers that need it.
+  std::function<std::unique_ptr<ObstacleFuture>()> obstacle_future;
 };
 
 /// The built-in names, "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated
 /// Pure Pursuit, Nav2), "mppi" (Williams et al. 2017, configured as Nav2's MPPI controller),
-/// then the registered ones in registration order. A copy: safe while another thread
+/// "oracle" (clairvoyant, evaluation only: ControllerContext::obstacle_future), then the
+/// registered ones in registration order. A copy: safe while another thread
 /// registers.
 std::vector<std::string> controllerNames();
 

@@ -44,6 +44,13 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
                                  std::uint64_t run_seed, bool keep_trace = false,
                                  std::shared_ptr<const ResidualMlp> model = nullptr);
 
+/// True when no obstacle of `scenario` reacts to the robot, so that its future is known in
+/// advance (the `oracle` controller needs that).
+bool robotIndependentTraffic(const Scenario& scenario);
+/// Throws std::invalid_argument naming the scenario and the first reacting group unless
+/// robotIndependentTraffic(scenario).
+void requireRobotIndependentTraffic(const Scenario& scenario);
+
 /// The peer comparison's configurations (`ofnav compare`): the Improved A* global path with
 /// every registered controller, in controllerNames() order, then A*+OFMPC (the paper's
 /// baseline planner), so that a controller added to the factory is compared automatically.
