@@ -1,7 +1,7 @@
 // `ofnav compare`: every configuration on identical episodes of several scenarios (ofnav's
 // controllers and the peer baselines): one Table I analogue and one overlay figure per scenario,
-// a summary.json and DIR/COMPARE.md. Paired like `ofnav eval`: run i of every configuration uses runSeed(seed,
-// i), so the configurations meet the same start, goal and obstacles.
+// a summary.json and DIR/COMPARE.md. Paired like `ofnav eval`: run i of every configuration uses
+// runSeed(seed, i), so the configurations meet the same start, goal and obstacles.
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -185,6 +185,18 @@ int compareCommand(const CompareArgs& a) {
   }
   const fs::path root = a.root;
   const std::vector<ScenarioInput> inputs = loadScenarios(a.scenarios, root);
+  if (!a.configs.empty()) {
+    for (const auto& config : configs) {
+      if (config.controller != "oracle") continue;
+      for (const ScenarioInput& in : inputs) {
+        try {
+          eval::requireRobotIndependentTraffic(in.scenario);
+        } catch (const std::invalid_argument& e) {
+          throw InputError(std::string("--configs ") + config.name + ": " + e.what());
+        }
+      }
+    }
+  }
   const std::string model_file =
       a.model.empty() ? (root / kDefaultModel).lexically_normal().string() : a.model;
   const std::shared_ptr<const ResidualMlp> model = modelFor(configs, model_file);
@@ -215,10 +227,23 @@ int compareCommand(const CompareArgs& a) {
                  configs.size(), a.runs);
     }
     ScenarioComparison c;
-    c.result = eval::evaluate(in.scenario, configs, options);
+    // The oracle needs obstacles whose future does not depend on the robot: by default it is
+    // left out where they react (listing it explicitly there was refused up front).
+    std::vector<eval::RunConfig> here;
+    for (const auto& config : configs) {
+      if (config.controller != "oracle" || eval::robotIndependentTraffic(in.scenario)) {
+        here.push_back(config);
+      }
+    }
+    c.result = eval::evaluate(in.scenario, here, options);
     c.shown_run = eval::showcaseRun(c.result);
     c.shown_seed = runSeed(a.seed, c.shown_run);
-    c.table = eval::tableMarkdown(c.result);
+    c.table = eval::tableMarkdown(c.result) + "\n" + eval::failureClassesMarkdown(c.result);
+    if (here.size() < configs.size()) {
+      c.table +=
+          "\nThe oracle is left out here: this scenario's obstacles react to the robot, "
+          "so their future is not known in advance.\n";
+    }
     fmt::print("## {}\n\n{}\n", in.folder, c.table);
 
     const fs::path dir = out / in.folder;

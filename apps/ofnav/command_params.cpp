@@ -83,7 +83,8 @@ std::vector<Section> controllerTables() {
           {"neural-ofmpc", "`neural-ofmpc`", table("controller.neural-ofmpc.", d.neural)},
           {"dwa", "`dwa`", table("controller.dwa.", d.dwa)},
           {"rpp", "`rpp`", table("controller.rpp.", d.rpp)},
-          {"mppi", "`mppi`", table("controller.mppi.", d.mppi)}};
+          {"mppi", "`mppi`", table("controller.mppi.", d.mppi)},
+          {"oracle", "`oracle` (evaluation only)", table("controller.oracle.", d.oracle)}};
 }
 
 std::vector<Section> scenarioTables() {
@@ -133,7 +134,7 @@ void registerParamsCommand(CLI::App& app, Action& action) {
   for (const auto& n : names(trainingTables())) known.push_back(n);
   c->add_option("--controller,--block", *only,
                 "Only this table, from any of the three: a controller (ofmpc, neural-ofmpc, dwa, "
-                "rpp, mppi) or a block of --tables scenario or training")
+                "rpp, mppi, oracle) or a block of --tables scenario or training")
       ->check(CLI::IsMember(known));
   c->callback([&action, only, file] {
     action = [only, file]() -> int {

@@ -124,9 +124,10 @@ bool Oracle::expand(const Node& from, int primitive, int first_step, Node& child
   return true;
 }
 
-void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step, Plan& plan) {
+void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step, int layers,
+                    int beam_width, Plan& plan) {
   ++searches_;
-  const int last = step + layers_ * segment_steps_;
+  const int last = step + layers * segment_steps_;
   future_->extendTo(last + 1);
   // Only the obstacles that come within the robot's reach over the horizon are checked.
   relevant_.clear();
@@ -143,7 +144,7 @@ void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step
       }
     }
   }
-  layers_nodes_.resize(static_cast<std::size_t>(layers_) + 1);
+  layers_nodes_.resize(static_cast<std::size_t>(layers) + 1);
   for (auto& l : layers_nodes_) l.clear();
   Node root;
   root.pose = pose;
@@ -168,7 +169,7 @@ void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step
 
   const double v_bin = (limits_.v_max - limits_.v_min) / std::max(1, params_.speed_levels - 1);
   const double w_bin = 2.0 * limits_.omega_max / std::max(1, params_.turn_levels - 1);
-  for (int layer = 0; layer < layers_; ++layer) {
+  for (int layer = 0; layer < layers; ++layer) {
     const auto& parents = layers_nodes_[static_cast<std::size_t>(layer)];
     if (parents.empty()) break;
     children_.clear();
@@ -228,7 +229,7 @@ void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step
       if (na.score != nb.score) return na.score > nb.score;
       return a < b;
     };
-    const std::size_t beam = static_cast<std::size_t>(params_.beam_width);
+    const std::size_t beam = static_cast<std::size_t>(beam_width);
     if (kept_.size() > beam) {
       std::partial_sort(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(beam),
                         kept_.end(), by_score);
@@ -272,7 +273,7 @@ void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step
       plan.commands.push_back(u);
     }
   }
-  const bool all_dead = best.clear_steps < layers_ * segment_steps_ && !best.at_goal;
+  const bool all_dead = best.clear_steps < layers * segment_steps_ && !best.at_goal;
   plan.clear_steps = all_dead ? std::max(best.clear_steps, dead.clear_steps) : best.clear_steps;
   plan.at_goal = best.at_goal;
   if (all_dead) ++no_clear_plan_;
@@ -291,7 +292,17 @@ ControlResult Oracle::doCompute(const ControlInput& input) {
   const int into = have_plan_ ? step - plan_.start_step : -1;
   const bool exhausted = !have_plan_ || into < 0 || into >= static_cast<int>(plan_.commands.size());
   if (exhausted || into >= replan_steps_) {
-    search(input.pose, input.previous, step, candidate_);
+    search(input.pose, input.previous, step, layers_, params_.beam_width, candidate_);
+    // Every branch collided: before accepting a collision, look twice as far with a beam
+    // `rescue_factor` times as wide (rare, so its cost is small on average).
+    if (!candidate_.at_goal && candidate_.clear_steps < layers_ * segment_steps_ &&
+        params_.rescue_factor > 1) {
+      search(input.pose, input.previous, step, 2 * layers_,
+             params_.beam_width * params_.rescue_factor, rescue_);
+      if (rescue_.at_goal || rescue_.clear_steps > candidate_.clear_steps) {
+        std::swap(candidate_, rescue_);
+      }
+    }
     const int old_clear = exhausted ? -1 : plan_.clear_steps - into;
     // Keep the plan being executed when the new search found nothing that stays clear as long.
     if (exhausted || candidate_.at_goal ||

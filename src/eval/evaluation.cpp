@@ -127,10 +127,13 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
   // A sampling controller's noise gets its own stream of the run seed (so its draws never
   // repeat the scenario's), the same for every configuration of the run.
-  ControllerContext context{scenario.map().distanceField(), inst.config.limits,
-                            inst.config.robot_radius_m, inst.config.dt,
+  ControllerContext context{scenario.map().distanceField(),
+                            inst.config.limits,
+                            inst.config.robot_radius_m,
+                            inst.config.dt,
                             Rng(run_seed).split(kControllerNoiseStream).next(),
-                            inst.config.goal_tolerance_m, {}};
+                            inst.config.goal_tolerance_m,
+                            {}};
   // The oracle's future: the same run seed's obstacles, drawn again and stepped on their own.
   context.obstacle_future = [&scenario, run_seed, dt = inst.config.dt] {
     requireRobotIndependentTraffic(scenario);
@@ -205,8 +208,43 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     result.summaries.push_back(summarize(result, ci));
   }
+  const std::vector<FailureClasses> failures = classifyFailures(result);
+  for (std::size_t ci = 0; ci < configs.size(); ++ci) result.summaries[ci].failures = failures[ci];
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+std::vector<FailureClasses> classifyFailures(const EvaluationResult& result) {
+  const std::size_t n = result.configs.size();
+  std::vector<FailureClasses> out(n);
+  std::optional<std::size_t> oracle;
+  for (std::size_t ci = 0; ci < n; ++ci) {
+    if (result.configs[ci].controller == "oracle") {
+      oracle = ci;
+      break;
+    }
+  }
+  for (FailureClasses& f : out) f.oracle_known = oracle.has_value();
+  for (const RunRecord& r : result.records) {
+    const EpisodeMetrics& m = r.metrics;
+    if (m.outcome == EpisodeOutcome::Success) continue;
+    FailureClasses& f = out.at(r.config);
+    const bool oracle_failed =
+        oracle && r.config != *oracle &&
+        result.records.at(r.run * n + *oracle).metrics.outcome != EpisodeOutcome::Success;
+    if (m.outcome == EpisodeOutcome::PlanningFailed) {
+      ++f.planning_failed;
+    } else if (oracle_failed) {
+      ++f.unavoidable;
+    } else if (m.outcome == EpisodeOutcome::CollisionDynamic) {
+      ++(std::abs(m.collision_speed_mps) <= kMovingSpeedMps ? f.hit_standing : f.hit_moving);
+    } else if (m.outcome == EpisodeOutcome::CollisionStatic) {
+      ++f.static_collision;
+    } else {
+      ++f.timeout;
+    }
+  }
+  return out;
 }
 
 ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {

@@ -229,6 +229,34 @@ std::string tableMarkdown(const EvaluationResult& result) {
   return out;
 }
 
+std::string failureClassesMarkdown(const EvaluationResult& result) {
+  const auto& ss = result.summaries;
+  const bool oracle = !ss.empty() && ss.front().failures.oracle_known;
+  std::string out = "Failed runs by class (each counted once, in this order" +
+                    std::string(oracle ? "" : "; no oracle ran, so none is called unavoidable") +
+                    ").\n\n| Failures |";
+  for (const auto& s : ss) out.append(" ").append(displayName(s.config)).append(" |");
+  out += "\n|---|";
+  for (std::size_t i = 0; i < ss.size(); ++i) out += "---:|";
+  out += "\n";
+  const auto row = [&](const std::string& label, auto count) {
+    out.append("| ").append(label).append(" |");
+    for (const auto& s : ss) out.append(" ").append(std::to_string(count(s.failures))).append(" |");
+    out.append("\n");
+  };
+  row("planning failed", [](const FailureClasses& f) { return f.planning_failed; });
+  if (oracle) {
+    row("unavoidable (the oracle failed too)",
+        [](const FailureClasses& f) { return f.unavoidable; });
+  }
+  row("hit while standing (\\|v\\| ≤ 0.05 m/s)",
+      [](const FailureClasses& f) { return f.hit_standing; });
+  row("hit while moving", [](const FailureClasses& f) { return f.hit_moving; });
+  row("static collision", [](const FailureClasses& f) { return f.static_collision; });
+  row("timeout", [](const FailureClasses& f) { return f.timeout; });
+  return out;
+}
+
 std::string summaryJson(const EvaluationResult& result) {
   nlohmann::json j;
   j["scenario"] = result.scenario;
@@ -267,6 +295,14 @@ std::string summaryJson(const EvaluationResult& result) {
     c["shield_evasion_rate"] = finiteOrNull(s.shield_evasion_rate);
     c["mean_replans"] = s.mean_replans;
     c["mean_replanning_time_s"] = s.mean_replanning_time_s;
+    const FailureClasses& f = s.failures;
+    c["failure_classes"] = {
+        {"planning_failed", f.planning_failed},
+        {"unavoidable", f.oracle_known ? nlohmann::json(f.unavoidable) : nlohmann::json(nullptr)},
+        {"hit_standing", f.hit_standing},
+        {"hit_moving", f.hit_moving},
+        {"static_collision", f.static_collision},
+        {"timeout", f.timeout}};
     j["configs"].push_back(std::move(c));
   }
   const PairedSummary paired = summarizePaired(result);

@@ -139,6 +139,17 @@ TEST_F(CliTest, CompareThatFailsHalfwayLeavesTheOutputFolderAsItWas) {
   EXPECT_EQ(readFile(out / "s1"), "x");
 }
 
+TEST_F(CliTest, CompareRefusesTheOracleOnTrafficThatReactsToTheRobot) {
+  // Its future would depend on the robot: bad input, named, and nothing written.
+  const fs::path out = dir_ / "cmp";
+  const auto r = run("compare --root " + source("") + " --scenarios s1,s1_yield --runs 1 " +
+                     "--configs improved-astar+oracle --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("scenario 's1_yield': obstacle group"));
+  EXPECT_THAT(r.err, HasSubstr("reacts to the robot (reaction: yield)"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST_F(CliTest, ParamsTablesInTheDocsAreTheCommandsOutput) {
   // The reference tables are generated (scripts/update-param-docs.sh); a table changed in a
   // struct's describe() without regenerating them fails here.

@@ -80,9 +80,10 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   };
   EXPECT_NE(message("dijkstra+ofmpc").find("unknown planner 'dijkstra' (known: astar"),
             std::string::npos);
-  EXPECT_NE(message("astar+teb")
-                .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi)"),
-            std::string::npos);
+  EXPECT_NE(
+      message("astar+teb")
+          .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi, oracle)"),
+      std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc,astar+ofmpc").find("listed twice"), std::string::npos);

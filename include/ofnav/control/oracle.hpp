@@ -37,6 +37,7 @@ struct OracleParams {
   int speed_levels = 5;  ///< target speeds evenly across [v_min, v_max]
   int turn_levels = 5;   ///< target turn rates evenly across [-omega_max, omega_max]
   int beam_width = 150;
+  int rescue_factor = 8;  ///< beam multiple of the second search when every branch collides
   double cell_m = 0.2;
   double heading_bin_rad = 0.2617993877991494;  ///< 15 deg
   double margin_m = 0.01;
@@ -54,6 +55,10 @@ struct OracleParams {
     v.integer({"turn_levels", "", 1, 21, "target turn rates of a primitive (odd keeps 0)"},
               turn_levels);
     v.integer({"beam_width", "", 1, 100000, "lattice states expanded per layer"}, beam_width);
+    v.integer({"rescue_factor", "", 1, 1000,
+               "when every branch collides, search again twice as far with a beam this many "
+               "times as wide; 1: never"},
+              rescue_factor);
     v.number({"cell_m", "m", 1e-3, 10.0, "position cell of the lattice merge"}, cell_m);
     v.number({"heading_bin_rad", "rad", 1e-3, 3.2, "heading bin of the lattice merge"},
              heading_bin_rad);
@@ -106,7 +111,8 @@ class Oracle final : public Controller {
   };
 
   /// Searches from (pose, previous) at control step `step` into `plan`.
-  void search(const Pose2& pose, const UnicycleCommand& previous, int step, Plan& plan);
+  void search(const Pose2& pose, const UnicycleCommand& previous, int step, int layers,
+              int beam_width, Plan& plan);
   /// Simulates one primitive from `from`; false when it collides (child.clear_steps says when).
   bool expand(const Node& from, int primitive, int first_step, Node& child);
   bool clear(const Vec2& p, int step, bool check_static) const;
@@ -126,7 +132,7 @@ class Oracle final : public Controller {
   std::vector<UnicycleCommand> targets_;
 
   std::unique_ptr<ReferencePath> path_;
-  Plan plan_, candidate_;
+  Plan plan_, candidate_, rescue_;
   bool have_plan_ = false;
   // Search buffers, kept between searches so that a step allocates nothing after the first.
   std::vector<std::vector<Node>> layers_nodes_;

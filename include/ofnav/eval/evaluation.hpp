@@ -74,6 +74,23 @@ struct RunRecord {
 /// mean over all runs; min_separation_m is the smallest per-run minimum separation among the
 /// successful runs (how close a run that succeeded came to an obstacle disc); step-time
 /// percentiles are nearest-rank over every control step of every run.
+/// Why a configuration's runs failed, each failed run counted once, in this order:
+/// planning failed; unavoidable (the clairvoyant `oracle` failed on the same run too, so no
+/// controller of this search could have done better; known only when an oracle configuration
+/// ran on the same episodes); hit while standing (a dynamic collision at commanded |v| <=
+/// kMovingSpeedMps); hit while moving; static collision; timeout.
+struct FailureClasses {
+  bool oracle_known = false;
+  std::size_t planning_failed = 0;
+  std::size_t unavoidable = 0;
+  std::size_t hit_standing = 0;
+  std::size_t hit_moving = 0;
+  std::size_t static_collision = 0;
+  std::size_t timeout = 0;
+};
+/// Commanded speed above which a robot counts as moving at a collision [m/s].
+inline constexpr double kMovingSpeedMps = 0.05;
+
 struct ConfigSummary {
   RunConfig config;
   std::size_t runs = 0;
@@ -107,6 +124,7 @@ struct ConfigSummary {
   /// all runs (0 when the scenario's recovery is off).
   double mean_replans = 0.0;
   double mean_replanning_time_s = 0.0;
+  FailureClasses failures{};
 };
 
 /// The paired view: means over only the runs that every configuration completed, so no
@@ -150,6 +168,10 @@ struct EvaluationResult {
 /// scenario cannot produce an episode (see runScenarioEpisode).
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
                           const EvaluationOptions& options);
+
+/// The failure classes of every configuration (FailureClasses), in result.configs order; an
+/// `oracle` configuration's own failures are not called unavoidable.
+std::vector<FailureClasses> classifyFailures(const EvaluationResult& result);
 
 /// The summary of the records of configuration `config`.
 ConfigSummary summarize(const EvaluationResult& result, std::size_t config);

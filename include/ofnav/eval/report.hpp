@@ -39,6 +39,10 @@ std::string tableMarkdown(const EvaluationResult& result);
 /// "mean_path_length_m"}]}}. NaN and infinities (no successful run, no obstacle) are null.
 std::string summaryJson(const EvaluationResult& result);
 
+/// The failure classes of every configuration (FailureClasses) as a Markdown table, one column
+/// per configuration; the unavoidable row only when an oracle ran on the same episodes.
+std::string failureClassesMarkdown(const EvaluationResult& result);
+
 /// The display name of a planner ("Improved A*", "Theta*", "RRT*"; unknown names unchanged),
 /// shared by the reports, `ofnav plan` and the figures.
 std::string plannerDisplayName(std::string_view planner);
