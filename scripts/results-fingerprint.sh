@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every result a refactoring must keep bit-identical, into OUT:
 #   - `ofnav reproduce` (Tables I-II, Figs. 1-5, on the shipped model);
-#   - `ofnav compare --runs RUNS` on S1-S3 (every controller, the same episodes);
+#   - `ofnav compare --runs RUNS` on S1-S3 (the paper's controllers and the peers, the same episodes);
 #   - `ofnav eval --runs RUNS` with the default configurations of every shipped scenario;
 #   - optionally (TRAIN=1) `ofnav train --config configs/train.yaml --seed 1`.
 # Then `scripts/results-fingerprint.sh --compare A B` checks two such folders with cmp: every
@@ -28,7 +28,11 @@ cd "$(dirname "$0")/.."
 ofnav="${OFNAV:-build/ofnav}"   # OFNAV=/path/to/ofnav runs another build on this checkout
 rm -rf "$out"; mkdir -p "$out/eval"
 "$ofnav" reproduce --out "$out/reproduce" --runs "$runs" --seed 1 >/dev/null
-"$ofnav" compare --scenarios s1,s2,s3 --runs "$runs" --seed 1 --out "$out/compare" --quiet >/dev/null
+# The six configurations compared before the oracle joined the default list, so that folders
+# written before and after it stay comparable.
+"$ofnav" compare --scenarios s1,s2,s3 --runs "$runs" --seed 1 --out "$out/compare" --quiet \
+  --configs improved-astar+ofmpc,improved-astar+neural-ofmpc,improved-astar+dwa,improved-astar+rpp,improved-astar+mppi,astar+ofmpc \
+  >/dev/null
 for s in scenarios/*.yaml; do
   n=$(basename "$s" .yaml)
   "$ofnav" eval --scenario "$s" --runs "$runs" --seed 1 --out "$out/eval/$n" >/dev/null
