@@ -371,16 +371,24 @@ TEST(AllocationProbe, CountsTheAllocationsOfTheCallingThread) {
 #endif
 }
 
-TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
+/// The controllers a robot can run: every one but the evaluation-only oracle, whose search
+/// buffers and the future it is told grow with the episode.
+std::vector<std::string> deployableControllers() {
+  std::vector<std::string> out;
+  for (const std::string& n : controllerNames()) {
+    if (n != "oracle") out.push_back(n);
+  }
+  return out;
+}
+
+class DeployableController : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DeployableController, DoesNotAllocatePerStepAfterWarmUp) {
   // A crossing obstacle and a turn, so every branch that runs in a real episode runs here.
   OpenPlane plane;
   const ReferencePath path({{2.0, 6.0}, {10.0, 6.0}, {14.0, 9.0}});
   std::vector<ObstacleState> obs{{{6.0, 8.0}, {0.0, -0.4}, 0.25, true},
                                  {{11.0, 4.0}, {0.0, 0.3}, 0.25, true}};
-  if (GetParam() == "oracle") {
-    GTEST_SKIP() << "the oracle is for evaluation only: its search buffers and the future it "
-                    "is told grow with the episode";
-  }
   auto c = build(GetParam(), plane.field, obs);
   c->reset(path);
   Pose2 pose{2.0, 6.0, 0.2};
@@ -400,16 +408,22 @@ TEST_P(ControllerConformance, DoesNotAllocatePerStepAfterWarmUp) {
   EXPECT_EQ(alloc_probe::count.load(), 0) << "allocations in 200 steps";
 }
 
+/// "neural-ofmpc" -> "neural_ofmpc": test names take no '-'.
+std::string testName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = info.param;
+  for (char& ch : n) {
+    if (ch == '-') ch = '_';
+  }
+  return n;
+}
+
 // Every controller of the factory, taken when the program starts (before ControllerRegistry's
 // test registers its own).
 INSTANTIATE_TEST_SUITE_P(EveryController, ControllerConformance,
-                         ::testing::ValuesIn(controllerNames()), [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& ch : n) {
-                             if (ch == '-') ch = '_';
-                           }
-                           return n;
-                         });
+                         ::testing::ValuesIn(controllerNames()), testName);
+
+INSTANTIATE_TEST_SUITE_P(EveryController, DeployableController,
+                         ::testing::ValuesIn(deployableControllers()), testName);
 
 }  // namespace
 }  // namespace ofnav
