@@ -96,22 +96,29 @@ bool needsModel(const std::vector<RunConfig>& configs) {
   return false;
 }
 
-void requireRobotIndependentTraffic(const Scenario& scenario) {
+namespace {
+
+/// The first obstacle group that reacts to the robot, or nullptr.
+const ObstacleGroupSpec* firstReactingGroup(const Scenario& scenario) {
   for (const ObstacleGroupSpec& g : scenario.spec().obstacles) {
-    if (g.reaction != ObstacleReaction::None) {
-      throw std::invalid_argument(
-          "scenario '" + scenario.spec().name + "': obstacle group '" + g.name +
-          "' reacts to the robot (reaction: " + std::string(toString(g.reaction)) +
-          "), so its future depends on what the robot does and the oracle cannot be given it");
-    }
+    if (g.reaction != ObstacleReaction::None) return &g;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void requireRobotIndependentTraffic(const Scenario& scenario) {
+  if (const ObstacleGroupSpec* g = firstReactingGroup(scenario)) {
+    throw std::invalid_argument(
+        "scenario '" + scenario.spec().name + "': obstacle group '" + g->name +
+        "' reacts to the robot (reaction: " + std::string(toString(g->reaction)) +
+        "), so its future depends on what the robot does and the oracle cannot be given it");
   }
 }
 
 bool robotIndependentTraffic(const Scenario& scenario) {
-  for (const ObstacleGroupSpec& g : scenario.spec().obstacles) {
-    if (g.reaction != ObstacleReaction::None) return false;
-  }
-  return true;
+  return firstReactingGroup(scenario) == nullptr;
 }
 
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
