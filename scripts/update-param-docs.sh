@@ -2,8 +2,8 @@
 # Regenerates the parameter tables in the docs from `ofnav params` (the tables are the structs'
 # describe(), include/ofnav/common/parameters.hpp):
 #   docs/controllers.md  <- ofnav params                    (from "### `ofmpc`" to the end)
-#   docs/scenarios.md    <- ofnav params --tables scenario  (up to "## Building on another file")
-#   docs/file_formats.md <- ofnav params --tables training  (up to "## Output files")
+#   docs/scenarios.md    <- ofnav params --tables scenario  (from "### Top-level keys" up to "## Building on another file")
+#   docs/file_formats.md <- ofnav params --tables training  (from "### Top-level keys" up to "## Output files")
 # CliTest.ParamsTablesInTheDocsAreTheCommandsOutput fails when they drift.
 # Usage: scripts/update-param-docs.sh [path/to/ofnav]   (default build/ofnav)
 set -euo pipefail
@@ -26,7 +26,7 @@ def splice(doc, start, end, generated):
     import os
     os.replace(doc + ".tmp", doc)
 splice("docs/controllers.md", "### `ofmpc`", None, f"{tmp}/controllers.md")
-splice("docs/scenarios.md", "### `robot`", "## Building on another file", f"{tmp}/scenario.md")
-splice("docs/file_formats.md", "### `expert`", "## Output files", f"{tmp}/training.md")
+splice("docs/scenarios.md", "### Top-level keys", "## Building on another file", f"{tmp}/scenario.md")
+splice("docs/file_formats.md", "### Top-level keys", "## Output files", f"{tmp}/training.md")
 PY
 echo "updated docs/controllers.md, docs/scenarios.md, docs/file_formats.md"

@@ -4,11 +4,14 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "cli_common.hpp"
 #include "ofnav/control/controller_factory.hpp"
+#include "ofnav/io/training_config.hpp"
 #include "ofnav/learning/learning_config.hpp"
 #include "ofnav/scenario/scenario.hpp"
 
@@ -16,10 +19,18 @@ namespace ofnav::cli {
 
 namespace {
 
-/// One Markdown row per field, nested groups dotted under their name.
+/// One row of a parameter table.
+struct Row {
+  std::string key, unit, range, value, doc;
+  bool operator==(const Row&) const = default;
+};
+
+/// One Markdown row per field, nested groups dotted under their name; with `expand_groups`
+/// off, a nested table is one row pointing to its own section.
 class MarkdownRows {
  public:
-  explicit MarkdownRows(std::string prefix) : prefix_(std::move(prefix)) {}
+  explicit MarkdownRows(std::string prefix, bool expand_groups = true)
+      : prefix_(std::move(prefix)), expand_(expand_groups) {}
 
   void number(const ParamInfo& info, double value) {
     row(info, fmt::format("{}", value), fmt::format("[{}, {}]", info.lo, info.hi));
@@ -39,36 +50,149 @@ class MarkdownRows {
         fmt::format("non-empty list, each in [{}, {}]", info.lo, info.hi));
   }
   template <class E>
-  void choice(const ParamInfo& info, E value, std::span<const ParamChoice<E>> choices) {
+  void choice(const ParamInfo& info, const E& value, std::span<const ParamChoice<E>> choices) {
     std::string names;
     for (const auto& c : choices) names += (names.empty() ? "" : ", ") + std::string(c.name);
     row(info, std::string(choiceName(value, choices)), names);
   }
+  void text(const ParamInfo& info, const std::string& value) {
+    row(info, value.empty() ? "—" : value, "text");
+  }
+  void file(const ParamInfo& info, const std::string& value) {
+    row(info, value.empty() ? "—" : value, "file name");
+  }
+  void range(const ParamInfo& info, double lo, double hi) {
+    row(info, lo == hi ? fmt::format("{}", lo) : fmt::format("[{}, {}]", lo, hi),
+        fmt::format("a number or [lo, hi] in [{}, {}]", info.lo, info.hi));
+  }
+  void angle(const ParamInfo& info, double rad) {
+    row(info, fmt::format("{:.6g}", rad / kParamDegToRad),
+        fmt::format("[{}, {}]", info.lo, info.hi));
+  }
+  template <class Point>
+  void point(const ParamInfo& info, const Point& p) {
+    row(info, fmt::format("[{}, {}]", p.x(), p.y()),
+        fmt::format("[x, y], each in [{:g}, {:g}]", info.lo, info.hi));
+  }
+  template <class Point>
+  void points(const ParamInfo& info, const std::vector<Point>& ps) {
+    row(info, ps.empty() ? "—" : fmt::format("{} points", ps.size()),
+        fmt::format("[[x, y], ...], each in [{:g}, {:g}]", info.lo, info.hi));
+  }
+  template <class Box>
+  void box(const ParamInfo& info, const Box& b) {
+    const bool empty = b.max.x() < b.min.x() || b.max.y() < b.min.y();
+    row(info,
+        empty ? "—" : fmt::format("[{}, {}, {}, {}]", b.min.x(), b.min.y(), b.max.x(), b.max.y()),
+        fmt::format("[x_min, y_min, x_max, y_max], each in [{:g}, {:g}]", info.lo, info.hi));
+  }
+  template <class Pose, class Point>
+  void pose(const ParamInfo& info, const Pose& p, const Point&) {
+    row(info, fmt::format("[{}, {}, {}]", p.x, p.y, p.yaw / kParamDegToRad),
+        fmt::format("[x, y] or [x, y, yaw_deg], x and y in [{:g}, {:g}]", info.lo, info.hi));
+  }
+  template <class Path>
+  void files(const ParamInfo& info, const std::vector<Path>&) {
+    row(info, "—", "non-empty list of file names");
+  }
   template <class P>
   void group(const ParamInfo& info, P& nested) {
+    if (!expand_) {
+      nested_row(info);
+      return;
+    }
     MarkdownRows inner(prefix_ + std::string(info.name) + ".");
     nested.describe(inner);
-    text += inner.text;
+    rows.insert(rows.end(), inner.rows.begin(), inner.rows.end());
+  }
+  template <class Opt>
+  void optional(const ParamInfo& info, Opt&) {
+    nested_row(info);
   }
 
-  std::string text;
+  std::vector<Row> rows;
 
  private:
-  void row(const ParamInfo& info, const std::string& value, const std::string& range) {
+  void nested_row(const ParamInfo& info) {
+    Row r = make(info, "—", "a block of keys");
+    r.key = fmt::format("`{}{}.*`", prefix_, info.name);
+    rows.push_back(std::move(r));
+  }
+  Row make(const ParamInfo& info, const std::string& value, const std::string& range) const {
     // A '|' in the text (|beta - 1|) would end the cell: escaped as Markdown does.
     std::string doc;
     for (char ch : info.doc) doc += ch == '|' ? std::string("\\|") : std::string(1, ch);
-    text += fmt::format("| `{}{}` | {} | {} | {} | {} |\n", prefix_, info.name,
-                        info.unit.empty() ? "" : info.unit, range, value, doc);
+    // A required key has no default.
+    if (info.required) doc = "required: " + doc;
+    return {fmt::format("`{}{}`", prefix_, info.name), std::string(info.unit), range,
+            info.required ? "—" : escape(value), doc};
+  }
+  static std::string escape(const std::string& text) {
+    std::string out;
+    for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    return out;
+  }
+  void row(const ParamInfo& info, const std::string& value, const std::string& range) {
+    rows.push_back(make(info, value, range));
   }
   std::string prefix_;
+  bool expand_ = true;
 };
 
+constexpr const char* kHeader =
+    "| key | unit | range | default | what it does |\n|---|---|---|---|---|\n";
+
+std::string render(const std::vector<Row>& rows) {
+  std::string text = kHeader;
+  for (const Row& r : rows) {
+    text += fmt::format("| {} | {} | {} | {} | {} |\n", r.key, r.unit, r.range, r.value, r.doc);
+  }
+  return text;
+}
+
 template <class P>
-std::string table(const std::string& prefix, P params) {
-  MarkdownRows rows(prefix);
+std::string table(const std::string& prefix, P params, bool expand_groups = true) {
+  MarkdownRows rows(prefix, expand_groups);
   params.describe(rows);
-  return "| key | unit | range | default | what it does |\n|---|---|---|---|---|\n" + rows.text;
+  return render(rows.rows);
+}
+
+/// The rows of a table for every variant of the choice its rows depend on (an obstacle
+/// group's model, start_goal's mode): a row shared by several variants listed once, with them.
+/// `selector` is the choice's key; its default is the first variant's.
+template <class E, class Make>
+std::string variantTable(const std::string& prefix, std::span<const ParamChoice<E>> choices,
+                         Make make, std::string_view selector, std::string_view column) {
+  std::vector<std::pair<Row, std::string>> merged;
+  const std::string selector_key = fmt::format("`{}{}`", prefix, selector);
+  std::string selector_default;
+  for (const auto& c : choices) {
+    MarkdownRows rows(prefix, false);
+    auto spec = make(c.value);
+    spec.describe(rows);
+    for (Row r : rows.rows) {
+      if (r.key == selector_key) {
+        if (selector_default.empty()) selector_default = r.value;
+        r.value = selector_default;
+      }
+      auto it =
+          std::find_if(merged.begin(), merged.end(), [&](const auto& e) { return e.first == r; });
+      if (it == merged.end()) {
+        merged.emplace_back(r, std::string(c.name));
+      } else {
+        it->second += ", " + std::string(c.name);
+      }
+    }
+  }
+  std::string text = fmt::format(
+      "| key | {} | unit | range | default | what it does |\n|---|---|---|---|---|---|\n", column);
+  for (const auto& [r, names] : merged) {
+    const auto commas = static_cast<std::size_t>(std::count(names.begin(), names.end(), ','));
+    text +=
+        fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.key,
+                    commas + 1 == choices.size() ? "all" : names, r.unit, r.range, r.value, r.doc);
+  }
+  return text;
 }
 
 struct Section {
@@ -89,23 +213,42 @@ std::vector<Section> controllerTables() {
 
 std::vector<Section> scenarioTables() {
   const ScenarioSpec s;
+  const ObstacleGroupSpec recorded = ObstacleGroupSpec::forModel(MotionModel::Recorded);
   return {
-      {"robot", "`robot`", table("robot.", RobotBlock{s.robot_radius_m, s.limits})},
+      {"top-level", "Top-level keys", table("", s)},
+      {"map", "`map`", table("map.", s.map)},
       {"map.generator", "`map.generator`", table("map.generator.", MapGeneratorOptions{})},
-      {"start_goal", "`start_goal` (mode: sampled)", table("start_goal.", s.start_goal.sampling)},
+      {"robot", "`robot`", table("robot.", RobotBlock{s.robot_radius_m, s.limits})},
+      {"start_goal", "`start_goal`",
+       variantTable(
+           "start_goal.", std::span<const ParamChoice<StartGoalMode>>(StartGoalSpec::kModes),
+           [](StartGoalMode m) {
+             StartGoalSpec sg;
+             sg.mode = m;
+             return sg;
+           },
+           "mode", "modes")},
+      {"obstacles", "`obstacles[i]`",
+       variantTable("obstacles[i].", std::span<const ParamChoice<MotionModel>>(kMotionModels),
+                    ObstacleGroupSpec::forModel, "model", "models")},
+      {"spawn", "`obstacles[i].spawn`", table("obstacles[i].spawn.", SpawnSpec{})},
       {"random_walk", "`obstacles[i].random_walk`",
        table("obstacles[i].random_walk.", RandomWalkParams{})},
+      {"recorded", "`obstacles[i].recorded`", table("obstacles[i].recorded.", recorded.recorded)},
       {"perception", "`perception`", table("perception.", s.perception)},
+      {"planner", "`planner`", table("planner.", PlannerBlock{s.planner, s.plan_limits}, false)},
       {"planner.sdm", "`planner.sdm`", table("planner.sdm.", s.planner.sdm)},
       {"planner.key_turning_nodes", "`planner.key_turning_nodes`",
        table("planner.key_turning_nodes.", s.planner.key_turning_nodes)},
       {"planner.rrt_star", "`planner.rrt_star`", table("planner.rrt_star.", s.planner.rrt_star)},
+      {"controller", "`controller`", table("controller.", s.controller, false)},
       {"recovery", "`recovery`", table("recovery.", s.recovery)}};
 }
 
 std::vector<Section> trainingTables() {
   const LearningConfig c;
-  return {{"expert", "`expert`", table("expert.", c.expert)},
+  return {{"training", "Top-level keys", table("", io::TrainingConfigFile{}, false)},
+          {"expert", "`expert`", table("expert.", c.expert)},
           {"weights", "`weights`", table("weights.", c.weights)},
           {"trainer", "`trainer`", table("trainer.", c.trainer)}};
 }

@@ -3,11 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <initializer_list>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -28,36 +24,80 @@ using detail::markSuffix;
 using detail::parseYamlNumber;
 using Reader = detail::YamlReader;
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
-constexpr double kBig = 1e9;
-
 MapSpec readMap(const Reader& r, const YAML::Node& node) {
   if (!node.IsDefined()) r.fail("map", node, "missing: give map.file or map.generator");
-  r.checkKeys(node, "map", {"file", "generator", "unknown"});
+  detail::checkParamKeys<MapSpec>(r, node, "map");
+  if (node["file"].IsDefined() == node["generator"].IsDefined()) {
+    r.fail("map", node, "give exactly one of 'file' and 'generator'");
+  }
   MapSpec m;
-  m.unknown = r.choice(node, "map", "unknown", "occupied", {"occupied", "free"}) == "free"
-                  ? UnknownCells::Free
-                  : UnknownCells::Occupied;
-  const bool has_file = node["file"].IsDefined(), has_gen = node["generator"].IsDefined();
-  if (has_file == has_gen) r.fail("map", node, "give exactly one of 'file' and 'generator'");
-  if (has_file) {
-    m.file = r.file(node, "map", "file").string();
-    return m;
+  detail::readParamValues(r, node, "map", m);
+  if (m.generator) {
+    try {
+      m.generator->validate();
+    } catch (const std::invalid_argument& e) {
+      r.fail("map.generator", node["generator"], e.what());
+    }
   }
-  const YAML::Node g = node["generator"];
-  const std::string p = "map.generator";
-  detail::checkParamKeys<MapGeneratorOptions>(r, g, p);
-  if (!g.IsMap()) r.fail(p, g, "expected a map of generator options, got " + describe(g));
-  MapGeneratorOptions o;
-  detail::readParamValues(r, g, p, o);
-  try {
-    o.validate();
-  } catch (const std::invalid_argument& e) {
-    r.fail(p, g, e.what());
-  }
-  m.generator = o;
   return m;
+}
+
+/// The keys of every variant of a table whose rows depend on one choice (an obstacle group's
+/// model, start_goal's mode), and which variants each applies to.
+struct VariantKeys {
+  std::vector<std::string_view> all;
+  std::vector<std::vector<std::string_view>> variants;  ///< per key of `all`
+  /// "linear", "linear or random_walk", "linear, random_walk or waypoints".
+  std::string variantsOf(std::size_t key) const {
+    std::string out;
+    const auto& m = variants[key];
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      out += (i == 0 ? "" : i + 1 == m.size() ? " or " : ", ") + std::string(m[i]);
+    }
+    return out;
+  }
+};
+
+template <class Spec>
+std::vector<std::string_view> tableKeys(Spec spec) {
+  detail::ParamKeys visit;
+  spec.describe(visit);
+  return visit.keys;
+}
+
+/// `make(choice)` is the spec of one variant.
+template <class E, class Make>
+VariantKeys variantKeys(std::span<const ParamChoice<E>> choices, Make make) {
+  VariantKeys k;
+  for (const auto& c : choices) {
+    for (std::string_view key : tableKeys(make(c.value))) {
+      const auto it = std::find(k.all.begin(), k.all.end(), key);
+      if (it == k.all.end()) {
+        k.all.push_back(key);
+        k.variants.push_back({c.name});
+      } else {
+        k.variants[static_cast<std::size_t>(it - k.all.begin())].push_back(c.name);
+      }
+    }
+  }
+  return k;
+}
+
+/// Rejects a key of another variant's table than `spec`'s ("only applies to model: linear
+/// (this group is random_walk)").
+template <class Spec>
+void checkVariantKeys(const Reader& r, const YAML::Node& node, const std::string& p,
+                      const VariantKeys& keys, const Spec& spec, std::string_view choice,
+                      const std::string& current) {
+  const std::vector<std::string_view> own = tableKeys(spec);
+  for (std::size_t k = 0; k < keys.all.size(); ++k) {
+    const YAML::Node n = Reader::child(node, keys.all[k]);
+    if (n.IsDefined() && std::find(own.begin(), own.end(), keys.all[k]) == own.end()) {
+      r.fail(p + "." + std::string(keys.all[k]), n,
+             "only applies to " + std::string(choice) + ": " + keys.variantsOf(k) + " (" + current +
+                 ")");
+    }
+  }
 }
 
 void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
@@ -68,162 +108,39 @@ void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
 }
 
 void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
+  const auto modes = std::span<const ParamChoice<StartGoalMode>>(StartGoalSpec::kModes);
+  static const VariantKeys keys = variantKeys(modes, [](StartGoalMode m) {
+    StartGoalSpec sg;
+    sg.mode = m;
+    return sg;
+  });
   const std::string p = "start_goal";
-  const std::vector<std::string_view> sampling = detail::paramKeys<StartGoalSampling>();
-  std::vector<std::string_view> keys{"mode", "start", "goal"};
-  keys.insert(keys.end(), sampling.begin(), sampling.end());
-  r.checkKeys(node, p, keys);
+  r.checkKeys(node, p, keys.all);
   StartGoalSpec& sg = s.start_goal;
-  sg.mode = r.choice(node, p, "mode", "sampled", {"sampled", "fixed"}) == "fixed"
-                ? StartGoalMode::Fixed
-                : StartGoalMode::Sampled;
-  if (sg.mode == StartGoalMode::Fixed) {
-    for (std::string_view k : sampling) {
-      const YAML::Node n = Reader::child(node, k);
-      if (n.IsDefined()) r.fail(p + "." + std::string(k), n, "only applies to mode: sampled");
-    }
-    const YAML::Node st = node["start"], gl = node["goal"];
-    if (!st.IsDefined()) r.fail(p + ".start", node, "missing (mode: fixed needs start and goal)");
-    if (!gl.IsDefined()) r.fail(p + ".goal", node, "missing (mode: fixed needs start and goal)");
-    sg.goal = r.point(gl, p + ".goal");
-    // [x, y] faces the goal; [x, y, yaw_deg] sets the heading.
-    if (st.IsSequence() && st.size() == 3) {
-      const auto v = r.numbers(st, p + ".start", 3, "[x, y] or [x, y, yaw_deg]");
-      sg.start = {v[0], v[1], v[2] * kDegToRad};
-    } else {
-      if (!st.IsSequence() || st.size() != 2) {
-        r.fail(p + ".start", st, "expected [x, y] or [x, y, yaw_deg], got " + describe(st));
-      }
-      const Vec2 a = r.point(st, p + ".start");
-      sg.start = {a.x(), a.y(), std::atan2(sg.goal.y() - a.y(), sg.goal.x() - a.x())};
-    }
-    return;
-  }
-  for (const char* k : {"start", "goal"}) {
-    if (node[k].IsDefined()) r.fail(p + "." + k, node[k], "only applies to mode: fixed");
-  }
-  detail::readParamValues(r, node, p, sg.sampling);
+  detail::ParamReader(r, node, p).choice({"mode", "", 0, 0, ""}, sg.mode, modes);
+  checkVariantKeys(
+      r, node, p, keys, sg, "mode",
+      std::string("this block is ") + (sg.mode == StartGoalMode::Fixed ? "fixed" : "sampled"));
+  detail::readParamValues(r, node, p, sg);
 }
 
-SpawnRegion readRegion(const Reader& r, const YAML::Node& node, const std::string& p) {
-  const auto v = r.numbers(node, p, 4, "[x_min, y_min, x_max, y_max]");
-  if (v[2] < v[0] || v[3] < v[1]) {
-    r.fail(p, node, "x_max < x_min or y_max < y_min in " + describe(node));
-  }
-  return {Vec2(v[0], v[1]), Vec2(v[2], v[3])};
-}
-
+/// One obstacle group, through the table of its model (ObstacleGroupSpec::describe): a key of
+/// another model's table names the models it applies to.
 ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t index) {
+  static const VariantKeys keys = variantKeys(
+      std::span<const ParamChoice<MotionModel>>(kMotionModels), ObstacleGroupSpec::forModel);
   const std::string p = "obstacles[" + std::to_string(index) + "]";
   if (!node.IsMap()) r.fail(p, node, "expected a map describing a group, got " + describe(node));
-  r.checkKeys(node, p,
-              {"name", "model", "count", "speed_mps", "radius_m", "spawn", "heading",
-               "crossing_spread_deg", "random_walk", "waypoints", "recorded", "reaction"});
-  ObstacleGroupSpec g;
-  g.name = r.string(node, p, "name", "group" + std::to_string(index));
+  r.checkKeys(node, p, keys.all);
   if (!node["model"].IsDefined()) r.fail(p + ".model", node, "missing");
-  g.model = *motionModelFromString(
-      r.choice(node, p, "model", "linear", {"linear", "random_walk", "waypoints", "recorded"}));
-  const bool recorded = g.model == MotionModel::Recorded;
-  g.count =
-      static_cast<int>(r.integer(node, p, "count", recorded ? 0 : 1, recorded ? 0 : 1, 10000));
-  // Random walks share RandomWalkParams' speed limit (10 m/s); the others allow 20 m/s.
-  // (Each key below is read only for the models it applies to, so that the resolved
-  // configuration, --print-config, reads back.)
-  if (!recorded) {
-    const auto speed = r.range(node, p, "speed_mps", {g.speed_min_mps, g.speed_max_mps},
-                               g.model == MotionModel::Waypoints ? 1e-3 : 0.0,
-                               g.model == MotionModel::RandomWalk ? 10.0 : 20.0);
-    g.speed_min_mps = speed.first;
-    g.speed_max_mps = speed.second;
-  }
-  g.radius_m = r.number(node, p, "radius_m", g.radius_m, 0.01, 10);
-
-  const auto onlyFor = [&](const char* key, MotionModel model) {
-    if (node[key].IsDefined() && g.model != model) {
-      r.fail(p + "." + key, node[key],
-             "only applies to model: " + std::string(toString(model)) + " (this group is " +
-                 std::string(toString(g.model)) + ")");
-    }
-  };
-  onlyFor("heading", MotionModel::Linear);
-  onlyFor("crossing_spread_deg", MotionModel::Linear);
-  onlyFor("random_walk", MotionModel::RandomWalk);
-  onlyFor("waypoints", MotionModel::Waypoints);
-  onlyFor("recorded", MotionModel::Recorded);
-  if (node["reaction"].IsDefined() &&
-      (g.model == MotionModel::Waypoints || g.model == MotionModel::Recorded)) {
-    r.fail(p + ".reaction", node["reaction"],
-           "only applies to model: linear or random_walk (this group is " +
-               std::string(toString(g.model)) + ", replayed as given)");
-  }
-  if (g.model == MotionModel::Linear || g.model == MotionModel::RandomWalk) {
-    g.reaction = *obstacleReactionFromString(
-        r.choice(node, p, "reaction", "none", {"none", "reflect", "yield"}));
-  }
-  if (recorded) {
-    for (const char* k : {"speed_mps", "spawn"}) {
-      if (node[k].IsDefined()) {
-        r.fail(p + "." + k, node[k], "does not apply to model: recorded (the file sets it)");
-      }
-    }
-  }
-
-  const YAML::Node sp = node["spawn"];
-  r.checkKeys(sp, p + ".spawn", {"region", "near_route_m", "keep_out_m", "separation_m"});
-  if (!recorded) {
-    const std::string q = p + ".spawn";
-    if (sp.IsDefined() && sp["region"].IsDefined()) {
-      g.spawn.region = readRegion(r, sp["region"], q + ".region");
-    }
-    g.spawn.near_route_m = r.number(sp, q, "near_route_m", g.spawn.near_route_m, 0, kBig);
-    g.spawn.keep_out_m = r.number(sp, q, "keep_out_m", g.spawn.keep_out_m, 0, kBig);
-    g.spawn.separation_m = r.number(sp, q, "separation_m", g.spawn.separation_m, 0, kBig);
-  }
-  if (g.model == MotionModel::Linear) {
-    g.heading = r.choice(node, p, "heading", "uniform", {"uniform", "crossing"}) == "crossing"
-                    ? HeadingMode::Crossing
-                    : HeadingMode::Uniform;
-    g.crossing_spread_rad =
-        r.number(node, p, "crossing_spread_deg", g.crossing_spread_rad / kDegToRad, 0, 180) *
-        kDegToRad;
-  }
-
-  if (g.model == MotionModel::RandomWalk) {
-    detail::readParams(r, Reader::child(node, "random_walk"), p + ".random_walk", g.random_walk);
-  }
-
-  if (g.model == MotionModel::Waypoints) {
-    const YAML::Node wp = node["waypoints"];
-    const std::string q = p + ".waypoints";
-    if (!wp.IsDefined()) r.fail(q, node, "missing (model: waypoints needs a route)");
-    if (!wp.IsSequence() || wp.size() < 2) {
-      r.fail(q, wp, "expected a route of at least 2 points [[x, y], ...], got " + describe(wp));
-    }
-    for (std::size_t i = 0; i < wp.size(); ++i) {
-      g.waypoints.push_back(r.point(wp[i], q + "[" + std::to_string(i) + "]"));
-    }
-  }
-
-  if (recorded) {
-    const YAML::Node rec = node["recorded"];
-    const std::string q = p + ".recorded";
-    if (!rec.IsDefined()) r.fail(q, node, "missing (model: recorded needs recorded.file)");
-    r.checkKeys(rec, q,
-                {"file", "seconds_per_frame_id", "offset", "rotation_deg", "scale", "start_time_s",
-                 "max_gap_s"});
-    RecordedSpec& o = g.recorded;
-    o.file = r.file(rec, q, "file").string();
-    o.seconds_per_frame_id =
-        r.number(rec, q, "seconds_per_frame_id", o.seconds_per_frame_id, 1e-6, 1e6);
-    o.transform.offset = r.point(rec, q, "offset", o.transform.offset);
-    o.transform.rotation = r.number(rec, q, "rotation_deg", 0.0, -360, 360) * kDegToRad;
-    o.transform.scale = r.number(rec, q, "scale", 1.0, 1e-6, 1e6);
-    const auto t = r.range(rec, q, "start_time_s", {0.0, 0.0}, 0.0, kBig);
-    o.start_time_min_s = t.first;
-    o.start_time_max_s = t.second;
-    o.max_gap_s = r.number(rec, q, "max_gap_s", o.max_gap_s, 0, kBig);
-  }
+  MotionModel model = MotionModel::Linear;
+  detail::ParamReader(r, node, p)
+      .choice({"model", "", 0, 0, ""}, model,
+              std::span<const ParamChoice<MotionModel>>(kMotionModels));
+  ObstacleGroupSpec g = ObstacleGroupSpec::forModel(model);
+  g.name = "group" + std::to_string(index);
+  checkVariantKeys(r, node, p, keys, g, "model", "this group is " + std::string(toString(model)));
+  detail::readParamValues(r, node, p, g);
   try {
     g.validate();
   } catch (const std::invalid_argument& e) {
@@ -233,53 +150,38 @@ ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t
 }
 
 void readPlanner(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
-  const std::string p = "planner";
-  r.checkKeys(node, p,
-              {"connectivity", "dense_spacing_m", "max_time_s", "max_expansions", "sdm",
-               "key_turning_nodes", "rrt_star"});
-  PlannerSettings& o = s.planner;
-  const auto connectivity =
-      r.integer(node, p, "connectivity", o.connectivity == Connectivity::Four ? 4 : 8, 4, 8);
-  if (connectivity != 4 && connectivity != 8) {
-    r.fail(p + ".connectivity", node["connectivity"],
-           "expected 4 or 8, got " + describe(node["connectivity"]));
-  }
-  o.connectivity = connectivity == 4 ? Connectivity::Four : Connectivity::Eight;
-  o.dense_spacing_m = r.number(node, p, "dense_spacing_m", o.dense_spacing_m, 1e-3, 100);
-  s.plan_limits.max_time_s =
-      r.numberOrInfinity(node, p, "max_time_s", s.plan_limits.max_time_s, 1e-6);
-  s.plan_limits.max_expansions = static_cast<std::size_t>(
-      r.integer(node, p, "max_expansions", static_cast<std::int64_t>(s.plan_limits.max_expansions),
-                1, std::int64_t{1} << 50));
-  detail::readParams(r, Reader::child(node, "sdm"), p + ".sdm", o.sdm);
-  detail::readParams(r, Reader::child(node, "key_turning_nodes"), p + ".key_turning_nodes",
-                     o.key_turning_nodes);
-  detail::readParams(r, Reader::child(node, "rrt_star"), p + ".rrt_star", o.rrt_star);
+  PlannerBlock planner{s.planner, s.plan_limits};
+  detail::readParams(r, node, "planner", planner);
+  s.planner = planner.settings;
+  s.plan_limits = planner.limits;
 }
 
-/// `controller.<name>`: each controller's parameters, read through its table
-/// (common/parameters.hpp), under the factory's name; the struct's validate() then checks what
-/// spans fields.
-void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
-  const std::string p = "controller";
-  r.checkKeys(node, p, {"ofmpc", "neural-ofmpc", "dwa", "rpp", "mppi", "oracle"});
-  ControllerSettings& c = s.controller;
-  const auto read = [&](const char* name, auto& params) {
-    const YAML::Node n = Reader::child(node, name);
-    const std::string q = p + "." + name;
-    detail::readParams(r, n, q, params);
+/// Runs each group's validate(), naming the group's file, path and line on failure.
+class ValidateGroups {
+ public:
+  ValidateGroups(const Reader& r, const YAML::Node& node, std::string path)
+      : r_(r), node_(node), path_(std::move(path)) {}
+  template <class P>
+  void group(const ParamInfo& info, P& params) {
     try {
       params.validate();
     } catch (const std::invalid_argument& e) {
-      r.fail(q, n, e.what());
+      r_.fail(Reader::join(path_, info.name), Reader::child(node_, info.name), e.what());
     }
-  };
-  read("ofmpc", c.ofmpc);
-  read("neural-ofmpc", c.neural);
-  read("dwa", c.dwa);
-  read("rpp", c.rpp);
-  read("mppi", c.mppi);
-  read("oracle", c.oracle);
+  }
+
+ private:
+  const Reader& r_;
+  YAML::Node node_;
+  std::string path_;
+};
+
+/// `controller.<name>`: each controller's parameters through its table (ControllerSettings),
+/// under the factory's name; each struct's validate() then checks what spans fields.
+void readController(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
+  detail::readParams(r, node, "controller", s.controller);
+  ValidateGroups validate(r, node, "controller");
+  s.controller.describe(validate);
 }
 
 /// `recovery:` (sim/recovery.hpp): replanning around obstacles standing next to a blocked robot.
@@ -307,16 +209,17 @@ ScenarioSpec parseSpec(const fs::path& file, detail::ResolvedConfig* resolved) {
   if (!doc.IsMap()) {
     throw FormatError(file, "", "expected a map of scenario keys, got " + describe(doc));
   }
-  r.checkKeys(doc, "",
-              {"name", "description", "map", "dt", "max_steps", "goal_tolerance_m", "robot",
-               "start_goal", "obstacles", "perception", "planner", "controller", "recovery"});
+  // The scalar keys (ScenarioSpec's table), then one block per table.
+  std::vector<std::string_view> keys = detail::paramKeys<ScenarioSpec>();
+  for (std::string_view block : {"map", "robot", "start_goal", "obstacles", "perception", "planner",
+                                 "controller", "recovery"}) {
+    keys.push_back(block);
+  }
+  r.checkKeys(doc, "", keys);
   ScenarioSpec s;
-  s.name = r.string(doc, "", "name", file.stem().string());
-  s.description = r.string(doc, "", "description", "");
+  s.name = file.stem().string();
+  detail::readParamValues(r, doc, "", s);
   s.map = readMap(r, doc["map"]);
-  s.dt = r.number(doc, "", "dt", s.dt, 1e-4, 10);
-  s.max_steps = static_cast<int>(r.integer(doc, "", "max_steps", s.max_steps, 1, 100'000'000));
-  s.goal_tolerance_m = r.number(doc, "", "goal_tolerance_m", s.goal_tolerance_m, 0, 100);
   readRobot(r, doc["robot"], s);
   readStartGoal(r, doc["start_goal"], s);
   const YAML::Node obs = doc["obstacles"];

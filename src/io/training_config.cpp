@@ -21,35 +21,9 @@ TrainingConfigFile loadConfig(const std::filesystem::path& file, detail::Resolve
   }
   Reader r(layers);
   r.recordInto(resolved);
-  r.checkKeys(doc, "",
-              {"episodes", "max_steps", "seed", "planner", "scenarios", "expert", "weights",
-               "trainer", "neural"});
   TrainingConfigFile out;
+  detail::readParams(r, doc, "", out);
   LearningConfig& c = out.config;
-  c.episodes = static_cast<int>(r.integer(doc, "", "episodes", c.episodes, 1, 100000));
-  c.max_steps = static_cast<int>(r.integer(doc, "", "max_steps", c.max_steps, 1, 100000000));
-  c.seed = r.seed(doc, "", "seed", c.seed);
-  c.planner = r.choice(doc, "", "planner", c.planner, {"astar", "sdm-astar", "improved-astar"});
-  const YAML::Node sc = doc["scenarios"];
-  if (!sc.IsDefined() || !sc.IsSequence() || sc.size() == 0) {
-    r.fail("scenarios", sc.IsDefined() ? sc : doc,
-           "expected a non-empty list of training scenario files");
-  }
-  for (std::size_t i = 0; i < sc.size(); ++i) {
-    const std::string q = "scenarios[" + std::to_string(i) + "]";
-    if (!sc[i].IsScalar() || sc[i].Scalar().empty()) {
-      r.fail(q, sc[i], "expected a file name, got " + describe(sc[i]));
-    }
-    const std::filesystem::path f = sc[i].Scalar();
-    out.scenarios.push_back(f.is_absolute() ? f : r.fileOf(sc[i]).parent_path() / f);
-    r.record(
-        q, YAML::Node(std::filesystem::absolute(out.scenarios.back()).lexically_normal().string()));
-  }
-  detail::readParams(r, doc["expert"], "expert", c.expert);
-  detail::readParams(r, doc["weights"], "weights", c.weights);
-  detail::readParams(r, doc["trainer"], "trainer", c.trainer);
-  // The controller's own table, as a scenario's controller.neural-ofmpc block.
-  detail::readParams(r, doc["neural"], "neural", c.neural);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "ofnav/common/parameters.hpp"
@@ -319,6 +320,34 @@ class ParamKeys {
   void group(const ParamInfo& info, P&) {
     keys.push_back(info.name);
   }
+  template <class Opt>
+  void optional(const ParamInfo& info, Opt&) {
+    keys.push_back(info.name);
+  }
+  void text(const ParamInfo& info, std::string&) { keys.push_back(info.name); }
+  void file(const ParamInfo& info, std::string&) { keys.push_back(info.name); }
+  void range(const ParamInfo& info, double&, double&) { keys.push_back(info.name); }
+  void angle(const ParamInfo& info, double&) { keys.push_back(info.name); }
+  template <class Point>
+  void point(const ParamInfo& info, Point&) {
+    keys.push_back(info.name);
+  }
+  template <class Point>
+  void points(const ParamInfo& info, std::vector<Point>&) {
+    keys.push_back(info.name);
+  }
+  template <class Box>
+  void box(const ParamInfo& info, Box&) {
+    keys.push_back(info.name);
+  }
+  template <class Pose, class Point>
+  void pose(const ParamInfo& info, Pose&, const Point&) {
+    keys.push_back(info.name);
+  }
+  template <class Path>
+  void files(const ParamInfo& info, std::vector<Path>&) {
+    keys.push_back(info.name);
+  }
 };
 
 /// Reads a parameter struct from a YAML map through its table (common/parameters.hpp): unknown
@@ -334,24 +363,30 @@ class ParamReader {
   ParamReader(const YamlReader& r, const YAML::Node& node, std::string path)
       : r_(r), node_(node), path_(std::move(path)) {}
 
+  /// A range unbounded above also takes `.inf`.
   void number(const ParamInfo& info, double& value) {
-    value = r_.number(node_, path_, info.name, value, info.lo, info.hi);
+    present(info);
+    value = std::isinf(info.hi) ? r_.numberOrInfinity(node_, path_, info.name, value, info.lo)
+                                : r_.number(node_, path_, info.name, value, info.lo, info.hi);
   }
   template <class T>
   void integer(const ParamInfo& info, T& value) {
+    present(info);
     value = static_cast<T>(r_.integer(node_, path_, info.name, static_cast<std::int64_t>(value),
                                       static_cast<std::int64_t>(info.lo),
                                       static_cast<std::int64_t>(info.hi)));
   }
   void flag(const ParamInfo& info, bool& value) {
+    present(info);
     value = r_.onOff(node_, path_, info.name, value);
   }
   void seed(const ParamInfo& info, std::uint64_t& value) {
+    present(info);
     value = r_.seed(node_, path_, info.name, value);
   }
   /// A non-empty list of numbers, each in [lo, hi].
   void numbers(const ParamInfo& info, std::vector<double>& values) {
-    const YAML::Node n = YamlReader::child(node_, info.name);
+    const YAML::Node n = present(info);
     const std::string p = YamlReader::join(path_, info.name);
     if (n.IsDefined()) {
       if (!n.IsSequence() || n.size() == 0) {
@@ -375,7 +410,7 @@ class ParamReader {
   }
   template <class E>
   void choice(const ParamInfo& info, E& value, std::span<const ParamChoice<E>> choices) {
-    const YAML::Node n = YamlReader::child(node_, info.name);
+    const YAML::Node n = present(info);
     const std::string p = YamlReader::join(path_, info.name);
     if (!n.IsDefined()) {
       for (const auto& c : choices) {
@@ -396,10 +431,136 @@ class ParamReader {
   }
   template <class P>
   void group(const ParamInfo& info, P& nested) {
-    readParams(r_, YamlReader::child(node_, info.name), YamlReader::join(path_, info.name), nested);
+    readParams(r_, present(info), YamlReader::join(path_, info.name), nested);
+  }
+  /// Present: the nested table, from its defaults; absent: left as it is (nothing recorded).
+  template <class Opt>
+  void optional(const ParamInfo& info, Opt& nested) {
+    const YAML::Node n = present(info);
+    if (!n.IsDefined()) return;
+    nested.emplace();
+    readParams(r_, n, YamlReader::join(path_, info.name), *nested);
+  }
+  void text(const ParamInfo& info, std::string& value) {
+    present(info);
+    value = r_.string(node_, path_, info.name, value);
+  }
+  /// Resolved against the file the key is in; absent and not required: left as it is.
+  void file(const ParamInfo& info, std::string& value) {
+    if (!YamlReader::child(node_, info.name).IsDefined() && !info.required) return;
+    value = r_.file(node_, path_, info.name).string();
+  }
+  void range(const ParamInfo& info, double& lo, double& hi) {
+    present(info);
+    std::tie(lo, hi) = r_.range(node_, path_, info.name, {lo, hi}, info.lo, info.hi);
+  }
+  /// Degrees in the file, radians in the struct (the default round-trips through degrees).
+  void angle(const ParamInfo& info, double& rad) {
+    present(info);
+    rad =
+        r_.number(node_, path_, info.name, rad / kParamDegToRad, info.lo, info.hi) * kParamDegToRad;
+  }
+  template <class Point>
+  void point(const ParamInfo& info, Point& value) {
+    const YAML::Node n = present(info);
+    const std::string p = YamlReader::join(path_, info.name);
+    if (!n.IsDefined()) {
+      r_.record(p, numberSequence({value.x(), value.y()}));
+      return;
+    }
+    value = inRange(r_.point(n, p), info, n, p);
+  }
+  template <class Point>
+  void points(const ParamInfo& info, std::vector<Point>& values) {
+    const YAML::Node n = present(info);
+    if (!n.IsDefined()) return;
+    const std::string p = YamlReader::join(path_, info.name);
+    if (!n.IsSequence() || n.size() == 0) {
+      r_.fail(p, n, "expected a list of points [[x, y], ...], got " + describe(n));
+    }
+    values.clear();
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string q = p + "[" + std::to_string(i) + "]";
+      values.push_back(inRange(r_.point(n[i], q), info, n[i], q));
+    }
+  }
+  /// [x, y], facing `facing`, or [x, y, yaw_deg]; absent: left as it is (nothing recorded).
+  template <class Pose, class Point>
+  void pose(const ParamInfo& info, Pose& value, const Point& facing) {
+    const YAML::Node n = present(info);
+    if (!n.IsDefined()) return;
+    const std::string p = YamlReader::join(path_, info.name);
+    if (n.IsSequence() && n.size() == 3) {
+      const auto v = r_.numbers(n, p, 3, "[x, y] or [x, y, yaw_deg]");
+      inRange(Point(v[0], v[1]), info, n, p);
+      value = {v[0], v[1], v[2] * kParamDegToRad};
+      return;
+    }
+    if (!n.IsSequence() || n.size() != 2) {
+      r_.fail(p, n, "expected [x, y] or [x, y, yaw_deg], got " + describe(n));
+    }
+    const Point a = inRange(r_.point(n, p), info, n, p);
+    value = {a.x(), a.y(), std::atan2(facing.y() - a.y(), facing.x() - a.x())};
+  }
+  /// A non-empty list of file names, each resolved against the file it is in.
+  template <class Path>
+  void files(const ParamInfo& info, std::vector<Path>& values) {
+    const YAML::Node n = present(info);
+    const std::string p = YamlReader::join(path_, info.name);
+    if (!n.IsDefined()) return;
+    if (!n.IsSequence() || n.size() == 0) {
+      r_.fail(p, n, "expected a non-empty list of file names, got " + describe(n));
+    }
+    values.clear();
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string q = p + "[" + std::to_string(i) + "]";
+      if (!n[i].IsScalar() || n[i].Scalar().empty()) {
+        r_.fail(q, n[i], "expected a file name, got " + describe(n[i]));
+      }
+      const std::filesystem::path f = n[i].Scalar();
+      values.push_back(f.is_absolute() ? f : r_.fileOf(n[i]).parent_path() / f);
+      r_.record(q,
+                YAML::Node(std::filesystem::absolute(values.back()).lexically_normal().string()));
+    }
+  }
+  /// [x_min, y_min, x_max, y_max]; absent: left as it is (nothing recorded).
+  template <class Box>
+  void box(const ParamInfo& info, Box& value) {
+    const YAML::Node n = present(info);
+    if (!n.IsDefined()) return;
+    const std::string p = YamlReader::join(path_, info.name);
+    const auto v = r_.numbers(n, p, 4, "[x_min, y_min, x_max, y_max]");
+    if (v[2] < v[0] || v[3] < v[1]) {
+      r_.fail(p, n, "x_max < x_min or y_max < y_min in " + describe(n));
+    }
+    for (double c : v) {
+      if (c < info.lo || c > info.hi) r_.fail(p, n, outside(n, info));
+    }
+    value.min = {v[0], v[1]};
+    value.max = {v[2], v[3]};
   }
 
  private:
+  /// The node of a row's key; a required row that is absent is an error.
+  YAML::Node present(const ParamInfo& info) const {
+    const YAML::Node n = YamlReader::child(node_, info.name);
+    if (!n.IsDefined() && info.required) {
+      r_.fail(YamlReader::join(path_, info.name), node_, "missing: a required key");
+    }
+    return n;
+  }
+  template <class Point>
+  Point inRange(const Point& p, const ParamInfo& info, const YAML::Node& n,
+                const std::string& path) const {
+    if (p.x() < info.lo || p.x() > info.hi || p.y() < info.lo || p.y() > info.hi) {
+      r_.fail(path, n, outside(n, info));
+    }
+    return p;
+  }
+  static std::string outside(const YAML::Node& n, const ParamInfo& info) {
+    return "a coordinate of " + describe(n) + " is outside [" + fmtNumber(info.lo) + ", " +
+           fmtNumber(info.hi) + "]";
+  }
   static std::string fmtNumber(double v) {
     std::ostringstream s;
     s << v;

@@ -12,12 +12,12 @@ void TrainerOptions::validate() const {
 }
 
 void LearningConfig::validate() const {
-  requireInRange(episodes, 1, 100000, "train", "episodes");
-  requireInRange(max_steps, 1, 100000000, "train", "max_steps");
+  // The blocks' own checks first (they name "expert.", "weights.", ...).
   expert.validate();
   weights.validate();
   trainer.validate();
   neural.validate();
+  validateTable(*this, "train");
   bool known = false;
   for (const auto& n : plannerNames()) known = known || n == planner;
   if (!known) throw std::invalid_argument("train.planner: unknown planner '" + planner + "'");

@@ -49,6 +49,14 @@ void registerPlanner(std::string name, PlannerBuilder builder) {
   registry().add(std::move(name), std::move(builder));
 }
 
+void PlannerSettings::validate() const {
+  // Each planner's own checks first (they name "sdm.", "key_turning_nodes.", "rrt_star.").
+  sdm.validate();
+  key_turning_nodes.validate();
+  rrt_star.validate();
+  validateTable(*this, "planner");
+}
+
 std::unique_ptr<GlobalPlanner> makePlanner(std::string_view name, const PlanningMap& map,
                                            const PlannerSettings& settings) {
   // Built outside the registry's lock: building may take a while.

@@ -96,21 +96,16 @@ std::string_view toString(InstanceStatus status) {
   return "ok";
 }
 
+ObstacleGroupSpec ObstacleGroupSpec::forModel(MotionModel model) {
+  ObstacleGroupSpec g;
+  g.model = model;
+  if (model == MotionModel::Recorded) g.count = 0;
+  return g;
+}
+
 void ObstacleGroupSpec::validate() const {
   const std::string g = "obstacles[" + name + "]";
-  requireInRange(count, 0, 10000, g, "count");
-  if (model != MotionModel::Recorded && count == 0) {
-    requireInRange(count, 1, 10000, g, "count");
-  }
-  requireInRange(radius_m, 0.01, 10.0, g, "radius_m");
-  if (model != MotionModel::Recorded) {
-    requireInRange(speed_min_mps, 0.0, 20.0, g, "speed_min_mps");
-    requireInRange(speed_max_mps, speed_min_mps, 20.0, g, "speed_max_mps");
-  }
-  requireInRange(spawn.near_route_m, 0.0, 1e6, g, "spawn.near_route_m");
-  requireInRange(spawn.keep_out_m, 0.0, 1e6, g, "spawn.keep_out_m");
-  requireInRange(spawn.separation_m, 0.0, 1e6, g, "spawn.separation_m");
-  requireInRange(crossing_spread_rad, 0.0, kPi, g, "crossing_spread_rad");
+  validateTable(*this, g);  // the rows of this group's model
   try {
     checkedReaction(reaction);
   } catch (const std::invalid_argument& e) {
@@ -134,36 +129,19 @@ void ObstacleGroupSpec::validate() const {
                                   std::to_string(waypoints.size()));
     }
     bool moves = false;
-    for (std::size_t k = 0; k < waypoints.size(); ++k) {
-      const Vec2& w = waypoints[k];
-      if (!(std::abs(w.x()) <= 1e9 && std::abs(w.y()) <= 1e9)) {
-        throw std::invalid_argument(g + ".waypoints[" + std::to_string(k) + "]: (" +
-                                    shortNumber(w.x()) + ", " + shortNumber(w.y()) +
-                                    "): coordinates must be finite and within 1e9 m");
-      }
-      moves = moves || (w - waypoints.front()).norm() > 1e-9;
-    }
+    for (const Vec2& w : waypoints) moves = moves || (w - waypoints.front()).norm() > 1e-9;
     if (!moves) {
       throw std::invalid_argument(g + ".waypoints: every point is the same; a route must move");
     }
-    requireInRange(speed_min_mps, 1e-3, 20.0, g, "speed_min_mps");
   }
-  if (model == MotionModel::Recorded) {
-    if (recorded.file.empty()) throw std::invalid_argument(g + ".recorded.file: missing");
-    requireInRange(recorded.seconds_per_frame_id, 1e-6, 1e6, g, "recorded.seconds_per_frame_id");
-    requireInRange(recorded.transform.scale, 1e-6, 1e6, g, "recorded.scale");
-    requireInRange(recorded.start_time_min_s, 0.0, 1e9, g, "recorded.start_time_s[0]");
-    requireInRange(recorded.start_time_max_s, recorded.start_time_min_s, 1e9, g,
-                   "recorded.start_time_s[1]");
-    requireInRange(recorded.max_gap_s, 0.0, 1e9, g, "recorded.max_gap_s");
+  if (model == MotionModel::Recorded && recorded.file.empty()) {
+    throw std::invalid_argument(g + ".recorded.file: missing");
   }
 }
 
 void ScenarioSpec::validate() const {
-  requireInRange(dt, 1e-4, 10.0, "", "dt");
-  requireInRange(max_steps, 1, 1e8, "", "max_steps");
-  requireInRange(goal_tolerance_m, 0.0, 100.0, "", "goal_tolerance_m");
-  requireInRange(robot_radius_m, 1e-3, 100.0, "robot", "radius_m");
+  validateTable(*this, "");
+  validateTable(RobotBlock{robot_radius_m, limits}, "robot");
   limits.validate();
   if (map.file.empty() == !map.generator.has_value()) {
     throw std::invalid_argument("map: give exactly one of 'file' and 'generator'");
@@ -172,13 +150,8 @@ void ScenarioSpec::validate() const {
   if (start_goal.mode == StartGoalMode::Sampled) start_goal.sampling.validate();
   for (const ObstacleGroupSpec& g : obstacles) g.validate();
   perception.validate();
-  planner.sdm.validate();
-  planner.key_turning_nodes.validate();
-  planner.rrt_star.validate();
-  requireInRange(planner.dense_spacing_m, 1e-3, 100.0, "planner", "dense_spacing_m");
-  if (!(std::isinf(plan_limits.max_time_s) && plan_limits.max_time_s > 0)) {  // +inf: no limit
-    requireInRange(plan_limits.max_time_s, 1e-6, 1e300, "planner", "max_time_s");
-  }
+  planner.validate();
+  validateTable(plan_limits, "planner");
   controller.ofmpc.validate();
   controller.neural.validate();
   controller.dwa.validate();

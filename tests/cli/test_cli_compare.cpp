@@ -177,6 +177,19 @@ TEST_F(CliTest, ParamsBlocksOfScenarioAndTrainingFiles) {
   // A '|' inside a doc is escaped, so the row keeps its five cells.
   const auto weights = run("params --block weights");
   EXPECT_THAT(weights.out, HasSubstr("\\|beta - 1\\|"));
+  // An obstacle group's rows follow its model: one row per distinct (range, default), with
+  // the models it applies to (a recording replays every track by default).
+  const auto groups = run("params --block obstacles");
+  ASSERT_EQ(groups.code, 0) << groups.err;
+  EXPECT_THAT(groups.out, HasSubstr("| `obstacles[i].count` | linear, random_walk, waypoints |  | "
+                                    "[1, 10000] | 1 | "));
+  EXPECT_THAT(groups.out, HasSubstr("| `obstacles[i].count` | recorded |  | [0, 10000] | 0 | "));
+  EXPECT_THAT(groups.out, HasSubstr("| `obstacles[i].radius_m` | all | m | [0.01, 10] | 0.25 | "));
+  EXPECT_THAT(groups.out, HasSubstr("| `obstacles[i].crossing_spread_deg` | linear | deg | "
+                                    "[0, 180] | 30.0001 | "));
+  const auto planner = run("params --block planner");
+  EXPECT_THAT(planner.out, HasSubstr("| `planner.max_time_s` | s | [1e-06, inf] | 10 | "));
+  EXPECT_THAT(planner.out, HasSubstr("| `planner.sdm.*` |  | a block of keys | — | "));
   const auto bad = run("params --tables nope");
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(bad.out.empty());

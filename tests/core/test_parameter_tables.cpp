@@ -19,7 +19,10 @@
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/grid_astar.hpp"
 #include "ofnav/planning/key_turning_nodes.hpp"
+#include "ofnav/planning/planner.hpp"
+#include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/rrt_star_options.hpp"
+#include "ofnav/scenario/scenario.hpp"
 #include "ofnav/sim/recovery.hpp"
 #include "ofnav/world/dynamic_obstacles.hpp"
 #include "ofnav/world/sampling.hpp"
@@ -55,11 +58,38 @@ class OutOfRange {
   void numbers(const ParamInfo& info, std::vector<double>& values) {
     if (hit(info)) values.push_back(info.hi + 1.0);
   }
+  static double below(const ParamInfo& info) { return info.lo - (std::abs(info.lo) + 1.0); }
   template <class E>
   void choice(const ParamInfo&, E&, std::span<const ParamChoice<E>>) {}
+  void text(const ParamInfo&, std::string&) {}
+  void file(const ParamInfo&, std::string&) {}
+  void range(const ParamInfo& info, double& lo, double&) {
+    if (hit(info)) lo = below(info);
+  }
+  void angle(const ParamInfo& info, double& rad) {
+    if (hit(info)) rad = below(info) * kParamDegToRad;
+  }
+  template <class Point>
+  void point(const ParamInfo& info, Point& p) {
+    if (hit(info)) p.x() = below(info);
+  }
+  template <class Point>
+  void points(const ParamInfo& info, std::vector<Point>& ps) {
+    if (hit(info)) ps.push_back(Point(info.hi + 1.0, 0.0));
+  }
+  template <class Box>
+  void box(const ParamInfo& info, Box& b) {
+    if (!hit(info)) return;
+    b.min = {below(info), 0.0};
+    b.max = {0.0, 0.0};
+  }
   template <class P>
   void group(const ParamInfo&, P& nested) {
     nested.describe(*this);
+  }
+  template <class Opt>
+  void optional(const ParamInfo&, Opt& nested) {
+    if (nested) nested->describe(*this);
   }
 
   std::string name;
@@ -116,6 +146,61 @@ TEST(ParameterTables, EveryTableDrivesItsValidate) {
   EXPECT_EQ(checkEveryField(PerceptionNoise{}), 2);
   EXPECT_EQ(checkEveryField(ExpertParams{}), 10);  // alphas + 3 integers + 6 numbers
   EXPECT_EQ(checkEveryField(TrainerOptions{}), 5);
+  EXPECT_EQ(checkEveryField(PlannerSettings{}), 1 + 3 + 2 + 5);  // dense_spacing_m, sdm, ktn, rrt
+  EXPECT_GT(checkEveryField(LearningConfig{}), 2 + 10 + 5);      // episodes, max_steps, groups
+
+  // An obstacle group's table follows its model: count, speed_mps, radius_m, then
+  // spawn (region, near_route_m, keep_out_m, separation_m) and the model's own rows.
+  const auto group = [](MotionModel m) { return ObstacleGroupSpec::forModel(m); };
+  EXPECT_EQ(checkEveryField(group(MotionModel::Linear)), 3 + 4 + 1);      // crossing_spread_deg
+  EXPECT_EQ(checkEveryField(group(MotionModel::RandomWalk)), 3 + 4 + 4);  // random_walk.*
+  ObstacleGroupSpec route = group(MotionModel::Waypoints);
+  route.waypoints = {Vec2(0.0, 0.0), Vec2(1.0, 0.0)};
+  EXPECT_EQ(checkEveryField(route), 3 + 4 + 1);  // waypoints
+  // A recording has no speed or spawn: count, radius_m and recorded's seconds_per_frame_id,
+  // offset, rotation_deg, scale, start_time_s, max_gap_s.
+  ObstacleGroupSpec recorded = group(MotionModel::Recorded);
+  recorded.recorded.file = "peds.txt";
+  EXPECT_EQ(checkEveryField(recorded), 2 + 6);
+}
+
+TEST(ParameterTables, AnObstacleGroupsDefaultsFollowItsModel) {
+  EXPECT_EQ(ObstacleGroupSpec::forModel(MotionModel::Linear).count, 1);
+  EXPECT_EQ(ObstacleGroupSpec::forModel(MotionModel::Recorded).count, 0);  // every track
+  // A linear group with no disc is out of its table's range [1, 10000]; a recording's is [0, ..].
+  ObstacleGroupSpec g = ObstacleGroupSpec::forModel(MotionModel::Linear);
+  g.count = 0;
+  EXPECT_THROW(g.validate(), std::invalid_argument);
+}
+
+TEST(ParameterTables, AnUnboundedBudgetTakesInfinity) {
+  PlanLimits limits;
+  limits.max_time_s = std::numeric_limits<double>::infinity();
+  EXPECT_NO_THROW(validateTable(limits, "planner"));
+  limits.max_time_s = 0.0;  // below 1e-6
+  EXPECT_THROW(validateTable(limits, "planner"), std::invalid_argument);
+  limits.max_time_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(validateTable(limits, "planner"), std::invalid_argument);
+}
+
+TEST(ParameterTables, AnAngleIsCheckedInTheDegreesItIsWrittenIn) {
+  // crossing_spread_deg in [0, 180]: 180 deg = pi rad passes, pi + 1e-9 does not.
+  ObstacleGroupSpec g = ObstacleGroupSpec::forModel(MotionModel::Linear);
+  g.crossing_spread_rad = 180.0 * kParamDegToRad;
+  EXPECT_NO_THROW(g.validate());
+  g.crossing_spread_rad = 3.141592653589793 + 1e-9;
+  try {
+    g.validate();
+    ADD_FAILURE() << "accepted a spread above 180 deg";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("crossing_spread_deg"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ParameterTables, AChoiceHeldAsTextMustBeOneOfItsNames) {
+  LearningConfig c;
+  c.planner = "theta-star";  // a planner, but not one the learning episodes take
+  EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
 TEST(ParameterTables, ListsNeedOneValueAndNameTheBadElement) {

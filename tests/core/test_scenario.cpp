@@ -238,7 +238,8 @@ TEST(Scenario, RejectsTracksForTheWrongGroupsAndInvalidSpecs) {
     build(slow);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("obstacles[lin].speed_max_mps"), std::string::npos)
+    // The range's upper end (speed_mps[1]) below its lower end.
+    EXPECT_NE(std::string(e.what()).find("obstacles[lin].speed_mps[1]"), std::string::npos)
         << e.what();
   }
 }
@@ -276,8 +277,9 @@ TEST(Scenario, AReactionOutsideTheEnumIsRefusedNotReadAsNone) {
     g.validate();
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("obstacles[lin].reaction: 7 is not none, reflect or yield"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("obstacles[lin].reaction: 7 is not none, reflect or yield"),
+        std::string::npos)
         << e.what();
   }
 }

@@ -29,6 +29,17 @@ struct ControllerSettings {
   OracleParams oracle{};  ///< the evaluation-only clairvoyant controller
   /// The residual network of "neural-ofmpc" (io::loadResidualModel); required for it.
   std::shared_ptr<const ResidualMlp> model;
+
+  /// A scenario's `controller` block: one table per controller, under its factory name.
+  template <class V>
+  void describe(V& v) {
+    v.group({"ofmpc", "", 0, 0, "OFMPC (paper §V)"}, ofmpc);
+    v.group({"neural-ofmpc", "", 0, 0, "Neural-OFMPC (paper §VI)"}, neural);
+    v.group({"dwa", "", 0, 0, "the dynamic window approach"}, dwa);
+    v.group({"rpp", "", 0, 0, "regulated pure pursuit"}, rpp);
+    v.group({"mppi", "", 0, 0, "model predictive path integral control"}, mppi);
+    v.group({"oracle", "", 0, 0, "the clairvoyant ceiling (evaluation only)"}, oracle);
+  }
 };
 
 /// Everything about the robot and the loop a controller is built for.

@@ -16,6 +16,15 @@ namespace ofnav::io {
 struct TrainingConfigFile {
   LearningConfig config;
   std::vector<std::filesystem::path> scenarios;  ///< resolved against the config's folder
+
+  /// The file's table: LearningConfig's rows, then the scenarios to learn on.
+  template <class V>
+  void describe(V& v) {
+    config.describe(v);
+    v.files({"scenarios", "", 0, 0, "training scenario files, relative to the file that lists them",
+             true},
+            scenarios);
+  }
 };
 
 /// Throws FormatError.

@@ -50,6 +50,26 @@ struct LearningConfig {
   TrainerOptions trainer{};
   NeuralOfmpcParams neural{};
 
+  /// The planners a learning episode may plan with.
+  static inline const ParamChoice<std::string> kPlanners[] = {
+      {"astar", "astar"}, {"sdm-astar", "sdm-astar"}, {"improved-astar", "improved-astar"}};
+
+  /// The table of a training configuration (its `scenarios` list is the file's, not here).
+  template <class V>
+  void describe(V& v) {
+    v.integer({"episodes", "", 1.0, 100000.0, "learning episodes (paper: 50)"}, episodes);
+    v.integer({"max_steps", "steps", 1.0, 1e8,
+               "step limit of a learning episode (the scenario's own applies if lower)"},
+              max_steps);
+    v.seed({"seed", "", 0, 0, "seeds the episodes, the expert and the trainer"}, seed);
+    v.choice({"planner", "", 0, 0, "the global planner of the learning episodes"}, planner,
+             std::span<const ParamChoice<std::string>>(kPlanners));
+    v.group({"expert", "", 0, 0, "the hybrid expert (below)"}, expert);
+    v.group({"weights", "", 0, 0, "the sample weights (below)"}, weights);
+    v.group({"trainer", "", 0, 0, "the optimiser (below)"}, trainer);
+    v.group({"neural", "", 0, 0, "the controller's table, as controller.neural-ofmpc"}, neural);
+  }
+
   void validate() const;
 };
 

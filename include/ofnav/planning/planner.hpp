@@ -7,9 +7,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/geometry/types.hpp"
 
 namespace ofnav {
@@ -34,6 +36,16 @@ std::string_view toString(PlanStatus status);
 struct PlanLimits {
   std::size_t max_expansions = 50'000'000;  ///< node expansions (A*) or iterations (sampling)
   double max_time_s = 10.0;  ///< wall-clock budget [s], > 0; +inf (or more than a year) for none
+
+  template <class V>
+  void describe(V& v) {
+    v.number({"max_time_s", "s", 1e-6, std::numeric_limits<double>::infinity(),
+              "wall-clock planning budget (.inf: none)"},
+             max_time_s);
+    v.integer({"max_expansions", "", 1.0, 1125899906842624.0 /* 2^50 */,
+               "node expansions (A*) or iterations (sampling)"},
+              max_expansions);
+  }
 };
 
 struct PlanRequest {

@@ -27,6 +27,23 @@ struct PlannerSettings {
   /// the one below.
   RrtStarOptions rrt_star{};
   double dense_spacing_m = 0.1;
+
+  static constexpr ParamChoice<Connectivity> kConnectivities[] = {{"4", Connectivity::Four},
+                                                                  {"8", Connectivity::Eight}};
+  template <class V>
+  void describe(V& v) {
+    v.choice({"connectivity", "", 0, 0, "grid moves: 4 or 8 neighbours"}, connectivity,
+             std::span<const ParamChoice<Connectivity>>(kConnectivities));
+    v.number({"dense_spacing_m", "m", 1e-3, 100.0,
+              "spacing of the dense reference the controller tracks"},
+             dense_spacing_m);
+    v.group({"sdm", "", 0, 0, "the safety distance matrix (improved-astar, sdm-astar)"}, sdm);
+    v.group({"key_turning_nodes", "", 0, 0, "the key turning nodes (improved-astar)"},
+            key_turning_nodes);
+    v.group({"rrt_star", "", 0, 0, "OMPL's RRT* (rrt-star)"}, rrt_star);
+  }
+  /// The table's ranges, then each planner's own checks.
+  void validate() const;
 };
 
 /// The built-in names ("astar", "sdm-astar", "improved-astar", "theta-star"), then the

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/parameters.hpp"
 #include "ofnav/control/controller_factory.hpp"
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/planning/planner_factory.hpp"
@@ -35,12 +36,24 @@ enum class MotionModel : std::uint8_t { Linear, RandomWalk, Waypoints, Recorded 
 std::string_view toString(MotionModel model);
 /// "linear", "random_walk", "waypoints", "recorded"; nullopt otherwise.
 std::optional<MotionModel> motionModelFromString(std::string_view name);
+inline constexpr ParamChoice<MotionModel> kMotionModels[] = {
+    {"linear", MotionModel::Linear},
+    {"random_walk", MotionModel::RandomWalk},
+    {"waypoints", MotionModel::Waypoints},
+    {"recorded", MotionModel::Recorded}};
 
 /// How a linear obstacle's heading is drawn.
 enum class HeadingMode : std::uint8_t {
   Uniform,   ///< uniform in [0, 2 pi)
   Crossing,  ///< perpendicular to the start->goal line (either side), +- crossing_spread_rad
 };
+inline constexpr ParamChoice<HeadingMode> kHeadingModes[] = {{"uniform", HeadingMode::Uniform},
+                                                             {"crossing", HeadingMode::Crossing}};
+
+inline constexpr ParamChoice<ObstacleReaction> kObstacleReactions[] = {
+    {"none", ObstacleReaction::None},
+    {"reflect", ObstacleReaction::Reflect},
+    {"yield", ObstacleReaction::Yield}};
 
 /// Where the obstacles of a group are placed at t = 0.
 struct SpawnSpec {
@@ -48,6 +61,18 @@ struct SpawnSpec {
   double near_route_m = 0.0;  ///< > 0: only within this distance of the start->goal segment
   double keep_out_m = 1.5;    ///< clearance from the robot's start and goal (beyond the radii)
   double separation_m = 0.1;  ///< gap between obstacles of the scenario at t = 0
+
+  template <class V>
+  void describe(V& v) {
+    v.box({"region", "m", -1e9, 1e9, "[x_min, y_min, x_max, y_max] to spawn in (absent: the map)"},
+          region);
+    v.number({"near_route_m", "m", 0.0, 1e6,
+              "> 0: only within this distance of the straight start-goal segment"},
+             near_route_m);
+    v.number({"keep_out_m", "m", 0.0, 1e6, "gap from the robot's start and goal discs"},
+             keep_out_m);
+    v.number({"separation_m", "m", 0.0, 1e6, "gap between obstacle discs at t = 0"}, separation_m);
+  }
 };
 
 /// Options of the `recorded` model (ETH/UCY rows `frame_id track_id x y`).
@@ -58,8 +83,29 @@ struct RecordedSpec {
   double start_time_min_s = 0.0;  ///< the recording time at sim time 0 is drawn uniformly
   double start_time_max_s = 0.0;  ///< from [min, max] per run
   double max_gap_s = 1.0;
+
+  template <class V>
+  void describe(V& v) {
+    v.file({"file", "", 0, 0, "ETH/UCY rows `frame_id track_id x y`, relative to the scenario file",
+            true},
+           file);
+    v.number({"seconds_per_frame_id", "s", 1e-6, 1e6, "time per frame-id unit"},
+             seconds_per_frame_id);
+    v.point({"offset", "m", -1e9, 1e9, "map-frame transform p' = offset + scale R p: offset"},
+            transform.offset);
+    v.angle({"rotation_deg", "deg", -360.0, 360.0, "the transform's rotation R"},
+            transform.rotation);
+    v.number({"scale", "", 1e-6, 1e6, "the transform's scale"}, transform.scale);
+    v.range({"start_time_s", "s", 0.0, 1e9,
+             "recording time at sim time 0: a number, or [lo, hi] drawn per run"},
+            start_time_min_s, start_time_max_s);
+    v.number({"max_gap_s", "s", 0.0, 1e9, "a track is absent across gaps longer than this"},
+             max_gap_s);
+  }
 };
 
+/// A group of dynamic obstacles sharing a motion model. Its table's rows depend on the model:
+/// each key applies to the models whose rows hold it.
 struct ObstacleGroupSpec {
   std::string name;  ///< for messages and traces
   MotionModel model = MotionModel::Linear;
@@ -78,6 +124,55 @@ struct ObstacleGroupSpec {
   /// routes are replayed as given). The paper's setting is not stated; see ObstacleReaction.
   ObstacleReaction reaction = ObstacleReaction::None;
 
+  /// The defaults of a group of `model` (a recorded group replays every track: count 0).
+  static ObstacleGroupSpec forModel(MotionModel model);
+
+  template <class V>
+  void describe(V& v) {
+    v.text({"name", "", 0, 0, "used in messages (default group<i>)"}, name);
+    v.choice({"model", "", 0, 0, "how the discs move", true}, model,
+             std::span<const ParamChoice<MotionModel>>(kMotionModels));
+    const bool replayed = model == MotionModel::Recorded;
+    v.integer({"count", "", replayed ? 0.0 : 1.0, 10000,
+               replayed ? "tracks replayed: 0 every one, N a seeded subset of N" : "discs"},
+              count);
+    if (!replayed) {
+      // Random walks keep their speed in the range, within RandomWalkParams' 10 m/s; a route
+      // needs a speed to move along it.
+      v.range({"speed_mps", "m/s", model == MotionModel::Waypoints ? 1e-3 : 0.0,
+               model == MotionModel::RandomWalk ? 10.0 : 20.0,
+               "a number or [lo, hi]: each disc's speed is drawn uniformly"},
+              speed_min_mps, speed_max_mps);
+    }
+    v.number({"radius_m", "m", 0.01, 10.0, "disc radius r_o"}, radius_m);
+    if (!replayed) v.group({"spawn", "", 0, 0, "where the discs start"}, spawn);
+    if (model == MotionModel::Linear) {
+      v.choice({"heading", "", 0, 0,
+                "uniform, or crossing: perpendicular to the start-goal line (either side)"},
+               heading, std::span<const ParamChoice<HeadingMode>>(kHeadingModes));
+      v.angle({"crossing_spread_deg", "deg", 0.0, 180.0,
+               "crossing: heading spread around the perpendicular"},
+              crossing_spread_rad);
+    }
+    if (model == MotionModel::Linear || model == MotionModel::RandomWalk) {
+      v.choice({"reaction", "", 0, 0, "how the discs respond to the robot (simulation.md)"},
+               reaction, std::span<const ParamChoice<ObstacleReaction>>(kObstacleReactions));
+    }
+    if (model == MotionModel::RandomWalk) {
+      v.group({"random_walk", "", 0, 0, "the Ornstein-Uhlenbeck turn rate and speed"}, random_walk);
+    }
+    if (model == MotionModel::Waypoints) {
+      v.points({"waypoints", "m", -1e9, 1e9,
+                "the route [[x, y], ...]: at least two distinct points on the map; each disc "
+                "starts at a random point of the back-and-forth loop",
+                true},
+               waypoints);
+    }
+    if (replayed) {
+      v.group({"recorded", "", 0, 0, "the recording and its map-frame transform", true}, recorded);
+    }
+  }
+
   void validate() const;  ///< names "obstacles[<name>].<field>"
 };
 
@@ -88,6 +183,25 @@ struct StartGoalSpec {
   Pose2 start{};                 ///< fixed mode
   Vec2 goal{0.0, 0.0};           ///< fixed mode
   StartGoalSampling sampling{};  ///< sampled mode
+
+  static constexpr ParamChoice<StartGoalMode> kModes[] = {{"sampled", StartGoalMode::Sampled},
+                                                          {"fixed", StartGoalMode::Fixed}};
+  /// The `start_goal` block; its rows follow the mode (as an obstacle group's its model).
+  template <class V>
+  void describe(V& v) {
+    v.choice({"mode", "", 0, 0, "sampled: drawn per run; fixed: the start and goal given"}, mode,
+             std::span<const ParamChoice<StartGoalMode>>(kModes));
+    if (mode == StartGoalMode::Fixed) {
+      // The goal first: a start given as [x, y] faces it.
+      v.point({"goal", "m", -1e9, 1e9, "[x, y], on the map and clear of obstacles", true}, goal);
+      v.pose(
+          {"start", "m", -1e9, 1e9,
+           "[x, y] (facing the goal) or [x, y, yaw_deg], on the map and clear of obstacles", true},
+          start, goal);
+    } else {
+      sampling.describe(v);
+    }
+  }
 };
 
 /// The map: a file (ROS map_server YAML or Moving AI .map) or an inline generator.
@@ -95,6 +209,30 @@ struct MapSpec {
   std::string file;                              ///< resolved by the loader; empty = generator
   std::optional<MapGeneratorOptions> generator;  ///< exactly one of file / generator
   UnknownCells unknown = UnknownCells::Occupied;
+
+  static constexpr ParamChoice<UnknownCells> kUnknownCells[] = {
+      {"occupied", UnknownCells::Occupied}, {"free", UnknownCells::Free}};
+  template <class V>
+  void describe(V& v) {
+    v.file({"file", "", 0, 0,
+            "ROS map_server .yaml or Moving AI .map, relative to the scenario file (or generator)"},
+           file);
+    v.optional({"generator", "", 0, 0, "an inline generator instead of a file (below)"}, generator);
+    v.choice({"unknown", "", 0, 0, "how unknown cells count"}, unknown,
+             std::span<const ParamChoice<UnknownCells>>(kUnknownCells));
+  }
+};
+
+/// The table of a scenario's `planner` block: the planners' settings, then the budget of one
+/// plan() call. The loader reads it into ScenarioSpec::planner and ScenarioSpec::plan_limits.
+struct PlannerBlock {
+  PlannerSettings settings{};
+  PlanLimits limits{};
+  template <class V>
+  void describe(V& v) {
+    settings.describe(v);
+    limits.describe(v);
+  }
 };
 
 /// The table of a scenario's `robot` block: the disc's radius, then UnicycleLimits' own table.
@@ -128,6 +266,20 @@ struct ScenarioSpec {
   /// neural-ofmpc comes from the caller.
   ControllerSettings controller{};
   RecoveryOptions recovery{};  ///< replanning when blocked (sim/recovery.hpp); off by default
+
+  /// The top-level keys that hold one value; each block has a table of its own (MapSpec,
+  /// RobotBlock, StartGoalSampling, ObstacleGroupSpec, PerceptionNoise, PlannerBlock,
+  /// ControllerSettings, RecoveryOptions).
+  template <class V>
+  void describe(V& v) {
+    v.text({"name", "", 0, 0, "used in tables and figures (default: the file's stem)"}, name);
+    v.text({"description", "", 0, 0, "free text"}, description);
+    v.number({"dt", "s", 1e-4, 10.0, "control period (paper: 0.05 s, 20 Hz)"}, dt);
+    v.integer({"max_steps", "steps", 1.0, 1e8, "step limit, then `timeout` (paper: 12000)"},
+              max_steps);
+    v.number({"goal_tolerance_m", "m", 0.0, 100.0, "success radius around the goal"},
+             goal_tolerance_m);
+  }
 
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
