@@ -64,6 +64,8 @@ add_library(ofnav_core
   src/control/mppi_critics.cpp
   src/control/mppi.cpp
   src/control/oracle.cpp
+  src/control/evasion.cpp
+  src/control/ofnav_mpc.cpp
   src/control/features.cpp
   src/control/residual_mlp.cpp
   src/learning/hybrid_expert.cpp

@@ -208,6 +208,7 @@ std::vector<Section> controllerTables() {
           {"dwa", "`dwa`", table("controller.dwa.", d.dwa)},
           {"rpp", "`rpp`", table("controller.rpp.", d.rpp)},
           {"mppi", "`mppi`", table("controller.mppi.", d.mppi)},
+          {"ofnav-mpc", "`ofnav-mpc`", table("controller.ofnav-mpc.", d.ofnav_mpc)},
           {"oracle", "`oracle` (evaluation only)", table("controller.oracle.", d.oracle)}};
 }
 
@@ -277,7 +278,7 @@ void registerParamsCommand(CLI::App& app, Action& action) {
   for (const auto& n : names(trainingTables())) known.push_back(n);
   c->add_option("--controller,--block", *only,
                 "Only this table, from any of the three: a controller (ofmpc, neural-ofmpc, dwa, "
-                "rpp, mppi, oracle) or a block of --tables scenario or training")
+                "rpp, mppi, ofnav-mpc, oracle) or a block of --tables scenario or training")
       ->check(CLI::IsMember(known));
   c->callback([&action, only, file] {
     action = [only, file]() -> int {

@@ -41,6 +41,11 @@ NamedRegistry<ControllerBuilder>& registry() {
         [](Ctx c, Set s) -> std::unique_ptr<Controller> {
           return std::make_unique<Mppi>(c.field, c.limits, c.robot_radius_m, c.dt, c.seed, s.mppi);
         }},
+       {"ofnav-mpc",
+        [](Ctx c, Set s) -> std::unique_ptr<Controller> {
+          return std::make_unique<OfnavMpc>(c.field, c.limits, c.robot_radius_m, c.dt, s.ofmpc,
+                                            s.ofnav_mpc);
+        }},
        {"oracle", [](Ctx c, Set s) -> std::unique_ptr<Controller> {
           if (!c.obstacle_future) {
             throw std::invalid_argument(

@@ -82,7 +82,7 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
             std::string::npos);
   EXPECT_NE(
       message("astar+teb")
-          .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi, oracle)"),
+          .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi, ofnav-mpc, oracle)"),
       std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);

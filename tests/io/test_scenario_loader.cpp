@@ -138,7 +138,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "range [0, 1]"}},
         BadSpecCase{"UnknownControllerKey", kHead + "controller:\n  mpc: {}\n",
                     {"line 4: unknown key 'mpc' in 'controller' (known: ofmpc, neural-ofmpc, dwa, "
-                     "rpp, mppi, oracle)"}},
+                     "rpp, mppi, ofnav-mpc, oracle)"}},
         BadSpecCase{"UnknownNeuralOfmpcKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield_steps: 3\n",
                     {"line 5: unknown key 'shield_steps' in 'controller.neural-ofmpc' (known: "

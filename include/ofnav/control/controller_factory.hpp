@@ -14,6 +14,7 @@
 #include "ofnav/control/mppi.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/ofnav_mpc.hpp"
 #include "ofnav/control/oracle.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
 
@@ -26,7 +27,8 @@ struct ControllerSettings {
   DwaParams dwa{};
   RegulatedPurePursuitParams rpp{};
   MppiParams mppi{};
-  OracleParams oracle{};  ///< the evaluation-only clairvoyant controller
+  OracleParams oracle{};       ///< the evaluation-only clairvoyant controller
+  OfnavMpcParams ofnav_mpc{};  ///< ofnav's own controller's escape layer
   /// The residual network of "neural-ofmpc" (io::loadResidualModel); required for it.
   std::shared_ptr<const ResidualMlp> model;
 
@@ -38,6 +40,7 @@ struct ControllerSettings {
     v.group({"dwa", "", 0, 0, "the dynamic window approach"}, dwa);
     v.group({"rpp", "", 0, 0, "regulated pure pursuit"}, rpp);
     v.group({"mppi", "", 0, 0, "model predictive path integral control"}, mppi);
+    v.group({"ofnav-mpc", "", 0, 0, "ofnav's controller: OFMPC with escapes"}, ofnav_mpc);
     v.group({"oracle", "", 0, 0, "the clairvoyant ceiling (evaluation only)"}, oracle);
   }
 };
@@ -60,7 +63,8 @@ struct ControllerContext {
 
 /// The built-in names, "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated
 /// Pure Pursuit, Nav2), "mppi" (Williams et al. 2017, configured as Nav2's MPPI controller),
-/// "oracle" (clairvoyant, evaluation only: ControllerContext::obstacle_future), then the
+/// "ofnav-mpc" (ofnav's own: OFMPC with escapes, control/ofnav_mpc.hpp), "oracle"
+/// (clairvoyant, evaluation only: ControllerContext::obstacle_future), then the
 /// registered ones in registration order. A copy: safe while another thread
 /// registers.
 std::vector<std::string> controllerNames();

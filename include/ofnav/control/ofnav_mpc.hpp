@@ -1,0 +1,79 @@
+// `ofnav-mpc`: ofnav's own controller. OFMPC (paper §IV) tracks the path; an escape layer
+// (control/evasion.hpp) makes sure the robot is never where a non-reacting obstacle will walk.
+//
+// Each step:
+//   1. OFMPC computes u_of, with its speed law and its stop overrides.
+//   2. Threat check: u_of held for evasion.hold_s, then a stop and a wait until
+//      evasion.horizon_s, against constant-velocity predictions and the distance field. Clear:
+//      u_of is sent, with OFMPC's status.
+//   3. Otherwise the escapes (pure pursuit along the path at each speed, and a lattice of held
+//      (v, omega) targets, each followed by a stop) are rolled out the same way, and the best
+//      is sent (evasion.hpp's betterOutcome: the clear one that gets furthest along the path,
+//      else the one hit last). u_of's own rollout competes too, so an escape is taken only when
+//      it is better.
+// The paper's Neural-OFMPC answers danger by stopping; a stop that an obstacle then walks into
+// is the failure this controller exists to avoid (docs/experiments/evasion.md).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "ofnav/control/evasion.hpp"
+#include "ofnav/control/ofmpc.hpp"
+
+namespace ofnav {
+
+struct OfnavMpcParams {
+  EvasionParams evasion{};
+
+  /// The parameter table: the escape layer's (OFMPC's are controller.ofmpc.*).
+  template <class V>
+  void describe(V& v) {
+    evasion.describe(v);
+  }
+  void validate() const { evasion.validate(); }
+};
+
+class OfnavMpc final : public Controller {
+ public:
+  /// `field` must outlive the controller. Throws std::invalid_argument on invalid parameters.
+  OfnavMpc(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
+           OfmpcParams ofmpc, OfnavMpcParams params = {});
+
+  std::string_view name() const override { return "ofnav-mpc"; }
+
+  /// What the last step did, for tests and traces.
+  struct StepInfo {
+    UnicycleCommand ofmpc{};    ///< u_of
+    bool threat = false;        ///< u_of's rollout was not clear
+    bool escaped = false;       ///< an escape replaced u_of
+    ManeuverOutcome outcome{};  ///< of the command sent (u_of's when not escaped)
+    Maneuver maneuver{};        ///< the escape sent (when escaped)
+  };
+  const StepInfo& lastStep() const { return last_; }
+  const Ofmpc& ofmpc() const { return ofmpc_; }
+
+ private:
+  void doReset(const ReferencePath& path) override;
+  ControlResult doCompute(const ControlInput& input) override;
+  std::vector<ControllerCounter> counters() const override;
+
+  Ofmpc ofmpc_;
+  const DistanceField& field_;
+  ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
+  UnicycleLimits limits_;
+  double robot_radius_;
+  double dt_;
+  OfnavMpcParams params_;
+  std::array<Maneuver, kMaxManeuvers> maneuvers_{};
+  int maneuver_count_ = 0;
+  struct Counts {
+    std::size_t threats = 0;    ///< steps whose u_of rollout was not clear
+    std::size_t escapes = 0;    ///< steps that sent an escape instead
+    std::size_t unescaped = 0;  ///< threats with no clear maneuver at all
+  } counts_;
+  StepInfo last_;
+  std::array<Diagnostic, 3> values_{};
+};
+
+}  // namespace ofnav

@@ -1,0 +1,75 @@
+#include "ofnav/control/ofnav_mpc.hpp"
+
+namespace ofnav {
+
+OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double robot_radius,
+                   double dt, OfmpcParams ofmpc, OfnavMpcParams params)
+    : ofmpc_(field, limits, robot_radius, dt, ofmpc),
+      field_(field),
+      limits_(limits),
+      robot_radius_(robot_radius),
+      dt_(dt),
+      params_(params) {
+  params_.validate();
+}
+
+void OfnavMpc::doReset(const ReferencePath& path) {
+  ofmpc_.reset(path);
+  path_ = path;
+  counts_ = {};
+  last_ = {};
+  const EvasionContext context{
+      field_, path_, limits_, robot_radius_, dt_, ofmpc_.params().lookahead_m, params_.evasion};
+  maneuver_count_ = escapeManeuvers(context, maneuvers_);
+}
+
+ControlResult OfnavMpc::doCompute(const ControlInput& input) {
+  const ControlResult inner = ofmpc_.compute(input);
+  last_ = {};
+  last_.ofmpc = inner.command;
+  ControlResult out = inner;
+  if (inner.status != ControlStatus::AtGoal) {
+    const EvasionContext context{
+        field_, path_, limits_, robot_radius_, dt_, ofmpc_.params().lookahead_m, params_.evasion};
+    const double s = ofmpc_.diagnostics().progress_s;
+    const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
+    ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, input.obstacles, context);
+    last_.outcome = best;
+    if (!best.clear()) {
+      last_.threat = true;
+      ++counts_.threats;
+      int chosen = -1;
+      for (int i = 0; i < maneuver_count_; ++i) {
+        const ManeuverOutcome o =
+            rollOut(maneuvers_[i], input.pose, s, input.previous, input.obstacles, context);
+        if (betterOutcome(o, best)) {
+          best = o;
+          chosen = i;
+        }
+      }
+      if (!best.clear()) ++counts_.unescaped;
+      if (chosen >= 0) {
+        ++counts_.escapes;
+        last_.escaped = true;
+        last_.outcome = best;
+        last_.maneuver = maneuvers_[chosen];
+        out.command = best.first;
+        out.status =
+            best.first.v < input.previous.v - 1e-12 ? ControlStatus::Braking : ControlStatus::Ok;
+      }
+    }
+  }
+  values_ = {Diagnostic{"threat", last_.threat ? 1.0 : 0.0},
+             Diagnostic{"escaped", last_.escaped ? 1.0 : 0.0},
+             Diagnostic{"contact_s", last_.outcome.contact_s}};
+  out.diagnostics = values_;
+  return out;
+}
+
+std::vector<ControllerCounter> OfnavMpc::counters() const {
+  return {{"evasion_threats", counts_.threats},
+          {"evasion_escapes", counts_.escapes},
+          {"evasion_unescaped", counts_.unescaped}};
+}
+
+}  // namespace ofnav
