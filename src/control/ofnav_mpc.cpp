@@ -3,35 +3,43 @@
 namespace ofnav {
 
 OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double robot_radius,
-                   double dt, OfmpcParams ofmpc, OfnavMpcParams params)
-    : ofmpc_(field, limits, robot_radius, dt, ofmpc),
+                   double dt, OfmpcParams ofmpc, RegulatedPurePursuitParams rpp,
+                   OfnavMpcParams params)
+    : lookahead_m_(ofmpc.lookahead_m),
       field_(field),
       limits_(limits),
       robot_radius_(robot_radius),
       dt_(dt),
       params_(params) {
   params_.validate();
+  if (params_.tracker == Tracker::Rpp) {
+    tracker_ = std::make_unique<RegulatedPurePursuit>(field, limits, robot_radius, dt, rpp);
+  } else {
+    tracker_ = std::make_unique<Ofmpc>(field, limits, robot_radius, dt, ofmpc);
+  }
 }
 
 void OfnavMpc::doReset(const ReferencePath& path) {
-  ofmpc_.reset(path);
+  tracker_->reset(path);
   path_ = path;
+  progress_.reset();
   counts_ = {};
   last_ = {};
-  const EvasionContext context{
-      field_, path_, limits_, robot_radius_, dt_, ofmpc_.params().lookahead_m, params_.evasion};
+  const EvasionContext context{field_, path_,        limits_,        robot_radius_,
+                               dt_,    lookahead_m_, params_.evasion};
   maneuver_count_ = escapeManeuvers(context, maneuvers_);
 }
 
 ControlResult OfnavMpc::doCompute(const ControlInput& input) {
-  const ControlResult inner = ofmpc_.compute(input);
+  const ControlResult inner = tracker_->compute(input);
   last_ = {};
-  last_.ofmpc = inner.command;
+  last_.tracker = inner.command;
+  progress_.update(path_, Vec2(input.pose.x, input.pose.y));
+  const double s = progress_.s();
   ControlResult out = inner;
   if (inner.status != ControlStatus::AtGoal) {
-    const EvasionContext context{
-        field_, path_, limits_, robot_radius_, dt_, ofmpc_.params().lookahead_m, params_.evasion};
-    const double s = ofmpc_.diagnostics().progress_s;
+    const EvasionContext context{field_, path_,        limits_,        robot_radius_,
+                                 dt_,    lookahead_m_, params_.evasion};
     const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
     ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, input.obstacles, context);
     last_.outcome = best;

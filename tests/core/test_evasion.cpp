@@ -9,6 +9,7 @@
 
 #include "ofnav/control/evasion.hpp"
 #include "ofnav/control/ofnav_mpc.hpp"
+#include "ofnav/control/regulated_pure_pursuit.hpp"
 #include "ofnav/map/distance_field.hpp"
 
 namespace ofnav {
@@ -96,14 +97,14 @@ TEST(OfnavMpc, AStandingRobotOnACollisionCourseMoves) {
   // OFMPC stops for it (its clearance is below d_safe), and standing there is predicted to be
   // hit, so ofnav-mpc drives on along the path, past the obstacle's line.
   Plane p;
-  OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{});
+  OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt);
   ctl.reset(p.path);
   const ObstacleState o{{6.0, 3.0}, {-0.35, -0.35}, 0.25, true};
   ControlInput in;
   in.pose = {5.0, 2.0, 0.0};
   in.obstacles = std::span(&o, 1);
   const ControlResult r = ctl.compute(in);
-  EXPECT_LE(ctl.lastStep().ofmpc.v, 1e-12) << "OFMPC itself should stand here";
+  EXPECT_LE(ctl.lastStep().tracker.v, 1e-12) << "OFMPC itself should stand here";
   EXPECT_TRUE(ctl.lastStep().threat);
   EXPECT_TRUE(ctl.lastStep().escaped);
   EXPECT_GT(r.command.v, 0.0);
@@ -111,28 +112,42 @@ TEST(OfnavMpc, AStandingRobotOnACollisionCourseMoves) {
   EXPECT_EQ(ctl.stats().counter("evasion_escapes"), 1u);
 }
 
-TEST(OfnavMpc, WithNoThreatItIsOfmpc) {
-  // The same robot, the obstacle walking away (and, second, none at all): the command is
-  // OFMPC's own, bit for bit, and nothing is counted.
+TEST(OfnavMpc, WithNoThreatItIsItsTracker) {
+  // The same robot, the obstacle walking away (and, second, none at all): the command is the
+  // tracker's own, bit for bit, and nothing is counted.
   Plane p;
-  OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{});
+  OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt);
   Ofmpc ref(p.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{});
+  OfnavMpcParams with_rpp;
+  with_rpp.tracker = Tracker::Rpp;
+  OfnavMpc ctl_rpp(p.field, UnicycleLimits{}, kRobotRadius, kDt, {}, {}, with_rpp);
+  RegulatedPurePursuit ref_rpp(p.field, UnicycleLimits{}, kRobotRadius, kDt);
+  ctl_rpp.reset(p.path);
+  ref_rpp.reset(p.path);
   ctl.reset(p.path);
   ref.reset(p.path);
   const ObstacleState away{{6.0, 3.0}, {0.35, 0.35}, 0.25, true};
   ControlInput in;
   in.pose = {5.0, 2.0, 0.0};
   in.obstacles = std::span(&away, 1);
+  ControlInput in_rpp = in;
   for (int k = 0; k < 40; ++k) {
     const ControlResult a = ctl.compute(in), b = ref.compute(in);
     ASSERT_EQ(a.command.v, b.command.v);
     ASSERT_EQ(a.command.omega, b.command.omega);
     ASSERT_EQ(a.status, b.status);
+    const ControlResult c = ctl_rpp.compute(in_rpp), d = ref_rpp.compute(in_rpp);
+    ASSERT_EQ(c.command.v, d.command.v);
+    ASSERT_EQ(c.command.omega, d.command.omega);
+    in_rpp.previous = c.command;
+    in_rpp.pose = integrateArc(in_rpp.pose, c.command, kDt);
+    ++in_rpp.step;
     in.previous = a.command;
     in.pose = integrateArc(in.pose, a.command, kDt);
     ++in.step;
   }
   EXPECT_EQ(ctl.stats().counter("evasion_threats"), 0u);
+  EXPECT_EQ(ctl_rpp.stats().counter("evasion_threats"), 0u);
   // At the goal, with nothing around, the robot stands.
   ctl.reset(ReferencePath{{{5.0, 2.0}, {5.1, 2.0}}});
   ControlInput at_goal;

@@ -16,19 +16,29 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "ofnav/control/evasion.hpp"
 #include "ofnav/control/ofmpc.hpp"
+#include "ofnav/control/regulated_pure_pursuit.hpp"
 
 namespace ofnav {
 
+enum class Tracker : unsigned char { Ofmpc, Rpp };
+inline constexpr ParamChoice<Tracker> kTrackers[] = {{"ofmpc", Tracker::Ofmpc},
+                                                     {"rpp", Tracker::Rpp}};
+
 struct OfnavMpcParams {
+  Tracker tracker = Tracker::Ofmpc;
   EvasionParams evasion{};
 
-  /// The parameter table: the escape layer's (OFMPC's are controller.ofmpc.*).
+  /// The parameter table: the escape layer's (the trackers' are controller.ofmpc.* and
+  /// controller.rpp.*).
   template <class V>
   void describe(V& v) {
+    v.choice({"tracker", "", 0, 0, "what follows the path between escapes"}, tracker,
+             std::span<const ParamChoice<Tracker>>(kTrackers));
     evasion.describe(v);
   }
   void validate() const { evasion.validate(); }
@@ -38,27 +48,28 @@ class OfnavMpc final : public Controller {
  public:
   /// `field` must outlive the controller. Throws std::invalid_argument on invalid parameters.
   OfnavMpc(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
-           OfmpcParams ofmpc, OfnavMpcParams params = {});
+           OfmpcParams ofmpc = {}, RegulatedPurePursuitParams rpp = {}, OfnavMpcParams params = {});
 
   std::string_view name() const override { return "ofnav-mpc"; }
 
   /// What the last step did, for tests and traces.
   struct StepInfo {
-    UnicycleCommand ofmpc{};    ///< u_of
+    UnicycleCommand tracker{};  ///< the tracker's command
     bool threat = false;        ///< u_of's rollout was not clear
     bool escaped = false;       ///< an escape replaced u_of
     ManeuverOutcome outcome{};  ///< of the command sent (u_of's when not escaped)
     Maneuver maneuver{};        ///< the escape sent (when escaped)
   };
   const StepInfo& lastStep() const { return last_; }
-  const Ofmpc& ofmpc() const { return ofmpc_; }
 
  private:
   void doReset(const ReferencePath& path) override;
   ControlResult doCompute(const ControlInput& input) override;
   std::vector<ControllerCounter> counters() const override;
 
-  Ofmpc ofmpc_;
+  std::unique_ptr<Controller> tracker_;
+  double lookahead_m_;
+  PathProgress progress_;
   const DistanceField& field_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
   UnicycleLimits limits_;
