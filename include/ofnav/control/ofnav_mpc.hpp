@@ -1,15 +1,16 @@
-// `ofnav-mpc`: ofnav's own controller. OFMPC (paper §IV) tracks the path; an escape layer
-// (control/evasion.hpp) makes sure the robot is never where a non-reacting obstacle will walk.
+// `ofnav-mpc`: ofnav's own controller. A tracker (OFMPC, paper §IV, by default; or Regulated
+// Pure Pursuit) follows the path; an escape layer (control/evasion.hpp) makes sure the robot is
+// never where a non-reacting obstacle will walk.
 //
 // Each step:
-//   1. OFMPC computes u_of, with its speed law and its stop overrides.
-//   2. Threat check: u_of held for evasion.hold_s, then a stop and a wait until
+//   1. The tracker computes its command u (OFMPC: with its speed law and stop overrides).
+//   2. Threat check: u held for evasion.hold_s, then a stop and a wait until
 //      evasion.horizon_s, against constant-velocity predictions and the distance field. Clear:
-//      u_of is sent, with OFMPC's status.
+//      u is sent, with the tracker's status.
 //   3. Otherwise the escapes (pure pursuit along the path at each speed, and a lattice of held
 //      (v, omega) targets, each followed by a stop) are rolled out the same way, and the best
 //      is sent (evasion.hpp's betterOutcome: the clear one that gets furthest along the path,
-//      else the one hit last). u_of's own rollout competes too, so an escape is taken only when
+//      else the one hit last). u's own rollout competes too, so an escape is taken only when
 //      it is better.
 // The paper's Neural-OFMPC answers danger by stopping; a stop that an obstacle then walks into
 // is the failure this controller exists to avoid (docs/experiments/evasion.md).
