@@ -119,14 +119,13 @@ class MarkdownRows {
     rows.push_back(std::move(r));
   }
   Row make(const ParamInfo& info, const std::string& value, const std::string& range) const {
-    // A '|' in the text (|beta - 1|) would end the cell: escaped as Markdown does.
-    std::string doc;
-    for (char ch : info.doc) doc += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    std::string doc = escape(std::string(info.doc));
     // A required key has no default.
     if (info.required) doc = "required: " + doc;
     return {fmt::format("`{}{}`", prefix_, info.name), std::string(info.unit), range,
             info.required ? "—" : escape(value), doc};
   }
+  /// A '|' in the text (|beta - 1|) would end the cell: escaped as Markdown does.
   static std::string escape(const std::string& text) {
     std::string out;
     for (char ch : text) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
@@ -221,14 +220,9 @@ std::vector<Section> scenarioTables() {
       {"map.generator", "`map.generator`", table("map.generator.", MapGeneratorOptions{})},
       {"robot", "`robot`", table("robot.", RobotBlock{s.robot_radius_m, s.limits})},
       {"start_goal", "`start_goal`",
-       variantTable(
-           "start_goal.", std::span<const ParamChoice<StartGoalMode>>(StartGoalSpec::kModes),
-           [](StartGoalMode m) {
-             StartGoalSpec sg;
-             sg.mode = m;
-             return sg;
-           },
-           "mode", "modes")},
+       variantTable("start_goal.",
+                    std::span<const ParamChoice<StartGoalMode>>(StartGoalSpec::kModes),
+                    StartGoalSpec::forMode, "mode", "modes")},
       {"obstacles", "`obstacles[i]`",
        variantTable("obstacles[i].", std::span<const ParamChoice<MotionModel>>(kMotionModels),
                     ObstacleGroupSpec::forModel, "model", "models")},

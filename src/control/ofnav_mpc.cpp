@@ -10,7 +10,8 @@ OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double rob
       limits_(limits),
       robot_radius_(robot_radius),
       dt_(dt),
-      params_(params) {
+      params_(params),
+      context_{field_, path_, limits_, robot_radius_, dt_, lookahead_m_, params_.evasion} {
   params_.validate();
   if (params_.tracker == Tracker::Rpp) {
     tracker_ = std::make_unique<RegulatedPurePursuit>(field, limits, robot_radius, dt, rpp);
@@ -25,9 +26,7 @@ void OfnavMpc::doReset(const ReferencePath& path) {
   progress_.reset();
   counts_ = {};
   last_ = {};
-  const EvasionContext context{field_, path_,        limits_,        robot_radius_,
-                               dt_,    lookahead_m_, params_.evasion};
-  maneuver_count_ = escapeManeuvers(context, maneuvers_);
+  maneuver_count_ = escapeManeuvers(context_, maneuvers_);
 }
 
 ControlResult OfnavMpc::doCompute(const ControlInput& input) {
@@ -38,10 +37,8 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
   const double s = progress_.s();
   ControlResult out = inner;
   if (inner.status != ControlStatus::AtGoal) {
-    const EvasionContext context{field_, path_,        limits_,        robot_radius_,
-                                 dt_,    lookahead_m_, params_.evasion};
     const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
-    ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, input.obstacles, context);
+    ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, input.obstacles, context_);
     last_.outcome = best;
     if (!best.clear()) {
       last_.threat = true;
@@ -49,7 +46,7 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
       int chosen = -1;
       for (int i = 0; i < maneuver_count_; ++i) {
         const ManeuverOutcome o =
-            rollOut(maneuvers_[i], input.pose, s, input.previous, input.obstacles, context);
+            rollOut(maneuvers_[i], input.pose, s, input.previous, input.obstacles, context_);
         if (betterOutcome(o, best)) {
           best = o;
           chosen = i;

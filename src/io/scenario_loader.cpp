@@ -20,8 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using detail::describe;
-using detail::markSuffix;
-using detail::parseYamlNumber;
 using Reader = detail::YamlReader;
 
 MapSpec readMap(const Reader& r, const YAML::Node& node) {
@@ -83,21 +81,28 @@ VariantKeys variantKeys(std::span<const ParamChoice<E>> choices, Make make) {
   return k;
 }
 
-/// Rejects a key of another variant's table than `spec`'s ("only applies to model: linear
-/// (this group is random_walk)").
-template <class Spec>
-void checkVariantKeys(const Reader& r, const YAML::Node& node, const std::string& p,
-                      const VariantKeys& keys, const Spec& spec, std::string_view choice,
-                      const std::string& current) {
+/// Reads the choice `selector` of a table whose rows depend on it, after rejecting keys of no
+/// variant; a key of another variant's rows is an error naming the variants it applies to
+/// ("only applies to model: linear (this group is random_walk)"). Returns the defaults of the
+/// chosen variant (`make(choice)`), whose values the caller then reads.
+template <class E, class Make>
+auto readVariant(const Reader& r, const YAML::Node& node, const std::string& p,
+                 const VariantKeys& keys, std::span<const ParamChoice<E>> choices,
+                 const ParamInfo& selector, E value, Make make, std::string_view noun) {
+  r.checkKeys(node, p, keys.all);
+  detail::ParamReader(r, node, p).choice(selector, value, choices);
+  auto spec = make(value);
   const std::vector<std::string_view> own = tableKeys(spec);
   for (std::size_t k = 0; k < keys.all.size(); ++k) {
     const YAML::Node n = Reader::child(node, keys.all[k]);
     if (n.IsDefined() && std::find(own.begin(), own.end(), keys.all[k]) == own.end()) {
       r.fail(p + "." + std::string(keys.all[k]), n,
-             "only applies to " + std::string(choice) + ": " + keys.variantsOf(k) + " (" + current +
+             "only applies to " + std::string(selector.name) + ": " + keys.variantsOf(k) +
+                 " (this " + std::string(noun) + " is " + std::string(choiceName(value, choices)) +
                  ")");
     }
   }
+  return spec;
 }
 
 void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
@@ -109,37 +114,22 @@ void readRobot(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
 
 void readStartGoal(const Reader& r, const YAML::Node& node, ScenarioSpec& s) {
   const auto modes = std::span<const ParamChoice<StartGoalMode>>(StartGoalSpec::kModes);
-  static const VariantKeys keys = variantKeys(modes, [](StartGoalMode m) {
-    StartGoalSpec sg;
-    sg.mode = m;
-    return sg;
-  });
+  static const VariantKeys keys = variantKeys(modes, StartGoalSpec::forMode);
   const std::string p = "start_goal";
-  r.checkKeys(node, p, keys.all);
-  StartGoalSpec& sg = s.start_goal;
-  detail::ParamReader(r, node, p).choice({"mode", "", 0, 0, ""}, sg.mode, modes);
-  checkVariantKeys(
-      r, node, p, keys, sg, "mode",
-      std::string("this block is ") + (sg.mode == StartGoalMode::Fixed ? "fixed" : "sampled"));
-  detail::readParamValues(r, node, p, sg);
+  s.start_goal = readVariant(r, node, p, keys, modes, {"mode", "", 0, 0, ""},
+                             StartGoalMode::Sampled, StartGoalSpec::forMode, "block");
+  detail::readParamValues(r, node, p, s.start_goal);
 }
 
-/// One obstacle group, through the table of its model (ObstacleGroupSpec::describe): a key of
-/// another model's table names the models it applies to.
+/// One obstacle group, through the table of its model (ObstacleGroupSpec::describe).
 ObstacleGroupSpec readGroup(const Reader& r, const YAML::Node& node, std::size_t index) {
-  static const VariantKeys keys = variantKeys(
-      std::span<const ParamChoice<MotionModel>>(kMotionModels), ObstacleGroupSpec::forModel);
+  const auto models = std::span<const ParamChoice<MotionModel>>(kMotionModels);
+  static const VariantKeys keys = variantKeys(models, ObstacleGroupSpec::forModel);
   const std::string p = "obstacles[" + std::to_string(index) + "]";
   if (!node.IsMap()) r.fail(p, node, "expected a map describing a group, got " + describe(node));
-  r.checkKeys(node, p, keys.all);
-  if (!node["model"].IsDefined()) r.fail(p + ".model", node, "missing");
-  MotionModel model = MotionModel::Linear;
-  detail::ParamReader(r, node, p)
-      .choice({"model", "", 0, 0, ""}, model,
-              std::span<const ParamChoice<MotionModel>>(kMotionModels));
-  ObstacleGroupSpec g = ObstacleGroupSpec::forModel(model);
+  ObstacleGroupSpec g = readVariant(r, node, p, keys, models, {"model", "", 0, 0, "", true},
+                                    MotionModel::Linear, ObstacleGroupSpec::forModel, "group");
   g.name = "group" + std::to_string(index);
-  checkVariantKeys(r, node, p, keys, g, "model", "this group is " + std::string(toString(model)));
   detail::readParamValues(r, node, p, g);
   try {
     g.validate();

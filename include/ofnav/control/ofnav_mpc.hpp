@@ -56,9 +56,9 @@ class OfnavMpc final : public Controller {
   /// What the last step did, for tests and traces.
   struct StepInfo {
     UnicycleCommand tracker{};  ///< the tracker's command
-    bool threat = false;        ///< u_of's rollout was not clear
-    bool escaped = false;       ///< an escape replaced u_of
-    ManeuverOutcome outcome{};  ///< of the command sent (u_of's when not escaped)
+    bool threat = false;        ///< the tracker command's rollout was not clear
+    bool escaped = false;       ///< an escape replaced the tracker's command
+    ManeuverOutcome outcome{};  ///< of the command sent (the tracker's when not escaped)
     Maneuver maneuver{};        ///< the escape sent (when escaped)
   };
   const StepInfo& lastStep() const { return last_; }
@@ -77,10 +77,11 @@ class OfnavMpc final : public Controller {
   double robot_radius_;
   double dt_;
   OfnavMpcParams params_;
+  EvasionContext context_;  ///< refers to field_ and path_
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
   int maneuver_count_ = 0;
   struct Counts {
-    std::size_t threats = 0;    ///< steps whose u_of rollout was not clear
+    std::size_t threats = 0;    ///< steps whose tracker command was not clear
     std::size_t escapes = 0;    ///< steps that sent an escape instead
     std::size_t unescaped = 0;  ///< threats with no clear maneuver at all
   } counts_;

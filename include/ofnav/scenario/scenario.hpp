@@ -184,6 +184,13 @@ struct StartGoalSpec {
   Vec2 goal{0.0, 0.0};           ///< fixed mode
   StartGoalSampling sampling{};  ///< sampled mode
 
+  /// The defaults of a block in `mode`.
+  static StartGoalSpec forMode(StartGoalMode mode) {
+    StartGoalSpec sg;
+    sg.mode = mode;
+    return sg;
+  }
+
   static constexpr ParamChoice<StartGoalMode> kModes[] = {{"sampled", StartGoalMode::Sampled},
                                                           {"fixed", StartGoalMode::Fixed}};
   /// The `start_goal` block; its rows follow the mode (as an obstacle group's its model).
