@@ -35,7 +35,9 @@ rm -rf "$out"; mkdir -p "$out/eval"
   >/dev/null
 for s in scenarios/*.yaml; do
   n=$(basename "$s" .yaml)
-  "$ofnav" eval --scenario "$s" --runs "$runs" --seed 1 --out "$out/eval/$n" >/dev/null
+  # The paper's Table I pair, the default list before ofnav-mpc led it.
+  "$ofnav" eval --scenario "$s" --runs "$runs" --seed 1 --out "$out/eval/$n" \
+    --configs astar+ofmpc,improved-astar+ofmpc >/dev/null
 done
 if [ "${TRAIN:-0}" = 1 ]; then
   "$ofnav" train --config configs/train.yaml --seed 1 --out "$out/train" >/dev/null

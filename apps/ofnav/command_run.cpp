@@ -89,7 +89,7 @@ struct RunArgs {
   std::string model = kDefaultModel;
   std::string scenario;
   std::uint64_t seed = 1;
-  std::string config = "improved-astar+ofmpc";
+  std::string config = "improved-astar+ofnav-mpc";
   std::string png, trace;
   bool json = false;
   bool print_config = false;
@@ -181,7 +181,8 @@ struct EvalArgs {
   std::string scenario;
   std::size_t runs = 100;
   std::uint64_t seed = 1;
-  std::string configs = "astar+ofmpc,improved-astar+ofmpc";
+  /// ofnav's controller, then the paper's Table I pair.
+  std::string configs = "improved-astar+ofnav-mpc,astar+ofmpc,improved-astar+ofmpc";
   int threads = 0;
   std::string out;
   bool quiet = false;
@@ -234,7 +235,7 @@ void registerRunCommands(CLI::App& app, Action& action) {
   run->add_option("--seed", run_args->seed,
                   "Run seed (the run_seed column of an eval's runs.csv reproduces that run)")
       ->check(notNegative());
-  run->add_option("--config", run_args->config, "PLANNER+CONTROLLER, e.g. improved-astar+ofmpc")
+  run->add_option("--config", run_args->config, "PLANNER+CONTROLLER, e.g. improved-astar+mppi")
       ->capture_default_str();
   run->add_option("--png", run_args->png, "Write the paper's Fig. 2 for this episode");
   run->add_option("--trace", run_args->trace, "Write the per-step trace as JSON");

@@ -43,8 +43,8 @@ NamedRegistry<ControllerBuilder>& registry() {
         }},
        {"ofnav-mpc",
         [](Ctx c, Set s) -> std::unique_ptr<Controller> {
-          return std::make_unique<OfnavMpc>(c.field, c.limits, c.robot_radius_m, c.dt, s.ofmpc,
-                                            s.rpp, s.ofnav_mpc);
+          return std::make_unique<OfnavMpc>(c.field, c.limits, c.robot_radius_m, c.dt, s.rpp,
+                                            s.ofnav_mpc);
         }},
        {"oracle", [](Ctx c, Set s) -> std::unique_ptr<Controller> {
           if (!c.obstacle_future) {

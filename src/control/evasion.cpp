@@ -40,11 +40,80 @@ void EvasionParams::validate() const {
   }
 }
 
+int horizonSteps(const EvasionParams& params, double dt) {
+  return wholeSteps(params.horizon_s, dt);
+}
+
+void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
+                                 const DistanceField& field, double dt, int steps,
+                                 const PredictionScope& scope) {
+  const double horizon = steps * dt;
+  const auto inScope = [&](const ObstacleState& o) {
+    return o.present && (o.position - scope.center).norm() - o.radius - scope.reach_m <=
+                            o.velocity.norm() * horizon;
+  };
+  // Which obstacles can come within reach: the rest are left out.
+  count_ = 0;
+  for (const ObstacleState& o : obstacles) count_ += inScope(o) ? 1 : 0;
+  steps_ = steps;
+  // Room for every perceived obstacle, so that allocation happens only when more are perceived
+  // than ever before, not whenever one more comes within reach.
+  const std::size_t most = obstacles.size();
+  positions_.reserve(static_cast<std::size_t>(steps + 1) * most);
+  radius_.reserve(most);
+  positions_.resize(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(count_));
+  radius_.resize(static_cast<std::size_t>(count_));
+  int i = 0;
+  for (const ObstacleState& o : obstacles) {
+    if (!inScope(o)) continue;
+    radius_[static_cast<std::size_t>(i)] = o.radius;
+    // p(k) = origin + v (k - k0) dt between turns off walls, as eq. 3 writes it.
+    Vec2 origin = o.position, v = o.velocity, p = origin;
+    int k0 = 0;
+    const double speed = v.norm();
+    // Free flight is certain while the disc is further from the walls than it can travel:
+    // checks are needed only once that budget runs out (sphere tracing on the field).
+    double budget = field.obstacleDistance(p) - o.radius;
+    for (int k = 0; k <= steps; ++k) {
+      positions_[static_cast<std::size_t>(k) * static_cast<std::size_t>(count_) +
+                 static_cast<std::size_t>(i)] = p;
+      if (k == steps) break;
+      Vec2 next = origin + v * ((k + 1 - k0) * dt);
+      budget -= speed * dt;
+      if (budget < 0.0) {
+        if (!field.isClear(next, o.radius)) {
+          // The outward normal from the field's slope (central differences, half a cell).
+          const double h = 0.5 * field.resolution();
+          const Vec2 n(
+              field.obstacleDistance(p + Vec2(h, 0)) - field.obstacleDistance(p - Vec2(h, 0)),
+              field.obstacleDistance(p + Vec2(0, h)) - field.obstacleDistance(p - Vec2(0, h)));
+          const double nn = n.norm();
+          if (nn > 1e-12 && v.dot(n / nn) < 0.0) {
+            v -= 2.0 * v.dot(n / nn) * (n / nn);
+          } else {
+            v = -v;
+          }
+          next = p + v * dt;
+          if (!field.isClear(next, o.radius)) {  // wedged: it stands
+            v = Vec2(0.0, 0.0);
+            next = p;
+          }
+          origin = next;
+          k0 = k + 1;
+        }
+        budget = field.obstacleDistance(next) - o.radius;
+      }
+      p = next;
+    }
+    ++i;
+  }
+}
+
 ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
-                        const UnicycleCommand& previous, std::span<const ObstacleState> obstacles,
+                        const UnicycleCommand& previous, const ObstaclePrediction& prediction,
                         const EvasionContext& c) {
   const EvasionParams& p = c.params;
-  const int steps = wholeSteps(p.horizon_s, c.dt);
+  const int steps = std::min(wholeSteps(p.horizon_s, c.dt), prediction.steps());
   const int hold = wholeSteps(p.hold_s, c.dt);
   const double static_radius = c.robot_radius_m + p.static_margin_m;
   ManeuverOutcome out;
@@ -72,14 +141,13 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
     }
     // Robot and obstacle both move on a straight chord within the step: the relative position
     // is linear in time, so its closest approach on [t0, t1] is exact.
-    for (const ObstacleState& o : obstacles) {
-      if (!o.present) continue;
-      const Vec2 d0 = before - (o.position + o.velocity * t0);
-      const Vec2 d1 = now - (o.position + o.velocity * t1);
+    for (int i = 0; i < prediction.count(); ++i) {
+      const Vec2 d0 = before - prediction.at(i, k - 1);
+      const Vec2 d1 = now - prediction.at(i, k);
       const Vec2 e = d1 - d0;
       const double ee = e.squaredNorm();
       const double f = ee > 1e-18 ? std::clamp(-d0.dot(e) / ee, 0.0, 1.0) : 0.0;
-      const double reach = c.robot_radius_m + o.radius;
+      const double reach = c.robot_radius_m + prediction.radius(i);
       const double gap = (d0 + f * e).norm() - reach;
       out.min_gap_m = std::min(out.min_gap_m, gap);
       const double margin = p.margin_m;
@@ -112,18 +180,18 @@ bool betterOutcome(const ManeuverOutcome& a, const ManeuverOutcome& b) {
 
 int escapeManeuvers(const EvasionContext& c, std::span<Maneuver, kMaxManeuvers> out) {
   const int ns = c.params.speed_levels, nt = c.params.turn_levels;
-  const auto speed = [&](int i) {
-    return c.limits.v_min + (c.limits.v_max - c.limits.v_min) * i / (ns - 1);
-  };
+  // Forward speeds evenly across [0, v_max]; a robot that can reverse adds v_min.
+  const auto speed = [&](int i) { return c.limits.v_max * i / (ns - 1); };
   int n = 0;
-  for (int i = 0; i < ns; ++i) {
-    if (speed(i) > 0.0) out[n++] = {Maneuver::Kind::FollowPath, speed(i), 0.0};
+  for (int i = 1; i < ns; ++i) out[n++] = {Maneuver::Kind::FollowPath, speed(i), 0.0};
+  const auto turn = [&](int j) {
+    return nt == 1 ? 0.0 : c.limits.omega_max * (2.0 * j / (nt - 1) - 1.0);
+  };
+  if (c.limits.v_min < 0.0) {
+    for (int j = 0; j < nt; ++j) out[n++] = {Maneuver::Kind::Hold, c.limits.v_min, turn(j)};
   }
   for (int i = 0; i < ns; ++i) {
-    for (int j = 0; j < nt; ++j) {
-      const double w = nt == 1 ? 0.0 : c.limits.omega_max * (2.0 * j / (nt - 1) - 1.0);
-      out[n++] = {Maneuver::Kind::Hold, speed(i), w};
-    }
+    for (int j = 0; j < nt; ++j) out[n++] = {Maneuver::Kind::Hold, speed(i), turn(j)};
   }
   return n;
 }

@@ -314,10 +314,11 @@ UnicycleCommand Mppi::step(const ControlInput& input) {
     resetSequence();  // Nav2's fallback: start over from a zero sequence
   }
   if (last_.all_collide || last_.optimal_collides) {
-    // No valid sequence: brake as hard as the limits allow along the current arc.
+    // No valid sequence: brake towards rest as hard as the limits allow along the current arc.
     last_.braking = true;
     resetSequence();
-    return send(applyLimits({limits_.v_min, input.previous.omega}, input.previous, limits_, dt_));
+    return send(applyLimits({std::clamp(0.0, limits_.v_min, limits_.v_max), input.previous.omega},
+                            input.previous, limits_, dt_));
   }
 
   const UnicycleCommand command =

@@ -109,9 +109,11 @@ UnicycleCommand NeuralOfmpc::step(const ControlInput& input) {
   if (shieldAccepts(u_of, input.pose, input.obstacles, shield_context_, params_.shield)) {
     return u_of;
   }
-  // u_of is not provably safe either: brake as hard as the limits allow, holding omega_of.
+  // u_of is not provably safe either: brake towards rest as hard as the limits allow, holding
+  // omega_of (towards 0, not v_min: a robot that can reverse does not back away blind).
   last_.emergency_brake = true;
-  return applyLimits({limits_.v_min, u_of.omega}, input.previous, limits_, dt_);
+  return applyLimits({std::clamp(0.0, limits_.v_min, limits_.v_max), u_of.omega}, input.previous,
+                     limits_, dt_);
 }
 
 }  // namespace ofnav

@@ -1,27 +1,23 @@
 #include "ofnav/control/ofnav_mpc.hpp"
 
+#include <algorithm>
+
 namespace ofnav {
 
 OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double robot_radius,
-                   double dt, OfmpcParams ofmpc, RegulatedPurePursuitParams rpp,
-                   OfnavMpcParams params)
-    : lookahead_m_(ofmpc.lookahead_m),
+                   double dt, RegulatedPurePursuitParams rpp, OfnavMpcParams params)
+    : tracker_(field, limits, robot_radius, dt, rpp),
       field_(field),
       limits_(limits),
       robot_radius_(robot_radius),
       dt_(dt),
       params_(params),
-      context_{field_, path_, limits_, robot_radius_, dt_, lookahead_m_, params_.evasion} {
+      context_{field_, path_, limits_, robot_radius_, dt_, rpp.lookahead_dist, params_.evasion} {
   params_.validate();
-  if (params_.tracker == Tracker::Rpp) {
-    tracker_ = std::make_unique<RegulatedPurePursuit>(field, limits, robot_radius, dt, rpp);
-  } else {
-    tracker_ = std::make_unique<Ofmpc>(field, limits, robot_radius, dt, ofmpc);
-  }
 }
 
 void OfnavMpc::doReset(const ReferencePath& path) {
-  tracker_->reset(path);
+  tracker_.reset(path);
   path_ = path;
   progress_.reset();
   counts_ = {};
@@ -30,15 +26,23 @@ void OfnavMpc::doReset(const ReferencePath& path) {
 }
 
 ControlResult OfnavMpc::doCompute(const ControlInput& input) {
-  const ControlResult inner = tracker_->compute(input);
+  const ControlResult inner = tracker_.compute(input);
   last_ = {};
   last_.tracker = inner.command;
   progress_.update(path_, Vec2(input.pose.x, input.pose.y));
   const double s = progress_.s();
   ControlResult out = inner;
   if (inner.status != ControlStatus::AtGoal) {
+    // Where a maneuver can take the robot: at most |v|max for hold_s, then its braking distance
+    // (over-estimated as |v|max^2 / a_max), plus a step either side.
+    const double v_top = std::max(limits_.v_max, -limits_.v_min);
+    const PredictionScope scope{
+        Vec2(input.pose.x, input.pose.y),
+        v_top * (params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) + robot_radius_ +
+            params_.evasion.margin_m};
+    prediction_.predict(input.obstacles, field_, dt_, horizonSteps(params_.evasion, dt_), scope);
     const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
-    ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, input.obstacles, context_);
+    ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, prediction_, context_);
     last_.outcome = best;
     if (!best.clear()) {
       last_.threat = true;
@@ -46,7 +50,7 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
       int chosen = -1;
       for (int i = 0; i < maneuver_count_; ++i) {
         const ManeuverOutcome o =
-            rollOut(maneuvers_[i], input.pose, s, input.previous, input.obstacles, context_);
+            rollOut(maneuvers_[i], input.pose, s, input.previous, prediction_, context_);
         if (betterOutcome(o, best)) {
           best = o;
           chosen = i;

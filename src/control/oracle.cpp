@@ -55,9 +55,10 @@ Oracle::Oracle(const DistanceField& field, const UnicycleLimits& limits, double 
   replan_steps_ = wholeSteps(params_.replan_s, dt);
   segment_travel_ =
       std::max(std::abs(limits_.v_max), std::abs(limits_.v_min)) * segment_steps_ * dt;
-  for (int i = 0; i < params_.speed_levels; ++i) {
-    const double v = limits_.v_min + (limits_.v_max - limits_.v_min) * i /
-                                         static_cast<double>(params_.speed_levels - 1);
+  // Forward speeds evenly across [0, v_max]; a robot that can reverse adds v_min.
+  for (int i = limits_.v_min < 0.0 ? -1 : 0; i < params_.speed_levels; ++i) {
+    const double v = i < 0 ? limits_.v_min
+                           : limits_.v_max * i / static_cast<double>(params_.speed_levels - 1);
     for (int j = 0; j < params_.turn_levels; ++j) {
       const double w = params_.turn_levels == 1
                            ? 0.0
@@ -167,7 +168,7 @@ void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step
   Node dead;
   dead.clear_steps = -1;
 
-  const double v_bin = (limits_.v_max - limits_.v_min) / std::max(1, params_.speed_levels - 1);
+  const double v_bin = limits_.v_max / std::max(1, params_.speed_levels - 1);
   const double w_bin = 2.0 * limits_.omega_max / std::max(1, params_.turn_levels - 1);
   for (int layer = 0; layer < layers; ++layer) {
     const auto& parents = layers_nodes_[static_cast<std::size_t>(layer)];
@@ -203,7 +204,7 @@ void Oracle::search(const Pose2& pose, const UnicycleCommand& previous, int step
       // integrateArc keeps the yaw in (-pi, pi].
       const auto ch =
           static_cast<std::int64_t>(std::floor((c.pose.yaw + kPi) / params_.heading_bin_rad));
-      const auto cv = static_cast<std::int64_t>(std::lround((c.command.v - limits_.v_min) / v_bin));
+      const auto cv = static_cast<std::int64_t>(std::lround(c.command.v / v_bin));
       const auto cw = static_cast<std::int64_t>(std::lround(c.command.omega / w_bin));
       const std::uint64_t key = (static_cast<std::uint64_t>(cx & 0xFFFFF) << 44) ^
                                 (static_cast<std::uint64_t>(cy & 0xFFFFF) << 24) ^

@@ -27,23 +27,29 @@ struct Plane {
   EvasionContext context() const {
     return {field, path, UnicycleLimits{}, kRobotRadius, kDt, 0.6, EvasionParams{}};
   }
+  /// The horizon's prediction of one obstacle.
+  ObstaclePrediction predict(const ObstacleState& o) const {
+    ObstaclePrediction prediction;
+    prediction.predict(std::span(&o, 1), field, kDt, horizonSteps(EvasionParams{}, kDt));
+    return prediction;
+  }
 };
 
 TEST(Evasion, AStandingRobotIsHitWhenTheObstacleArrives) {
   // Robot at rest at (5, 2); an obstacle (r = 0.25) at (6.5, 2) walks at it at 0.5 m/s.
   // Contact (gap < margin 0.05) when 1.5 - 0.5 t = 0.12 + 0.25 + 0.05 = 0.42: t = 2.16 s,
-  // inside the 3 s horizon.
+  // inside the 4 s horizon.
   Plane p;
   const ObstacleState o{{6.5, 2.0}, {-0.5, 0.0}, 0.25, true};
   const ManeuverOutcome stand = rollOut({Maneuver::Kind::Hold, 0.0, 0.0}, {5.0, 2.0, 0.0}, 4.0,
-                                        {0.0, 0.0}, std::span(&o, 1), p.context());
+                                        {0.0, 0.0}, p.predict(o), p.context());
   EXPECT_TRUE(stand.static_clear);
   EXPECT_NEAR(stand.contact_s, 2.16, 1e-9);
   EXPECT_FALSE(stand.clear());
   // Walking away instead: never closer than its start, 1.5 - 0.37 = 1.13 m.
   const ObstacleState away{{6.5, 2.0}, {0.5, 0.0}, 0.25, true};
   const ManeuverOutcome wait = rollOut({Maneuver::Kind::Hold, 0.0, 0.0}, {5.0, 2.0, 0.0}, 4.0,
-                                       {0.0, 0.0}, std::span(&away, 1), p.context());
+                                       {0.0, 0.0}, p.predict(away), p.context());
   EXPECT_TRUE(wait.clear());
   EXPECT_NEAR(wait.min_gap_m, 1.13, 1e-9);
   EXPECT_EQ(wait.progress_m, 0.0);
@@ -56,9 +62,32 @@ TEST(Evasion, TheClosestApproachBetweenStepsIsExact) {
   Plane p;
   const ObstacleState fast{{4.7, 2.6}, {20.0, 0.0}, 0.25, true};
   const ManeuverOutcome o = rollOut({Maneuver::Kind::Hold, 0.0, 0.0}, {5.0, 2.0, 0.0}, 4.0,
-                                    {0.0, 0.0}, std::span(&fast, 1), p.context());
+                                    {0.0, 0.0}, p.predict(fast), p.context());
   EXPECT_NEAR(o.min_gap_m, 0.6 - 0.37, 1e-9);
   EXPECT_TRUE(o.clear());
+}
+
+TEST(Evasion, APredictionTurnsOffAWallInsteadOfWalkingThroughIt) {
+  // A 20 m x 4 m room with walls (the border counts as blocked, 0.2 m cells): a disc
+  // (r = 0.25) at (5, 3.5) moving (+0.4, +0.4) m/s, 0.02 m a step. Constant velocity would take
+  // it into the wall: the step that would end at y = 3.76 (0.24 m from the wall) is mirrored
+  // at y = 3.74 (t = 0.6 s) about the wall's normal (0, -1), so vy = -0.4 from there and
+  // y(3 s) = 3.74 - 0.4 * 2.4 = 2.78, while x = 5 + 0.4 * 3 = 6.2 is untouched.
+  OccupancyGrid grid(100, 20, 0.2);
+  DistanceField walled(grid, {UnknownCells::Occupied, true});
+  const ObstacleState o{{5.0, 3.5}, {0.4, 0.4}, 0.25, true};
+  ObstaclePrediction prediction;
+  prediction.predict(std::span(&o, 1), walled, kDt, 60);
+  ASSERT_EQ(prediction.count(), 1);
+  const Vec2 end = prediction.at(0, 60);
+  EXPECT_NEAR(end.x(), 6.2, 1e-9);
+  EXPECT_NEAR(end.y(), 2.78, 1e-9);
+  for (int k = 0; k <= 60; ++k) EXPECT_TRUE(walled.isClear(prediction.at(0, k), 0.25)) << k;
+  // Without walls the same disc flies straight: (5 + 1.2, 3.5 + 1.2).
+  Plane p;
+  const ObstaclePrediction open = p.predict(o);
+  EXPECT_NEAR(open.at(0, 60).x(), 6.2, 1e-9);
+  EXPECT_NEAR(open.at(0, 60).y(), 4.7, 1e-9);
 }
 
 TEST(Evasion, OutcomesAreOrderedClearThenProgressThenLaterContact) {
@@ -89,22 +118,31 @@ TEST(Evasion, TheEscapeSetCoversThePathAndTheLattice) {
   EXPECT_EQ(m[2].kind, Maneuver::Kind::Hold);
   EXPECT_DOUBLE_EQ(m[2].omega, -UnicycleLimits{}.omega_max);
   EXPECT_DOUBLE_EQ(m[4].omega, 0.0);
+  // A robot that can reverse (v_min = -0.3 m/s) adds one held row at v_min: 2 + 5 + 15 = 22,
+  // the forward speeds unchanged (standing, 0 m/s, stays among them).
+  EvasionContext reversing = p.context();
+  reversing.limits.v_min = -0.3;
+  ASSERT_EQ(escapeManeuvers(reversing, m), 22);
+  EXPECT_DOUBLE_EQ(m[2].v, -0.3);
+  EXPECT_DOUBLE_EQ(m[7].v, 0.0);
+  EXPECT_DOUBLE_EQ(m[21].v, 1.0);
 }
 
 TEST(OfnavMpc, AStandingRobotOnACollisionCourseMoves) {
-  // The robot stands at (5, 2) facing along the path; an obstacle comes down at it from the
-  // front left, (6, 3) at (-0.35, -0.35) m/s: it reaches the robot's place in about 2 s.
-  // OFMPC stops for it (its clearance is below d_safe), and standing there is predicted to be
-  // hit, so ofnav-mpc drives on along the path, past the obstacle's line.
+  // The robot stands at (5, 2) facing +y, 90 deg off the path (along +x), so RPP turns it in
+  // place (v = 0). An obstacle (r = 0.25) comes at it from (3.8, 0.8) at (0.3, 0.3) m/s: the
+  // centres are 1.2 sqrt(2) = 1.697 m apart and close at 0.424 m/s, so the gap falls below the
+  // 0.05 m margin (distance 0.12 + 0.25 + 0.05 = 0.42 m) at (1.697 - 0.42) / 0.424 = 3.01 s,
+  // inside the 4 s horizon. Standing there is predicted to be hit, so ofnav-mpc drives off.
   Plane p;
   OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt);
   ctl.reset(p.path);
-  const ObstacleState o{{6.0, 3.0}, {-0.35, -0.35}, 0.25, true};
+  const ObstacleState o{{3.8, 0.8}, {0.3, 0.3}, 0.25, true};
   ControlInput in;
-  in.pose = {5.0, 2.0, 0.0};
+  in.pose = {5.0, 2.0, M_PI / 2};
   in.obstacles = std::span(&o, 1);
   const ControlResult r = ctl.compute(in);
-  EXPECT_LE(ctl.lastStep().tracker.v, 1e-12) << "OFMPC itself should stand here";
+  EXPECT_EQ(ctl.lastStep().tracker.v, 0.0) << "RPP itself turns in place here";
   EXPECT_TRUE(ctl.lastStep().threat);
   EXPECT_TRUE(ctl.lastStep().escaped);
   EXPECT_GT(r.command.v, 0.0);
@@ -112,42 +150,28 @@ TEST(OfnavMpc, AStandingRobotOnACollisionCourseMoves) {
   EXPECT_EQ(ctl.stats().counter("evasion_escapes"), 1u);
 }
 
-TEST(OfnavMpc, WithNoThreatItIsItsTracker) {
-  // The same robot, the obstacle walking away (and, second, none at all): the command is the
-  // tracker's own, bit for bit, and nothing is counted.
+TEST(OfnavMpc, WithNoThreatItIsRpp) {
+  // The same robot facing along the path, the obstacle walking away (and, second, none at
+  // all): the command is RPP's own, bit for bit, and nothing is counted.
   Plane p;
   OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt);
-  Ofmpc ref(p.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{});
-  OfnavMpcParams with_rpp;
-  with_rpp.tracker = Tracker::Rpp;
-  OfnavMpc ctl_rpp(p.field, UnicycleLimits{}, kRobotRadius, kDt, {}, {}, with_rpp);
-  RegulatedPurePursuit ref_rpp(p.field, UnicycleLimits{}, kRobotRadius, kDt);
-  ctl_rpp.reset(p.path);
-  ref_rpp.reset(p.path);
+  RegulatedPurePursuit ref(p.field, UnicycleLimits{}, kRobotRadius, kDt);
   ctl.reset(p.path);
   ref.reset(p.path);
   const ObstacleState away{{6.0, 3.0}, {0.35, 0.35}, 0.25, true};
   ControlInput in;
   in.pose = {5.0, 2.0, 0.0};
   in.obstacles = std::span(&away, 1);
-  ControlInput in_rpp = in;
   for (int k = 0; k < 40; ++k) {
     const ControlResult a = ctl.compute(in), b = ref.compute(in);
     ASSERT_EQ(a.command.v, b.command.v);
     ASSERT_EQ(a.command.omega, b.command.omega);
     ASSERT_EQ(a.status, b.status);
-    const ControlResult c = ctl_rpp.compute(in_rpp), d = ref_rpp.compute(in_rpp);
-    ASSERT_EQ(c.command.v, d.command.v);
-    ASSERT_EQ(c.command.omega, d.command.omega);
-    in_rpp.previous = c.command;
-    in_rpp.pose = integrateArc(in_rpp.pose, c.command, kDt);
-    ++in_rpp.step;
     in.previous = a.command;
     in.pose = integrateArc(in.pose, a.command, kDt);
     ++in.step;
   }
   EXPECT_EQ(ctl.stats().counter("evasion_threats"), 0u);
-  EXPECT_EQ(ctl_rpp.stats().counter("evasion_threats"), 0u);
   // At the goal, with nothing around, the robot stands.
   ctl.reset(ReferencePath{{{5.0, 2.0}, {5.1, 2.0}}});
   ControlInput at_goal;

@@ -137,7 +137,7 @@ TEST(ParameterTables, EveryTableDrivesItsValidate) {
   EXPECT_EQ(checkEveryField(RecoveryOptions{}), 6);
   EXPECT_GT(checkEveryField(SdmOptions{}), 0);
   EXPECT_GT(checkEveryField(SampleWeights{}), 0);
-  EXPECT_EQ(checkEveryField(UnicycleLimits{}), 4);  // v_max, omega_max, a_max, alpha_max
+  EXPECT_EQ(checkEveryField(UnicycleLimits{}), 5);  // v_min, v_max, omega_max, a_max, alpha_max
   EXPECT_EQ(checkEveryField(KeyTurningNodeOptions{}), 2);
   EXPECT_EQ(checkEveryField(RrtStarOptions{}), 5);        // simplify is a choice
   EXPECT_EQ(checkEveryField(MapGeneratorOptions{}), 11);  // border_walls is a bool

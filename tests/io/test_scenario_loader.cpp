@@ -89,8 +89,8 @@ INSTANTIATE_TEST_SUITE_P(
                      "obstacle_max_m, room_min_m, door_width_m, corridor_width_m, "
                      "wall_thickness_m, block_m)"}},
         BadSpecCase{"UnknownRobotKey", kHead + "robot:\n  radius_m: 0.1\n  vmax: 1\n",
-                    {"line 5: unknown key 'vmax' in 'robot' (known: radius_m, v_max, omega_max, "
-                     "a_max, alpha_max)"}},
+                    {"line 5: unknown key 'vmax' in 'robot' (known: radius_m, v_min, v_max, "
+                     "omega_max, a_max, alpha_max)"}},
         BadSpecCase{"UnknownStartGoalKey",
                     kHead + "start_goal:\n  mode: sampled\n  min_dist: 3\n",
                     {"line 5: unknown key 'min_dist' in 'start_goal' (known: mode, "
@@ -295,6 +295,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"RobotVMaxNegative", kHead + "robot:\n  v_max: -1\n",
                     {"field 'robot.v_max' (line 4): '-1' is outside the allowed range [0.001, "
                      "100]"}},
+        BadSpecCase{"RobotVMinPositive", kHead + "robot:\n  v_min: 0.2\n",
+                    {"field 'robot.v_min' (line 4): '0.2' is outside the allowed range [-100, "
+                     "0]"}},
+        BadSpecCase{"RobotReversesFasterThanItDrives", kHead + "robot:\n  v_min: -2\n",
+                    {"robot.v_min", "-2"}},
         BadSpecCase{"RobotRadiusZero", kHead + "robot:\n  radius_m: 0\n",
                     {"field 'robot.radius_m' (line 4): '0' is outside the allowed range [0.001, "
                      "100]"}},

@@ -40,7 +40,7 @@ struct ControllerSettings {
     v.group({"dwa", "", 0, 0, "the dynamic window approach"}, dwa);
     v.group({"rpp", "", 0, 0, "regulated pure pursuit"}, rpp);
     v.group({"mppi", "", 0, 0, "model predictive path integral control"}, mppi);
-    v.group({"ofnav-mpc", "", 0, 0, "ofnav's controller: OFMPC with escapes"}, ofnav_mpc);
+    v.group({"ofnav-mpc", "", 0, 0, "ofnav's controller: RPP with escapes"}, ofnav_mpc);
     v.group({"oracle", "", 0, 0, "the clairvoyant ceiling (evaluation only)"}, oracle);
   }
 };
@@ -63,7 +63,7 @@ struct ControllerContext {
 
 /// The built-in names, "ofmpc", "neural-ofmpc", "dwa" (Fox et al. 1997), "rpp" (Regulated
 /// Pure Pursuit, Nav2), "mppi" (Williams et al. 2017, configured as Nav2's MPPI controller),
-/// "ofnav-mpc" (ofnav's own: OFMPC with escapes, control/ofnav_mpc.hpp), "oracle"
+/// "ofnav-mpc" (ofnav's own: RPP with escapes, control/ofnav_mpc.hpp), "oracle"
 /// (clairvoyant, evaluation only: ControllerContext::obstacle_future), then the
 /// registered ones in registration order. A copy: safe while another thread
 /// registers.

@@ -3,18 +3,20 @@
 // Obstacles that do not react to the robot walk into a robot that stops in their way. A stop is
 // only safe if nothing is predicted to reach the place where the robot comes to rest. So a
 // plan is judged over a horizon long enough for an obstacle to get there (an obstacle at
-// 0.5 m/s covers 1.5 m in 3 s), not over the 3 steps of OFMPC's imminent check (paper §IV-B).
+// 0.5 m/s covers 2 m in 4 s), not over the 3 steps of OFMPC's imminent check (paper §IV-B).
 //
 // A maneuver holds a target for `hold_s` and then brakes to rest and stands until the horizon,
 // each control step through the robot's limits (applyLimits, eq. 8) and exact arcs, as the
 // episode executes it. The target is a fixed (v, omega), or pure pursuit along the reference
 // path at speed v (go on past a crossing). A maneuver is clear when its disc stays
-// `static_margin_m` off the static obstacles and `margin_m` off every obstacle disc predicted at
-// constant velocity (eq. 3's model), the closest approach taken exactly between steps.
+// `static_margin_m` off the static obstacles and `margin_m` off every obstacle's predicted track
+// (ObstaclePrediction: constant velocity, eq. 3, turned off walls), the closest approach taken
+// exactly between steps.
 #pragma once
 
 #include <limits>
 #include <span>
+#include <vector>
 
 #include "ofnav/common/parameters.hpp"
 #include "ofnav/control/reference_path.hpp"
@@ -25,11 +27,11 @@
 namespace ofnav {
 
 struct EvasionParams {
-  double horizon_s = 3.0;
+  double horizon_s = 4.0;
   double hold_s = 1.0;
   double margin_m = 0.05;
   double static_margin_m = 0.02;
-  int speed_levels = 3;  ///< target speeds evenly across [v_min, v_max] (and the path's)
+  int speed_levels = 3;  ///< target speeds evenly across [0, v_max] (and v_min when below 0)
   int turn_levels = 5;   ///< target turn rates evenly across [-omega_max, omega_max]
 
   template <class V>
@@ -82,10 +84,48 @@ struct EvasionContext {
   EvasionParams params{};
 };
 
-/// Rolls `maneuver` out from `pose` (path progress `s`, command `previous`). No allocation.
+/// Where each perceived obstacle is predicted to be at every control step of the horizon:
+/// constant velocity (eq. 3's model), except that a disc whose straight path would enter a
+/// static obstacle is turned off it like a ball (its velocity mirrored about the distance
+/// field's normal there), and stands if the mirrored step is blocked too. Obstacles do not walk
+/// through racks; in aisles, a crosser heading for the shelf comes back.
+/// Where the robot can be over the horizon: obstacles that cannot come within `reach_m` of
+/// `center` are not predicted at all.
+struct PredictionScope {
+  Vec2 center{0.0, 0.0};
+  double reach_m = std::numeric_limits<double>::infinity();
+};
+
+class ObstaclePrediction {
+ public:
+  /// Predicts `steps` steps of `dt` ahead. Allocates only when there are more obstacles or
+  /// steps than ever before.
+  void predict(std::span<const ObstacleState> obstacles, const DistanceField& field, double dt,
+               int steps, const PredictionScope& scope = {});
+  int count() const { return count_; }
+  int steps() const { return steps_; }
+  /// Position of obstacle i at step k (k = 0: now), 0 <= k <= steps().
+  const Vec2& at(int i, int k) const {
+    return positions_[static_cast<std::size_t>(k) * static_cast<std::size_t>(count_) +
+                      static_cast<std::size_t>(i)];
+  }
+  double radius(int i) const { return radius_[static_cast<std::size_t>(i)]; }
+
+ private:
+  int count_ = 0;
+  int steps_ = 0;
+  std::vector<Vec2> positions_;  ///< step-major: (steps + 1) x count
+  std::vector<double> radius_;
+};
+
+/// Rolls `maneuver` out from `pose` (path progress `s`, command `previous`) against
+/// `prediction` (which must cover the horizon). No allocation.
 ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
-                        const UnicycleCommand& previous, std::span<const ObstacleState> obstacles,
+                        const UnicycleCommand& previous, const ObstaclePrediction& prediction,
                         const EvasionContext& context);
+
+/// The control steps of the horizon.
+int horizonSteps(const EvasionParams& params, double dt);
 
 /// True when `a` is the better outcome: clear beats not clear; among clear ones, more progress
 /// (then the larger gap); among the others, static clearance, then the later contact, then the
@@ -93,9 +133,10 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
 bool betterOutcome(const ManeuverOutcome& a, const ManeuverOutcome& b);
 
 /// The escape set: FollowPath at each target speed above 0, then Hold at every (speed, turn)
-/// of the lattice (speeds evenly across [v_min, v_max], turns across [-omega_max, omega_max]).
-/// Its size is speedLevels - 1 + speedLevels * turnLevels (at most 11 * 22).
-inline constexpr int kMaxManeuvers = 10 + 11 * 21;
+/// of the lattice (speeds evenly across [0, v_max], and v_min if the robot can reverse; turns
+/// across [-omega_max, omega_max]). Its size is speed_levels - 1 + speed_levels * turn_levels,
+/// plus turn_levels when v_min < 0 (at most 10 + 12 * 21).
+inline constexpr int kMaxManeuvers = 10 + 12 * 21;
 int escapeManeuvers(const EvasionContext& context, std::span<Maneuver, kMaxManeuvers> out);
 
 }  // namespace ofnav

@@ -1,45 +1,36 @@
-// `ofnav-mpc`: ofnav's own controller. A tracker (OFMPC, paper §IV, by default; or Regulated
-// Pure Pursuit) follows the path; an escape layer (control/evasion.hpp) makes sure the robot is
-// never where a non-reacting obstacle will walk.
+// `ofnav-mpc`: ofnav's own controller. Regulated Pure Pursuit (Macenski et al. 2023) follows
+// the path; an escape layer (control/evasion.hpp) makes sure the robot is never where an
+// obstacle that does not react to it will walk.
 //
 // Each step:
-//   1. The tracker computes its command u (OFMPC: with its speed law and stop overrides).
-//   2. Threat check: u held for evasion.hold_s, then a stop and a wait until
-//      evasion.horizon_s, against constant-velocity predictions and the distance field. Clear:
-//      u is sent, with the tracker's status.
+//   1. RPP computes its command u.
+//   2. Threat check: u held for evasion.hold_s, then a stop and a wait until evasion.horizon_s,
+//      against the obstacles' predicted tracks (constant velocity, eq. 3, turned off walls) and
+//      the distance field. Clear: u is sent, with RPP's status.
 //   3. Otherwise the escapes (pure pursuit along the path at each speed, and a lattice of held
 //      (v, omega) targets, each followed by a stop) are rolled out the same way, and the best
 //      is sent (evasion.hpp's betterOutcome: the clear one that gets furthest along the path,
 //      else the one hit last). u's own rollout competes too, so an escape is taken only when
 //      it is better.
 // The paper's Neural-OFMPC answers danger by stopping; a stop that an obstacle then walks into
-// is the failure this controller exists to avoid (docs/experiments/evasion.md).
+// is the failure this controller exists to avoid (docs/experiments/evasion.md has the
+// measurements that chose RPP over OFMPC as the tracker).
 #pragma once
 
 #include <array>
-#include <memory>
 #include <vector>
 
 #include "ofnav/control/evasion.hpp"
-#include "ofnav/control/ofmpc.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
 
 namespace ofnav {
 
-enum class Tracker : unsigned char { Ofmpc, Rpp };
-inline constexpr ParamChoice<Tracker> kTrackers[] = {{"ofmpc", Tracker::Ofmpc},
-                                                     {"rpp", Tracker::Rpp}};
-
 struct OfnavMpcParams {
-  Tracker tracker = Tracker::Ofmpc;
   EvasionParams evasion{};
 
-  /// The parameter table: the escape layer's (the trackers' are controller.ofmpc.* and
-  /// controller.rpp.*).
+  /// The parameter table: the escape layer's (the tracker's is controller.rpp.*).
   template <class V>
   void describe(V& v) {
-    v.choice({"tracker", "", 0, 0, "what follows the path between escapes"}, tracker,
-             std::span<const ParamChoice<Tracker>>(kTrackers));
     evasion.describe(v);
   }
   void validate() const { evasion.validate(); }
@@ -49,16 +40,16 @@ class OfnavMpc final : public Controller {
  public:
   /// `field` must outlive the controller. Throws std::invalid_argument on invalid parameters.
   OfnavMpc(const DistanceField& field, UnicycleLimits limits, double robot_radius, double dt,
-           OfmpcParams ofmpc = {}, RegulatedPurePursuitParams rpp = {}, OfnavMpcParams params = {});
+           RegulatedPurePursuitParams rpp = {}, OfnavMpcParams params = {});
 
   std::string_view name() const override { return "ofnav-mpc"; }
 
   /// What the last step did, for tests and traces.
   struct StepInfo {
-    UnicycleCommand tracker{};  ///< the tracker's command
+    UnicycleCommand tracker{};  ///< RPP's command
     bool threat = false;        ///< the tracker command's rollout was not clear
     bool escaped = false;       ///< an escape replaced the tracker's command
-    ManeuverOutcome outcome{};  ///< of the command sent (the tracker's when not escaped)
+    ManeuverOutcome outcome{};  ///< of the command sent (RPP's when not escaped)
     Maneuver maneuver{};        ///< the escape sent (when escaped)
   };
   const StepInfo& lastStep() const { return last_; }
@@ -68,8 +59,7 @@ class OfnavMpc final : public Controller {
   ControlResult doCompute(const ControlInput& input) override;
   std::vector<ControllerCounter> counters() const override;
 
-  std::unique_ptr<Controller> tracker_;
-  double lookahead_m_;
+  RegulatedPurePursuit tracker_;
   PathProgress progress_;
   const DistanceField& field_;
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};
@@ -78,10 +68,11 @@ class OfnavMpc final : public Controller {
   double dt_;
   OfnavMpcParams params_;
   EvasionContext context_;  ///< refers to field_ and path_
+  ObstaclePrediction prediction_;
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
   int maneuver_count_ = 0;
   struct Counts {
-    std::size_t threats = 0;    ///< steps whose tracker command was not clear
+    std::size_t threats = 0;    ///< steps whose RPP command was not clear
     std::size_t escapes = 0;    ///< steps that sent an escape instead
     std::size_t unescaped = 0;  ///< threats with no clear maneuver at all
   } counts_;

@@ -34,7 +34,7 @@ struct OracleParams {
   double horizon_s = 6.0;
   double segment_s = 0.25;
   double replan_s = 2.0;
-  int speed_levels = 5;  ///< target speeds evenly across [v_min, v_max]
+  int speed_levels = 5;  ///< target speeds evenly across [0, v_max] (and v_min when below 0)
   int turn_levels = 5;   ///< target turn rates evenly across [-omega_max, omega_max]
   int beam_width = 150;
   int rescue_factor = 8;  ///< beam multiple of the second search when every branch collides

@@ -29,10 +29,12 @@ struct UnicycleLimits {
   /// omega_max in 0.35 s.
   double alpha_max = 1.0;
 
-  /// The table of a scenario's `robot` block (v_min is not configurable: no controller
-  /// reverses).
+  /// The table of a scenario's `robot` block.
   template <class V>
   void describe(V& v) {
+    v.number({"v_min", "m/s", -100.0, 0.0,
+              "lowest speed: below 0 the robot may reverse (paper: 0, no reversing)"},
+             v_min);
     v.number({"v_max", "m/s", 1e-3, 100.0, "top forward speed (paper: 1 m/s)"}, v_max);
     v.number({"omega_max", "rad/s", 1e-3, 100.0, "top turn rate (paper: 20 deg/s = 0.349 rad/s)"},
              omega_max);
