@@ -1,10 +1,12 @@
 // `ofnav reproduce`: the paper's results in one command — Table I (S1), Table II (S2, S3),
-// Figs. 1-5 and DIR/REPORT.md beside the paper's own numbers. With --train it first retrains
-// the Neural-OFMPC model from scratch (needs libtorch); otherwise it uses the shipped model.
+// Figs. 1-5 and DIR/REPORT.md beside the paper's own numbers; beyond the paper, ofnav-mpc as a
+// third column of Table II and Figs. 6-7. With --train it first retrains the Neural-OFMPC model
+// from scratch (needs libtorch); otherwise it uses the shipped model.
 #include <fmt/core.h>
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "ofnav/eval/evaluation.hpp"
@@ -62,36 +64,46 @@ constexpr PaperColumn kPaperS2Neural{100.0, 526.6, 0.4819, 0.462, 0.05, NAN};
 constexpr PaperColumn kPaperS3Ofmpc{86.0, 6680.9, 4.6056, 0.363, 0.019, NAN};
 constexpr PaperColumn kPaperS3Neural{97.0, 846.9, 1.3658, 0.488, 0.043, NAN};
 
-/// A side-by-side table: paper columns then ofnav columns.
+/// A side-by-side table: paper columns, then ofnav's columns for the same configurations, then
+/// (when given) ofnav's own controller on the same episodes, which the paper does not have.
 std::string comparison(const eval::EvaluationResult& r, const PaperColumn& p0,
-                       const PaperColumn& p1) {
+                       const PaperColumn& p1, const eval::ConfigSummary* ours = nullptr) {
   const auto& a = r.summaries.at(0);
   const auto& b = r.summaries.at(1);
   std::string t = fmt::format(
       "| Metric | paper (Python, i9): {0} | paper (Python, i9): {1} | ofnav: {0} | ofnav: {1} "
-      "|\n|---|---:|---:|---:|---:|\n",
-      eval::displayName(a.config), eval::displayName(b.config));
-  const auto row = [&](const std::string& name, double q0, double q1, const std::string& o0,
-                       const std::string& o1) {
-    t += fmt::format("| {} | {} | {} | {} | {} |\n", name,
-                     std::isfinite(q0) ? fmt::format("{}", q0) : "–",
-                     std::isfinite(q1) ? fmt::format("{}", q1) : "–", o0, o1);
+      "|{2}\n|---|---:|---:|---:|---:|{3}\n",
+      eval::displayName(a.config), eval::displayName(b.config),
+      ours ? fmt::format(" ofnav, beyond the paper: {} |", eval::displayName(ours->config)) : "",
+      ours ? "---:|" : "");
+  const auto success = [](const eval::ConfigSummary& c) {
+    return fmt::format("{} [{}, {}]", pct(c.success_rate), pct(c.success_ci95.first),
+                       pct(c.success_ci95.second));
   };
-  row("Success rate (%)", p0.success, p1.success,
-      fmt::format("{} [{}, {}]", pct(a.success_rate), pct(a.success_ci95.first),
-                  pct(a.success_ci95.second)),
-      fmt::format("{} [{}, {}]", pct(b.success_rate), pct(b.success_ci95.first),
-                  pct(b.success_ci95.second)));
-  row("Avg. steps", p0.steps, p1.steps, num(a.mean_steps, 1), num(b.mean_steps, 1));
+  const auto row = [&](const std::string& name, double q0, double q1, const std::string& o0,
+                       const std::string& o1, const std::string& o2) {
+    t += fmt::format("| {} | {} | {} | {} | {} |{}\n", name,
+                     std::isfinite(q0) ? fmt::format("{}", q0) : "–",
+                     std::isfinite(q1) ? fmt::format("{}", q1) : "–", o0, o1,
+                     ours ? " " + o2 + " |" : "");
+  };
+  const eval::ConfigSummary& c = ours ? *ours : a;  // read only when ours is given
+  row("Success rate (%)", p0.success, p1.success, success(a), success(b), success(c));
+  row("Avg. steps", p0.steps, p1.steps, num(a.mean_steps, 1), num(b.mean_steps, 1),
+      num(c.mean_steps, 1));
   row("Avg. planning time (s)", p0.planning_s, p1.planning_s, num(a.mean_planning_time_s, 5),
-      num(b.mean_planning_time_s, 5));
+      num(b.mean_planning_time_s, 5), num(c.mean_planning_time_s, 5));
   row("Avg. controller time (s)", p0.controller_s, p1.controller_s,
-      num(a.mean_controller_time_s, 4), num(b.mean_controller_time_s, 4));
-  row("Avg. speed (m/s)", p0.speed, p1.speed, num(a.mean_speed_mps, 3), num(b.mean_speed_mps, 3));
+      num(a.mean_controller_time_s, 4), num(b.mean_controller_time_s, 4),
+      num(c.mean_controller_time_s, 4));
+  row("Avg. speed (m/s)", p0.speed, p1.speed, num(a.mean_speed_mps, 3), num(b.mean_speed_mps, 3),
+      num(c.mean_speed_mps, 3));
   row("Avg. tracking error (m)", p0.tracking, p1.tracking, num(a.mean_tracking_error_m, 4),
-      num(b.mean_tracking_error_m, 4));
-  row("Collision rate (%)", NAN, NAN, pct(a.collision_rate), pct(b.collision_rate));
-  row("Timeout rate (%)", NAN, NAN, pct(a.timeout_rate), pct(b.timeout_rate));
+      num(b.mean_tracking_error_m, 4), num(c.mean_tracking_error_m, 4));
+  row("Collision rate (%)", NAN, NAN, pct(a.collision_rate), pct(b.collision_rate),
+      pct(c.collision_rate));
+  row("Timeout rate (%)", NAN, NAN, pct(a.timeout_rate), pct(b.timeout_rate),
+      pct(c.timeout_rate));
   return t;
 }
 
@@ -195,6 +207,8 @@ std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in,
 struct ReproduceTables {
   std::vector<eval::RunConfig> t1, t2;  ///< the configurations of Table I and of Table II
   eval::EvaluationResult r1, r2, r3;
+  std::vector<eval::RunConfig> ours;  ///< ofnav's controller, Table II's third column
+  eval::EvaluationResult o2, o3;      ///< it on S2 and S3, the same episodes
   std::vector<eval::EvaluationResult> reacting;  ///< in ReproduceInputs::reacting's order
 };
 
@@ -216,6 +230,13 @@ ReproduceTables runTables(const ReproduceArgs& a, const ReproduceInputs& in,
   outputs.write(out / "table1_s1_runs.csv", eval::runsCsv(t.r1));
   outputs.write(out / "table2_s2_runs.csv", eval::runsCsv(t.r2));
   outputs.write(out / "table2_s3_runs.csv", eval::runsCsv(t.r3));
+  // ofnav's controller on the same run seeds, in files of its own so that the paper's stay as
+  // they were.
+  t.ours = eval::parseRunConfigs("improved-astar+ofnav-mpc");
+  t.o2 = eval::evaluate(in.s2, t.ours, eo);
+  t.o3 = eval::evaluate(in.s3, t.ours, eo);
+  outputs.write(out / "table2_s2_ofnav_mpc_runs.csv", eval::runsCsv(t.o2));
+  outputs.write(out / "table2_s3_ofnav_mpc_runs.csv", eval::runsCsv(t.o3));
   for (std::size_t i = 0; i < in.reacting.size(); ++i) {
     t.reacting.push_back(eval::evaluate(in.reacting[i], i % 3 == 0 ? t.t1 : t.t2, eo));
     const std::string name = in.reacting[i].spec().name;
@@ -225,8 +246,22 @@ ReproduceTables runTables(const ReproduceArgs& a, const ReproduceInputs& in,
   return t;
 }
 
+/// The first run in which Neural-OFMPC (Table II's second configuration) collided and ofnav's
+/// controller (`ours`, one configuration on the same runs) reached the goal.
+std::optional<std::size_t> evasionRun(const eval::EvaluationResult& table,
+                                      const eval::EvaluationResult& ours) {
+  for (std::size_t run = 0; run < ours.records.size(); ++run) {
+    const EpisodeOutcome neural = table.records.at(2 * run + 1).metrics.outcome;
+    if ((neural == EpisodeOutcome::CollisionDynamic || neural == EpisodeOutcome::CollisionStatic) &&
+        ours.records[run].metrics.outcome == EpisodeOutcome::Success) {
+      return run;
+    }
+  }
+  return std::nullopt;
+}
+
 /// Fig. 1: the three planners on the office map; Fig. 2: run 0 of Table I under both planners;
-/// Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC.
+/// Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC; Figs. 6-7: an evasion.
 void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const ReproduceTables& t,
                    io::AtomicOutputGroup& outputs) {
   const fs::path root = a.root, out = a.out;
@@ -255,6 +290,21 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
   episodeFigure(in.s2, t.t2[1], run0, model, outputs.add(out / "fig4b_s2_neural_ofmpc.png"));
   episodeFigure(in.s3, t.t2[0], run0, model, outputs.add(out / "fig5a_s3_ofmpc.png"));
   episodeFigure(in.s3, t.t2[1], run0, model, outputs.add(out / "fig5b_s3_neural_ofmpc.png"));
+  // Figs. 6-7: the first run of S2 / S3 in which Neural-OFMPC was hit and ofnav-mpc reached the
+  // goal, under both.
+  const std::pair<const eval::EvaluationResult*, const eval::EvaluationResult*> tables[] = {
+      {&t.r2, &t.o2}, {&t.r3, &t.o3}};
+  const Scenario* scenarios[] = {&in.s2, &in.s3};
+  for (int i = 0; i < 2; ++i) {
+    const std::optional<std::size_t> run = evasionRun(*tables[i].first, *tables[i].second);
+    if (!run) continue;
+    const std::uint64_t seed = tables[i].second->records.at(*run).run_seed;
+    const std::string s = i == 0 ? "s2" : "s3";
+    episodeFigure(*scenarios[i], t.t2[1], seed, model,
+                  outputs.add(out / fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s)));
+    episodeFigure(*scenarios[i], t.ours[0], seed, model,
+                  outputs.add(out / fmt::format("fig{}b_{}_ofnav_mpc.png", 6 + i, s)));
+  }
 }
 
 /// DIR/REPORT.md: the tables beside the paper's numbers, and the figures.
@@ -285,11 +335,11 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
   md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r1) +
         "\n</details>\n\n";
   md += "## Table II — S2: Improved A*-OFMPC vs Improved A*-Neural-OFMPC\n\n" +
-        comparison(r2, kPaperS2Ofmpc, kPaperS2Neural);
+        comparison(r2, kPaperS2Ofmpc, kPaperS2Neural, &t.o2.summaries.at(0));
   md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r2) +
         "\n</details>\n\n";
   md += "## Table II — S3: Improved A*-OFMPC vs Improved A*-Neural-OFMPC\n\n" +
-        comparison(r3, kPaperS3Ofmpc, kPaperS3Neural);
+        comparison(r3, kPaperS3Ofmpc, kPaperS3Neural, &t.o3.summaries.at(0));
   md += "\n<details><summary>Full ofnav table</summary>\n\n" + eval::tableMarkdown(r3) +
         "\n</details>\n\n";
   md +=
@@ -330,6 +380,16 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
   md +=
       "Fig. 5 — S3, run 0, (a) Improved A*-OFMPC and (b) Improved A*-Neural-OFMPC:\n\n"
       "| (a) | (b) |\n|---|---|\n| ![](fig5a_s3_ofmpc.png) | ![](fig5b_s3_neural_ofmpc.png) |\n";
+  for (int i = 0; i < 2; ++i) {
+    const std::string s = i == 0 ? "s2" : "s3";
+    const std::string a_png = fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s);
+    if (!evasionRun(i == 0 ? r2 : r3, i == 0 ? t.o2 : t.o3)) continue;  // no figure drawn
+    md += fmt::format(
+        "\nFig. {0} — beyond the paper: {1}, the first run in which (a) Improved "
+        "A*-Neural-OFMPC was hit and (b) Improved A*-ofnav-mpc reached the goal; the same run "
+        "seed:\n\n| (a) | (b) |\n|---|---|\n| ![]({2}) | ![](fig{0}b_{3}_ofnav_mpc.png) |\n",
+        6 + i, i == 0 ? "S2" : "S3", a_png, s);
+  }
   return md;
 }
 
