@@ -1,6 +1,6 @@
 // Per-step cost of the local controllers (docs/experiments/benchmarks.md): OFMPC (also with its
-// ignore_receding option), Neural-OFMPC and the peer baselines RPP, DWA and MPPI with 1, 10 and
-// 50 obstacles around the robot on a 512 x 512 map.
+// ignore_receding option), Neural-OFMPC, ofnav-mpc and the peer baselines RPP, DWA and MPPI with
+// 1, 10 and 50 obstacles around the robot on a 512 x 512 map.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -132,6 +132,16 @@ BENCHMARK_CAPTURE(BM_ControllerStep, mppi, "mppi")
     ->Name("control/mppi-step")
     ->Arg(1)
     ->Arg(10)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
+
+// ofnav-mpc: RPP, the threat check and (the scene's obstacles are all within 4 m, so usually)
+// the escapes; 16 obstacles as in S3.
+BENCHMARK_CAPTURE(BM_ControllerStep, ofnav_mpc, "ofnav-mpc")
+    ->Name("control/ofnav-mpc-step")
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(16)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
 

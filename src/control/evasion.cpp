@@ -8,6 +8,10 @@ namespace ofnav {
 
 namespace {
 
+/// How far beyond the robot's disc a static check measures exactly [m]: a bound this much larger
+/// than needed lets the next few steps (0.05 m each at 1 m/s) go without a check.
+constexpr double kTraceReach = 0.3;
+
 int wholeSteps(double seconds, double dt) {
   return std::max(1, static_cast<int>(std::lround(seconds / dt)));
 }
@@ -121,6 +125,12 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
   UnicycleCommand u = previous;
   double s_now = s;
   Vec2 before(x.x, x.y);
+  // The static check, sphere-traced: a lower bound on the clearance at the last point checked
+  // covers every point within (bound - static_radius) of it (triangle inequality), so the field
+  // is read again only when the robot has moved further than that.
+  Vec2 checked = before;
+  double bound = -1.0;
+  double unprojected_m = 0.0;
   for (int k = 1; k <= steps; ++k) {
     UnicycleCommand desired{0.0, 0.0};  // after the hold: brake to rest and stand
     if (k <= hold) {
@@ -131,13 +141,23 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
     if (k == 1) out.first = u;
     x = integrateArc(x, u, c.dt);
     const Vec2 now(x.x, x.y);
-    // The robot moves at most v_max dt a step: a window around the last progress suffices.
-    s_now = std::max(s_now, c.path.project(now, s_now - 0.2, s_now + 0.5).s);
+    // Progress is needed each step only while pure pursuit steers by it; otherwise once, at
+    // the end, over a window as long as the distance driven since.
+    unprojected_m += (now - before).norm();
+    if (maneuver.kind == Maneuver::Kind::FollowPath && k <= hold && unprojected_m > 0.0) {
+      // The robot moves at most v_max dt a step: a window around the last progress suffices.
+      s_now = std::max(s_now, c.path.project(now, s_now - 0.2, s_now + 0.5).s);
+      unprojected_m = 0.0;
+    }
     const double t0 = (k - 1) * c.dt, t1 = k * c.dt;
-    if (!c.field.isClear(now, static_radius)) {
-      out.static_clear = false;
-      out.contact_s = t1;
-      break;
+    if ((now - checked).norm() + static_radius > bound) {
+      checked = now;
+      bound = c.field.distanceLowerBound(now, static_radius + kTraceReach);
+      if (bound < static_radius) {
+        out.static_clear = false;
+        out.contact_s = t1;
+        break;
+      }
     }
     // Robot and obstacle both move on a straight chord within the step: the relative position
     // is linear in time, so its closest approach on [t0, t1] is exact.
@@ -162,6 +182,9 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
     }
     if (out.contact_s < std::numeric_limits<double>::infinity()) break;
     before = now;
+  }
+  if (unprojected_m > 0.0 && out.clear()) {  // progress only ranks clear maneuvers
+    s_now = std::max(s_now, c.path.project(before, s_now - 0.2, s_now + unprojected_m + 0.5).s);
   }
   out.progress_m = s_now - s;
   return out;
