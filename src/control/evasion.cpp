@@ -76,8 +76,9 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
     int k0 = 0;
     const double speed = v.norm();
     // Free flight is certain while the disc is further from the walls than it can travel:
-    // checks are needed only once that budget runs out (sphere tracing on the field).
-    double budget = field.obstacleDistance(p) - o.radius;
+    // checks are needed only once that budget runs out (sphere tracing on the field's O(1)
+    // lower bound; the exact distance costs more the further the walls are).
+    double budget = field.distanceLowerBound(p, 0.0) - o.radius;
     for (int k = 0; k <= steps; ++k) {
       positions_[static_cast<std::size_t>(k) * static_cast<std::size_t>(count_) +
                  static_cast<std::size_t>(i)] = p;
@@ -105,7 +106,7 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
           origin = next;
           k0 = k + 1;
         }
-        budget = field.obstacleDistance(next) - o.radius;
+        budget = field.distanceLowerBound(next, 0.0) - o.radius;
       }
       p = next;
     }
