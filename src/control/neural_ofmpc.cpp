@@ -81,12 +81,8 @@ UnicycleCommand NeuralOfmpc::step(const ControlInput& input) {
   // Eq. (10)-(11): beta_v = 1 + o_1, delta_omega = o_2 * delta_omega_max.
   const double beta_v = 1.0 + static_cast<double>(o(0));
   const double delta_omega = static_cast<double>(o(1)) * model_->delta_omega_max;
-  // The optional speed cap (cap_speed_at_nominal): the expert's labels never exceed v_nom.
-  const double v_cap = params_.cap_speed_at_nominal
-                           ? std::max(limits_.v_min, std::min(limits_.v_max, diag.nominal.v))
-                           : limits_.v_max;
   const UnicycleCommand desired{
-      std::clamp(beta_v * v_base, limits_.v_min, v_cap),
+      std::clamp(beta_v * v_base, limits_.v_min, limits_.v_max),
       std::clamp(u_of.omega + delta_omega, -limits_.omega_max, limits_.omega_max)};
   last_.residual = applyLimits(desired, input.previous, limits_, dt_);
   last_.kept_ofmpc = false;

@@ -385,13 +385,13 @@ TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
   EXPECT_EQ(unshielded.stats().counter("shield_checks"), 0u);
 }
 
-TEST(NeuralOfmpc, TheOptionalSpeedCapHoldsTheCommandAtTheNominalSpeed) {
+TEST(NeuralOfmpc, TheCommandIsNotCappedAtTheNominalSpeed) {
   // 0.56 m before the end of a straight path, OFMPC's nominal speed is the goal approach's
   // sqrt(2 * goal_decel * (d - goal_tolerance)) = sqrt(2 * 0.5 * (0.56 - 0.2)) = 0.6 m/s, and
-  // with nothing around v_of =
-  // v_nom (alpha = 1). A residual asking for beta = 1.9 wants 1.14 m/s: clamped to v_max = 1
-  // without the cap, to v_nom = 0.6 with it. The acceleration bounds are loosened so eq. (8)
-  // does not bind, and the shield is off so only the cap decides.
+  // with nothing around v_of = v_nom (alpha = 1). A residual asking for beta = 1.9 wants
+  // 1.14 m/s: clamped to v_max = 1, not to v_nom = 0.6 as the expert's labels are. The
+  // acceleration bounds are loosened so eq. (8) does not bind, and the shield is off so only
+  // the clamp decides.
   OpenPlane plane;
   UnicycleLimits limits;
   limits.a_max = 100.0;
@@ -402,16 +402,11 @@ TEST(NeuralOfmpc, TheOptionalSpeedCapHoldsTheCommandAtTheNominalSpeed) {
   const ControlInput in{{17.44, 6.0, 0.0}, {0.6, 0.0}, {}};
   NeuralOfmpcParams params;
   params.shield_enabled = false;
-  ASSERT_FALSE(params.cap_speed_at_nominal);  // the documented default
-  NeuralOfmpc uncapped(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  uncapped.reset(path);
-  const UnicycleCommand u = uncapped.compute(in).command;
-  EXPECT_NEAR(uncapped.lastStep().ofmpc.v, 0.6, 1e-9);
+  NeuralOfmpc neural(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
+  neural.reset(path);
+  const UnicycleCommand u = neural.compute(in).command;
+  EXPECT_NEAR(neural.lastStep().ofmpc.v, 0.6, 1e-9);
   EXPECT_DOUBLE_EQ(u.v, 1.0);
-  params.cap_speed_at_nominal = true;
-  NeuralOfmpc capped(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  capped.reset(path);
-  EXPECT_NEAR(capped.compute(in).command.v, 0.6, 1e-9);
 }
 
 TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {

@@ -142,8 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"UnknownNeuralOfmpcKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield_steps: 3\n",
                     {"line 5: unknown key 'shield_steps' in 'controller.neural-ofmpc' (known: "
-                     "base, shield_enabled, cap_speed_at_nominal, keep_turn_in_place, shield, "
-                     "features)"}},
+                     "base, shield_enabled, keep_turn_in_place, shield, features)"}},
         BadSpecCase{"UnknownShieldKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield: {steps: 3}\n",
                     {"line 5: unknown key 'steps' in 'controller.neural-ofmpc.shield' (known: "
@@ -157,10 +156,6 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "controller:\n  neural-ofmpc:\n    keep_turn_in_place: 1\n",
                     {"field 'controller.neural-ofmpc.keep_turn_in_place' (line 5): expected one "
                      "of on, off, got '1'"}},
-        BadSpecCase{"NeuralCapNotOnOff",
-                    kHead + "controller:\n  neural-ofmpc:\n    cap_speed_at_nominal: yes\n",
-                    {"field 'controller.neural-ofmpc.cap_speed_at_nominal' (line 5): expected one "
-                     "of on, off, got 'yes'"}},
         BadSpecCase{"NeuralBaseUnknown",
                     kHead + "controller:\n  neural-ofmpc:\n    base: fast\n",
                     {"field 'controller.neural-ofmpc.base' (line 5): expected one of ofmpc, "
@@ -1415,11 +1410,9 @@ TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
                       "controller:\n"
                       "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
                       "                 shield: {horizon_steps: 5, static_margin_m: 0.05},\n"
-                      "                 cap_speed_at_nominal: on, keep_turn_in_place: on}\n");
+                      "                 keep_turn_in_place: on}\n");
   const ScenarioSpec s = parseScenarioSpec(file);
   EXPECT_EQ(s.controller.neural.base, ResidualBase::Nominal);
-  EXPECT_TRUE(s.controller.neural.cap_speed_at_nominal);
-  EXPECT_FALSE(NeuralOfmpcParams{}.cap_speed_at_nominal);
   EXPECT_TRUE(s.controller.neural.keep_turn_in_place);
   EXPECT_FALSE(NeuralOfmpcParams{}.keep_turn_in_place);
   EXPECT_FALSE(s.controller.neural.shield_enabled);

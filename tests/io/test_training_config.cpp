@@ -123,13 +123,11 @@ TEST(TrainingConfig, TheControllersOptionsAreReadForThePolicyThatDrives) {
   TempDir dir;
   const auto on = writeFile(dir / "on.yaml",
                             "scenarios: [a.yaml]\n"
-                            "neural: {keep_turn_in_place: on, cap_speed_at_nominal: on}\n");
+                            "neural: {keep_turn_in_place: on}\n");
   const auto c = loadTrainingConfig(on).config;
   EXPECT_TRUE(c.neural.keep_turn_in_place);
-  EXPECT_TRUE(c.neural.cap_speed_at_nominal);
   const auto plain = writeFile(dir / "plain.yaml", "scenarios: [a.yaml]\n");
   EXPECT_FALSE(loadTrainingConfig(plain).config.neural.keep_turn_in_place);
-  EXPECT_FALSE(loadTrainingConfig(plain).config.neural.cap_speed_at_nominal);
   const auto bad =
       writeFile(dir / "bad.yaml", "scenarios: [a.yaml]\nneural: {keep_turn_in_place: yes}\n");
   try {

@@ -11,9 +11,8 @@
 //      does so only while a stop override holds (docs/neural_ofmpc.md).
 //      The expert's labels never ask for more than OFMPC's nominal pure-pursuit speed v_nom
 //      (ExpertParams::cap_at_nominal): v_nom is the fastest speed at which the path's curvature
-//      is reachable with omega_max = 20 deg/s. The command itself is capped there only with
-//      `cap_speed_at_nominal`, off by default: with the shipped model it costs success
-//      (docs/experiments/neural_ofmpc_study.md).
+//      is reachable with omega_max = 20 deg/s. The command itself is not capped there: with
+//      the shipped model that cost success (docs/experiments/neural_ofmpc_study.md).
 //      With `keep_turn_in_place` (off by default) u_of is sent unchanged, without step 3,
 //      while OFMPC turns on the spot for the geometry (see the field's comment).
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
@@ -60,9 +59,6 @@ inline constexpr ParamChoice<ResidualBase> kResidualBases[] = {
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
-  /// Off by default: with the shipped model it lowered success on S2
-  /// (docs/experiments/neural_ofmpc_study.md).
-  bool cap_speed_at_nominal = false;
   /// While OFMPC turns on the spot for the geometry, send u_of unchanged: OFMPC turns (omega_of
   /// != 0), the residual's base speed is 0 (so no beta can move the robot), and either its
   /// heading error exceeds turn_in_place_rad (v_nom = 0) or, with the robot at rest, its
@@ -83,9 +79,6 @@ struct NeuralOfmpcParams {
              base, std::span<const ParamChoice<ResidualBase>>(kResidualBases));
     v.flag({"shield_enabled", "", 0, 1, "check learned commands with the safety shield (§V)"},
            shield_enabled);
-    v.flag({"cap_speed_at_nominal", "", 0, 1,
-            "v <= OFMPC's curvature-feasible nominal speed, as the expert's labels are"},
-           cap_speed_at_nominal);
     v.flag({"keep_turn_in_place", "", 0, 1,
             "send u_of unchanged while OFMPC turns on the spot for the geometry"},
            keep_turn_in_place);
