@@ -48,8 +48,7 @@ ControlResult NeuralOfmpc::doCompute(const ControlInput& input) {
   ControlStatus status = ControlStatus::Ok;
   if (last_.emergency_brake) {
     status = ControlStatus::Braking;
-  } else if (last_.shield_rejected || last_.kept_ofmpc ||
-             last_.ofmpc_status == ControlStatus::AtGoal) {
+  } else if (last_.shield_rejected || last_.ofmpc_status == ControlStatus::AtGoal) {
     status = last_.ofmpc_status;
   }
   values_ = {{{"v_of", last_.ofmpc.v},
@@ -67,16 +66,6 @@ UnicycleCommand NeuralOfmpc::step(const ControlInput& input) {
   last_.ofmpc = u_of;
   last_.features = computeFeatures(diag, input, path_, features_);
   const double v_base = residualBaseSpeed(params_.base, u_of, diag);
-  // keep_turn_in_place: OFMPC turns on the spot for the geometry, where no beta can move the
-  // robot (v_base = 0) and the residual could only cancel the turn.
-  if (params_.keep_turn_in_place && u_of.omega != 0.0 && v_base == 0.0 &&
-      (diag.turning_in_place || (diag.blocked && input.previous.v == 0.0))) {
-    last_.residual = u_of;
-    last_.kept_ofmpc = true;
-    last_.shield_rejected = false;
-    last_.emergency_brake = false;
-    return u_of;
-  }
   const auto o = model_->forward(last_.features);
   // Eq. (10)-(11): beta_v = 1 + o_1, delta_omega = o_2 * delta_omega_max.
   const double beta_v = 1.0 + static_cast<double>(o(0));
@@ -85,7 +74,6 @@ UnicycleCommand NeuralOfmpc::step(const ControlInput& input) {
       std::clamp(beta_v * v_base, limits_.v_min, limits_.v_max),
       std::clamp(u_of.omega + delta_omega, -limits_.omega_max, limits_.omega_max)};
   last_.residual = applyLimits(desired, input.previous, limits_, dt_);
-  last_.kept_ofmpc = false;
   last_.shield_rejected = false;
   last_.emergency_brake = false;
   if (!params_.shield_enabled) return last_.residual;

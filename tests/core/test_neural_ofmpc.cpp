@@ -409,13 +409,13 @@ TEST(NeuralOfmpc, TheCommandIsNotCappedAtTheNominalSpeed) {
   EXPECT_DOUBLE_EQ(u.v, 1.0);
 }
 
-TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
+TEST(NeuralOfmpc, TheResidualChangesOfmpcsTurnInPlace) {
   // The robot at (6, 6) faces -x while its path runs +x: the look-ahead point (6.6, 6) is
   // behind it, heading error pi > turn_in_place_rad (60 deg), so OFMPC turns in place (v_nom =
   // 0). The heading is just under pi, so the error is just over -pi and it turns right at
   // omega = clamp(1.5 * (-pi), +-omega_max) = -omega_max. A residual asking for delta_omega =
-  // +0.9 omega_max cancels most of that turn: -omega_max + 0.9 omega_max = -0.1 omega_max.
-  // With keep_turn_in_place the command is u_of itself.
+  // +0.9 omega_max cancels most of that turn: -omega_max + 0.9 omega_max = -0.1 omega_max
+  // (the paper's controller: the residual acts on every step).
   OpenPlane plane;
   UnicycleLimits limits;
   limits.alpha_max = 100.0;  // eq. (8) on omega does not bind, so only the residual differs
@@ -423,64 +423,14 @@ TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
   model->b4 << 0.0f, static_cast<float>(std::atanh(0.9));
   const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
   const ControlInput in{{6.0, 6.0, kPi - 1e-3}, {0.0, 0.0}, {}};
-  NeuralOfmpcParams params;
-  ASSERT_FALSE(params.keep_turn_in_place);  // the documented default
-  NeuralOfmpc plain(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  plain.reset(path);
-  const UnicycleCommand u = plain.compute(in).command;
+  NeuralOfmpc neural(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model);
+  neural.reset(path);
+  const UnicycleCommand u = neural.compute(in).command;
   const double omega_max = limits.omega_max;
-  EXPECT_NEAR(plain.lastStep().ofmpc.omega, -omega_max, 1e-12);
+  EXPECT_NEAR(neural.lastStep().ofmpc.omega, -omega_max, 1e-12);
   EXPECT_EQ(u.v, 0.0);
   EXPECT_NEAR(u.omega, -0.1 * omega_max, 1e-6);  // the float bias: tanh(atanh(0.9)) to 1e-7
-  params.keep_turn_in_place = true;
-  NeuralOfmpc keep(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  keep.reset(path);
-  const UnicycleCommand k = keep.compute(in).command;
-  EXPECT_EQ(k.v, keep.lastStep().ofmpc.v);
-  EXPECT_EQ(k.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_NEAR(k.omega, -omega_max, 1e-12);
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 0u);
-  // Once the heading error is within 60 deg OFMPC tracks again and the residual acts.
-  const ControlInput tracking{{6.0, 6.0, 0.3}, {0.5, 0.0}, {}};
-  const UnicycleCommand t = keep.compute(tracking).command;
-  EXPECT_NE(t.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 1u);
-}
-
-TEST(NeuralOfmpc, KeepTurnInPlaceAlsoKeepsTheBlockedStopsTurnAtRestButNotWhileMoving) {
-  // A wall of cells across x in [6.0, 6.2] m; the robot at rest at (5.86, 6) with its nose 0.02
-  // m from the wall, heading 0.3 rad off the path along y = 6 (within 60 deg, so OFMPC tracks:
-  // heading error -0.3, a right turn). Its short-horizon motion would touch the wall: blocked,
-  // so OFMPC stops holding the nominal turn (omega_of < 0). With keep_turn_in_place the command
-  // is u_of; without it the residual's +0.9 omega_max changes the turn. Moving (previous v > 0)
-  // the option leaves the command to the residual and the shield.
-  OccupancyGrid grid{100, 60, 0.2};
-  for (int y = 0; y < 60; ++y) grid.set({30, y}, CellState::Occupied);
-  const DistanceField field(grid, {UnknownCells::Occupied, false});
-  UnicycleLimits limits;
-  limits.alpha_max = 100.0;
-  auto model = std::make_shared<ResidualMlp>();
-  model->b4 << 0.0f, static_cast<float>(std::atanh(0.9));
-  const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
-  const ControlInput at_rest{{5.86, 6.0, 0.3}, {0.0, 0.0}, {}};
-  NeuralOfmpcParams params;
-  params.keep_turn_in_place = true;
-  NeuralOfmpc keep(field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  keep.reset(path);
-  const UnicycleCommand k = keep.compute(at_rest).command;
-  ASSERT_TRUE(keep.ofmpc().diagnostics().blocked);
-  ASSERT_FALSE(keep.ofmpc().diagnostics().turning_in_place);
-  EXPECT_LT(keep.lastStep().ofmpc.omega, 0.0);
-  EXPECT_EQ(k.v, keep.lastStep().ofmpc.v);
-  EXPECT_EQ(k.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 0u);
-  params.keep_turn_in_place = false;
-  NeuralOfmpc plain(field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  plain.reset(path);
-  EXPECT_NE(plain.compute(at_rest).command.omega, plain.lastStep().ofmpc.omega);
-  keep.reset(path);
-  keep.compute({{5.86, 6.0, 0.3}, {0.2, 0.0}, {}}).command;
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 1u);
+  EXPECT_EQ(neural.stats().counter("shield_checks"), 1u);
 }
 
 TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {

@@ -142,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"UnknownNeuralOfmpcKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield_steps: 3\n",
                     {"line 5: unknown key 'shield_steps' in 'controller.neural-ofmpc' (known: "
-                     "base, shield_enabled, keep_turn_in_place, shield, features)"}},
+                     "base, shield_enabled, shield, features)"}},
         BadSpecCase{"UnknownShieldKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield: {steps: 3}\n",
                     {"line 5: unknown key 'steps' in 'controller.neural-ofmpc.shield' (known: "
@@ -152,9 +152,9 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "controller:\n  neural-ofmpc:\n    shield:\n      horizon_steps: 0\n",
                     {"field 'controller.neural-ofmpc.shield.horizon_steps' (line 6): '0' is "
                      "outside the allowed range [1, 100]"}},
-        BadSpecCase{"NeuralKeepTurnNotOnOff",
-                    kHead + "controller:\n  neural-ofmpc:\n    keep_turn_in_place: 1\n",
-                    {"field 'controller.neural-ofmpc.keep_turn_in_place' (line 5): expected one "
+        BadSpecCase{"NeuralShieldNotOnOff",
+                    kHead + "controller:\n  neural-ofmpc:\n    shield_enabled: 1\n",
+                    {"field 'controller.neural-ofmpc.shield_enabled' (line 5): expected one "
                      "of on, off, got '1'"}},
         BadSpecCase{"NeuralBaseUnknown",
                     kHead + "controller:\n  neural-ofmpc:\n    base: fast\n",
@@ -1409,12 +1409,9 @@ TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
                       "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
                       "controller:\n"
                       "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
-                      "                 shield: {horizon_steps: 5, static_margin_m: 0.05},\n"
-                      "                 keep_turn_in_place: on}\n");
+                      "                 shield: {horizon_steps: 5, static_margin_m: 0.05}}\n");
   const ScenarioSpec s = parseScenarioSpec(file);
   EXPECT_EQ(s.controller.neural.base, ResidualBase::Nominal);
-  EXPECT_TRUE(s.controller.neural.keep_turn_in_place);
-  EXPECT_FALSE(NeuralOfmpcParams{}.keep_turn_in_place);
   EXPECT_FALSE(s.controller.neural.shield_enabled);
   EXPECT_EQ(s.controller.neural.shield.horizon_steps, 5);
   EXPECT_DOUBLE_EQ(s.controller.neural.shield.static_margin_m, 0.05);

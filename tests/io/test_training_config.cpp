@@ -123,18 +123,18 @@ TEST(TrainingConfig, TheControllersOptionsAreReadForThePolicyThatDrives) {
   TempDir dir;
   const auto on = writeFile(dir / "on.yaml",
                             "scenarios: [a.yaml]\n"
-                            "neural: {keep_turn_in_place: on}\n");
+                            "neural: {shield_enabled: off}\n");
   const auto c = loadTrainingConfig(on).config;
-  EXPECT_TRUE(c.neural.keep_turn_in_place);
+  EXPECT_FALSE(c.neural.shield_enabled);
   const auto plain = writeFile(dir / "plain.yaml", "scenarios: [a.yaml]\n");
-  EXPECT_FALSE(loadTrainingConfig(plain).config.neural.keep_turn_in_place);
+  EXPECT_TRUE(loadTrainingConfig(plain).config.neural.shield_enabled);
   const auto bad =
-      writeFile(dir / "bad.yaml", "scenarios: [a.yaml]\nneural: {keep_turn_in_place: yes}\n");
+      writeFile(dir / "bad.yaml", "scenarios: [a.yaml]\nneural: {shield_enabled: yes}\n");
   try {
     loadTrainingConfig(bad);
     FAIL() << "accepted";
   } catch (const std::exception& e) {
-    EXPECT_THAT(e.what(), HasSubstr("field 'neural.keep_turn_in_place' (line 2): expected one of "
+    EXPECT_THAT(e.what(), HasSubstr("field 'neural.shield_enabled' (line 2): expected one of "
                                     "on, off, got 'yes'"));
   }
 }

@@ -13,8 +13,6 @@
 //      (ExpertParams::cap_at_nominal): v_nom is the fastest speed at which the path's curvature
 //      is reachable with omega_max = 20 deg/s. The command itself is not capped there: with
 //      the shipped model that cost success (docs/experiments/neural_ofmpc_study.md).
-//      With `keep_turn_in_place` (off by default) u_of is sent unchanged, without step 3,
-//      while OFMPC turns on the spot for the geometry (see the field's comment).
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
 //      under the evasion rule (an obstacle is closing in and the command keeps a strictly
 //      larger overall gap than u_of; counted as an evasion), or replaces it by u_of. If u_of
@@ -59,14 +57,6 @@ inline constexpr ParamChoice<ResidualBase> kResidualBases[] = {
 struct NeuralOfmpcParams {
   ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
-  /// While OFMPC turns on the spot for the geometry, send u_of unchanged: OFMPC turns (omega_of
-  /// != 0), the residual's base speed is 0 (so no beta can move the robot), and either its
-  /// heading error exceeds turn_in_place_rad (v_nom = 0) or, with the robot at rest, its
-  /// blocked-corridor stop holds the nominal turn. There the residual could only change the
-  /// turn, and the shipped policy cancelled it, turning back and forth for good
-  /// (docs/experiments/neural_ofmpc_study.md). Off by default until the model and the tables
-  /// are re-made with it. While it applies no shield check is made or counted.
-  bool keep_turn_in_place = false;
   ShieldParams shield{};
   FeatureOptions features{};
 
@@ -79,9 +69,6 @@ struct NeuralOfmpcParams {
              base, std::span<const ParamChoice<ResidualBase>>(kResidualBases));
     v.flag({"shield_enabled", "", 0, 1, "check learned commands with the safety shield (§V)"},
            shield_enabled);
-    v.flag({"keep_turn_in_place", "", 0, 1,
-            "send u_of unchanged while OFMPC turns on the spot for the geometry"},
-           keep_turn_in_place);
     v.group({"shield", "", 0, 0, "the safety shield (eq. 13-14)"}, shield);
     v.group({"features", "", 0, 0, "the policy's feature scales: the model's own"}, features);
   }
@@ -104,7 +91,6 @@ class NeuralOfmpc final : public Controller {
     ControlStatus ofmpc_status = ControlStatus::Ok;  ///< OFMPC's status for u_of
     UnicycleCommand residual{};                      ///< the learned command before the shield
     FeatureVector features = FeatureVector::Zero();
-    bool kept_ofmpc = false;  ///< keep_turn_in_place sent u_of unchanged
     bool shield_rejected = false;
     bool emergency_brake = false;  ///< u_of failed the check too: full brake
   };
