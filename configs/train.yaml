@@ -33,8 +33,7 @@ trainer:                     # paper §VI-B
   learning_rate: 0.001
   validation_fraction: 0.2
   huber_delta: 0.2
-neural:
-  base: ofmpc                # the paper's v = beta * v_of
+neural:                      # the policy's controller (docs/neural_ofmpc.md)
   shield:
     horizon_steps: 3
   features:

@@ -5,7 +5,7 @@
 //
 //   build/ofnav_expert_study --scenario scenarios/s2.yaml --runs 100 --seed 1
 //       [--config configs/train.yaml] [--dwell N] [--horizon N] [--margin M]
-//       [--base ofmpc|nominal] [--w-progress W] [--model FILE] [--threads N] [--diagnose]
+//       [--w-progress W] [--model FILE] [--threads N] [--diagnose]
 //
 // Run i uses runSeed(seed, i), as `ofnav eval` does, so the numbers pair with its runs.csv.
 // Prints success, collision (standing / moving), timeout and undrawable-episode counts and the
@@ -109,7 +109,7 @@ std::string describeTimeout(const EpisodeResult& ep, double dt, double robot_rad
 
 int main(int argc, char** argv) {
   CLI::App app("Drive scenario episodes with the hybrid expert (or a policy) and count outcomes");
-  std::string scenario_file, config_file = "configs/train.yaml", base, model_file;
+  std::string scenario_file, config_file = "configs/train.yaml", model_file;
   int runs = 40, threads = 2, dwell = -1, horizon = -1;
   double w_progress = -1.0, margin = -1.0;
   bool diagnose = false;
@@ -128,8 +128,6 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e6));
   app.add_option("--margin", margin, "Override expert.contact_margin_m")
       ->check(CLI::Range(0.0, 10.0));
-  app.add_option("--base", base, "Override the residual base")
-      ->check(CLI::IsMember({"ofmpc", "nominal", "stop_nominal"}));
   app.add_option("--model", model_file, "Drive with this policy (.ofnn) instead of the expert")
       ->check(CLI::ExistingFile);
   app.add_flag("--diagnose", diagnose, "Describe every dynamic collision and timeout");
@@ -141,10 +139,6 @@ int main(int argc, char** argv) {
     if (horizon > 0) c.expert.horizon_steps = horizon;
     if (w_progress >= 0) c.expert.w_progress = w_progress;
     if (margin >= 0) c.expert.contact_margin_m = margin;
-    if (!base.empty()) {
-      c.expert.base = parseResidualBase(base);
-      c.neural.base = c.expert.base;
-    }
     c.validate();
     std::shared_ptr<const ResidualMlp> model;
     if (!model_file.empty())
@@ -209,12 +203,10 @@ int main(int argc, char** argv) {
           ++other;
       }
     }
-    std::printf(
-        "%s: %s, %d runs, seed %llu, base %s, dwell %d, horizon %d, w_progress %g, margin %g\n",
-        scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
-        static_cast<unsigned long long>(seed), std::string(toString(c.neural.base)).c_str(),
-        c.expert.dwell_steps, c.expert.horizon_steps, c.expert.w_progress,
-        c.expert.contact_margin_m);
+    std::printf("%s: %s, %d runs, seed %llu, dwell %d, horizon %d, w_progress %g, margin %g\n",
+                scenario.spec().name.c_str(), model ? "policy" : "expert", runs,
+                static_cast<unsigned long long>(seed), c.expert.dwell_steps, c.expert.horizon_steps,
+                c.expert.w_progress, c.expert.contact_margin_m);
     std::printf(
         "  success %d  dynamic (standing %d, moving %d)  static %d  timeout %d  other %d"
         "  undrawn %d  mean steps %.1f\n",

@@ -21,10 +21,8 @@ NeuralOfmpc::NeuralOfmpc(const DistanceField& field, UnicycleLimits limits, doub
       shield_context_{field, limits, robot_radius, dt, ofmpc} {
   if (!model_) throw std::invalid_argument("neural-ofmpc: no model");
   model_->validate();
-  // The model says which features (and, from format version 3, which base) it was trained
-  // on; it is fed exactly those.
+  // The model says which features it was trained on; it is fed exactly those.
   params_.features.set = model_->feature_set;
-  if (model_->residual_base) params_.base = *model_->residual_base;
   params_.validate();
   features_ = FeatureContext{limits, ofmpc, robot_radius, dt, params_.features};
 }
@@ -65,13 +63,12 @@ UnicycleCommand NeuralOfmpc::step(const ControlInput& input) {
   const OfmpcDiagnostics& diag = ofmpc_.diagnostics();
   last_.ofmpc = u_of;
   last_.features = computeFeatures(diag, input, path_, features_);
-  const double v_base = residualBaseSpeed(params_.base, u_of, diag);
   const auto o = model_->forward(last_.features);
   // Eq. (10)-(11): beta_v = 1 + o_1, delta_omega = o_2 * delta_omega_max.
   const double beta_v = 1.0 + static_cast<double>(o(0));
   const double delta_omega = static_cast<double>(o(1)) * model_->delta_omega_max;
   const UnicycleCommand desired{
-      std::clamp(beta_v * v_base, limits_.v_min, limits_.v_max),
+      std::clamp(beta_v * u_of.v, limits_.v_min, limits_.v_max),
       std::clamp(u_of.omega + delta_omega, -limits_.omega_max, limits_.omega_max)};
   last_.residual = applyLimits(desired, input.previous, limits_, dt_);
   last_.shield_rejected = false;

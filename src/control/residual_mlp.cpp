@@ -6,27 +6,6 @@
 
 namespace ofnav {
 
-std::string_view toString(ResidualBase base) {
-  switch (base) {
-    case ResidualBase::Nominal:
-      return "nominal";
-    case ResidualBase::StopNominal:
-      return "stop_nominal";
-    case ResidualBase::Ofmpc:
-      break;
-  }
-  return "ofmpc";
-}
-
-ResidualBase parseResidualBase(std::string_view name) {
-  for (const ResidualBase b :
-       {ResidualBase::Ofmpc, ResidualBase::Nominal, ResidualBase::StopNominal}) {
-    if (toString(b) == name) return b;
-  }
-  throw std::invalid_argument("residual base: expected ofmpc, nominal or stop_nominal, got '" +
-                              std::string(name) + "'");
-}
-
 Eigen::Matrix<float, ResidualMlp::kOutputs, 1> ResidualMlp::forward(
     const FeatureVector& features) const {
   const FeatureVector x = (features - feature_mean).cwiseQuotient(feature_std);

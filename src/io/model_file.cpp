@@ -25,6 +25,9 @@ constexpr std::array<std::array<std::uint32_t, 2>, kLayers> kShapes = {{
     {ResidualMlp::kOutputs, ResidualMlp::kHidden3},
 }};
 constexpr std::uint32_t kMaxCommitLength = 256;
+/// The residual base field's one value: beta_v scales v_of (eq. 10). Files once recorded 1
+/// (nominal) and 2 (stop_nominal) too; those bases were retired (docs/file_formats.md).
+constexpr std::uint32_t kResidualBaseOfmpc = 0;
 
 std::uint64_t fnv1a64(const char* data, std::size_t n) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -111,10 +114,7 @@ std::string serializeResidualModel(const ResidualMlp& m) {
   }
   w.put<std::uint32_t>(kFeatureCount);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(m.feature_set));
-  if (!m.residual_base) {
-    throw std::invalid_argument("model without a residual base: set ResidualMlp::residual_base");
-  }
-  w.put<std::uint32_t>(static_cast<std::uint32_t>(*m.residual_base));
+  w.put<std::uint32_t>(kResidualBaseOfmpc);
   w.matrix(m.feature_mean);
   w.matrix(m.feature_std);
   w.put<double>(m.delta_omega_max);
@@ -183,11 +183,12 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
   m.feature_set = static_cast<FeatureSet>(set);
   if (version >= 3) {
     const auto base = r.get<std::uint32_t>("residual_base");
-    if (base > static_cast<std::uint32_t>(ResidualBase::StopNominal)) {
+    if (base != kResidualBaseOfmpc) {
+      const char* const name = base == 1 ? " (nominal)" : base == 2 ? " (stop_nominal)" : "";
       r.fail("residual_base",
-             "expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got " + std::to_string(base));
+             "expected 0 (ofmpc, v = beta_v * v_of: the only residual base), got " +
+                 std::to_string(base) + name + "; a model trained on another base cannot run here");
     }
-    m.residual_base = static_cast<ResidualBase>(base);
   }
   r.matrix(m.feature_mean, "feature_mean");
   r.matrix(m.feature_std, "feature_std");

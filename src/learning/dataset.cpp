@@ -38,8 +38,6 @@ LabellingController::LabellingController(const DistanceField& field, UnicycleLim
   neural_.validate();
   expert_.validate();
   weights_.validate();
-  // The expert labels in the same residual base the policy uses.
-  expert_.base = neural_.base;
   features_ = FeatureContext{limits, ofmpc, robot_radius, dt, neural_.features};
   if (driver_ == Driver::Policy) {
     if (!model)

@@ -18,7 +18,6 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
                         const OfmpcDiagnostics& diag, const ReferencePath& path,
                         const ExpertContext& ctx, const ExpertParams& p) {
   const UnicycleLimits& l = ctx.limits;
-  const double v_base = residualBaseSpeed(p.base, u_of, diag);
   const double v_cap =
       std::max(l.v_min, p.cap_at_nominal ? std::min(l.v_max, diag.nominal.v) : l.v_max);
   const ShieldContext shield{ctx.field, l, ctx.robot_radius_m, ctx.dt, ctx.ofmpc};
@@ -38,7 +37,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
                : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
   };
   const auto candidate = [&](double alpha, double dw) {
-    const UnicycleCommand desired{std::clamp(alpha * v_base, l.v_min, v_cap),
+    const UnicycleCommand desired{std::clamp(alpha * u_of.v, l.v_min, v_cap),
                                   std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
     return applyLimits(desired, input.previous, l, ctx.dt);
   };
@@ -80,7 +79,7 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
       const double progress = (proj.s - s0) / std::max(l.v_max * horizon_s, 1e-9);
       const double smooth = std::abs(u.v - input.previous.v) / l.v_max +
                             std::abs(u.omega - input.previous.omega) / l.omega_max;
-      // The last term only breaks ties (e.g. every alpha is the same command when v_base = 0):
+      // The last term only breaks ties (e.g. every alpha is the same command when v_of = 0):
       // the smallest residual wins, so a stopped OFMPC is labelled beta = 1, not beta = 0.
       const double cost = p.w_tracking * proj.distance / p.lateral_scale_m +
                           p.w_clearance * clearance_penalty + p.w_smoothness * smooth -

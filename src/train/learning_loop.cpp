@@ -15,7 +15,6 @@ LearningResult runLearningLoop(const std::vector<const Scenario*>& scenarios,
   if (scenarios.empty()) throw std::invalid_argument("train: no training scenarios");
   LearningResult result;
   // What the model is trained on, recorded even if no retraining happens.
-  result.model.residual_base = config.neural.base;
   result.model.feature_set = config.neural.features.set;
   result.model.training_seed = config.seed;
   std::vector<TrainingSample> dataset;

@@ -436,16 +436,17 @@ TEST(NeuralOfmpc, TheResidualChangesOfmpcsTurnInPlace) {
 TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
   // Robot (6, 6) heading +x at 0.5 m/s; an obstacle (r = 0.25) 0.6 m behind it, at (5.4, 6),
   // also heading +x at 0.5 m/s. OFMPC sees the risk and slows (0.45 m/s), which lets it close
-  // in. The residual keeps OFMPC's nominal speed (base nominal, beta = 1): 0.55 m/s after the
-  // acceleration limit. d_safe(0.55) = 0.37 + 0.55 * 0.2 + 0.55^2 / 2 = 0.63125 m > 0.6 m, so
+  // in. The residual asks for beta = 1.5, 0.675 m/s: 0.55 m/s after the acceleration limit
+  // (0.5 + a_max dt). d_safe(0.55) = 0.37 + 0.55 * 0.2 + 0.55^2 / 2 = 0.63125 m > 0.6 m, so
   // the literal check (eq. 13) fails at once; but keeping ahead predicts a larger contact gap
   // than slowing, with no contact over the horizon and the braking tail: the evasion rule
   // accepts it.
   OpenPlane plane;
+  auto model = std::make_shared<ResidualMlp>();
+  model->b4 << static_cast<float>(std::atanh(0.5)), 0.0f;  // beta_v = 1.5
   NeuralOfmpcParams params;
-  params.base = ResidualBase::Nominal;
-  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
-                     std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                     params);
   neural.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   const std::vector<ObstacleState> obs{{{5.4, 6.0}, {0.5, 0.0}, 0.25, true}};
   const Pose2 pose{6.0, 6.0, 0.0};
@@ -462,57 +463,33 @@ TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
   EXPECT_EQ(neural.stats().counter("shield_interventions"), 0u);
   // With the rule off the literal shield replaces it: by u_of if that passes, else a brake.
   params.shield.allow_evasion = false;
-  NeuralOfmpc literal(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
-                      std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
+  NeuralOfmpc literal(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                      params);
   literal.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   EXPECT_LT(literal.compute({pose, {0.5, 0.0}, obs}).command.v, 0.5);
   EXPECT_TRUE(literal.lastStep().shield_rejected);
   EXPECT_EQ(literal.stats().counter("shield_interventions"), 1u);
 }
 
-TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
-  // An obstacle right in front: OFMPC stops (v_of = 0), so with the paper's base no beta can
-  // move the robot; with ResidualBase::Nominal beta scales OFMPC's pre-modulation speed.
+TEST(NeuralOfmpc, TheSpeedFactorScalesOfmpcsCommand) {
+  // Eq. (10): v = beta_v * v_of. An obstacle right in front: OFMPC stops (v_of = 0), so no beta
+  // moves the robot. On the open path from rest OFMPC's v_of is the acceleration limit,
+  // a_max dt = 0.05 m/s, and beta_v = 0.5 gives 0.025 m/s.
   OpenPlane plane;
   auto model = std::make_shared<ResidualMlp>();
   model->b4 << static_cast<float>(std::atanh(-0.5)), 0.0f;  // beta_v = 0.5
   const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
   const std::vector<ObstacleState> obs{{{6.5, 6.0}, {-0.3, 0.0}, 0.25, true}};
-  const ControlInput in{{6.0, 6.0, 0.0}, {0.0, 0.0}, obs};
-  NeuralOfmpcParams paper;
-  paper.shield_enabled = false;
-  NeuralOfmpc a(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, paper);
-  a.reset(path);
-  EXPECT_EQ(a.compute(in).command.v, 0.0);
-  NeuralOfmpcParams nominal = paper;
-  nominal.base = ResidualBase::Nominal;
-  NeuralOfmpc b(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, nominal);
-  b.reset(path);
-  // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
-  // a_max * dt = 0.05 m/s.
-  EXPECT_NEAR(b.compute(in).command.v, 0.05, 1e-12);
-  // ResidualBase::StopNominal: the nominal speed while OFMPC's stop override holds (here:
-  // imminent), so the same 0.05 m/s; with nothing in the way it scales v_of like the paper's
-  // base. OFMPC from rest on the open path: v_of = a_max dt = 0.05, beta 0.5 -> 0.025.
-  NeuralOfmpcParams on_stop = paper;
-  on_stop.base = ResidualBase::StopNominal;
-  NeuralOfmpc d(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, on_stop);
-  d.reset(path);
-  EXPECT_NEAR(d.compute(in).command.v, 0.05, 1e-12);
-  d.reset(path);
-  const ControlInput open{{6.0, 6.0, 0.0}, {0.0, 0.0}, {}};
-  const UnicycleCommand free = d.compute(open).command;
-  EXPECT_NEAR(d.lastStep().ofmpc.v, 0.05, 1e-12);
+  NeuralOfmpcParams params;
+  params.shield_enabled = false;
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                     params);
+  neural.reset(path);
+  EXPECT_EQ(neural.compute({{6.0, 6.0, 0.0}, {0.0, 0.0}, obs}).command.v, 0.0);
+  neural.reset(path);
+  const UnicycleCommand free = neural.compute({{6.0, 6.0, 0.0}, {0.0, 0.0}, {}}).command;
+  EXPECT_NEAR(neural.lastStep().ofmpc.v, 0.05, 1e-12);
   EXPECT_NEAR(free.v, 0.025, 1e-9);
-  a.reset(path);
-  EXPECT_EQ(a.compute(open).command.v, free.v);
-  // A model that records its base (model file version 3) drives on that base whatever the
-  // configuration says: a policy trained on v_nom would stand still on v_of.
-  auto recorded = std::make_shared<ResidualMlp>(*model);
-  recorded->residual_base = ResidualBase::Nominal;
-  NeuralOfmpc c(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, recorded, paper);
-  c.reset(path);
-  EXPECT_NEAR(c.compute(in).command.v, 0.05, 1e-12);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
+#include <string>
 
 #include "io_test_util.hpp"
 #include "ofnav/io/format_error.hpp"
@@ -34,7 +36,6 @@ ResidualMlp randomModel(std::uint64_t seed) {
   m.training_seed = 1234567890123ULL;
   m.commit = "0123abcd";
   m.feature_set = FeatureSet::Table;  // not the default, so the round trip proves it is stored
-  m.residual_base = ResidualBase::Nominal;  // idem
   return m;
 }
 
@@ -69,7 +70,7 @@ TEST(ModelFile, RoundTripIsExact) {
   EXPECT_EQ(back.training_seed, 1234567890123ULL);
   EXPECT_EQ(back.delta_omega_max, 0.3);
   EXPECT_EQ(back.feature_set, FeatureSet::Table);
-  EXPECT_EQ(back.residual_base, ResidualBase::Nominal);
+  EXPECT_EQ(serializeResidualModel(m).substr(kBaseOffset, 4), std::string(4, '\0'));  // ofmpc
   Rng rng(9);
   for (int t = 0; t < 20; ++t) {
     FeatureVector x;
@@ -114,13 +115,27 @@ INSTANTIATE_TEST_SUITE_P(
                      reseal(b);
                    },
                    "field 'version': format version 1, this build reads versions 2 and 3"},
-        Corruption{
-            "UnknownResidualBase",
-            [](std::string& b) {
-              b[kBaseOffset] = 5;
-              reseal(b);
-            },
-            "field 'residual_base': expected 0 (ofmpc), 1 (nominal) or 2 (stop_nominal), got 5"},
+        Corruption{"UnknownResidualBase",
+                   [](std::string& b) {
+                     b[kBaseOffset] = 5;
+                     reseal(b);
+                   },
+                   "field 'residual_base': expected 0 (ofmpc, v = beta_v * v_of: the only "
+                   "residual base), got 5; a model trained on another base cannot run here"},
+        // Bases that version-3 files could record until they were retired.
+        Corruption{"RetiredNominalBase",
+                   [](std::string& b) {
+                     b[kBaseOffset] = 1;
+                     reseal(b);
+                   },
+                   "field 'residual_base': expected 0 (ofmpc, v = beta_v * v_of: the only "
+                   "residual base), got 1 (nominal)"},
+        Corruption{"RetiredStopNominalBase",
+                   [](std::string& b) {
+                     b[kBaseOffset] = 2;
+                     reseal(b);
+                   },
+                   "got 2 (stop_nominal)"},
         Corruption{"UnknownFeatureSet",
                    [](std::string& b) {
                      b[kFeatureSetOffset] = 7;
@@ -183,38 +198,38 @@ TEST(ModelFile, RefusesToWriteAnInvalidModel) {
   ResidualMlp m = randomModel(2);
   m.commit = std::string(300, 'a');
   EXPECT_THROW(serializeResidualModel(m), std::invalid_argument);
-  ResidualMlp no_base = randomModel(2);
-  no_base.residual_base.reset();  // a model must say what its speed factor scales
-  EXPECT_THROW(serializeResidualModel(no_base), std::invalid_argument);
   TempDir dir;
   try {
-    saveResidualModel(no_base, dir / "m.ofnn");
-    ADD_FAILURE() << "saved a model without a residual base";
+    saveResidualModel(m, dir / "m.ofnn");
+    ADD_FAILURE() << "saved a model with a 300-byte commit";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("m.ofnn: not written: model without a residual base"));
+    EXPECT_THAT(e.what(), HasSubstr("m.ofnn: not written: model commit string longer than 256"));
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "m.ofnn"));
 }
 
 TEST(ModelFile, TheShippedModelRecordsWhatItWasTrainedOn) {
   // models/neural_ofmpc.ofnn: `ofnav train --config configs/train.yaml --seed 1` at a2c8c55,
-  // re-serialised as version 3 with its base recorded (docs/experiments/neural_ofmpc_study.md).
-  const ResidualMlp m =
-      loadResidualModel(std::string(OFNAV_SOURCE_DIR) + "/models/neural_ofmpc.ofnn");
-  EXPECT_EQ(m.residual_base, ResidualBase::Ofmpc);
+  // re-serialised as version 3 with its base (ofmpc) recorded
+  // (docs/experiments/neural_ofmpc_study.md). Written back, it is the same bytes.
+  const std::string file = std::string(OFNAV_SOURCE_DIR) + "/models/neural_ofmpc.ofnn";
+  const ResidualMlp m = loadResidualModel(file);
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(serializeResidualModel(m), bytes);
+  EXPECT_EQ(bytes.substr(kBaseOffset, 4), std::string(4, '\0'));  // residual base 0: ofmpc
   EXPECT_EQ(m.feature_set, FeatureSet::Lookahead);
   EXPECT_EQ(m.training_seed, 1u);
   EXPECT_EQ(m.commit, "a2c8c55");
 }
 
-TEST(ModelFile, VersionTwoStillLoadsWithoutARecordedBase) {
+TEST(ModelFile, VersionTwoStillLoadsWithoutTheBaseField) {
   // A version-2 image: the version-3 bytes without the residual base field, resealed.
   std::string bytes = serializeResidualModel(randomModel(3));
   bytes[kVersionOffset] = 2;
   bytes.erase(kBaseOffset, 4);
   reseal(bytes);
   const ResidualMlp m = parseResidualModel(bytes, "old.ofnn");
-  EXPECT_FALSE(m.residual_base.has_value());
   EXPECT_EQ(m.feature_set, FeatureSet::Table);
   EXPECT_EQ(m.w4, randomModel(3).w4);
 }

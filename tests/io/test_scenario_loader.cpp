@@ -142,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"UnknownNeuralOfmpcKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield_steps: 3\n",
                     {"line 5: unknown key 'shield_steps' in 'controller.neural-ofmpc' (known: "
-                     "base, shield_enabled, shield, features)"}},
+                     "shield_enabled, shield, features)"}},
         BadSpecCase{"UnknownShieldKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield: {steps: 3}\n",
                     {"line 5: unknown key 'steps' in 'controller.neural-ofmpc.shield' (known: "
@@ -156,10 +156,10 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "controller:\n  neural-ofmpc:\n    shield_enabled: 1\n",
                     {"field 'controller.neural-ofmpc.shield_enabled' (line 5): expected one "
                      "of on, off, got '1'"}},
-        BadSpecCase{"NeuralBaseUnknown",
-                    kHead + "controller:\n  neural-ofmpc:\n    base: fast\n",
-                    {"field 'controller.neural-ofmpc.base' (line 5): expected one of ofmpc, "
-                     "nominal, stop_nominal, got 'fast'"}},
+        BadSpecCase{"NeuralBaseRetired",
+                    kHead + "controller:\n  neural-ofmpc:\n    base: ofmpc\n",
+                    {"line 5: unknown key 'base' in 'controller.neural-ofmpc' (known: "
+                     "shield_enabled, shield, features)"}},
         BadSpecCase{"DwaSamplesOutOfRange", kHead + "controller:\n  dwa:\n    v_samples: 0\n",
                     {"field 'controller.dwa.v_samples' (line 5): '0' is outside the allowed "
                      "range [1, 1000]"}},
@@ -1408,10 +1408,9 @@ TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
                       "name: t\n"
                       "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
                       "controller:\n"
-                      "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
+                      "  neural-ofmpc: {shield_enabled: off,\n"
                       "                 shield: {horizon_steps: 5, static_margin_m: 0.05}}\n");
   const ScenarioSpec s = parseScenarioSpec(file);
-  EXPECT_EQ(s.controller.neural.base, ResidualBase::Nominal);
   EXPECT_FALSE(s.controller.neural.shield_enabled);
   EXPECT_EQ(s.controller.neural.shield.horizon_steps, 5);
   EXPECT_DOUBLE_EQ(s.controller.neural.shield.static_margin_m, 0.05);

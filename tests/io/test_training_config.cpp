@@ -47,7 +47,6 @@ void expectVariantOfTrainYaml(const std::string& file, const std::string& suffix
   EXPECT_EQ(variant.config.expert.horizon_steps, plain.config.expert.horizon_steps);
   EXPECT_EQ(variant.config.expert.w_progress, plain.config.expert.w_progress);
   EXPECT_EQ(variant.config.trainer.epochs, plain.config.trainer.epochs);
-  EXPECT_EQ(variant.config.neural.base, plain.config.neural.base);
   ASSERT_EQ(variant.scenarios.size(), plain.scenarios.size());
   for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
     const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
@@ -169,8 +168,8 @@ TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
                         "lookahead, got 'paper'"));
   // The neural block is the controller's own table, as in a scenario's controller block.
   EXPECT_THAT(bad("scenarios: [a.yaml]\nneural: {shield_horizon_steps: 3}\n"),
-              HasSubstr("unknown key 'shield_horizon_steps' in 'neural' (known: base, "
-                        "shield_enabled,"));
+              HasSubstr("unknown key 'shield_horizon_steps' in 'neural' (known: "
+                        "shield_enabled, shield, features)"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nplanner: rrt\n"),
               HasSubstr("field 'planner' (line 2): expected one of astar, sdm-astar"));
 }

@@ -85,8 +85,7 @@ TEST(LearningLoop, ATinyConfigurationRunsAndItsLossFalls) {
   EXPECT_LT(r.last_training.back().validation, r.last_training.front().validation * 1.05);
   EXPECT_NO_THROW(r.model.validate());
   EXPECT_EQ(r.model.training_seed, 7u);
-  // The model records what it was trained on (model file version 3).
-  EXPECT_EQ(r.model.residual_base, ResidualBase::Ofmpc);
+  // The model records the features it was trained on.
   EXPECT_EQ(r.model.feature_set, c.neural.features.set);
 }
 

@@ -9,7 +9,7 @@
 //     v.number({"lookahead_m", "m", 0.05, 10.0, "look-ahead distance along the path"},
 //     lookahead_m); v.integer({"horizon_steps", "steps", 1, 100, "..."}, horizon_steps);
 //     v.flag({"braking_check", "", 0, 1, "..."}, braking_check);
-//     v.choice({"base", "", 0, 0, "..."}, base, kResidualBases);
+//     v.choice({"screening", "", 0, 0, "..."}, screening, kExpertScreenings);
 //     v.group({"shield", "", 0, 0, "..."}, shield);   // a nested struct with its own table
 //     v.numbers({"alphas", "", 0.0, 2.0, "..."}, alphas);  // a non-empty list, each in range
 //     v.seed({"seed", "", 0, 0, "..."}, seed);             // any unsigned 64-bit integer

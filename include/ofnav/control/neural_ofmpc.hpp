@@ -4,11 +4,8 @@
 //   1. OFMPC computes u_of = (v_of, omega_of) (its nominal command, prediction, speed law,
 //      overrides and limits).
 //   2. The residual MLP maps the 15 features (control/features.hpp) to (beta_v, delta_omega)
-//      (eq. 9-12); the command is v = clamp(beta_v * v_base), omega = clamp(omega_of +
-//      delta_omega), then the acceleration limits (eq. 8). v_base is v_of by default, the
-//      paper's choice; ResidualBase::Nominal scales OFMPC's pre-modulation nominal speed
-//      instead, so the policy can move when OFMPC has stopped, and ResidualBase::StopNominal
-//      does so only while a stop override holds (docs/neural_ofmpc.md).
+//      (eq. 9-12); the command is v = clamp(beta_v * v_of), omega = clamp(omega_of +
+//      delta_omega), then the acceleration limits (eq. 8).
 //      The expert's labels never ask for more than OFMPC's nominal pure-pursuit speed v_nom
 //      (ExpertParams::cap_at_nominal): v_nom is the fastest speed at which the path's curvature
 //      is reachable with omega_max = 20 deg/s. The command itself is not capped there: with
@@ -33,29 +30,7 @@
 
 namespace ofnav {
 
-/// The speed beta_v scales (ResidualBase): v_of, v_nom, or v_nom only while OFMPC's stop
-/// override (imminent collision or blocked corridor) holds. Shared by the controller and the
-/// hybrid expert, whose labels must use the same base.
-inline double residualBaseSpeed(ResidualBase base, const UnicycleCommand& u_of,
-                                const OfmpcDiagnostics& diag) {
-  switch (base) {
-    case ResidualBase::Nominal:
-      return diag.nominal.v;
-    case ResidualBase::StopNominal:
-      return diag.imminent || diag.blocked ? diag.nominal.v : u_of.v;
-    case ResidualBase::Ofmpc:
-      break;
-  }
-  return u_of.v;
-}
-
-inline constexpr ParamChoice<ResidualBase> kResidualBases[] = {
-    {"ofmpc", ResidualBase::Ofmpc},
-    {"nominal", ResidualBase::Nominal},
-    {"stop_nominal", ResidualBase::StopNominal}};
-
 struct NeuralOfmpcParams {
-  ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
   ShieldParams shield{};
   FeatureOptions features{};
@@ -63,10 +38,6 @@ struct NeuralOfmpcParams {
   /// The parameter table (common/parameters.hpp).
   template <class V>
   void describe(V& v) {
-    v.choice({"base", "", 0, 0,
-              "the speed beta_v scales: ofmpc (the paper's v_of), nominal, "
-              "stop_nominal (a model file's own base wins)"},
-             base, std::span<const ParamChoice<ResidualBase>>(kResidualBases));
     v.flag({"shield_enabled", "", 0, 1, "check learned commands with the safety shield (§V)"},
            shield_enabled);
     v.group({"shield", "", 0, 0, "the safety shield (eq. 13-14)"}, shield);

@@ -2,7 +2,7 @@
 // ReLU -> 2 -> Tanh, evaluated with fixed-size Eigen matrices (no allocation, no libtorch).
 //
 // Outputs o in (-1, 1)^2 map to the residual command (eq. 10-11):
-//   beta_v = 1 + o_1                  (so v = beta_v * v_base lies in (0, 2 v_base))
+//   beta_v = 1 + o_1                  (so v = beta_v * v_of lies in (0, 2 v_of))
 //   delta_omega = o_2 * delta_omega_max
 // Inputs are standardised first: x' = (x - feature_mean) / feature_std (per feature, from the
 // training data).
@@ -10,29 +10,11 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <optional>
 #include <string>
-#include <string_view>
 
 #include "ofnav/control/features.hpp"
 
 namespace ofnav {
-
-/// What the speed factor beta_v scales (control/neural_ofmpc.hpp). A property of the model: a
-/// policy trained on one base drives wrongly on the other, so the model file records it.
-enum class ResidualBase : std::uint8_t {
-  Ofmpc,    ///< v = beta_v * v_of (paper eq. 10)
-  Nominal,  ///< v = beta_v * v_nom, OFMPC's speed before its safety modulation
-  /// v_of, but v_nom while one of OFMPC's stop overrides holds (imminent collision or blocked
-  /// corridor): the paper's base wherever it can move the robot, the nominal one where no
-  /// beta could (the nominal base, applied only to the stop).
-  StopNominal,
-};
-
-/// "ofmpc", "nominal", "stop_nominal": the names configuration files use.
-std::string_view toString(ResidualBase base);
-/// The inverse of toString. Throws std::invalid_argument naming the value.
-ResidualBase parseResidualBase(std::string_view name);
 
 struct ResidualMlp {
   static constexpr int kInputs = kFeatureCount, kHidden1 = 64, kHidden2 = 64, kHidden3 = 32,
@@ -51,9 +33,6 @@ struct ResidualMlp {
   FeatureVector feature_std = FeatureVector::Ones();  ///< > 0
   double delta_omega_max = 0.3490658503988659;        ///< [rad/s], default omega_max
   FeatureSet feature_set = FeatureSet::Lookahead;     ///< the features it was trained on
-  /// The base it was trained on; empty for version-2 files, which did not record it (the
-  /// controller then uses its configured base).
-  std::optional<ResidualBase> residual_base;
 
   // Provenance, kept in the model file.
   std::uint64_t training_seed = 0;

@@ -4,12 +4,12 @@
 //
 //   offset  size            field
 //   0       8               magic "OFNAVMLP"
-//   8       4   u32         format version (3; 2 had no residual_base, 1 no feature_set)
+//   8       4   u32         format version (3; 2 had no residual base, 1 no feature_set)
 //   12      4   u32         layer count (4)
 //   16      4 x (4 + 4)     layer shapes (outputs, inputs): (64,15) (64,64) (32,64) (2,32)
 //   48      4   u32         feature count (15)
 //   52      4   u32         feature set (1 table, 2 lookahead; learning/features.hpp)
-//   56      4   u32         residual base (0 ofmpc, 1 nominal, 2 stop_nominal; residual_mlp.hpp)
+//   56      4   u32         residual base: 0 (ofmpc, v = beta_v * v_of), the only value read
 //   60      15 x 4  f32     feature mean
 //           15 x 4  f32     feature standard deviation (> 0)
 //           8   f64         delta_omega_max [rad/s]
@@ -22,7 +22,7 @@
 // file, a checksum mismatch or non-finite values are errors naming the file and the field.
 // Fields are checked in order; when one fails in a file whose checksum does not match either,
 // the error says so, since the field is then most likely damaged, not from another build.
-// Version 2 files (no residual base field) are still read; their base is left unset.
+// Version 2 files (no residual base field) are still read: their base is ofmpc too.
 #pragma once
 
 #include <filesystem>

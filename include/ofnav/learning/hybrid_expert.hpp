@@ -1,12 +1,11 @@
 // The hybrid expert that labels states for training Neural-OFMPC (paper §VI-A, eq. 15-16).
 //
 // Around OFMPC's command u_of = (v_of, omega_of) it builds the candidate set (eq. 15)
-//   U_cand = {(alpha_i * v_base, omega_of + delta_omega_j)}
-// (v_base = v_of, or OFMPC's pre-modulation nominal speed with ResidualBase::Nominal), clamps
-// each to the command limits and applies the acceleration limits from the previous command, as
-// the policy's own output would be. Each candidate is forward-simulated at constant command over
-// `horizon_steps`, then braking to a stop (then, with `dwell_steps`, standing there), and
-// discarded when it collides: ExpertScreening::Contact (default) requires contact_margin_m to
+//   U_cand = {(alpha_i * v_of, omega_of + delta_omega_j)},
+// clamps each to the command limits and applies the acceleration limits from the previous
+// command, as the policy's own output would be. Each candidate is forward-simulated at constant
+// command over `horizon_steps`, then braking to a stop (then, with `dwell_steps`, standing there),
+// and discarded when it collides: ExpertScreening::Contact (default) requires contact_margin_m to
 // every obstacle disc predicted at constant velocity and clearance from static obstacles; DSafe
 // uses the shield's literal d >= d_safe instead. Among the survivors the lowest cost wins:
 //   cost = w_tracking * lateral / lateral_scale        (distance to the path at the horizon)
@@ -43,9 +42,8 @@ enum class ExpertScreening : std::uint8_t {
 inline constexpr ParamChoice<ExpertScreening> kExpertScreenings[] = {
     {"contact", ExpertScreening::Contact}, {"dsafe", ExpertScreening::DSafe}};
 
-/// The expert's parameters. delta_omega_max (from the robot's omega_max), base and
-/// cap_at_nominal (from the controller being trained) are set by the caller, so they are not in
-/// the table.
+/// The expert's parameters. delta_omega_max (from the robot's omega_max) is set by the caller and
+/// cap_at_nominal is not configurable, so they are not in the table.
 struct ExpertParams {
   std::vector<double> alphas{0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0};
   int omega_candidates = 11;  ///< delta_omega evenly across [-delta_omega_max, delta_omega_max]
@@ -59,7 +57,6 @@ struct ExpertParams {
   /// Contact screening requires contact_margin_m while standing too; DSafe screening, which
   /// has no margin, requires no contact (standing gap > 0).
   int dwell_steps = 0;
-  ResidualBase base = ResidualBase::Ofmpc;
   /// Candidates' v <= OFMPC's nominal (curvature-feasible) speed. Without it the first policies
   /// drove off their paths into walls (docs/neural_ofmpc.md).
   bool cap_at_nominal = true;
@@ -73,7 +70,7 @@ struct ExpertParams {
   /// The table of a training configuration's `expert` block.
   template <class V>
   void describe(V& v) {
-    v.numbers({"alphas", "", 0.0, 2.0, "speed factors of the candidates (beta on v_base)"}, alphas);
+    v.numbers({"alphas", "", 0.0, 2.0, "speed factors of the candidates (beta on v_of)"}, alphas);
     v.integer({"omega_candidates", "", 1, 1001,
                "turn offsets evenly across [-delta_omega_max, delta_omega_max]"},
               omega_candidates);
@@ -99,7 +96,7 @@ struct ExpertParams {
 struct ExpertLabel {
   bool found = false;         ///< a safe candidate existed; otherwise the label follows OFMPC
   bool evasive = false;       ///< none passed the literal check; the most evasive one was taken
-  double beta = 1.0;          ///< alpha* (speed factor on v_base)
+  double beta = 1.0;          ///< alpha* (speed factor on v_of)
   double delta_omega = 0;     ///< [rad/s]
   double target_v = 0.0;      ///< network target o_1 = beta - 1, in [-1, 1]
   double target_omega = 0.0;  ///< network target o_2 = delta_omega / delta_omega_max, in [-1, 1]
