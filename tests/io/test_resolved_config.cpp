@@ -41,7 +41,7 @@ TEST(ResolvedConfig, EveryShippedScenarioReadsBackToItself) {
   for (const auto& f : yamlFiles(fs::path(OFNAV_SOURCE_DIR) / "scenarios/train")) {
     files.push_back(f);
   }
-  ASSERT_GE(files.size(), 26u);  // 14 shipped scenarios, the training scenarios
+  ASSERT_GE(files.size(), 17u);  // 14 shipped scenarios, the 3 training scenarios
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
     const std::string once = resolvedScenarioYaml(f);
@@ -123,7 +123,7 @@ TEST(ResolvedConfig, NumbersReadBackBitIdentical) {
 TEST(ResolvedConfig, EveryShippedTrainingConfigReadsBackToItself) {
   TempDir tmp;
   const std::vector<fs::path> files = yamlFiles(fs::path(OFNAV_SOURCE_DIR) / "configs");
-  ASSERT_GE(files.size(), 5u);
+  ASSERT_GE(files.size(), 1u);  // configs/train.yaml
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
     const std::string once = resolvedTrainingConfigYaml(f);

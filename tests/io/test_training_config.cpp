@@ -4,10 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
-#include <utility>
 
 #include "io_test_util.hpp"
-#include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/io/training_config.hpp"
 
 namespace ofnav::io {
@@ -33,81 +31,19 @@ TEST(TrainingConfig, TheShippedConfigHasThePapersTrainingParameters) {
   for (const auto& s : f.scenarios) EXPECT_TRUE(std::filesystem::exists(s)) << s;
 }
 
-// A variant configuration (docs/experiments/neural_ofmpc_study.md) is configs/train.yaml on
-// other training scenarios: every training setting the same, and its i-th scenario the i-th of
-// train.yaml with `_SUFFIX` added to the name, the same obstacle groups, and what `differs`
-// checks.
-template <typename Differs>
-void expectVariantOfTrainYaml(const std::string& file, const std::string& suffix, Differs differs) {
-  SCOPED_TRACE(file);
-  const std::string root = OFNAV_SOURCE_DIR;
-  const TrainingConfigFile plain = loadTrainingConfig(root + "/configs/train.yaml");
-  const TrainingConfigFile variant = loadTrainingConfig(root + "/configs/" + file);
-  EXPECT_EQ(variant.config.episodes, plain.config.episodes);
-  EXPECT_EQ(variant.config.expert.horizon_steps, plain.config.expert.horizon_steps);
-  EXPECT_EQ(variant.config.expert.w_progress, plain.config.expert.w_progress);
-  EXPECT_EQ(variant.config.trainer.epochs, plain.config.trainer.epochs);
-  ASSERT_EQ(variant.scenarios.size(), plain.scenarios.size());
-  for (std::size_t i = 0; i < plain.scenarios.size(); ++i) {
-    const ScenarioSpec a = loadScenario(plain.scenarios[i]).spec();
-    const ScenarioSpec b = loadScenario(variant.scenarios[i]).spec();
-    EXPECT_EQ(b.name, a.name + "_" + suffix);
-    ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
-    for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-      EXPECT_EQ(a.obstacles[g].count, b.obstacles[g].count);
-      EXPECT_EQ(a.obstacles[g].model, b.obstacles[g].model);
-    }
-    differs(a, b);
-  }
-}
-
-TEST(TrainingConfig, TheReactingVariantsDifferOnlyInTheirScenariosWhichReact) {
-  // configs/train_reflect.yaml and train_yield.yaml (variants M and N): `reaction: reflect` or
-  // `yield` added to every group, nothing else.
-  for (const auto& [suffix, reaction] :
-       {std::pair{std::string("reflect"), ObstacleReaction::Reflect},
-        std::pair{std::string("yield"), ObstacleReaction::Yield}}) {
-    expectVariantOfTrainYaml(
-        "train_" + suffix + ".yaml", suffix, [&](const ScenarioSpec& a, const ScenarioSpec& b) {
-          for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-            EXPECT_EQ(a.obstacles[g].reaction, ObstacleReaction::None);
-            EXPECT_EQ(b.obstacles[g].reaction, reaction);
-          }
-          EXPECT_EQ(a.controller.ofmpc.ignore_receding, b.controller.ofmpc.ignore_receding);
-        });
-  }
-}
-
-TEST(TrainingConfig, TheRecedingVariantDiffersOnlyInOfmpcsIgnoreRecedingOption) {
-  // configs/train_receding.yaml (variant O): `controller.ofmpc.ignore_receding: on`, nothing
-  // else.
-  expectVariantOfTrainYaml(
-      "train_receding.yaml", "receding", [](const ScenarioSpec& a, const ScenarioSpec& b) {
-        EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
-        EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
-        EXPECT_EQ(a.controller.ofmpc.lookahead_m, b.controller.ofmpc.lookahead_m);
-        EXPECT_EQ(a.controller.ofmpc.safe_margin_m, b.controller.ofmpc.safe_margin_m);
-        EXPECT_EQ(a.controller.ofmpc.braking_check, b.controller.ofmpc.braking_check);
-        for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-          EXPECT_EQ(a.obstacles[g].reaction, b.obstacles[g].reaction);
-        }
-      });
-}
-
-TEST(TrainingConfig, TheYieldRecoveryVariantYieldsReplansAndIgnoresRecedingObstacles) {
-  // configs/train_yield_recovery.yaml (variant P): the yield variant's scenarios with
-  // `recovery: enabled: on` and `controller.ofmpc.ignore_receding: on`, nothing else.
-  expectVariantOfTrainYaml("train_yield_recovery.yaml", "yield_recovery",
-                           [](const ScenarioSpec& a, const ScenarioSpec& b) {
-                             for (std::size_t g = 0; g < a.obstacles.size(); ++g) {
-                               EXPECT_EQ(b.obstacles[g].reaction, ObstacleReaction::Yield);
-                             }
-                             EXPECT_FALSE(a.recovery.enabled);
-                             EXPECT_TRUE(b.recovery.enabled);
-                             EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
-                             EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
-                             EXPECT_EQ(a.recovery.mark_margin_m, b.recovery.mark_margin_m);
-                           });
+TEST(TrainingConfig, AConfigBuildsOnAnotherWithBase) {
+  // `base:` as in a scenario file (docs/file_formats.md): the base's values, then the keys the
+  // file sets, block by block.
+  TempDir dir;
+  writeFile(dir / "a.yaml",
+            "scenarios: [x.yaml]\nepisodes: 7\nexpert: {horizon_steps: 30, w_progress: 1}\n");
+  const auto b = writeFile(dir / "b.yaml", "base: a.yaml\nexpert: {w_progress: 2}\n");
+  const TrainingConfigFile f = loadTrainingConfig(b);
+  EXPECT_EQ(f.config.episodes, 7);
+  EXPECT_EQ(f.config.expert.horizon_steps, 30);
+  EXPECT_EQ(f.config.expert.w_progress, 2.0);
+  ASSERT_EQ(f.scenarios.size(), 1u);
+  EXPECT_EQ(f.scenarios[0].filename(), "x.yaml");
 }
 
 TEST(TrainingConfig, TheFeatureSetIsSelectable) {
