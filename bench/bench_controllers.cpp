@@ -1,6 +1,6 @@
-// Per-step cost of the local controllers (docs/experiments/benchmarks.md): OFMPC (also with its
-// ignore_receding option), Neural-OFMPC and the peer baselines RPP, DWA and MPPI with 1, 10 and
-// 50 obstacles around the robot on a 512 x 512 map.
+// Per-step cost of the local controllers (docs/experiments/benchmarks.md): OFMPC, Neural-OFMPC
+// and the peer baselines RPP, DWA and MPPI with 1, 10 and 50 obstacles around the robot on a
+// 512 x 512 map.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -69,17 +69,6 @@ void BM_ControllerStep(benchmark::State& state, const char* name) {
   timeSteps(state, *ctl, scene);
 }
 
-// OFMPC with its ignore_receding option (docs/simulation.md): the receding tests per obstacle
-// and the check of the command sent, on the same scene as control/ofmpc-step.
-void BM_OfmpcIgnoreRecedingStep(benchmark::State& state) {
-  const int n_obstacles = static_cast<int>(state.range(0));
-  const Scene scene(n_obstacles);
-  ofnav::OfmpcParams params;
-  params.ignore_receding = true;
-  ofnav::Ofmpc ctl(scene.field, ofnav::UnicycleLimits{}, 0.12, 0.05, params);
-  timeSteps(state, ctl, scene);
-}
-
 // OFMPC + features + the 15-64-64-32-2 forward pass + the shield. The network's weights do not
 // change its cost; random weights make the residual non-trivial so the shield runs its checks.
 void BM_NeuralOfmpcStep(benchmark::State& state) {
@@ -116,13 +105,6 @@ BENCHMARK_CAPTURE(BM_ControllerStep, dwa, "dwa")
 
 BENCHMARK_CAPTURE(BM_ControllerStep, ofmpc, "ofmpc")
     ->Name("control/ofmpc-step")
-    ->Arg(1)
-    ->Arg(10)
-    ->Arg(50)
-    ->Unit(benchmark::kMicrosecond);
-
-BENCHMARK(BM_OfmpcIgnoreRecedingStep)
-    ->Name("control/ofmpc-ignore-receding-step")
     ->Arg(1)
     ->Arg(10)
     ->Arg(50)

@@ -1,15 +1,10 @@
-# S1 with yielding obstacles (s1_yield.yaml, unchanged) and two navigation-stack
-# features beyond the paper switched on, so that a robot and an obstacle waiting for each
-# other can get out (docs/simulation.md, "Recovery"):
-#   - recovery: after standing 2 s next to standing obstacles, replan around them;
-#   - controller.ofmpc.ignore_receding: OFMPC (and Neural-OFMPC's base and shield) does not
-#     slow for, or veto, motion away from an obstacle, so the robot can leave it.
+# S1 with yielding obstacles (s1_yield.yaml, unchanged) and a navigation-stack feature
+# beyond the paper switched on, so that a robot and an obstacle waiting for each other can
+# get out (docs/simulation.md, "Recovery"): after standing 2 s next to standing obstacles,
+# the robot replans around them.
 # The same run seed gives the same map, start, goal and initial obstacles as s1_yield.yaml.
 base: s1_yield.yaml
 name: s1_yield_recovery
-description: Cluttered static map with narrow passages and a few dynamic obstacles; the obstacles wait while their next step would run into the robot; a robot blocked next to standing obstacles replans around them, and OFMPC does not slow for obstacles it drives away from.
+description: Cluttered static map with narrow passages and a few dynamic obstacles; the obstacles wait while their next step would run into the robot; a robot blocked next to standing obstacles replans around them.
 recovery:
   enabled: on
-controller:
-  ofmpc:
-    ignore_receding: on

@@ -127,8 +127,7 @@ struct ReproduceInputs {
 
 /// The same scenarios with obstacles that react to the robot (docs/scenarios.md): the paper
 /// does not say whether its obstacles can walk into a robot that stands still. The last: the
-/// yielding scenarios with the recovery and OFMPC's ignore_receding on (docs/simulation.md,
-/// "Recovery"), beyond the paper.
+/// yielding scenarios with the recovery on (docs/simulation.md, "Recovery"), beyond the paper.
 constexpr const char* kReactions[] = {"reflect", "yield", "yield_recovery"};
 
 ReproduceInputs readInputs(const ReproduceArgs& a) {
@@ -300,10 +299,10 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
       "obstacles) on `scenarios/<s>_reflect.yaml`, where the obstacles bounce off the robot as "
       "off a wall, and `<s>_yield.yaml`, where they wait while their next step would run into "
       "it. A collision is then always the robot driving into an obstacle. Last, "
-      "`<s>_yield_recovery.yaml`: the yielding episodes with two switches beyond the paper "
-      "that let a robot and an obstacle waiting for each other get out (a robot blocked 2 s "
-      "next to standing obstacles replans around them, and OFMPC does not slow for an "
-      "obstacle it drives away from; docs/simulation.md, \"Recovery\").\n\n";
+      "`<s>_yield_recovery.yaml`: the yielding episodes with a switch beyond the paper "
+      "meant to let a robot and an obstacle waiting for each other get out (a robot blocked "
+      "2 s next to standing obstacles replans around them; docs/simulation.md, "
+      "\"Recovery\").\n\n";
   const std::pair<PaperColumn, PaperColumn> paper[] = {{kPaperT1Astar, kPaperT1Improved},
                                                        {kPaperS2Ofmpc, kPaperS2Neural},
                                                        {kPaperS3Ofmpc, kPaperS3Neural}};

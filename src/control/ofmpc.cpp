@@ -117,7 +117,7 @@ ControlResult Ofmpc::doCompute(const ControlInput& input) {
   if (diag_.goal_distance <= params_.goal_tolerance_m) {
     status = ControlStatus::AtGoal;
   } else if (diag_.imminent || diag_.blocked) {
-    status = ControlStatus::Braking;  // step 4's (or 5's, 6's) stop
+    status = ControlStatus::Braking;  // step 4's (or 5's) stop
   }
   values_ = {{{"alpha", diag_.alpha},
               {"d_min", diag_.d_min},
@@ -159,7 +159,6 @@ UnicycleCommand Ofmpc::step(const ControlInput& input) {
 
   const Vec2 v_robot = nom.v * Vec2(std::cos(input.pose.yaw), std::sin(input.pose.yaw));
   double alpha = 1.0;
-  if (params_.ignore_receding) receding_.assign(input.obstacles.size(), 0);
   for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
     const ObstacleState& o = input.obstacles[i];
     if (!o.present) continue;
@@ -178,18 +177,7 @@ UnicycleCommand Ofmpc::step(const ControlInput& input) {
     // Imminent: within the next 1-3 steps the gap closes to inside d_safe.
     if (d_short <= d_safe && d_short < d_now) diag_.imminent = true;
     if (d_long <= d_safe + params_.safe_margin_m) diag_.risk = true;  // eq. (4)
-    // Step 6: an obstacle the nominal motion does not bring closer does not slow the robot.
-    // Its velocity is not trusted to clear the way (a disc jittering against a wall flips it
-    // every step): the robot must not close in on where it stands now either.
-    bool receding = false;
-    if (params_.ignore_receding && d_long >= d_now) {
-      receding = true;
-      for (int k = 1; k <= n_long && receding; ++k) {
-        receding = (Vec2(robot[k].x, robot[k].y) - o.position).norm() >= d_now;
-      }
-    }
-    if (params_.ignore_receding) receding_[i] = receding ? 1 : 0;
-    if (!receding) alpha = std::min(alpha, speedScale(clearance, t_ca, params_));
+    alpha = std::min(alpha, speedScale(clearance, t_ca, params_));
     // The most critical obstacle: the smallest predicted clearance on the long horizon.
     if (clearance < diag_.clearance) {
       diag_.critical_obstacle = static_cast<int>(i);
@@ -203,13 +191,8 @@ UnicycleCommand Ofmpc::step(const ControlInput& input) {
   // Eq. (7); the turn rate is scaled with the speed so the planned arc keeps its curvature,
   // except when turning in place.
   UnicycleCommand desired{alpha * nom.v, nom.v > 0.0 ? alpha * nom.omega : nom.omega};
-  // Step 4 stops with omega -> 0 (or the nominal turn when blocked); with step 6's option a
-  // robot already at rest keeps the nominal turn, which moves no part of its disc: otherwise a
-  // robot stopped beside a standing obstacle never turns toward a way out.
-  if (diag_.imminent || diag_.blocked) {
-    const bool turn = diag_.blocked || (params_.ignore_receding && input.previous.v == 0.0);
-    desired = {0.0, turn ? nom.omega : 0.0};
-  }
+  // Step 4 stops with omega -> 0 (or the nominal turn when blocked).
+  if (diag_.imminent || diag_.blocked) desired = {0.0, diag_.blocked ? nom.omega : 0.0};
   // Eq. (8).
   UnicycleCommand command = applyLimits(desired, input.previous, limits_, dt_);
   // Step 5: room to brake.
@@ -217,41 +200,7 @@ UnicycleCommand Ofmpc::step(const ControlInput& input) {
     diag_.blocked = true;
     command = applyLimits({0.0, nom.omega}, input.previous, limits_, dt_);
   }
-  // Step 6: the receding test was made on the nominal arc; the command sent must not close in
-  // on an obstacle it let pass. Stopping as step 4 does: omega -> 0 while moving, unless the
-  // corridor is blocked (steps 4-5 brake holding the nominal turn); at rest turning is harmless.
-  if (params_.ignore_receding && command.v > 0.0 && commandClosesIn(input, command)) {
-    diag_.imminent = true;
-    const double omega = input.previous.v > 0.0 && !diag_.blocked ? 0.0 : nom.omega;
-    command = applyLimits({0.0, omega}, input.previous, limits_, dt_);
-  }
   return command;
-}
-
-bool Ofmpc::commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const {
-  // The command's arc once (long_horizon_steps <= 1000, validated), then every obstacle on it.
-  const int n = params_.long_horizon_steps;
-  Vec2 arc[1001];
-  Pose2 robot = input.pose;
-  for (int k = 1; k <= n; ++k) {
-    robot = integrateArc(robot, command, dt_);
-    arc[k] = Vec2(robot.x, robot.y);
-  }
-  const Vec2 p0(input.pose.x, input.pose.y);
-  for (std::size_t i = 0; i < input.obstacles.size(); ++i) {
-    const ObstacleState& o = input.obstacles[i];
-    if (!o.present || receding_[i] == 0) continue;
-    const double d_now = (p0 - o.position).norm();
-    const double d_safe = safeDistance(robot_radius_, o.radius, command.v, params_);
-    for (int k = 1; k <= n; ++k) {
-      // Against the obstacle's prediction and against where it stands now, as in compute().
-      for (const Vec2& po : {predictConstantVelocity(o, k * dt_), o.position}) {
-        const double d = (arc[k] - po).norm();
-        if (d < d_now && d <= d_safe) return true;
-      }
-    }
-  }
-  return false;
 }
 
 bool Ofmpc::brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const {

@@ -11,20 +11,6 @@ void ShieldParams::validate() const {
   validateTable(*this, "shield");
 }
 
-bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose, const ObstacleState& o,
-                        const ShieldContext& context, int min_steps) {
-  const Vec2 p(pose.x, pose.y);
-  const double d_now = (p - o.position).norm();
-  FixedTurnRollout rollout(pose, command.omega, context.dt);
-  const int n = std::max(context.ofmpc.long_horizon_steps, min_steps);
-  for (int k = 1; k <= n; ++k) {
-    const Vec2 r = rollout.step(command.v);
-    if ((r - predictConstantVelocity(o, k * context.dt)).norm() < d_now) return false;
-    if ((r - o.position).norm() < d_now) return false;
-  }
-  return true;
-}
-
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
                    std::span<const ObstacleState> obstacles, const ShieldContext& context,
                    const ShieldParams& params) {
@@ -46,16 +32,12 @@ bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
   for (const ObstacleState& o : obstacles) {
     if (!o.present) continue;
     const double d_safe = safeDistance(context.robot_radius_m, o.radius, command.v, context.ofmpc);
-    bool violates = false;  // eq. (13): d_min >= d_safe over the horizon
+    // Eq. (13): d_min >= d_safe over the horizon.
     FixedTurnRollout arc(pose, command.omega, context.dt);
-    for (int k = 1; k <= params.horizon_steps && !violates; ++k) {
-      violates = (arc.step(command.v) - predictConstantVelocity(o, k * context.dt)).norm() < d_safe;
-    }
-    // With OFMPC's ignore_receding, not for an obstacle the command takes the robot away from,
-    // tested over at least the shield's own horizon (so no step of it goes unchecked).
-    if (violates && !(context.ofmpc.ignore_receding &&
-                      commandRecedesFrom(command, pose, o, context, params.horizon_steps))) {
-      return false;
+    for (int k = 1; k <= params.horizon_steps; ++k) {
+      if ((arc.step(command.v) - predictConstantVelocity(o, k * context.dt)).norm() < d_safe) {
+        return false;
+      }
     }
   }
   if (!params.check_braking) return true;

@@ -41,11 +41,11 @@ TEST_F(CliTest, RunPrintsMetricsAndWritesFigureAndTrace) {
 }
 
 TEST_F(CliTest, RunReportsTheRecoverysReplansInItsOutputTraceAndFigure) {
-  // Run 5 of `ofnav compare --scenarios s2_yield_recovery --seed 1` (run seed
-  // runSeed(1, 5)): Improved A*-OFMPC replans once on the way to the goal (runs.csv).
+  // Run 46 of `ofnav compare --scenarios s2_yield_recovery --seed 1` (run seed
+  // runSeed(1, 46)): Improved A*-RPP replans once on the way to the goal (runs.csv).
   const fs::path png = dir_ / "fig.png", trace = dir_ / "trace.json";
   const auto r = run("run --scenario " + source("scenarios/s2_yield_recovery.yaml") +
-                     " --seed 15065460854596737028 --config improved-astar+ofmpc --png " +
+                     " --seed 15195654558269419693 --config improved-astar+rpp --png " +
                      png.string() + " --trace " + trace.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("replans           1  ("));
@@ -57,7 +57,7 @@ TEST_F(CliTest, RunReportsTheRecoverysReplansInItsOutputTraceAndFigure) {
   EXPECT_EQ(readFile(png).substr(1, 3), "PNG");
   // Without the recovery (s2_yield) the same episode never replans, and says nothing of it.
   const auto plain = run("run --scenario " + source("scenarios/s2_yield.yaml") +
-                         " --seed 15065460854596737028 --config improved-astar+ofmpc --json");
+                         " --seed 15195654558269419693 --config improved-astar+rpp --json");
   EXPECT_EQ(nlohmann::json::parse(plain.out)["replans"], 0);
 }
 

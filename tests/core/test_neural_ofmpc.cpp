@@ -188,35 +188,21 @@ TEST(SafetyShield, RejectsASteerIntoAnObstacleAndAcceptsTheSafeOne) {
   EXPECT_TRUE(shieldAccepts({0.5, 0.349}, pose, absent, ctx, p));
 }
 
-TEST(SafetyShield, WithIgnoreRecedingACommandAwayFromAnObstacleInsideDSafePasses) {
+TEST(SafetyShield, ACommandAwayFromAnObstacleInsideDSafeIsRejected) {
   // Robot at (5, 5) heading +x; a disc (r = 0.25) standing 0.001 m behind it, centre distance
   // 0.371 m. Driving on at 0.3 m/s: d_safe(0.3) = 0.37 + 0.3 * 0.2 + 0.09 / 2 = 0.475 m, and after
-  // one step the distance is 0.371 + 0.015 = 0.386 m < 0.475: eq. (13) rejects it. The command
-  // only takes the robot away (the distance grows every step, to the disc's constant-velocity
-  // prediction and to where it stands, which are the same here), so with OFMPC's
-  // ignore_receding the shield lets it pass. Driving at the disc ahead never does.
+  // one step the distance is 0.371 + 0.015 = 0.386 m < 0.475: eq. (13) rejects it although the
+  // command only takes the robot away (the paper's literal check), as it rejects driving at the
+  // disc ahead. Standing still, d_safe(0) = 0.37 m < 0.371 m: accepted.
   OpenPlane plane;
   const Pose2 pose{5.0, 5.0, 0.0};
   const std::vector<ObstacleState> behind{{{5.0 - 0.371, 5.0}, {0.0, 0.0}, 0.25, true}};
   const std::vector<ObstacleState> ahead{{{5.0 + 0.371, 5.0}, {0.0, 0.0}, 0.25, true}};
   const ShieldParams p;
-  for (const bool ignore_receding : {false, true}) {
-    OfmpcParams o;
-    o.ignore_receding = ignore_receding;
-    const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, o};
-    EXPECT_EQ(shieldAccepts({0.3, 0.0}, pose, behind, ctx, p), ignore_receding);
-    EXPECT_EQ(commandRecedesFrom({0.3, 0.0}, pose, behind[0], ctx), true);
-    EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, ahead, ctx, p));
-    EXPECT_FALSE(commandRecedesFrom({0.3, 0.0}, pose, ahead[0], ctx));
-  }
-  // A disc behind that follows at 0.4 m/s closes in on its prediction (0.371 - 0.005 after one
-  // step): not receding, rejected.
-  const ObstacleState following{{5.0 - 0.371, 5.0}, {0.4, 0.0}, 0.25, true};
-  OfmpcParams o;
-  o.ignore_receding = true;
-  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, o};
-  EXPECT_FALSE(commandRecedesFrom({0.3, 0.0}, pose, following, ctx));
-  EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, {&following, 1}, ctx, p));
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, behind, ctx, p));
+  EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, ahead, ctx, p));
+  EXPECT_TRUE(shieldAccepts({0.0, 0.0}, pose, behind, ctx, p));
 }
 
 TEST(SafetyShield, TheDwellChecksTheStopAgainstAnObstacleWalkingIntoIt) {

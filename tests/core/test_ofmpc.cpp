@@ -220,129 +220,52 @@ TEST(OfmpcOverrides, AWallWithinTheBrakingDistanceBlocksTheCorridor) {
 namespace {
 
 // A robot at rest 0.1 m left of the corridor's reference (y = 2), already turning right at
-// -0.3 rad/s, with a standing obstacle 0.001 m from contact directly beside it. Pure pursuit
-// to the look-ahead point (about (5.6, 2.0)): heading error atan2(-0.1, 0.6) = -0.165 rad,
-// curvature 2 sin(e) / 0.608 = -0.54 1/m, so v_nom = 0.349 / 0.54 = 0.65 m/s and
-// omega_nom = -omega_max: a right turn of radius 1.85 m.
-struct RecedingScene {
+// -0.3 rad/s, with a standing obstacle 0.001 m from contact beside it. Pure pursuit to the
+// look-ahead point (about (5.6, 2.0)): heading error atan2(-0.1, 0.6) = -0.165 rad, curvature
+// 2 sin(e) / 0.608 = -0.54 1/m, so v_nom = 0.349 / 0.54 = 0.65 m/s and omega_nom = -omega_max:
+// a right turn of radius 1.85 m.
+struct BesideScene {
   Corridor c;
   ofnav::Pose2 pose{5.0, 2.1, 0.0};
   UnicycleCommand previous{0.0, -0.3};
-  /// side +1: the obstacle on the left, outside the turn; -1: on the right, inside it.
-  std::vector<ObstacleState> obstacleBeside(double side) const {
-    return {{{5.0, 2.1 + side * (kRobotRadius + 0.25 + 0.001)}, {0.0, 0.0}, 0.25, true}};
-  }
-  UnicycleCommand command(bool ignore_receding, double side) {
-    OfmpcParams p;
-    p.ignore_receding = ignore_receding;
-    Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
-    ctl.reset(c.path);
-    const auto obstacles = obstacleBeside(side);
-    const UnicycleCommand u = ctl.compute({pose, previous, obstacles}).command;
-    imminent = ctl.diagnostics().imminent;
-    return u;
-  }
-  bool imminent = false;
 };
 
 }  // namespace
 
-TEST(OfmpcReceding, AnObstacleTheRobotTurnsAwayFromSlowsItOnlyWithoutTheOption) {
-  RecedingScene s;
-  // Outside the turn the nominal arc moves away from the obstacle at once (it lies on the
-  // far side of the robot from the turn's centre), so its distance never falls below 0.371 m.
-  // The paper's law still sees d_min = 0.373 m against d_safe(v_nom) = 0.37 + 0.65 * 0.2 +
-  // 0.65^2 / 2 = 0.71 m: clearance < 0, alpha = 0, and the robot stays at rest.
-  EXPECT_EQ(s.command(false, +1.0).v, 0.0);
-  // With ignore_receding the obstacle does not scale the speed: alpha = 1 and the robot
-  // accelerates as eq. (8) allows, 1 m/s^2 * 0.05 s.
-  const UnicycleCommand u = s.command(true, +1.0);
-  EXPECT_NEAR(u.v, 0.05, 1e-12);
-  EXPECT_FALSE(s.imminent);
-  // The turn rate is the nominal one, reached from -0.3 within alpha_max * dt = 0.05 rad/s.
-  EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
+TEST(OfmpcSpeedLaw, AnObstacleTheRobotTurnsAwayFromStillSlowsIt) {
+  // The obstacle on the left, outside the turn: the nominal arc moves away from it at once (it
+  // lies on the far side of the robot from the turn's centre), so its distance never falls
+  // below 0.371 m. The paper's law still sees d_min = 0.373 m against d_safe(v_nom) = 0.37 +
+  // 0.65 * 0.2 + 0.65^2 / 2 = 0.71 m: clearance < 0, alpha = 0, and the robot stays at rest.
+  BesideScene s;
+  const std::vector<ObstacleState> left{
+      {{5.0, 2.1 + kRobotRadius + 0.25 + 0.001}, {0.0, 0.0}, 0.25, true}};
+  Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt);
+  ctl.reset(s.c.path);
+  EXPECT_EQ(ctl.compute({s.pose, s.previous, left}).command.v, 0.0);
+  EXPECT_EQ(ctl.diagnostics().alpha, 0.0);
 }
 
-TEST(OfmpcReceding, AnObstacleIsNotTrustedToClearTheWayByItsOwnVelocity) {
-  // Driving down the corridor at 0.5 m/s (nominal 1 m/s) behind an obstacle 0.5 m ahead that
-  // moves on at 1.05 m/s: at constant velocity the gap grows (0.5025 m after one step), so by
-  // its prediction it does not close in. But the robot closes in on where it stands now (0.45 m
-  // after one step), so step 6 does not let it pass: the paper's law sees d_min = 0.5025 m
-  // against d_safe(1) = 1.07 m, alpha = 0, and the robot brakes by a_max dt, option on or off.
-  Corridor c;
-  const std::vector<ObstacleState> ahead{{{5.5, 2.0}, {1.05, 0.0}, 0.25, true}};
-  for (const bool ignore_receding : {false, true}) {
-    OfmpcParams p;
-    p.ignore_receding = ignore_receding;
-    Ofmpc ctl(c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
-    ctl.reset(c.path);
-    const UnicycleCommand u = ctl.compute({{5.0, 2.0, 0.0}, {0.5, 0.0}, ahead}).command;
-    EXPECT_NEAR(u.v, 0.45, 1e-12) << "ignore_receding " << ignore_receding;
-    EXPECT_EQ(ctl.diagnostics().alpha, 0.0);
-  }
-}
-
-TEST(OfmpcReceding, TheCommandSentMustNotCloseInEvenWhenTheNominalArcRecedes) {
-  RecedingScene s;
-  // Inside the turn the nominal arc (radius 1.85 m) still recedes: the obstacle lies between
-  // the robot and the turn's centre, 1.48 m from it, so the distance grows with the arc angle.
-  // But the command sent is (0.05, -0.349): the acceleration limit cuts the speed and not the
-  // turn rate, a turn of radius 0.143 m whose centre lies between robot and obstacle, which
-  // after one step brings it to 0.370987 m < 0.371 m, inside d_safe(0.05) = 0.381 m. Step 6
-  // stops the robot; at rest it may still turn.
-  const UnicycleCommand u = s.command(true, -1.0);
-  EXPECT_EQ(u.v, 0.0);
-  EXPECT_TRUE(s.imminent);
-  EXPECT_NEAR(u.omega, -UnicycleLimits{}.omega_max, 1e-12);
-  // Creeping already at 0.05 m/s on that arc, the command sent would be (0.1, -0.349): radius
-  // 0.286 m, whose centre (y = 1.814) again lies between the robot and the obstacle (y = 1.729),
-  // so the gap closes, inside d_safe(0.1) = 0.37 + 0.02 + 0.005 = 0.395 m. The robot brakes to
-  // rest and, as in step 4, its turn rate falls towards 0 by alpha_max dt = 0.05 rad/s.
-  s.previous = {0.05, -UnicycleLimits{}.omega_max};
-  const UnicycleCommand creeping = s.command(true, -1.0);
-  EXPECT_EQ(creeping.v, 0.0);
-  EXPECT_TRUE(s.imminent);
-  EXPECT_NEAR(creeping.omega, -UnicycleLimits{}.omega_max + 0.05, 1e-12);
-  s.previous = {0.0, -0.3};
-  // Without the obstacle the same command goes out.
-  OfmpcParams p;
-  p.ignore_receding = true;
-  Ofmpc free(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
-  free.reset(s.c.path);
-  EXPECT_NEAR(free.compute({s.pose, s.previous, {}}).command.v, 0.05, 1e-12);
-}
-
-TEST(OfmpcReceding, AtRestAStopForAnObstacleAheadStillTurnsWithTheOption) {
-  // The receding scene's robot at rest, a disc 0.001 m from it at a bearing of 45 deg to the
-  // left, centre (5 + 0.371 cos 45, 2.1 + 0.371 sin 45) = (5.262, 2.362). The nominal arc
-  // (v ~0.65 m/s, turning right) first moves 0.0325 m ahead: the distance falls to
-  // sqrt(0.230^2 + 0.262^2) = 0.349 m, inside d_safe(0.65) = 0.71 m: step 4's imminent stop.
-  // Without the option the stop takes omega towards 0 by alpha_max dt = 0.05 rad/s, from -0.3 to
-  // -0.25; with it the robot at rest keeps the nominal turn (-0.349, reached from -0.3 within
-  // 0.05), which moves no part of its disc and turns it towards a way out.
-  RecedingScene s;
+TEST(OfmpcOverrides, AnImminentStopTakesTheTurnRateTowardsZero) {
+  // The robot at rest, a disc 0.001 m from it at a bearing of 45 deg to the left, centre
+  // (5 + 0.371 cos 45, 2.1 + 0.371 sin 45) = (5.262, 2.362). The nominal arc (v ~0.65 m/s,
+  // turning right) first moves 0.0325 m ahead: the distance falls to sqrt(0.230^2 + 0.262^2) =
+  // 0.349 m, inside d_safe(0.65) = 0.71 m: step 4's imminent stop, which takes omega towards 0
+  // by alpha_max dt = 0.05 rad/s, from -0.3 to -0.25, at rest or moving.
+  BesideScene s;
   const double d = kRobotRadius + 0.25 + 0.001;
   const std::vector<ObstacleState> ahead_left{
       {{5.0 + d * std::cos(kPi / 4), 2.1 + d * std::sin(kPi / 4)}, {0.0, 0.0}, 0.25, true}};
-  for (const bool ignore_receding : {false, true}) {
-    OfmpcParams p;
-    p.ignore_receding = ignore_receding;
-    Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
-    ctl.reset(s.c.path);
-    const UnicycleCommand u = ctl.compute({s.pose, s.previous, ahead_left}).command;
-    EXPECT_TRUE(ctl.diagnostics().imminent);
-    EXPECT_EQ(u.v, 0.0);
-    EXPECT_NEAR(u.omega, ignore_receding ? -UnicycleLimits{}.omega_max : -0.25, 1e-12)
-        << "ignore_receding " << ignore_receding;
-  }
-  // Moving (0.1 m/s), the stop brakes with omega -> 0 either way, as step 4 always did.
-  OfmpcParams p;
-  p.ignore_receding = true;
-  Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt, p);
+  Ofmpc ctl(s.c.field, UnicycleLimits{}, kRobotRadius, kDt);
   ctl.reset(s.c.path);
-  const UnicycleCommand u = ctl.compute({s.pose, {0.1, -0.3}, ahead_left}).command;
-  EXPECT_NEAR(u.v, 0.05, 1e-12);
+  const UnicycleCommand u = ctl.compute({s.pose, s.previous, ahead_left}).command;
+  EXPECT_TRUE(ctl.diagnostics().imminent);
+  EXPECT_EQ(u.v, 0.0);
   EXPECT_NEAR(u.omega, -0.25, 1e-12);
+  // Moving (0.1 m/s), it brakes by a_max dt with the same turn rate.
+  const UnicycleCommand moving = ctl.compute({s.pose, {0.1, -0.3}, ahead_left}).command;
+  EXPECT_NEAR(moving.v, 0.05, 1e-12);
+  EXPECT_NEAR(moving.omega, -0.25, 1e-12);
 }
 
 namespace {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ofnav/control/controller_factory.hpp"
 #include "ofnav/control/ofmpc.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/sim/episode.hpp"
@@ -215,10 +216,10 @@ struct HallRun {
   ofnav::Pose2 final_pose{};
 };
 
-// OFMPC with ignore_receding (so it may drive away from a disc inside d_safe) from (2, 4) to
-// (18, 4) in the hall, against one obstacle, for at most 100 s.
+// A controller of the factory (OFMPC by default) from (2, 4) to (18, 4) in the hall, against
+// one obstacle, for at most 100 s.
 HallRun runHall(const ObstacleState& obstacle, ofnav::ObstacleReaction reaction,
-                std::optional<RecoveryOptions> recovery) {
+                std::optional<RecoveryOptions> recovery, const char* controller = "ofmpc") {
   const PlanningMap hall = openHall();
   ofnav::EpisodeConfig config;
   config.start = {2.0, 4.0, 0.0};
@@ -226,13 +227,12 @@ HallRun runHall(const ObstacleState& obstacle, ofnav::ObstacleReaction reaction,
   config.max_steps = 2000;
   if (recovery) config.recovery = *recovery;
   auto planner = ofnav::makePlanner("improved-astar", hall);
-  ofnav::OfmpcParams p;
-  p.ignore_receding = true;
-  ofnav::Ofmpc ofmpc(hall.distanceField(), config.limits, config.robot_radius_m, config.dt, p);
+  const auto ctl = ofnav::makeController(
+      controller, {hall.distanceField(), config.limits, config.robot_radius_m, config.dt});
   const ofnav::StaticWorld world(hall.distanceField());
   std::vector<std::unique_ptr<ofnav::ObstacleMotion>> obstacles;
   obstacles.push_back(std::make_unique<ofnav::LinearMotion>(world, obstacle, reaction));
-  const auto r = ofnav::runEpisode(hall, *planner, ofmpc, obstacles, config, false, improvedAStar());
+  const auto r = ofnav::runEpisode(hall, *planner, *ctl, obstacles, config, false, improvedAStar());
   return {r.metrics, r.final_pose};
 }
 
@@ -240,18 +240,24 @@ HallRun runHall(const ObstacleState& obstacle, ofnav::ObstacleReaction reaction,
 
 TEST(Episode, AYieldingObstacleHeadOnDeadlocksTheRobotUnlessItReplans) {
   // A disc walking head-on along the path at 0.4 m/s that waits while its next step would run
-  // into the robot (reaction yield), as in s2_yield. OFMPC brakes and stops for it, the disc
-  // walks up to the robot and waits for it: without the recovery both stand until the step
-  // limit. With it, the robot replans around the disc after standing 2 s, turns away (at rest
-  // it may turn), drives off, the disc walks on, and the robot reaches the goal.
+  // into the robot (reaction yield), as in s2_yield. RPP stops for it (its collision-ahead
+  // check), the disc walks up to the robot and waits for it: without the recovery both stand
+  // until the step limit. With it, the robot replans around the disc after standing 2 s, turns
+  // away, drives off, the disc walks on, and the robot reaches the goal.
   const ObstacleState head_on{{14.0, 4.0}, {-0.4, 0.0}, 0.25, true};
-  const HallRun stuck = runHall(head_on, ofnav::ObstacleReaction::Yield, std::nullopt);
+  const HallRun stuck = runHall(head_on, ofnav::ObstacleReaction::Yield, std::nullopt, "rpp");
   EXPECT_EQ(stuck.metrics.outcome, EpisodeOutcome::Timeout);
   EXPECT_EQ(stuck.metrics.replans, 0);
-  const HallRun out = runHall(head_on, ofnav::ObstacleReaction::Yield, enabled());
+  const HallRun out = runHall(head_on, ofnav::ObstacleReaction::Yield, enabled(), "rpp");
   EXPECT_EQ(out.metrics.outcome, EpisodeOutcome::Success);
   EXPECT_GE(out.metrics.replans, 1);
   EXPECT_GE(out.metrics.min_separation_m, 0.0);
+  // OFMPC stays deadlocked with the recovery too: beside the disc, inside d_safe(v_nom), eq. (7)
+  // scales its speed to zero whichever way the new path leads, so it replans until it runs
+  // out of replans (max_replans, 20) and times out.
+  const HallRun ofmpc = runHall(head_on, ofnav::ObstacleReaction::Yield, enabled());
+  EXPECT_EQ(ofmpc.metrics.outcome, EpisodeOutcome::Timeout);
+  EXPECT_EQ(ofmpc.metrics.replans, 20);
 }
 
 TEST(Episode, ADiscStandingForGoodIsPassedOnlyWithRoomForOfmpcsSafeDistance) {

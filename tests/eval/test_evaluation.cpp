@@ -189,19 +189,20 @@ TEST(Evaluation, RrtStarOnceRegisteredIsDeterministicAcrossThreads) {
 }
 
 TEST(Evaluation, TheRecoveryReplansTheSameAtAnyThreadCountAndIsReported) {
-  // s2_yield_recovery, seed 1: runs 0-5 replan 6, 4, 0, 3, 2 and 1 times with Improved
-  // A*-OFMPC (the compare of docs/experiments/controller_comparison.md). A replan builds its
-  // own map and planner inside the episode, so nothing is shared between threads.
+  // s2_yield_recovery, seed 1: runs 0-5 replan 20, 20, 0, 20, 20 and 20 times with Improved
+  // A*-OFMPC (the compare of docs/experiments/controller_comparison.md): the five that deadlock
+  // replan up to max_replans and time out. A replan builds its own map and planner inside the
+  // episode, so nothing is shared between threads.
   const auto [one, two] =
       onOneAndTwoThreads("s2_yield_recovery.yaml", "improved-astar+ofmpc", 6, 1);
   EXPECT_EQ(runsCsv(one), runsCsv(two));
   int replans = 0;
   for (const RunRecord& r : one.records) replans += r.metrics.replans;
-  EXPECT_EQ(replans, 6 + 4 + 0 + 3 + 2 + 1);
+  EXPECT_EQ(replans, 20 + 20 + 0 + 20 + 20 + 20);
   EXPECT_TRUE(one.recovery);
-  EXPECT_NEAR(one.summaries[0].mean_replans, 16.0 / 6.0, 1e-12);
+  EXPECT_NEAR(one.summaries[0].mean_replans, 100.0 / 6.0, 1e-12);
   EXPECT_GT(one.summaries[0].mean_replanning_time_s, 0.0);
-  EXPECT_NE(tableMarkdown(one).find("| Replans per run² (time [ms]) | 2.67 ("), std::string::npos);
+  EXPECT_NE(tableMarkdown(one).find("| Replans per run² (time [ms]) | 16.67 ("), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(summaryJson(one))["recovery"], true);
 }
 

@@ -182,7 +182,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
                      "short_horizon_steps, long_horizon_steps, reaction_time_s, emergency_decel, "
                      "safe_margin_m, guard_zone_m, alpha_at_risk_edge, tca_horizon_s, "
-                     "alpha_min_tca, static_stop_margin_m, braking_check, ignore_receding)"}},
+                     "alpha_min_tca, static_stop_margin_m, braking_check)"}},
 
         // --- Wrong types.
         BadSpecCase{"TextForNumber", kHead + "dt: fast\n",
@@ -681,9 +681,9 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
   }
 }
 
-TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTwoSwitches) {
+TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTheRecovery) {
   // scenarios/sN_yield_recovery.yaml: `base: sN_yield.yaml` (comments, name and description
-  // aside) and `recovery: enabled: on` and OFMPC's `ignore_receding: on`, nothing else.
+  // aside) and `recovery: enabled: on`, nothing else.
   const fs::path dir = fs::path(OFNAV_SOURCE_DIR) / "scenarios";
   const auto body = [](const fs::path& f) {
     std::ifstream in(f);
@@ -702,19 +702,15 @@ TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyIn
     const std::string base = std::string(n) + "_yield";
     const std::string plain = body(dir / (base + ".yaml"));
     const std::string variant = body(dir / (base + "_recovery.yaml"));
-    // The variant is its base and the two switches, written as an override (`base:`).
-    EXPECT_EQ(variant, "base: " + base +
-                           ".yaml\nrecovery:\n  enabled: on\ncontroller:\n"
-                           "  ofmpc:\n    ignore_receding: on\n");
+    // The variant is its base and the switch, written as an override (`base:`).
+    EXPECT_EQ(variant, "base: " + base + ".yaml\nrecovery:\n  enabled: on\n");
     EXPECT_THAT(plain, HasSubstr("base: " + std::string(n) +
                                  ".yaml\nobstacles[0]:\n"
                                  "  reaction: yield\n"));
     const ScenarioSpec a = parseScenarioSpec(dir / (base + ".yaml"));
     const ScenarioSpec b = parseScenarioSpec(dir / (base + "_recovery.yaml"));
     EXPECT_FALSE(a.recovery.enabled);
-    EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
     EXPECT_TRUE(b.recovery.enabled);
-    EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
   }
 }
 
@@ -909,7 +905,6 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
                                   "    alpha_min_tca: 0.2\n"
                                   "    static_stop_margin_m: 0.05\n"
                                   "    braking_check: off\n"
-                                  "    ignore_receding: on\n"
                                   "recovery:\n"
                                   "  enabled: on\n"
                                   "  blocked_after_s: 3.5\n"
@@ -1054,7 +1049,6 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(c.alpha_min_tca, 0.2);
   EXPECT_EQ(c.static_stop_margin_m, 0.05);
   EXPECT_FALSE(c.braking_check);                        // default on
-  EXPECT_TRUE(c.ignore_receding);                       // default off
   const ofnav::RecoveryOptions& recovery = s.recovery;  // every value differs from its default
   EXPECT_TRUE(recovery.enabled);
   EXPECT_EQ(recovery.blocked_after_s, 3.5);

@@ -22,23 +22,6 @@
 //     from 1 m/s takes 0.5 m, so without it OFMPC drives into a wall placed across its path
 //     (the controller conformance suite's wall case). Each accepted command's tail was
 //     clear, so braking is always safe on the next step (the DWA admissibility argument).
-//  6. Receding obstacles (ofnav's option, `ignore_receding`, off by default). The paper calls
-//     eq. (7)'s law "time-aware" but does not say what it does with an obstacle that is not
-//     approaching. With the option on, an obstacle whose distance along the nominal arc never
-//     falls, over the long horizon, below its distance now (it is not closing in), both at its
-//     constant-velocity prediction and where it stands now (its velocity is not trusted to
-//     clear the way: a disc jittering against a wall flips it every step), does not scale the
-//     speed, just as step 4's imminent override already ignores it. The
-//     command sent differs from the nominal one (eq. 8 limits how fast speed and turn rate may
-//     change, so it follows another arc: from rest, a much tighter one), so it is checked
-//     against those obstacles as well, again both at their prediction and where they stand:
-//     if its own arc, over the long horizon, closes in on one of them to within d_safe at its
-//     speed, the robot stops as step 4 would (while moving with omega -> 0, or holding the
-//     nominal turn when the corridor is blocked; at rest it may still turn, which moves no part
-//     of its disc) and diagnostics().imminent is set (the policy's feature 0). With the option
-//     on, step 4's own stop also keeps the nominal turn when the robot is at rest (previous
-//     v = 0), so a robot stopped beside a standing obstacle turns towards a way out. Measured in
-//     docs/experiments/receding_and_recovery.md.
 #pragma once
 
 #include <array>
@@ -71,7 +54,6 @@ struct OfmpcParams {
   double alpha_min_tca = 0.3;
   double static_stop_margin_m = 0.0;
   bool braking_check = true;
-  bool ignore_receding = false;
 
   /// The parameter table (common/parameters.hpp).
   template <class V>
@@ -109,8 +91,6 @@ struct OfmpcParams {
              static_stop_margin_m);
     v.flag({"braking_check", "", 0, 1, "step 5: the command's braking tail must be clear"},
            braking_check);
-    v.flag({"ignore_receding", "", 0, 1, "step 6: obstacles not closing in do not slow the robot"},
-           ignore_receding);
   }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
@@ -170,9 +150,6 @@ class Ofmpc final : public Controller {
   /// The command of one step; doCompute() adds the status and the diagnostics.
   UnicycleCommand step(const ControlInput& input);
   bool brakingTailClear(const Pose2& pose, const UnicycleCommand& command) const;
-  /// Step 6: does `command`, held over the long horizon, close in on one of the obstacles
-  /// step 6 let pass (receding_) to within d_safe at its speed?
-  bool commandClosesIn(const ControlInput& input, const UnicycleCommand& command) const;
   const DistanceField& field_;
   UnicycleLimits limits_;
   double robot_radius_;
@@ -181,9 +158,6 @@ class Ofmpc final : public Controller {
   ReferencePath path_{std::vector<Vec2>{Vec2(0, 0)}};  ///< a copy: callers may drop theirs
   PathProgress progress_;
   OfmpcDiagnostics diag_;
-  /// Per obstacle of the current step: 1 when step 6 let it pass. Grows to the largest obstacle
-  /// count seen, then never allocates again.
-  std::vector<unsigned char> receding_;
   std::array<Diagnostic, 10> values_{};  ///< doCompute()'s view of diag_
 };
 

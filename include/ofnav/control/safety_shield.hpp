@@ -11,11 +11,6 @@
 //     The paper's d_safe (eq. 5) gives obstacles a braking distance but static obstacles none;
 //     without this, a short horizon accepts speeds from which the fallback cannot stop before
 //     a wall (measured: static collisions during training with a 3-step horizon).
-// With OFMPC's `ignore_receding` on, an obstacle the command recedes from (commandRecedesFrom)
-// is exempt from the d_safe test, as it is from OFMPC's speed scaling: otherwise the shield
-// vetoes OFMPC's own command to drive away from an obstacle standing inside d_safe, and the
-// robot brakes beside it for good (docs/simulation.md). Contact is still checked along the
-// braking tail.
 // Otherwise the caller falls back to the OFMPC command, which keeps its own stop overrides.
 #pragma once
 
@@ -60,13 +55,6 @@ struct ShieldContext {
   double dt = 0.05;
   OfmpcParams ofmpc{};  ///< t_r and a_emg of d_safe (eq. 5)
 };
-
-/// True when `command`, held over OFMPC's long horizon or `min_steps`, whichever is longer
-/// (exact arcs), never brings the robot closer to `o` than it is now, neither to its
-/// constant-velocity prediction nor to where it stands now: the receding test of OFMPC's step 6
-/// (`OfmpcParams::ignore_receding`), made on the command itself.
-bool commandRecedesFrom(const UnicycleCommand& command, const Pose2& pose, const ObstacleState& o,
-                        const ShieldContext& context, int min_steps = 0);
 
 /// True when the shield accepts `command` from `pose` (see above).
 bool shieldAccepts(const UnicycleCommand& command, const Pose2& pose,
