@@ -188,35 +188,21 @@ TEST(SafetyShield, RejectsASteerIntoAnObstacleAndAcceptsTheSafeOne) {
   EXPECT_TRUE(shieldAccepts({0.5, 0.349}, pose, absent, ctx, p));
 }
 
-TEST(SafetyShield, WithIgnoreRecedingACommandAwayFromAnObstacleInsideDSafePasses) {
+TEST(SafetyShield, ACommandAwayFromAnObstacleInsideDSafeIsRejected) {
   // Robot at (5, 5) heading +x; a disc (r = 0.25) standing 0.001 m behind it, centre distance
   // 0.371 m. Driving on at 0.3 m/s: d_safe(0.3) = 0.37 + 0.3 * 0.2 + 0.09 / 2 = 0.475 m, and after
-  // one step the distance is 0.371 + 0.015 = 0.386 m < 0.475: eq. (13) rejects it. The command
-  // only takes the robot away (the distance grows every step, to the disc's constant-velocity
-  // prediction and to where it stands, which are the same here), so with OFMPC's
-  // ignore_receding the shield lets it pass. Driving at the disc ahead never does.
+  // one step the distance is 0.371 + 0.015 = 0.386 m < 0.475: eq. (13) rejects it although the
+  // command only takes the robot away (the paper's literal check), as it rejects driving at the
+  // disc ahead. Standing still, d_safe(0) = 0.37 m < 0.371 m: accepted.
   OpenPlane plane;
   const Pose2 pose{5.0, 5.0, 0.0};
   const std::vector<ObstacleState> behind{{{5.0 - 0.371, 5.0}, {0.0, 0.0}, 0.25, true}};
   const std::vector<ObstacleState> ahead{{{5.0 + 0.371, 5.0}, {0.0, 0.0}, 0.25, true}};
   const ShieldParams p;
-  for (const bool ignore_receding : {false, true}) {
-    OfmpcParams o;
-    o.ignore_receding = ignore_receding;
-    const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, o};
-    EXPECT_EQ(shieldAccepts({0.3, 0.0}, pose, behind, ctx, p), ignore_receding);
-    EXPECT_EQ(commandRecedesFrom({0.3, 0.0}, pose, behind[0], ctx), true);
-    EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, ahead, ctx, p));
-    EXPECT_FALSE(commandRecedesFrom({0.3, 0.0}, pose, ahead[0], ctx));
-  }
-  // A disc behind that follows at 0.4 m/s closes in on its prediction (0.371 - 0.005 after one
-  // step): not receding, rejected.
-  const ObstacleState following{{5.0 - 0.371, 5.0}, {0.4, 0.0}, 0.25, true};
-  OfmpcParams o;
-  o.ignore_receding = true;
-  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, o};
-  EXPECT_FALSE(commandRecedesFrom({0.3, 0.0}, pose, following, ctx));
-  EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, {&following, 1}, ctx, p));
+  const ShieldContext ctx{plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}};
+  EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, behind, ctx, p));
+  EXPECT_FALSE(shieldAccepts({0.3, 0.0}, pose, ahead, ctx, p));
+  EXPECT_TRUE(shieldAccepts({0.0, 0.0}, pose, behind, ctx, p));
 }
 
 TEST(SafetyShield, TheDwellChecksTheStopAgainstAnObstacleWalkingIntoIt) {
@@ -385,13 +371,13 @@ TEST(NeuralOfmpc, TheShieldReplacesAnUnsafeResidualByOfmpc) {
   EXPECT_EQ(unshielded.stats().counter("shield_checks"), 0u);
 }
 
-TEST(NeuralOfmpc, TheOptionalSpeedCapHoldsTheCommandAtTheNominalSpeed) {
+TEST(NeuralOfmpc, TheCommandIsNotCappedAtTheNominalSpeed) {
   // 0.56 m before the end of a straight path, OFMPC's nominal speed is the goal approach's
   // sqrt(2 * goal_decel * (d - goal_tolerance)) = sqrt(2 * 0.5 * (0.56 - 0.2)) = 0.6 m/s, and
-  // with nothing around v_of =
-  // v_nom (alpha = 1). A residual asking for beta = 1.9 wants 1.14 m/s: clamped to v_max = 1
-  // without the cap, to v_nom = 0.6 with it. The acceleration bounds are loosened so eq. (8)
-  // does not bind, and the shield is off so only the cap decides.
+  // with nothing around v_of = v_nom (alpha = 1). A residual asking for beta = 1.9 wants
+  // 1.14 m/s: clamped to v_max = 1, not to v_nom = 0.6 as the expert's labels are. The
+  // acceleration bounds are loosened so eq. (8) does not bind, and the shield is off so only
+  // the clamp decides.
   OpenPlane plane;
   UnicycleLimits limits;
   limits.a_max = 100.0;
@@ -402,25 +388,20 @@ TEST(NeuralOfmpc, TheOptionalSpeedCapHoldsTheCommandAtTheNominalSpeed) {
   const ControlInput in{{17.44, 6.0, 0.0}, {0.6, 0.0}, {}};
   NeuralOfmpcParams params;
   params.shield_enabled = false;
-  ASSERT_FALSE(params.cap_speed_at_nominal);  // the documented default
-  NeuralOfmpc uncapped(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  uncapped.reset(path);
-  const UnicycleCommand u = uncapped.compute(in).command;
-  EXPECT_NEAR(uncapped.lastStep().ofmpc.v, 0.6, 1e-9);
+  NeuralOfmpc neural(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
+  neural.reset(path);
+  const UnicycleCommand u = neural.compute(in).command;
+  EXPECT_NEAR(neural.lastStep().ofmpc.v, 0.6, 1e-9);
   EXPECT_DOUBLE_EQ(u.v, 1.0);
-  params.cap_speed_at_nominal = true;
-  NeuralOfmpc capped(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  capped.reset(path);
-  EXPECT_NEAR(capped.compute(in).command.v, 0.6, 1e-9);
 }
 
-TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
+TEST(NeuralOfmpc, TheResidualChangesOfmpcsTurnInPlace) {
   // The robot at (6, 6) faces -x while its path runs +x: the look-ahead point (6.6, 6) is
   // behind it, heading error pi > turn_in_place_rad (60 deg), so OFMPC turns in place (v_nom =
   // 0). The heading is just under pi, so the error is just over -pi and it turns right at
   // omega = clamp(1.5 * (-pi), +-omega_max) = -omega_max. A residual asking for delta_omega =
-  // +0.9 omega_max cancels most of that turn: -omega_max + 0.9 omega_max = -0.1 omega_max.
-  // With keep_turn_in_place the command is u_of itself.
+  // +0.9 omega_max cancels most of that turn: -omega_max + 0.9 omega_max = -0.1 omega_max
+  // (the paper's controller: the residual acts on every step).
   OpenPlane plane;
   UnicycleLimits limits;
   limits.alpha_max = 100.0;  // eq. (8) on omega does not bind, so only the residual differs
@@ -428,79 +409,30 @@ TEST(NeuralOfmpc, KeepTurnInPlaceSendsOfmpcsTurnUnchanged) {
   model->b4 << 0.0f, static_cast<float>(std::atanh(0.9));
   const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
   const ControlInput in{{6.0, 6.0, kPi - 1e-3}, {0.0, 0.0}, {}};
-  NeuralOfmpcParams params;
-  ASSERT_FALSE(params.keep_turn_in_place);  // the documented default
-  NeuralOfmpc plain(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  plain.reset(path);
-  const UnicycleCommand u = plain.compute(in).command;
+  NeuralOfmpc neural(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model);
+  neural.reset(path);
+  const UnicycleCommand u = neural.compute(in).command;
   const double omega_max = limits.omega_max;
-  EXPECT_NEAR(plain.lastStep().ofmpc.omega, -omega_max, 1e-12);
+  EXPECT_NEAR(neural.lastStep().ofmpc.omega, -omega_max, 1e-12);
   EXPECT_EQ(u.v, 0.0);
   EXPECT_NEAR(u.omega, -0.1 * omega_max, 1e-6);  // the float bias: tanh(atanh(0.9)) to 1e-7
-  params.keep_turn_in_place = true;
-  NeuralOfmpc keep(plane.field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  keep.reset(path);
-  const UnicycleCommand k = keep.compute(in).command;
-  EXPECT_EQ(k.v, keep.lastStep().ofmpc.v);
-  EXPECT_EQ(k.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_NEAR(k.omega, -omega_max, 1e-12);
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 0u);
-  // Once the heading error is within 60 deg OFMPC tracks again and the residual acts.
-  const ControlInput tracking{{6.0, 6.0, 0.3}, {0.5, 0.0}, {}};
-  const UnicycleCommand t = keep.compute(tracking).command;
-  EXPECT_NE(t.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 1u);
-}
-
-TEST(NeuralOfmpc, KeepTurnInPlaceAlsoKeepsTheBlockedStopsTurnAtRestButNotWhileMoving) {
-  // A wall of cells across x in [6.0, 6.2] m; the robot at rest at (5.86, 6) with its nose 0.02
-  // m from the wall, heading 0.3 rad off the path along y = 6 (within 60 deg, so OFMPC tracks:
-  // heading error -0.3, a right turn). Its short-horizon motion would touch the wall: blocked,
-  // so OFMPC stops holding the nominal turn (omega_of < 0). With keep_turn_in_place the command
-  // is u_of; without it the residual's +0.9 omega_max changes the turn. Moving (previous v > 0)
-  // the option leaves the command to the residual and the shield.
-  OccupancyGrid grid{100, 60, 0.2};
-  for (int y = 0; y < 60; ++y) grid.set({30, y}, CellState::Occupied);
-  const DistanceField field(grid, {UnknownCells::Occupied, false});
-  UnicycleLimits limits;
-  limits.alpha_max = 100.0;
-  auto model = std::make_shared<ResidualMlp>();
-  model->b4 << 0.0f, static_cast<float>(std::atanh(0.9));
-  const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
-  const ControlInput at_rest{{5.86, 6.0, 0.3}, {0.0, 0.0}, {}};
-  NeuralOfmpcParams params;
-  params.keep_turn_in_place = true;
-  NeuralOfmpc keep(field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  keep.reset(path);
-  const UnicycleCommand k = keep.compute(at_rest).command;
-  ASSERT_TRUE(keep.ofmpc().diagnostics().blocked);
-  ASSERT_FALSE(keep.ofmpc().diagnostics().turning_in_place);
-  EXPECT_LT(keep.lastStep().ofmpc.omega, 0.0);
-  EXPECT_EQ(k.v, keep.lastStep().ofmpc.v);
-  EXPECT_EQ(k.omega, keep.lastStep().ofmpc.omega);
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 0u);
-  params.keep_turn_in_place = false;
-  NeuralOfmpc plain(field, limits, kRobotRadius, kDt, OfmpcParams{}, model, params);
-  plain.reset(path);
-  EXPECT_NE(plain.compute(at_rest).command.omega, plain.lastStep().ofmpc.omega);
-  keep.reset(path);
-  keep.compute({{5.86, 6.0, 0.3}, {0.2, 0.0}, {}}).command;
-  EXPECT_EQ(keep.stats().counter("shield_checks"), 1u);
+  EXPECT_EQ(neural.stats().counter("shield_checks"), 1u);
 }
 
 TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
   // Robot (6, 6) heading +x at 0.5 m/s; an obstacle (r = 0.25) 0.6 m behind it, at (5.4, 6),
   // also heading +x at 0.5 m/s. OFMPC sees the risk and slows (0.45 m/s), which lets it close
-  // in. The residual keeps OFMPC's nominal speed (base nominal, beta = 1): 0.55 m/s after the
-  // acceleration limit. d_safe(0.55) = 0.37 + 0.55 * 0.2 + 0.55^2 / 2 = 0.63125 m > 0.6 m, so
+  // in. The residual asks for beta = 1.5, 0.675 m/s: 0.55 m/s after the acceleration limit
+  // (0.5 + a_max dt). d_safe(0.55) = 0.37 + 0.55 * 0.2 + 0.55^2 / 2 = 0.63125 m > 0.6 m, so
   // the literal check (eq. 13) fails at once; but keeping ahead predicts a larger contact gap
   // than slowing, with no contact over the horizon and the braking tail: the evasion rule
   // accepts it.
   OpenPlane plane;
+  auto model = std::make_shared<ResidualMlp>();
+  model->b4 << static_cast<float>(std::atanh(0.5)), 0.0f;  // beta_v = 1.5
   NeuralOfmpcParams params;
-  params.base = ResidualBase::Nominal;
-  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
-                     std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                     params);
   neural.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   const std::vector<ObstacleState> obs{{{5.4, 6.0}, {0.5, 0.0}, 0.25, true}};
   const Pose2 pose{6.0, 6.0, 0.0};
@@ -517,57 +449,33 @@ TEST(NeuralOfmpc, TheEvasionRuleKeepsAResidualThatOutrunsAnObstacleFromBehind) {
   EXPECT_EQ(neural.stats().counter("shield_interventions"), 0u);
   // With the rule off the literal shield replaces it: by u_of if that passes, else a brake.
   params.shield.allow_evasion = false;
-  NeuralOfmpc literal(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{},
-                      std::make_shared<ResidualMlp>(ResidualMlp::identity()), params);
+  NeuralOfmpc literal(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                      params);
   literal.reset(ReferencePath({{2.0, 6.0}, {18.0, 6.0}}));
   EXPECT_LT(literal.compute({pose, {0.5, 0.0}, obs}).command.v, 0.5);
   EXPECT_TRUE(literal.lastStep().shield_rejected);
   EXPECT_EQ(literal.stats().counter("shield_interventions"), 1u);
 }
 
-TEST(NeuralOfmpc, TheNominalBaseCanMoveWhenOfmpcStops) {
-  // An obstacle right in front: OFMPC stops (v_of = 0), so with the paper's base no beta can
-  // move the robot; with ResidualBase::Nominal beta scales OFMPC's pre-modulation speed.
+TEST(NeuralOfmpc, TheSpeedFactorScalesOfmpcsCommand) {
+  // Eq. (10): v = beta_v * v_of. An obstacle right in front: OFMPC stops (v_of = 0), so no beta
+  // moves the robot. On the open path from rest OFMPC's v_of is the acceleration limit,
+  // a_max dt = 0.05 m/s, and beta_v = 0.5 gives 0.025 m/s.
   OpenPlane plane;
   auto model = std::make_shared<ResidualMlp>();
   model->b4 << static_cast<float>(std::atanh(-0.5)), 0.0f;  // beta_v = 0.5
   const ReferencePath path({{2.0, 6.0}, {18.0, 6.0}});
   const std::vector<ObstacleState> obs{{{6.5, 6.0}, {-0.3, 0.0}, 0.25, true}};
-  const ControlInput in{{6.0, 6.0, 0.0}, {0.0, 0.0}, obs};
-  NeuralOfmpcParams paper;
-  paper.shield_enabled = false;
-  NeuralOfmpc a(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, paper);
-  a.reset(path);
-  EXPECT_EQ(a.compute(in).command.v, 0.0);
-  NeuralOfmpcParams nominal = paper;
-  nominal.base = ResidualBase::Nominal;
-  NeuralOfmpc b(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, nominal);
-  b.reset(path);
-  // v_nom = 1 m/s on a straight path; 0.5 * 1 = 0.5, then the acceleration limit from rest:
-  // a_max * dt = 0.05 m/s.
-  EXPECT_NEAR(b.compute(in).command.v, 0.05, 1e-12);
-  // ResidualBase::StopNominal: the nominal speed while OFMPC's stop override holds (here:
-  // imminent), so the same 0.05 m/s; with nothing in the way it scales v_of like the paper's
-  // base. OFMPC from rest on the open path: v_of = a_max dt = 0.05, beta 0.5 -> 0.025.
-  NeuralOfmpcParams on_stop = paper;
-  on_stop.base = ResidualBase::StopNominal;
-  NeuralOfmpc d(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model, on_stop);
-  d.reset(path);
-  EXPECT_NEAR(d.compute(in).command.v, 0.05, 1e-12);
-  d.reset(path);
-  const ControlInput open{{6.0, 6.0, 0.0}, {0.0, 0.0}, {}};
-  const UnicycleCommand free = d.compute(open).command;
-  EXPECT_NEAR(d.lastStep().ofmpc.v, 0.05, 1e-12);
+  NeuralOfmpcParams params;
+  params.shield_enabled = false;
+  NeuralOfmpc neural(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, model,
+                     params);
+  neural.reset(path);
+  EXPECT_EQ(neural.compute({{6.0, 6.0, 0.0}, {0.0, 0.0}, obs}).command.v, 0.0);
+  neural.reset(path);
+  const UnicycleCommand free = neural.compute({{6.0, 6.0, 0.0}, {0.0, 0.0}, {}}).command;
+  EXPECT_NEAR(neural.lastStep().ofmpc.v, 0.05, 1e-12);
   EXPECT_NEAR(free.v, 0.025, 1e-9);
-  a.reset(path);
-  EXPECT_EQ(a.compute(open).command.v, free.v);
-  // A model that records its base (model file version 3) drives on that base whatever the
-  // configuration says: a policy trained on v_nom would stand still on v_of.
-  auto recorded = std::make_shared<ResidualMlp>(*model);
-  recorded->residual_base = ResidualBase::Nominal;
-  NeuralOfmpc c(plane.field, UnicycleLimits{}, kRobotRadius, kDt, OfmpcParams{}, recorded, paper);
-  c.reset(path);
-  EXPECT_NEAR(c.compute(in).command.v, 0.05, 1e-12);
 }
 
 }  // namespace

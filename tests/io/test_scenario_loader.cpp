@@ -142,8 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"UnknownNeuralOfmpcKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield_steps: 3\n",
                     {"line 5: unknown key 'shield_steps' in 'controller.neural-ofmpc' (known: "
-                     "base, shield_enabled, cap_speed_at_nominal, keep_turn_in_place, shield, "
-                     "features)"}},
+                     "shield_enabled, shield, features)"}},
         BadSpecCase{"UnknownShieldKey",
                     kHead + "controller:\n  neural-ofmpc:\n    shield: {steps: 3}\n",
                     {"line 5: unknown key 'steps' in 'controller.neural-ofmpc.shield' (known: "
@@ -153,18 +152,14 @@ INSTANTIATE_TEST_SUITE_P(
                     kHead + "controller:\n  neural-ofmpc:\n    shield:\n      horizon_steps: 0\n",
                     {"field 'controller.neural-ofmpc.shield.horizon_steps' (line 6): '0' is "
                      "outside the allowed range [1, 100]"}},
-        BadSpecCase{"NeuralKeepTurnNotOnOff",
-                    kHead + "controller:\n  neural-ofmpc:\n    keep_turn_in_place: 1\n",
-                    {"field 'controller.neural-ofmpc.keep_turn_in_place' (line 5): expected one "
+        BadSpecCase{"NeuralShieldNotOnOff",
+                    kHead + "controller:\n  neural-ofmpc:\n    shield_enabled: 1\n",
+                    {"field 'controller.neural-ofmpc.shield_enabled' (line 5): expected one "
                      "of on, off, got '1'"}},
-        BadSpecCase{"NeuralCapNotOnOff",
-                    kHead + "controller:\n  neural-ofmpc:\n    cap_speed_at_nominal: yes\n",
-                    {"field 'controller.neural-ofmpc.cap_speed_at_nominal' (line 5): expected one "
-                     "of on, off, got 'yes'"}},
-        BadSpecCase{"NeuralBaseUnknown",
-                    kHead + "controller:\n  neural-ofmpc:\n    base: fast\n",
-                    {"field 'controller.neural-ofmpc.base' (line 5): expected one of ofmpc, "
-                     "nominal, stop_nominal, got 'fast'"}},
+        BadSpecCase{"NeuralBaseRetired",
+                    kHead + "controller:\n  neural-ofmpc:\n    base: ofmpc\n",
+                    {"line 5: unknown key 'base' in 'controller.neural-ofmpc' (known: "
+                     "shield_enabled, shield, features)"}},
         BadSpecCase{"DwaSamplesOutOfRange", kHead + "controller:\n  dwa:\n    v_samples: 0\n",
                     {"field 'controller.dwa.v_samples' (line 5): '0' is outside the allowed "
                      "range [1, 1000]"}},
@@ -187,7 +182,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "turn_in_place_rad, heading_gain, goal_decel, goal_tolerance_m, "
                      "short_horizon_steps, long_horizon_steps, reaction_time_s, emergency_decel, "
                      "safe_margin_m, guard_zone_m, alpha_at_risk_edge, tca_horizon_s, "
-                     "alpha_min_tca, static_stop_margin_m, braking_check, ignore_receding)"}},
+                     "alpha_min_tca, static_stop_margin_m, braking_check)"}},
 
         // --- Wrong types.
         BadSpecCase{"TextForNumber", kHead + "dt: fast\n",
@@ -691,9 +686,9 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
   }
 }
 
-TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTwoSwitches) {
+TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTheRecovery) {
   // scenarios/sN_yield_recovery.yaml: `base: sN_yield.yaml` (comments, name and description
-  // aside) and `recovery: enabled: on` and OFMPC's `ignore_receding: on`, nothing else.
+  // aside) and `recovery: enabled: on`, nothing else.
   const fs::path dir = fs::path(OFNAV_SOURCE_DIR) / "scenarios";
   const auto body = [](const fs::path& f) {
     std::ifstream in(f);
@@ -712,19 +707,15 @@ TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyIn
     const std::string base = std::string(n) + "_yield";
     const std::string plain = body(dir / (base + ".yaml"));
     const std::string variant = body(dir / (base + "_recovery.yaml"));
-    // The variant is its base and the two switches, written as an override (`base:`).
-    EXPECT_EQ(variant, "base: " + base +
-                           ".yaml\nrecovery:\n  enabled: on\ncontroller:\n"
-                           "  ofmpc:\n    ignore_receding: on\n");
+    // The variant is its base and the switch, written as an override (`base:`).
+    EXPECT_EQ(variant, "base: " + base + ".yaml\nrecovery:\n  enabled: on\n");
     EXPECT_THAT(plain, HasSubstr("base: " + std::string(n) +
                                  ".yaml\nobstacles[0]:\n"
                                  "  reaction: yield\n"));
     const ScenarioSpec a = parseScenarioSpec(dir / (base + ".yaml"));
     const ScenarioSpec b = parseScenarioSpec(dir / (base + "_recovery.yaml"));
     EXPECT_FALSE(a.recovery.enabled);
-    EXPECT_FALSE(a.controller.ofmpc.ignore_receding);
     EXPECT_TRUE(b.recovery.enabled);
-    EXPECT_TRUE(b.controller.ofmpc.ignore_receding);
   }
 }
 
@@ -919,7 +910,6 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
                                   "    alpha_min_tca: 0.2\n"
                                   "    static_stop_margin_m: 0.05\n"
                                   "    braking_check: off\n"
-                                  "    ignore_receding: on\n"
                                   "recovery:\n"
                                   "  enabled: on\n"
                                   "  blocked_after_s: 3.5\n"
@@ -1064,7 +1054,6 @@ TEST(ScenarioLoaderSpec, FullScenarioRoundTripsEveryKey) {
   EXPECT_EQ(c.alpha_min_tca, 0.2);
   EXPECT_EQ(c.static_stop_margin_m, 0.05);
   EXPECT_FALSE(c.braking_check);                        // default on
-  EXPECT_TRUE(c.ignore_receding);                       // default off
   const ofnav::RecoveryOptions& recovery = s.recovery;  // every value differs from its default
   EXPECT_TRUE(recovery.enabled);
   EXPECT_EQ(recovery.blocked_after_s, 3.5);
@@ -1418,15 +1407,9 @@ TEST(ScenarioLoaderSpec, NeuralOfmpcOverridesAreRead) {
                       "name: t\n"
                       "map: {generator: {kind: random, width_m: 10, height_m: 10, seed: 1}}\n"
                       "controller:\n"
-                      "  neural-ofmpc: {base: nominal, shield_enabled: off,\n"
-                      "                 shield: {horizon_steps: 5, static_margin_m: 0.05},\n"
-                      "                 cap_speed_at_nominal: on, keep_turn_in_place: on}\n");
+                      "  neural-ofmpc: {shield_enabled: off,\n"
+                      "                 shield: {horizon_steps: 5, static_margin_m: 0.05}}\n");
   const ScenarioSpec s = parseScenarioSpec(file);
-  EXPECT_EQ(s.controller.neural.base, ResidualBase::Nominal);
-  EXPECT_TRUE(s.controller.neural.cap_speed_at_nominal);
-  EXPECT_FALSE(NeuralOfmpcParams{}.cap_speed_at_nominal);
-  EXPECT_TRUE(s.controller.neural.keep_turn_in_place);
-  EXPECT_FALSE(NeuralOfmpcParams{}.keep_turn_in_place);
   EXPECT_FALSE(s.controller.neural.shield_enabled);
   EXPECT_EQ(s.controller.neural.shield.horizon_steps, 5);
   EXPECT_DOUBLE_EQ(s.controller.neural.shield.static_margin_m, 0.05);

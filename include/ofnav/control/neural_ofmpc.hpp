@@ -4,18 +4,12 @@
 //   1. OFMPC computes u_of = (v_of, omega_of) (its nominal command, prediction, speed law,
 //      overrides and limits).
 //   2. The residual MLP maps the 15 features (control/features.hpp) to (beta_v, delta_omega)
-//      (eq. 9-12); the command is v = clamp(beta_v * v_base), omega = clamp(omega_of +
-//      delta_omega), then the acceleration limits (eq. 8). v_base is v_of by default, the
-//      paper's choice; ResidualBase::Nominal scales OFMPC's pre-modulation nominal speed
-//      instead, so the policy can move when OFMPC has stopped, and ResidualBase::StopNominal
-//      does so only while a stop override holds (docs/neural_ofmpc.md).
+//      (eq. 9-12); the command is v = clamp(beta_v * v_of), omega = clamp(omega_of +
+//      delta_omega), then the acceleration limits (eq. 8).
 //      The expert's labels never ask for more than OFMPC's nominal pure-pursuit speed v_nom
 //      (ExpertParams::cap_at_nominal): v_nom is the fastest speed at which the path's curvature
-//      is reachable with omega_max = 20 deg/s. The command itself is capped there only with
-//      `cap_speed_at_nominal`, off by default: with the shipped model it costs success
-//      (docs/experiments/neural_ofmpc_study.md).
-//      With `keep_turn_in_place` (off by default) u_of is sent unchanged, without step 3,
-//      while OFMPC turns on the spot for the geometry (see the field's comment).
+//      is reachable with omega_max = 20 deg/s. The command itself is not capped there: with
+//      the shipped model that cost success (docs/experiments/neural_ofmpc_study.md).
 //   3. The shield (control/safety_shield.hpp, eq. 13-14) accepts the command, accepts it
 //      under the evasion rule (an obstacle is closing in and the command keeps a strictly
 //      larger overall gap than u_of; counted as an evasion), or replaces it by u_of. If u_of
@@ -36,59 +30,16 @@
 
 namespace ofnav {
 
-/// The speed beta_v scales (ResidualBase): v_of, v_nom, or v_nom only while OFMPC's stop
-/// override (imminent collision or blocked corridor) holds. Shared by the controller and the
-/// hybrid expert, whose labels must use the same base.
-inline double residualBaseSpeed(ResidualBase base, const UnicycleCommand& u_of,
-                                const OfmpcDiagnostics& diag) {
-  switch (base) {
-    case ResidualBase::Nominal:
-      return diag.nominal.v;
-    case ResidualBase::StopNominal:
-      return diag.imminent || diag.blocked ? diag.nominal.v : u_of.v;
-    case ResidualBase::Ofmpc:
-      break;
-  }
-  return u_of.v;
-}
-
-inline constexpr ParamChoice<ResidualBase> kResidualBases[] = {
-    {"ofmpc", ResidualBase::Ofmpc},
-    {"nominal", ResidualBase::Nominal},
-    {"stop_nominal", ResidualBase::StopNominal}};
-
 struct NeuralOfmpcParams {
-  ResidualBase base = ResidualBase::Ofmpc;
   bool shield_enabled = true;
-  /// Off by default: with the shipped model it lowered success on S2
-  /// (docs/experiments/neural_ofmpc_study.md).
-  bool cap_speed_at_nominal = false;
-  /// While OFMPC turns on the spot for the geometry, send u_of unchanged: OFMPC turns (omega_of
-  /// != 0), the residual's base speed is 0 (so no beta can move the robot), and either its
-  /// heading error exceeds turn_in_place_rad (v_nom = 0) or, with the robot at rest, its
-  /// blocked-corridor stop holds the nominal turn. There the residual could only change the
-  /// turn, and the shipped policy cancelled it, turning back and forth for good
-  /// (docs/experiments/neural_ofmpc_study.md). Off by default until the model and the tables
-  /// are re-made with it. While it applies no shield check is made or counted.
-  bool keep_turn_in_place = false;
   ShieldParams shield{};
   FeatureOptions features{};
 
   /// The parameter table (common/parameters.hpp).
   template <class V>
   void describe(V& v) {
-    v.choice({"base", "", 0, 0,
-              "the speed beta_v scales: ofmpc (the paper's v_of), nominal, "
-              "stop_nominal (a model file's own base wins)"},
-             base, std::span<const ParamChoice<ResidualBase>>(kResidualBases));
     v.flag({"shield_enabled", "", 0, 1, "check learned commands with the safety shield (§V)"},
            shield_enabled);
-    v.flag({"cap_speed_at_nominal", "", 0, 1,
-            "v <= OFMPC's curvature-feasible nominal speed, as the expert's labels are"},
-           cap_speed_at_nominal);
-    v.flag({"keep_turn_in_place", "", 0, 1,
-            "send u_of unchanged while OFMPC turns on the spot for the geometry"},
-           keep_turn_in_place);
     v.group({"shield", "", 0, 0, "the safety shield (eq. 13-14)"}, shield);
     v.group({"features", "", 0, 0, "the policy's feature scales: the model's own"}, features);
   }
@@ -111,7 +62,6 @@ class NeuralOfmpc final : public Controller {
     ControlStatus ofmpc_status = ControlStatus::Ok;  ///< OFMPC's status for u_of
     UnicycleCommand residual{};                      ///< the learned command before the shield
     FeatureVector features = FeatureVector::Zero();
-    bool kept_ofmpc = false;  ///< keep_turn_in_place sent u_of unchanged
     bool shield_rejected = false;
     bool emergency_brake = false;  ///< u_of failed the check too: full brake
   };
