@@ -14,6 +14,11 @@ OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double rob
       params_(params),
       context_{field_, path_, limits_, robot_radius_, dt_, rpp.lookahead_dist, params_.evasion} {
   params_.validate();
+  // Where a maneuver can take the robot: at most |v|max for hold_s, then its braking distance
+  // (over-estimated as |v|max^2 / a_max), plus a step either side.
+  const double v_top = std::max(limits_.v_max, -limits_.v_min);
+  reach_m_ = v_top * (params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) +
+             robot_radius_ + params_.evasion.margin_m;
 }
 
 void OfnavMpc::doReset(const ReferencePath& path) {
@@ -33,13 +38,7 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
   const double s = progress_.s();
   ControlResult out = inner;
   if (inner.status != ControlStatus::AtGoal) {
-    // Where a maneuver can take the robot: at most |v|max for hold_s, then its braking distance
-    // (over-estimated as |v|max^2 / a_max), plus a step either side.
-    const double v_top = std::max(limits_.v_max, -limits_.v_min);
-    const PredictionScope scope{
-        Vec2(input.pose.x, input.pose.y),
-        v_top * (params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) + robot_radius_ +
-            params_.evasion.margin_m};
+    const PredictionScope scope{Vec2(input.pose.x, input.pose.y), reach_m_};
     prediction_.predict(input.obstacles, field_, dt_, horizonSteps(params_.evasion, dt_), scope);
     const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
     ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, prediction_, context_);

@@ -69,6 +69,7 @@ class OfnavMpc final : public Controller {
   OfnavMpcParams params_;
   EvasionContext context_;  ///< refers to field_ and path_
   ObstaclePrediction prediction_;
+  double reach_m_ = 0.0;  ///< how far from the robot a maneuver can take it (PredictionScope)
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
   int maneuver_count_ = 0;
   struct Counts {
