@@ -93,8 +93,9 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
               field.obstacleDistance(p + Vec2(h, 0)) - field.obstacleDistance(p - Vec2(h, 0)),
               field.obstacleDistance(p + Vec2(0, h)) - field.obstacleDistance(p - Vec2(0, h)));
           const double nn = n.norm();
-          if (nn > 1e-12 && v.dot(n / nn) < 0.0) {
-            v -= 2.0 * v.dot(n / nn) * (n / nn);
+          const Vec2 normal = nn > 1e-12 ? Vec2(n / nn) : Vec2(0.0, 0.0);
+          if (nn > 1e-12 && v.dot(normal) < 0.0) {
+            v -= 2.0 * v.dot(normal) * normal;
           } else {
             v = -v;
           }
@@ -118,7 +119,7 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
                         const UnicycleCommand& previous, const ObstaclePrediction& prediction,
                         const EvasionContext& c) {
   const EvasionParams& p = c.params;
-  const int steps = std::min(wholeSteps(p.horizon_s, c.dt), prediction.steps());
+  const int steps = std::min(horizonSteps(p, c.dt), prediction.steps());
   const int hold = wholeSteps(p.hold_s, c.dt);
   const double static_radius = c.robot_radius_m + p.static_margin_m;
   ManeuverOutcome out;

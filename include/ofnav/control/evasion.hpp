@@ -84,11 +84,6 @@ struct EvasionContext {
   EvasionParams params{};
 };
 
-/// Where each perceived obstacle is predicted to be at every control step of the horizon:
-/// constant velocity (eq. 3's model), except that a disc whose straight path would enter a
-/// static obstacle is turned off it like a ball (its velocity mirrored about the distance
-/// field's normal there), and stands if the mirrored step is blocked too. Obstacles do not walk
-/// through racks; in aisles, a crosser heading for the shelf comes back.
 /// Where the robot can be over the horizon: obstacles that cannot come within `reach_m` of
 /// `center` are not predicted at all.
 struct PredictionScope {
@@ -96,6 +91,11 @@ struct PredictionScope {
   double reach_m = std::numeric_limits<double>::infinity();
 };
 
+/// Where each perceived obstacle is predicted to be at every control step of the horizon:
+/// constant velocity (eq. 3's model), except that a disc whose straight path would enter a
+/// static obstacle is turned off it like a ball (its velocity mirrored about the distance
+/// field's normal there), and stands if the mirrored step is blocked too. Obstacles do not walk
+/// through racks; in aisles, a crosser heading for the shelf comes back.
 class ObstaclePrediction {
  public:
   /// Predicts `steps` steps of `dt` ahead. Allocates only when there are more obstacles or
