@@ -3,7 +3,7 @@
 #   - `ofnav reproduce` (Tables I-II, Figs. 1-5, on the shipped model);
 #   - `ofnav compare --runs RUNS` on S1-S3 (the paper's controllers and the peers, the same episodes);
 #   - `ofnav eval --runs RUNS` with the default configurations of every shipped scenario;
-#   - optionally (TRAIN=1) `ofnav train --config configs/train.yaml --seed 1`.
+#   - optionally (TRAIN=1) `ofnav train --seed 1` with configs/train.yaml and train_escape.yaml.
 # Then `scripts/results-fingerprint.sh --compare A B` checks two such folders with cmp: every
 # runs.csv, every figure, the trained model's .pt and learning curve. Wall-clock timings
 # (timings.csv, the tables' timing rows, summary.json) are not results and are not compared.
@@ -41,5 +41,6 @@ for s in scenarios/*.yaml; do
 done
 if [ "${TRAIN:-0}" = 1 ]; then
   "$ofnav" train --config configs/train.yaml --seed 1 --out "$out/train" >/dev/null
+  "$ofnav" train --config configs/train_escape.yaml --seed 1 --out "$out/train_escape" >/dev/null
 fi
 echo "results-fingerprint: wrote $out"

@@ -11,6 +11,7 @@ namespace ofnav {
 
 void ExpertParams::validate() const {
   validateTable(*this, "expert");
+  evasion.validate();
   requireInRange(delta_omega_max, 0.0, 100.0, "expert", "delta_omega_max");
 }
 
@@ -28,6 +29,24 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
   const double horizon_s = p.horizon_steps * ctx.dt;
   const double guard = std::max(ctx.ofmpc.guard_zone_m, 1e-6);
 
+  // Escape screening: the wall-turned predictions over ofnav-mpc's horizon (allocates; the
+  // expert runs only while training).
+  const bool escape = p.screening == ExpertScreening::Escape;
+  ObstaclePrediction prediction;
+  const EvasionContext evasion{ctx.field,       path,     l, ctx.robot_radius_m, ctx.dt,
+                               ctx.lookahead_m, p.evasion};
+  if (escape)
+    prediction.predict(input.obstacles, ctx.field, ctx.dt, horizonSteps(p.evasion, ctx.dt));
+  const auto holdOutcome = [&](const UnicycleCommand& desired) {
+    return rollOut(Maneuver{Maneuver::Kind::Hold, desired.v, desired.omega}, input.pose, s0,
+                   input.previous, prediction, evasion);
+  };
+  // The best rolled-out candidate when none is clear (escape screening).
+  ManeuverOutcome best_outcome;
+  bool have_outcome = false;
+  double best_alpha = 1.0;
+  double best_dw = 0.0;
+
   ExpertLabel best;
   best.cost = std::numeric_limits<double>::infinity();
   // Candidate (alpha, j) of eq. (15): its turn residual and the command it executes.
@@ -36,16 +55,29 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
                ? 0.0
                : p.delta_omega_max * (-1.0 + 2.0 * j / (p.omega_candidates - 1));
   };
+  const auto desiredOf = [&](double alpha, double dw) {
+    return UnicycleCommand{std::clamp(alpha * u_of.v, l.v_min, v_cap),
+                           std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
+  };
   const auto candidate = [&](double alpha, double dw) {
-    const UnicycleCommand desired{std::clamp(alpha * u_of.v, l.v_min, v_cap),
-                                  std::clamp(u_of.omega + dw, -l.omega_max, l.omega_max)};
-    return applyLimits(desired, input.previous, l, ctx.dt);
+    return applyLimits(desiredOf(alpha, dw), input.previous, l, ctx.dt);
   };
   for (double alpha : p.alphas) {
     for (int j = 0; j < p.omega_candidates; ++j) {
       const double dw = deltaOmega(j);
       const UnicycleCommand u = candidate(alpha, dw);
-      if (p.screening == ExpertScreening::DSafe) {
+      if (escape) {
+        const ManeuverOutcome o = holdOutcome(desiredOf(alpha, dw));
+        if (!o.clear()) {
+          if (!have_outcome || betterOutcome(o, best_outcome)) {
+            best_outcome = o;
+            have_outcome = true;
+            best_alpha = alpha;
+            best_dw = dw;
+          }
+          continue;
+        }
+      } else if (p.screening == ExpertScreening::DSafe) {
         if (!shieldAccepts(u, input.pose, input.obstacles, shield, sp)) continue;
         if (p.dwell_steps > 0 &&
             !(predictSeparation(u, input.pose, input.obstacles, shield, sp).standing_gap_m > 0.0)) {
@@ -94,6 +126,35 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
         best.cost = cost;
       }
     }
+  }
+  if (!best.found && escape && have_outcome) {
+    // No candidate is clear: the best of the candidates and the escapes. An escape is projected
+    // onto the output range; a stopped OFMPC (v_of = 0) leaves only its turn to learn.
+    Maneuver escapes_storage[kMaxManeuvers];
+    const int n = escapeManeuvers(evasion, std::span<Maneuver, kMaxManeuvers>(escapes_storage));
+    int chosen = -1;
+    for (int i = 0; i < n; ++i) {
+      const ManeuverOutcome o =
+          rollOut(escapes_storage[i], input.pose, s0, input.previous, prediction, evasion);
+      if (betterOutcome(o, best_outcome)) {
+        best_outcome = o;
+        chosen = i;
+      }
+    }
+    if (chosen >= 0) {
+      const Maneuver& m = escapes_storage[chosen];
+      const double v = m.kind == Maneuver::Kind::Hold ? m.v : best_outcome.first.v;
+      const double w = m.kind == Maneuver::Kind::Hold ? m.omega : best_outcome.first.omega;
+      best_alpha = u_of.v > 1e-9 ? std::clamp(v / u_of.v, 0.0, 2.0) : 1.0;
+      best_dw = std::clamp(w - u_of.omega, -p.delta_omega_max, p.delta_omega_max);
+      best.projected = true;
+    }
+    best.found = true;
+    best.evasive = true;
+    best.beta = best_alpha;
+    best.delta_omega = best_dw;
+    best.command = candidate(best_alpha, best_dw);
+    best.cost = -best_outcome.min_gap_m;
   }
   if (!best.found) {
     // Nothing passes the literal check (an obstacle is already closing in): label the most

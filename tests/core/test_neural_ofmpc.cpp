@@ -605,6 +605,69 @@ TEST(HybridExpert, WithADwellAStopInAnObstaclesWayIsNoPlaceToWait) {
   EXPECT_DOUBLE_EQ(go.command.v, 1.0);
 }
 
+TEST(HybridExpert, TheEscapeScreeningSeesTheStopAnObstacleWalksInto) {
+  // The dwell scene above: alpha = 0 stands at (5, 5), alpha = 2 drives 1 m/s for 1 s to (6, 5);
+  // the obstacle crosses x = 5 along +y at 0.5 m/s from (5, 3.5). Escape screening holds each
+  // candidate 1 s (evasion.hold_s), brakes, and stands until 4 s (evasion.horizon_s): the
+  // standing robot is within r_r + r_o + margin = 0.12 + 0.25 + 0.05 = 0.42 m of the obstacle
+  // once 1.5 - 0.5 t < 0.42, at t = 2.16 s < 4 s, so alpha = 0 is not clear. alpha = 2 comes no
+  // closer than 1.342 m (t = 0.6 s) and then stands 1 m beside the obstacle's line: the only
+  // survivor, where the 1 s contact screening kept both and let alpha = 0 win.
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
+  const std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
+  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
+  OfmpcDiagnostics diag;
+  diag.progress_s = 3.0;
+  diag.nominal = {1.0, 0.0};
+  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  ExpertParams p;
+  p.alphas = {0.0, 2.0};
+  p.omega_candidates = 1;
+  p.w_progress = 0.0;
+  EXPECT_DOUBLE_EQ(expertLabel(input, {0.5, 0.0}, diag, path, ctx, p).beta, 0.0);
+  p.screening = ExpertScreening::Escape;
+  const ExpertLabel go = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  ASSERT_TRUE(go.found);
+  EXPECT_FALSE(go.evasive);
+  EXPECT_EQ(go.safe_candidates, 1);
+  EXPECT_DOUBLE_EQ(go.beta, 2.0);
+  EXPECT_DOUBLE_EQ(go.command.v, 1.0);
+}
+
+TEST(HybridExpert, WhenNoCandidateIsClearTheBestEscapeIsProjectedOntoTheOutputRange) {
+  // The same scene with alpha = 0 the only candidate: standing is hit (t = 2.16 s), so the
+  // escapes are rolled out. Pure pursuit along the path at 1 m/s (the first escape) ends at
+  // (6, 5), clear, with the most progress; Hold (1, 0) ties and comes later. Projected on
+  // v_of = 0.5: beta = 1 / 0.5 = 2, delta_omega = 0 - 0 = 0, so the label asks for 1 m/s.
+  // With OFMPC stopped (v_of = 0) no beta can ask for speed: beta = 1, the robot stays.
+  OpenPlane plane;
+  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
+  const std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
+  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
+  OfmpcDiagnostics diag;
+  diag.progress_s = 3.0;
+  diag.nominal = {1.0, 0.0};
+  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  ExpertParams p;
+  p.alphas = {0.0};
+  p.omega_candidates = 1;
+  p.screening = ExpertScreening::Escape;
+  const ExpertLabel go = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  ASSERT_TRUE(go.found);
+  EXPECT_TRUE(go.evasive);
+  EXPECT_TRUE(go.projected);
+  EXPECT_EQ(go.safe_candidates, 0);
+  EXPECT_DOUBLE_EQ(go.beta, 2.0);
+  EXPECT_NEAR(go.delta_omega, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(go.target_v, 1.0);
+  EXPECT_DOUBLE_EQ(go.command.v, 1.0);
+  const ExpertLabel stay = expertLabel(input, {0.0, 0.0}, diag, path, ctx, p);
+  EXPECT_TRUE(stay.projected);
+  EXPECT_DOUBLE_EQ(stay.beta, 1.0);
+  EXPECT_DOUBLE_EQ(stay.command.v, 0.0);
+}
+
 TEST(HybridExpert, WithNothingSafeTheLabelFollowsOfmpc) {
   OpenPlane plane;
   const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});

@@ -89,6 +89,29 @@ TEST(LearningLoop, ATinyConfigurationRunsAndItsLossFalls) {
   EXPECT_EQ(r.model.feature_set, c.neural.features.set);
 }
 
+TEST(LearningLoop, TheEscapeTeacherTrainsReproducibly) {
+  // configs/train_escape.yaml's expert (ofnav-mpc's escape layer as the screening), on a tiny
+  // loop: the same seed gives the same episodes, dataset and weights.
+  const Scenario scenario =
+      io::loadScenario(std::string(OFNAV_SOURCE_DIR) + "/scenarios/train/traffic.yaml");
+  LearningConfig c;
+  c.episodes = 2;
+  c.max_steps = 300;
+  c.trainer.epochs = 2;
+  c.seed = 11;
+  c.expert.screening = ExpertScreening::Escape;
+  const LearningResult a = runLearningLoop({&scenario}, c);
+  const LearningResult b = runLearningLoop({&scenario}, c);
+  ASSERT_EQ(a.episodes.size(), 2u);
+  for (std::size_t i = 0; i < a.episodes.size(); ++i) {
+    EXPECT_EQ(a.episodes[i].dataset_size, b.episodes[i].dataset_size);
+    EXPECT_EQ(a.episodes[i].steps, b.episodes[i].steps);
+  }
+  EXPECT_GT(a.episodes.back().dataset_size, 0u);
+  EXPECT_EQ(a.model.w1, b.model.w1);
+  EXPECT_EQ(a.model.w4, b.model.w4);
+}
+
 TEST(StateDict, PythonTorchLoadsItIntoAnEquivalentSequential) {
   if (!fs::exists("/usr/bin/python3") ||
       std::system("/usr/bin/python3 -c 'import torch' > /dev/null 2>&1") != 0) {

@@ -17,6 +17,12 @@
 // d >= d_safe), the label is the candidate with the largest predicted contact gap that the
 // shield's evasion rule accepts (clear of static obstacles, no predicted contact, strictly
 // better than u_of): this is where "accelerate or steer to avoid" is learned.
+// ExpertScreening::Escape is the teacher of ofnav-mpc's escape layer (control/evasion.hpp):
+// each candidate is held for evasion.hold_s, braked and stood until evasion.horizon_s (4 s, long
+// enough to see an obstacle walk into the stop), against the wall-turned predictions. When none
+// is clear, the best of the candidates and ofnav-mpc's escapes (betterOutcome) is the label; an
+// escape is projected onto the policy's output range (beta = v / v_of, 1 when v_of = 0;
+// delta_omega = omega - omega_of, clipped), which cannot express "go" while OFMPC stands.
 // The label (eq. 16) is y* = (beta* - 1, delta_omega* / delta_omega_max), the network's output
 // range: beta = alpha in [0, 2], delta_omega in [-delta_omega_max, delta_omega_max].
 #pragma once
@@ -24,6 +30,7 @@
 #include <span>
 #include <vector>
 
+#include "ofnav/control/evasion.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 
 namespace ofnav {
@@ -37,10 +44,15 @@ enum class ExpertScreening : std::uint8_t {
   /// docs/experiments/neural_ofmpc_study.md: it rewards stopping (d_safe grows with v), so its
   /// labels are as conservative as OFMPC.
   DSafe,
+  /// ofnav-mpc's check (control/evasion.hpp): the candidate, its stop and a wait until
+  /// evasion.horizon_s stay clear of the wall-turned predictions; otherwise its escapes.
+  Escape,
 };
 
 inline constexpr ParamChoice<ExpertScreening> kExpertScreenings[] = {
-    {"contact", ExpertScreening::Contact}, {"dsafe", ExpertScreening::DSafe}};
+    {"contact", ExpertScreening::Contact},
+    {"dsafe", ExpertScreening::DSafe},
+    {"escape", ExpertScreening::Escape}};
 
 /// The expert's parameters. delta_omega_max (from the robot's omega_max) is set by the caller and
 /// cap_at_nominal is not configurable, so they are not in the table.
@@ -66,6 +78,8 @@ struct ExpertParams {
   double w_smoothness = 0.1;
   double w_progress = 3.0;  ///< chosen on the training scenarios
                             ///< (docs/experiments/neural_ofmpc_study.md)
+  /// Escape screening: ofnav-mpc's horizon, hold and escape lattice (controller.ofnav-mpc.*).
+  EvasionParams evasion{};
 
   /// The table of a training configuration's `expert` block.
   template <class V>
@@ -88,6 +102,7 @@ struct ExpertParams {
     v.number({"w_clearance", "", 0.0, 1e6, "weight of obstacle clearance"}, w_clearance);
     v.number({"w_smoothness", "", 0.0, 1e6, "weight of command smoothness"}, w_smoothness);
     v.number({"w_progress", "", 0.0, 1e6, "weight of progress along the path"}, w_progress);
+    v.group({"evasion", "", 0, 0, "escape screening: ofnav-mpc's escape layer"}, evasion);
   }
   /// Throws std::invalid_argument naming the field, the value and the allowed range.
   void validate() const;
@@ -96,6 +111,7 @@ struct ExpertParams {
 struct ExpertLabel {
   bool found = false;         ///< a safe candidate existed; otherwise the label follows OFMPC
   bool evasive = false;       ///< none passed the literal check; the most evasive one was taken
+  bool projected = false;     ///< escape screening: an escape, projected onto the output range
   double beta = 1.0;          ///< alpha* (speed factor on v_of)
   double delta_omega = 0;     ///< [rad/s]
   double target_v = 0.0;      ///< network target o_1 = beta - 1, in [-1, 1]
@@ -111,6 +127,7 @@ struct ExpertContext {
   double robot_radius_m = 0.12;
   double dt = 0.05;
   OfmpcParams ofmpc{};
+  double lookahead_m = 0.6;  ///< escape screening: pure pursuit's look-ahead (RPP's default)
 };
 
 /// Labels one state. `diag` and `u_of` come from the Ofmpc that just ran on `input`; `path` is
