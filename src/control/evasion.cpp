@@ -44,13 +44,76 @@ void EvasionParams::validate() const {
   }
 }
 
+void TurnParams::validate() const {
+  validateTable(*this, "evasion");
+}
+
 int horizonSteps(const EvasionParams& params, double dt) {
   return wholeSteps(params.horizon_s, dt);
 }
 
+void TurnRateEstimator::reset() {
+  count_ = 0;
+  std::fill(filled_.begin(), filled_.end(), -1);
+}
+
+void TurnRateEstimator::update(std::span<const ObstacleState> obstacles, double dt, int window) {
+  constexpr double kMinSpeed = 0.05;    // [m/s] below it a heading is noise
+  constexpr double kMaxStepTurn = 0.5;  // [rad] more in one step is a bounce or a new track
+  const std::size_t n = obstacles.size();
+  window = std::max(window, 1);
+  if (window != window_) {
+    window_ = window;
+    std::fill(filled_.begin(), filled_.end(), -1);
+  }
+  if (n > heading_.size()) {
+    heading_.resize(n, 0.0);
+    filled_.resize(n, -1);
+    next_.resize(n, 0);
+    rates_.resize(n, 0.0);
+  }
+  const std::size_t w = static_cast<std::size_t>(window_);
+  if (ring_.size() < n * w) ring_.resize(n * w, 0.0);
+  for (std::size_t i = count_; i < n; ++i) filled_[i] = -1;  // newly perceived
+  count_ = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ObstacleState& o = obstacles[i];
+    rates_[i] = 0.0;
+    if (!o.present || !(o.velocity.norm() > kMinSpeed)) {
+      filled_[i] = -1;  // no heading
+      continue;
+    }
+    const double heading = std::atan2(o.velocity.y(), o.velocity.x());
+    const double turn = std::remainder(heading - heading_[i], 2.0 * M_PI);
+    heading_[i] = heading;
+    if (filled_[i] < 0 || std::abs(turn) > kMaxStepTurn) {
+      filled_[i] = 0;  // a heading, the window starts here
+      continue;
+    }
+    // filled_ counts the changes in the window (at most w); the ring keeps the last w.
+    if (filled_[i] == 0) next_[i] = 0;
+    double* ring = ring_.data() + i * w;
+    ring[static_cast<std::size_t>(next_[i])] = turn;
+    next_[i] = (next_[i] + 1) % window_;
+    filled_[i] = std::min(filled_[i] + 1, window_);
+    if (filled_[i] == window_ && window_ >= 2) {
+      // Mean turn per step, shrunk towards 0 by two standard errors: a turn is predicted to go
+      // on only when the window shows it above the noise of the perceived headings.
+      double sum = 0.0;
+      for (std::size_t k = 0; k < w; ++k) sum += ring[k];
+      const double mean = sum / window_;
+      double ss = 0.0;
+      for (std::size_t k = 0; k < w; ++k) ss += (ring[k] - mean) * (ring[k] - mean);
+      const double se = std::sqrt(ss / (window_ - 1) / window_);
+      const double shrunk = std::max(0.0, std::abs(mean) - 1.0 * se);
+      rates_[i] = std::copysign(shrunk, mean) / dt;
+    }
+  }
+}
+
 void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
                                  const DistanceField& field, double dt, int steps,
-                                 const PredictionScope& scope) {
+                                 const PredictionScope& scope, const TurnPrediction& turns) {
   const double horizon = steps * dt;
   const auto inScope = [&](const ObstacleState& o) {
     return o.present && (o.position - scope.center).norm() - o.radius - scope.reach_m <=
@@ -67,13 +130,21 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
   radius_.reserve(most);
   positions_.resize(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(count_));
   radius_.resize(static_cast<std::size_t>(count_));
+  const double fade = turns.fade_s > 0.0 ? std::exp(-dt / turns.fade_s) : 0.0;
   int i = 0;
-  for (const ObstacleState& o : obstacles) {
+  for (std::size_t j = 0; j < obstacles.size(); ++j) {
+    const ObstacleState& o = obstacles[j];
     if (!inScope(o)) continue;
     radius_[static_cast<std::size_t>(i)] = o.radius;
-    // p(k) = origin + v (k - k0) dt between turns off walls, as eq. 3 writes it.
+    // p(k) = origin + v (k - k0) dt between turns off walls, as eq. 3 writes it. A perceived
+    // turn rotates v by delta each step, delta fading by `fade` per step (the closed form's
+    // increments: w fade_s (1 - fade) fade^k), small enough for sin and cos to fourth order.
     Vec2 origin = o.position, v = o.velocity, p = origin;
     int k0 = 0;
+    double delta = 0.0;
+    if (j < turns.rates.size() && turns.fade_s > 0.0) {
+      delta = turns.rates[j] * turns.fade_s * (1.0 - fade);
+    }
     const double speed = v.norm();
     // Free flight is certain while the disc is further from the walls than it can travel:
     // checks are needed only once that budget runs out (sphere tracing on the field's O(1)
@@ -83,6 +154,14 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
       positions_[static_cast<std::size_t>(k) * static_cast<std::size_t>(count_) +
                  static_cast<std::size_t>(i)] = p;
       if (k == steps) break;
+      if (std::abs(delta) > 1e-6) {
+        const double d2 = delta * delta;
+        const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0), sn = delta * (1.0 - d2 / 6.0);
+        v = Vec2(c * v.x() - sn * v.y(), sn * v.x() + c * v.y());
+        delta *= fade;
+        origin = p;
+        k0 = k;
+      }
       Vec2 next = origin + v * ((k + 1 - k0) * dt);
       budget -= speed * dt;
       if (budget < 0.0) {

@@ -1,6 +1,7 @@
 #include "ofnav/control/ofnav_mpc.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ofnav {
 
@@ -17,8 +18,8 @@ OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double rob
   // Where a maneuver can take the robot: at most |v|max for hold_s, then its braking distance
   // (over-estimated as |v|max^2 / a_max), plus a step either side.
   const double v_top = std::max(limits_.v_max, -limits_.v_min);
-  reach_m_ = v_top * (params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) +
-             robot_radius_ + params_.evasion.margin_m;
+  reach_m_ = v_top * (params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) + robot_radius_ +
+             params_.evasion.margin_m;
 }
 
 void OfnavMpc::doReset(const ReferencePath& path) {
@@ -28,6 +29,7 @@ void OfnavMpc::doReset(const ReferencePath& path) {
   counts_ = {};
   last_ = {};
   maneuver_count_ = escapeManeuvers(context_, maneuvers_);
+  turns_.reset();
 }
 
 ControlResult OfnavMpc::doCompute(const ControlInput& input) {
@@ -37,9 +39,17 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
   progress_.update(path_, Vec2(input.pose.x, input.pose.y));
   const double s = progress_.s();
   ControlResult out = inner;
+  const EvasionParams& ep = params_.evasion;
+  const TurnParams& tp = params_.turns;
+  if (tp.turn_fade_s > 0.0) {
+    turns_.update(input.obstacles, dt_,
+                  std::max(1, static_cast<int>(std::lround(tp.turn_window_s / dt_))));
+  }
   if (inner.status != ControlStatus::AtGoal) {
     const PredictionScope scope{Vec2(input.pose.x, input.pose.y), reach_m_};
-    prediction_.predict(input.obstacles, field_, dt_, horizonSteps(params_.evasion, dt_), scope);
+    const TurnPrediction turning{tp.turn_fade_s > 0.0 ? turns_.rates() : std::span<const double>{},
+                                 tp.turn_fade_s};
+    prediction_.predict(input.obstacles, field_, dt_, horizonSteps(ep, dt_), scope, turning);
     const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
     ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, prediction_, context_);
     last_.outcome = best;

@@ -90,6 +90,76 @@ TEST(Evasion, APredictionTurnsOffAWallInsteadOfWalkingThroughIt) {
   EXPECT_NEAR(open.at(0, 60).y(), 4.7, 1e-9);
 }
 
+/// One obstacle at 0.5 m/s whose heading is `heading`.
+std::vector<ObstacleState> headingAt(double heading) {
+  return {{{5.0, 2.0}, {0.5 * std::cos(heading), 0.5 * std::sin(heading)}, 0.25, true}};
+}
+
+TEST(TurnRateEstimator, AWindowOfSteadyTurningGivesItsRate) {
+  // Heading 0.02 k rad at step k: 0.02 rad / 0.05 s = 0.4 rad/s. A 10-step window needs 10
+  // heading changes, i.e. 11 headings; every change is the same, so its standard error is 0 and
+  // nothing is shrunk.
+  TurnRateEstimator e;
+  for (int k = 0; k <= 9; ++k) {
+    e.update(headingAt(0.02 * k), kDt, 10);
+    EXPECT_EQ(e.rates()[0], 0.0) << k;  // the window is not full yet
+  }
+  e.update(headingAt(0.2), kDt, 10);
+  EXPECT_NEAR(e.rates()[0], 0.4, 1e-9);
+  // A jump of 2 rad in one step (a bounce off a wall) is no turn: the window starts again.
+  e.update(headingAt(2.2), kDt, 10);
+  EXPECT_EQ(e.rates()[0], 0.0);
+  for (int k = 1; k <= 10; ++k) e.update(headingAt(2.2 - 0.02 * k), kDt, 10);
+  EXPECT_NEAR(e.rates()[0], -0.4, 1e-9);
+  // Absent, or too slow to have a heading: no rate, and the window starts again.
+  std::vector<ObstacleState> gone = headingAt(0.0);
+  gone[0].present = false;
+  e.update(gone, kDt, 10);
+  EXPECT_EQ(e.rates()[0], 0.0);
+}
+
+TEST(TurnRateEstimator, ATurnWithinTheNoiseOfTheHeadingsIsNotPredicted) {
+  // The mean change is shrunk by one standard error. Changes alternating +0.05 / -0.03 rad:
+  // mean 0.01 rad a step, sample std sqrt(10 * 0.04^2 / 9) = 0.04216, standard error
+  // 0.04216 / sqrt(10) = 0.01333 > 0.01: the rate is 0. Alternating +0.05 / +0.01: mean 0.03,
+  // deviations 0.02, standard error 0.00667, so (0.03 - 0.00667) / 0.05 = 0.4667 rad/s.
+  TurnRateEstimator noisy, turning;
+  double h1 = 0.0, h2 = 0.0;
+  noisy.update(headingAt(h1), kDt, 10);
+  turning.update(headingAt(h2), kDt, 10);
+  for (int k = 0; k < 10; ++k) {
+    h1 += k % 2 == 0 ? 0.05 : -0.03;
+    h2 += k % 2 == 0 ? 0.05 : 0.01;
+    noisy.update(headingAt(h1), kDt, 10);
+    turning.update(headingAt(h2), kDt, 10);
+  }
+  EXPECT_EQ(noisy.rates()[0], 0.0);
+  EXPECT_NEAR(turning.rates()[0], (0.03 - 0.02 * std::sqrt(10.0 / 9.0) / std::sqrt(10.0)) / kDt,
+              1e-9);
+}
+
+TEST(Evasion, APerceivedTurnGoesOnAndFades) {
+  // Heading 0, 1 m/s, turning at 0.5 rad/s, fade 2 s. Over step k the velocity has turned by
+  // w fade (1 - q^(k+1)), q = exp(-dt / fade): between steps 40 and 41,
+  // 0.5 * 2 * (1 - exp(-41 * 0.05 / 2)) = 0.6412 rad; in the long run it tends to
+  // w fade = 1 rad. The speed is kept. Without a rate the track is straight.
+  Plane p;
+  const ObstacleState o{{2.0, 2.0}, {1.0, 0.0}, 0.25, true};
+  const double rate = 0.5;
+  ObstaclePrediction turning;
+  turning.predict(std::span(&o, 1), p.field, kDt, 80, {}, {std::span(&rate, 1), 2.0});
+  const Vec2 d = turning.at(0, 41) - turning.at(0, 40);
+  EXPECT_NEAR(std::atan2(d.y(), d.x()), 0.5 * 2.0 * (1.0 - std::exp(-41 * kDt / 2.0)), 1e-6);
+  EXPECT_NEAR(d.norm(), kDt, 1e-9);
+  const ObstaclePrediction straight = p.predict(o);
+  EXPECT_NEAR(straight.at(0, 80).y(), 2.0, 1e-12);
+  EXPECT_GT(turning.at(0, 80).y(), 2.0 + 1.0);
+  // A fade of 0 predicts no turn.
+  ObstaclePrediction off;
+  off.predict(std::span(&o, 1), p.field, kDt, 80, {}, {std::span(&rate, 1), 0.0});
+  EXPECT_EQ(off.at(0, 80), straight.at(0, 80));
+}
+
 TEST(Evasion, OutcomesAreOrderedClearThenProgressThenLaterContact) {
   ManeuverOutcome clear_slow, clear_fast, hit_early, hit_late, wall;
   clear_slow.progress_m = 1.0;

@@ -144,7 +144,10 @@ TEST(ParameterTables, EveryTableDrivesItsValidate) {
   EXPECT_EQ(checkEveryField(RandomWalkParams{}), 4);
   EXPECT_EQ(checkEveryField(StartGoalSampling{}), 3);
   EXPECT_EQ(checkEveryField(PerceptionNoise{}), 2);
-  EXPECT_EQ(checkEveryField(ExpertParams{}), 10);  // alphas + 3 integers + 6 numbers
+  // alphas + 3 integers + 6 numbers, and evasion.*: 4 numbers + 2 integers
+  EXPECT_EQ(checkEveryField(ExpertParams{}), 10 + 6);
+  EXPECT_EQ(checkEveryField(EvasionParams{}), 4 + 2);  // 4 numbers, speed and turn levels
+  EXPECT_EQ(checkEveryField(TurnParams{}), 2);
   EXPECT_EQ(checkEveryField(TrainerOptions{}), 5);
   EXPECT_EQ(checkEveryField(PlannerSettings{}), 1 + 3 + 2 + 5);  // dense_spacing_m, sdm, ktn, rrt
   EXPECT_GT(checkEveryField(LearningConfig{}), 2 + 10 + 5);      // episodes, max_steps, groups

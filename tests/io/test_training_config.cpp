@@ -98,7 +98,7 @@ TEST(TrainingConfig, ErrorsNameTheFieldLineAndValue) {
   EXPECT_THAT(bad("scenarios: [a.yaml]\nexpert: {alphas: [0.5, 3]}\n"),
               HasSubstr("field 'expert.alphas[1]' (line 2): '3' is outside [0, 2]"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nexpert: {screening: magic}\n"),
-              HasSubstr("expected one of contact, dsafe, got 'magic'"));
+              HasSubstr("expected one of contact, dsafe, escape, got 'magic'"));
   EXPECT_THAT(bad("scenarios: [a.yaml]\nneural: {features: {set: paper}}\n"),
               HasSubstr("field 'neural.features.set' (line 2): expected one of table, "
                         "lookahead, got 'paper'"));

@@ -51,6 +51,24 @@ struct EvasionParams {
   void validate() const;
 };
 
+/// How ofnav-mpc predicts perceived turns (TurnRateEstimator, TurnPrediction).
+struct TurnParams {
+  double turn_window_s = 0.5;  ///< obstacles' turn rates are estimated over this window
+  double turn_fade_s = 2.0;    ///< a perceived turn fades as exp(-t / turn_fade_s); 0: ignored
+
+  template <class V>
+  void describe(V& v) {
+    v.number({"turn_window_s", "s", 0.05, 10.0,
+              "obstacles' turn rates are estimated from their headings over this window"},
+             turn_window_s);
+    v.number({"turn_fade_s", "s", 0.0, 100.0,
+              "a perceived turn is predicted to fade as exp(-t / turn_fade_s); 0: not predicted"},
+             turn_fade_s);
+  }
+  /// Throws std::invalid_argument naming the field, the value and the allowed range.
+  void validate() const;
+};
+
 /// What the robot does over the horizon.
 struct Maneuver {
   enum class Kind : unsigned char { Hold, FollowPath };
@@ -91,8 +109,38 @@ struct PredictionScope {
   double reach_m = std::numeric_limits<double>::infinity();
 };
 
+/// How perceived turns go on: obstacle i turns at rates[i] now, fading as exp(-t / fade_s)
+/// (heading change rates[i] * fade_s * (1 - exp(-t / fade_s))). Empty rates: no turns.
+struct TurnPrediction {
+  std::span<const double> rates{};
+  double fade_s = 1.0;
+};
+
+/// Each obstacle's turn rate, estimated from its perceived velocity over the last `window`
+/// steps: the heading change over the window divided by its length. A step where the obstacle
+/// is absent, slower than 0.05 m/s (no heading), or turns by more than 0.5 rad (a bounce off a
+/// wall, or a new track) restarts the window; until a window is full the rate is 0.
+/// Obstacles are matched by index from step to step.
+class TurnRateEstimator {
+ public:
+  void reset();
+  /// Allocates only when more obstacles are perceived than ever before.
+  void update(std::span<const ObstacleState> obstacles, double dt, int window);
+  std::span<const double> rates() const { return {rates_.data(), count_}; }
+
+ private:
+  std::size_t count_ = 0;
+  int window_ = 0;
+  std::vector<double> heading_;  ///< last heading [rad]
+  std::vector<int> filled_;      ///< heading changes in the window; -1: no heading yet
+  std::vector<int> next_;        ///< the ring slot the next change goes to
+  std::vector<double> ring_;     ///< per-step heading changes, window_ per obstacle
+  std::vector<double> rates_;
+};
+
 /// Where each perceived obstacle is predicted to be at every control step of the horizon:
-/// constant velocity (eq. 3's model), except that a disc whose straight path would enter a
+/// constant velocity (eq. 3's model), turning on as it is perceived to turn (TurnPrediction),
+/// except that a disc whose path would enter a
 /// static obstacle is turned off it like a ball (its velocity mirrored about the distance
 /// field's normal there), and stands if the mirrored step is blocked too. Obstacles do not walk
 /// through racks; in aisles, a crosser heading for the shelf comes back.
@@ -101,7 +149,7 @@ class ObstaclePrediction {
   /// Predicts `steps` steps of `dt` ahead. Allocates only when there are more obstacles or
   /// steps than ever before.
   void predict(std::span<const ObstacleState> obstacles, const DistanceField& field, double dt,
-               int steps, const PredictionScope& scope = {});
+               int steps, const PredictionScope& scope = {}, const TurnPrediction& turns = {});
   int count() const { return count_; }
   int steps() const { return steps_; }
   /// Position of obstacle i at step k (k = 0: now), 0 <= k <= steps().

@@ -27,13 +27,19 @@ namespace ofnav {
 
 struct OfnavMpcParams {
   EvasionParams evasion{};
+  TurnParams turns{};
 
-  /// The parameter table: the escape layer's (the tracker's is controller.rpp.*).
+  /// The parameter table: the escape layer's and the turn prediction's (the tracker's is
+  /// controller.rpp.*).
   template <class V>
   void describe(V& v) {
     evasion.describe(v);
+    turns.describe(v);
   }
-  void validate() const { evasion.validate(); }
+  void validate() const {
+    evasion.validate();
+    turns.validate();
+  }
 };
 
 class OfnavMpc final : public Controller {
@@ -68,6 +74,7 @@ class OfnavMpc final : public Controller {
   double dt_;
   OfnavMpcParams params_;
   EvasionContext context_;  ///< refers to field_ and path_
+  TurnRateEstimator turns_;
   ObstaclePrediction prediction_;
   double reach_m_ = 0.0;  ///< how far from the robot a maneuver can take it (PredictionScope)
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
