@@ -43,14 +43,19 @@ std::vector<std::string> cellRows(const OccupancyGrid& g) {
 
 /// The numeric `map generate` flags: each is the MapGeneratorOptions field of that name with
 /// '-' for '_', so a field's validation message can name its flag.
-constexpr std::array<const char*, 11> kGenerateNumberFlags = {
+constexpr std::array<const char*, 14> kGenerateNumberFlags = {
     "--width-m",          "--height-m",         "--resolution", "--density",
     "--obstacle-min-m",   "--obstacle-max-m",   "--room-min-m", "--door-width-m",
-    "--corridor-width-m", "--wall-thickness-m", "--block-m"};
+    "--corridor-width-m", "--wall-thickness-m", "--block-m",    "--fill-fraction",
+    "--cell-m",           "--path-radius-m"};
+/// The integer ones, validated the same way.
+constexpr std::array<const char*, 3> kGenerateIntegerFlags = {"--smoothing-iterations",
+                                                              "--field-cells", "--max-attempts"};
 
 bool isGenerateNumberFlag(const std::string& flag) {
-  return std::any_of(kGenerateNumberFlags.begin(), kGenerateNumberFlags.end(),
-                     [&](const char* f) { return flag == f; });
+  const auto is = [&](const char* f) { return flag == f; };
+  return std::any_of(kGenerateNumberFlags.begin(), kGenerateNumberFlags.end(), is) ||
+         std::any_of(kGenerateIntegerFlags.begin(), kGenerateIntegerFlags.end(), is);
 }
 
 }  // namespace
@@ -67,12 +72,12 @@ void registerMapCommands(CLI::App& app, Action& action) {
   auto no_border = std::make_shared<bool>(false);
   CLI::App* gen = map->add_subcommand(
       "generate", "Generate a seeded map and write it as ROS map_server YAML + PGM");
-  gen->add_option("--kind", *kind, "Map kind: random | rooms | maze | corridors")
-      ->check(CLI::IsMember({"random", "rooms", "maze", "corridors"}))
+  gen->add_option("--kind", *kind, "Map kind: random | rooms | maze | corridors | barn")
+      ->check(CLI::IsMember({"random", "rooms", "maze", "corridors", "barn"}))
       ->capture_default_str();
   gen->add_option("--width-m", gen_opts->width_m, "Map width [m]")->capture_default_str();
   gen->add_option("--height-m", gen_opts->height_m, "Map height [m]")->capture_default_str();
-  gen->add_option("--resolution", gen_opts->resolution, "Cell size [m/cell]")
+  gen->add_option("--resolution", gen_opts->resolution, "Cell size [m/cell] (barn: 0.05)")
       ->capture_default_str();
   gen->add_option("--seed", gen_opts->seed, "Random seed (same seed, same map)")
       ->capture_default_str();
@@ -96,13 +101,30 @@ void registerMapCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   gen->add_option("--block-m", gen_opts->block_m, "corridors: block side between aisles [m]")
       ->capture_default_str();
+  gen->add_option("--fill-fraction", gen_opts->fill_fraction,
+                  "barn: initial fill probability of a cell (BARN: 0.10-0.30)")
+      ->capture_default_str();
+  gen->add_option("--smoothing-iterations", gen_opts->smoothing_iterations,
+                  "barn: cellular-automaton smoothing passes")
+      ->capture_default_str();
+  gen->add_option("--cell-m", gen_opts->cell_m, "barn: cylinder diameter and spacing [m]")
+      ->capture_default_str();
+  gen->add_option("--field-cells", gen_opts->field_cells, "barn: field side in cylinder cells")
+      ->capture_default_str();
+  gen->add_option("--path-radius-m", gen_opts->path_radius_m,
+                  "barn: keep only worlds with a start-goal path for this robot radius [m]")
+      ->capture_default_str();
+  gen->add_option("--max-attempts", gen_opts->max_attempts,
+                  "barn: fields drawn before giving up (exit 1)")
+      ->capture_default_str();
   for (const char* name : kGenerateNumberFlags) gen->get_option(name)->check(finiteNumber());
   gen->get_option("--seed")->check(notNegative());
-  gen->callback([&action, gen_opts, kind, out, no_border] {
-    action = [gen_opts, kind, out, no_border]() {
+  gen->callback([&action, gen, gen_opts, kind, out, no_border] {
+    action = [gen, gen_opts, kind, out, no_border]() {
       MapGeneratorOptions o = *gen_opts;
       o.kind = mapKindFromString(*kind);
       o.border_walls = !*no_border;
+      if (o.kind == MapKind::Barn && gen->count("--resolution") == 0) o.resolution = 0.05;
       const std::filesystem::path yaml(*out);
       if (yaml.extension() != ".yaml") {
         throw InputError("--out: expected a path ending in .yaml, got '" + *out + "'");
@@ -118,11 +140,22 @@ void registerMapCommands(CLI::App& app, Action& action) {
         if (eq == std::string::npos || !isGenerateNumberFlag(flag)) throw InputError(what);
         throw InputError(flag + ": " + what.substr(eq + 3));
       }
-      const OccupancyGrid grid = generateMap(o);
+      OccupancyGrid grid(1, 1, o.resolution);
+      try {
+        grid = generateMap(o);
+      } catch (const MapGenerationFailed& e) {
+        fmt::print(stderr, "ofnav: {}\n", e.what());
+        return static_cast<int>(kExitFailure);
+      }
       io::saveRosMap(grid, yaml);
       const CellCounts c = grid.counts();
       fmt::print("wrote {} ({} x {} cells at {} m/cell, {} occupied, seed {})\n", yaml.string(),
                  grid.width(), grid.height(), grid.resolution(), c.occupied, o.seed);
+      if (o.kind == MapKind::Barn) {
+        const BarnTask t = barnTask(o);
+        fmt::print("barn task: start [{}, {}, 90] (facing +y), goal [{}, {}]\n", t.start.x(),
+                   t.start.y(), t.goal.x(), t.goal.y());
+      }
       return static_cast<int>(kExitOk);
     };
   });

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ofnav/common/validation.hpp"
+#include "ofnav/map/distance_field.hpp"
 #include "ofnav/random/rng.hpp"
 
 namespace ofnav {
@@ -22,6 +23,8 @@ std::string_view toString(MapKind kind) {
       return "maze";
     case MapKind::Corridors:
       return "corridors";
+    case MapKind::Barn:
+      return "barn";
   }
   return "random";
 }
@@ -31,8 +34,9 @@ MapKind mapKindFromString(std::string_view name) {
   if (name == "rooms") return MapKind::Rooms;
   if (name == "maze") return MapKind::Maze;
   if (name == "corridors") return MapKind::Corridors;
+  if (name == "barn") return MapKind::Barn;
   throw std::invalid_argument("unknown map kind '" + std::string(name) +
-                              "' (known: random, rooms, maze, corridors)");
+                              "' (known: random, rooms, maze, corridors, barn)");
 }
 
 namespace {
@@ -205,7 +209,138 @@ void generateCorridors(OccupancyGrid& g, const MapGeneratorOptions& o, Rng& rng)
   }
 }
 
+// BARN (Perille et al., SSRR 2020): the two lateral edge columns always hold cylinders (the
+// containment walls); the other cells start filled with probability fill_fraction, then
+// smoothBarnField runs smoothing_iterations times.
+std::vector<std::uint8_t> barnField(const MapGeneratorOptions& o, Rng& rng) {
+  const int n = o.field_cells;
+  std::vector<std::uint8_t> f(static_cast<std::size_t>(n) * n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      f[static_cast<std::size_t>(j) * n + i] =
+          (i == 0 || i == n - 1 || rng.uniform(0.0, 1.0) < o.fill_fraction) ? 1 : 0;
+    }
+  }
+  for (int pass = 0; pass < o.smoothing_iterations; ++pass) smoothBarnField(f, n);
+  return f;
+}
+
+/// True when a disc of `radius` can move from `from` to `to` over cells whose centres are
+/// clear by `radius` (8-connected; a diagonal step needs both cells beside it clear).
+bool pathExists(const OccupancyGrid& g, const Vec2& from, const Vec2& to, double radius) {
+  const DistanceField field(g, {UnknownCells::Occupied, true});
+  const auto cellOf = g.worldToCell(from);
+  const auto goalCell = g.worldToCell(to);
+  if (!cellOf || !goalCell) return false;
+  const int w = g.width(), h = g.height();
+  const auto index = [w](int c, int r) { return static_cast<std::size_t>(r) * w + c; };
+  std::vector<std::uint8_t> clear(static_cast<std::size_t>(w) * h);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      clear[index(c, r)] = field.isClear(g.cellCenter({c, r}), radius) ? 1 : 0;
+    }
+  }
+  if (!clear[index(cellOf->col, cellOf->row)] || !clear[index(goalCell->col, goalCell->row)]) {
+    return false;
+  }
+  std::vector<std::uint8_t> seen(clear.size(), 0);
+  std::vector<Cell> stack{*cellOf};
+  seen[index(cellOf->col, cellOf->row)] = 1;
+  while (!stack.empty()) {
+    const Cell cell = stack.back();
+    stack.pop_back();
+    if (cell.col == goalCell->col && cell.row == goalCell->row) return true;
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        if (dc == 0 && dr == 0) continue;
+        const int c = cell.col + dc, r = cell.row + dr;
+        if (c < 0 || c >= w || r < 0 || r >= h || seen[index(c, r)] || !clear[index(c, r)]) {
+          continue;
+        }
+        if (dc != 0 && dr != 0 &&
+            (!clear[index(cell.col + dc, cell.row)] || !clear[index(cell.col, cell.row + dr)])) {
+          continue;
+        }
+        seen[index(c, r)] = 1;
+        stack.push_back({c, r});
+      }
+    }
+  }
+  return false;
+}
+
+OccupancyGrid generateBarn(const MapGeneratorOptions& o, Rng& rng) {
+  const BarnTask task = barnTask(o);
+  const int w = std::max(1, static_cast<int>(std::lround(task.width_m / o.resolution)));
+  const int h = std::max(1, static_cast<int>(std::lround(task.height_m / o.resolution)));
+  const int n = o.field_cells;
+  const double r = 0.5 * o.cell_m;
+  for (int attempt = 0; attempt < o.max_attempts; ++attempt) {
+    const std::vector<std::uint8_t> f = barnField(o, rng);
+    OccupancyGrid g(w, h, o.resolution);
+    addBorder(g);
+    // Each cylinder: the cells whose centres are within its radius.
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        if (!f[static_cast<std::size_t>(j) * n + i]) continue;
+        const Vec2 centre((i + 0.5) * o.cell_m, task.field_y0_m + (j + 0.5) * o.cell_m);
+        const int c0 = static_cast<int>(std::floor((centre.x() - r) / o.resolution));
+        const int r0 = static_cast<int>(std::floor((centre.y() - r) / o.resolution));
+        const int c1 = static_cast<int>(std::floor((centre.x() + r) / o.resolution));
+        const int r1 = static_cast<int>(std::floor((centre.y() + r) / o.resolution));
+        for (int rr = std::max(r0, 0); rr <= std::min(r1, h - 1); ++rr) {
+          for (int cc = std::max(c0, 0); cc <= std::min(c1, w - 1); ++cc) {
+            if ((g.cellCenter({cc, rr}) - centre).norm() <= r + 1e-9) {
+              g.set({cc, rr}, CellState::Occupied);
+            }
+          }
+        }
+      }
+    }
+    if (pathExists(g, task.start, task.goal, o.path_radius_m)) return g;
+  }
+  throw MapGenerationFailed("barn: no field with a start-goal path for a robot of radius " +
+                            std::to_string(o.path_radius_m) + " m in " +
+                            std::to_string(o.max_attempts) + " attempts (fill_fraction " +
+                            std::to_string(o.fill_fraction) + ", seed " + std::to_string(o.seed) +
+                            ")");
+}
+
 }  // namespace
+
+void smoothBarnField(std::vector<std::uint8_t>& f, int n) {
+  const auto at = [n](int i, int j) { return static_cast<std::size_t>(j) * n + i; };
+  std::vector<std::uint8_t> next(f.size());
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      int filled = 0;
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int a = i + di, b = j + dj;
+          if (a < 0 || a >= n) {
+            ++filled;  // beyond a lateral edge: wall
+          } else if (b >= 0 && b < n) {
+            filled += f[at(a, b)];  // beyond an end: open
+          }
+        }
+      }
+      next[at(i, j)] = filled > 4 ? 1 : (filled < 2 ? 0 : f[at(i, j)]);
+    }
+  }
+  f.swap(next);
+}
+
+BarnTask barnTask(const MapGeneratorOptions& o) {
+  BarnTask t;
+  t.width_m = o.field_cells * o.cell_m;
+  t.field_y0_m = 2.0;
+  t.start = Vec2(0.5 * t.width_m, 1.0);
+  t.start_yaw = 0.5 * M_PI;
+  t.goal = Vec2(0.5 * t.width_m, 11.0);
+  t.height_m = 12.0;  // 1 m beyond the goal; the field (at most 8.5 m) ends before it
+  return t;
+}
 
 void MapGeneratorOptions::validate() const {
   validateTable(*this, "");
@@ -219,6 +354,11 @@ void MapGeneratorOptions::validate() const {
   requireRange(corridor_width_m, resolution, 1e4, "corridor_width_m");
   requireRange(wall_thickness_m, resolution, 1e4, "wall_thickness_m");
   requireRange(block_m, resolution, 1e4, "block_m");
+  if (kind == MapKind::Barn) {
+    // The cylinders must be resolved, and the field must end before the goal, 11 m up.
+    requireRange(resolution, 1e-3, 0.5 * cell_m, "resolution");
+    requireRange(field_cells * cell_m, 0.2, 8.5, "field_cells * cell_m");
+  }
   const double cells = (width_m / resolution) * (height_m / resolution);
   if (cells > 1e8) {
     throw std::invalid_argument("map of " + std::to_string(cells) +
@@ -252,6 +392,8 @@ OccupancyGrid generateMap(const MapGeneratorOptions& o) {
       if (o.border_walls) addBorder(g);
       generateCorridors(g, o, rng);
       break;
+    case MapKind::Barn:
+      return generateBarn(o, rng);  // its own size; walls contain it by construction
   }
   return g;
 }

@@ -71,8 +71,10 @@ TEST_F(CliTest, PlanBoundsTheSdmWindowAndTheDenseSpacing) {
 TEST_F(CliTest, BadOutputNamesAreRefusedBeforeAnyWork) {
   // A 300-character --commit (the model file holds 256) used to be refused after the whole
   // training, leaving an empty --out folder; --png and --trace on one path kept only the PNG.
-  RunResult r = run("train --config '" + source("configs/train.yaml") + "' --episodes 1 --quiet "
-                    "--commit " + std::string(300, 'a') + " --out '" + (dir_ / "t").string() + "'");
+  RunResult r = run("train --config '" + source("configs/train.yaml") +
+                    "' --episodes 1 --quiet "
+                    "--commit " +
+                    std::string(300, 'a') + " --out '" + (dir_ / "t").string() + "'");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--commit: at most 256 characters, got 300"));
   EXPECT_FALSE(fs::exists(dir_ / "t"));
@@ -153,6 +155,28 @@ TEST_F(CliTest, GenerateRejectsBadValuesWithoutWriting) {
   r = run("map generate --out " + (dir_ / "missing" / "m.yaml").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("missing"));
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(CliTest, GenerateBarnPrintsItsTaskAndFailsWithOneWhenNoWorldHasAPath) {
+  // At 0.05 m/cell (barn's default) the 4.5 x 12 m world is 90 x 240 cells.
+  const std::string out = (dir_ / "b.yaml").string();
+  auto r = run("map generate --kind barn --seed 3 --fill-fraction 0.25 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("90 x 240 cells at 0.05 m/cell"));
+  EXPECT_THAT(r.out, HasSubstr("barn task: start [2.25, 1, 90] (facing +y), goal [2.25, 11]"));
+  fs::remove(dir_ / "b.yaml");
+  fs::remove(dir_ / "b.pgm");
+  // A field too dense for a 0.25 m robot's path: a valid request that did not succeed.
+  r = run("map generate --kind barn --fill-fraction 0.6 --max-attempts 10 --out " + out);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("no field with a start-goal path"));
+  r = run("map generate --kind barn --resolution 0.1 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--resolution: 0.1 is outside the allowed range"));
+  r = run("map generate --kind barn --field-cells 2 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--field-cells: 2 is outside the allowed range [3, 200]"));
   EXPECT_EQ(fileCount(), 0u);
 }
 

@@ -140,7 +140,8 @@ TEST(ParameterTables, EveryTableDrivesItsValidate) {
   EXPECT_EQ(checkEveryField(UnicycleLimits{}), 5);  // v_min, v_max, omega_max, a_max, alpha_max
   EXPECT_EQ(checkEveryField(KeyTurningNodeOptions{}), 2);
   EXPECT_EQ(checkEveryField(RrtStarOptions{}), 5);        // simplify is a choice
-  EXPECT_EQ(checkEveryField(MapGeneratorOptions{}), 11);  // border_walls is a bool
+  // border_walls is a bool; barn: 3 numbers and 3 integers
+  EXPECT_EQ(checkEveryField(MapGeneratorOptions{}), 11 + 6);
   EXPECT_EQ(checkEveryField(RandomWalkParams{}), 4);
   EXPECT_EQ(checkEveryField(StartGoalSampling{}), 3);
   EXPECT_EQ(checkEveryField(PerceptionNoise{}), 2);

@@ -87,7 +87,8 @@ INSTANTIATE_TEST_SUITE_P(
                     {"line 5: unknown key 'sede' in 'map.generator' (known: kind, width_m, "
                      "height_m, resolution, seed, border_walls, density, obstacle_min_m, "
                      "obstacle_max_m, room_min_m, door_width_m, corridor_width_m, "
-                     "wall_thickness_m, block_m)"}},
+                     "wall_thickness_m, block_m, fill_fraction, smoothing_iterations, cell_m, "
+                     "field_cells, path_radius_m, max_attempts)"}},
         BadSpecCase{"UnknownRobotKey", kHead + "robot:\n  radius_m: 0.1\n  vmax: 1\n",
                     {"line 5: unknown key 'vmax' in 'robot' (known: radius_m, v_min, v_max, "
                      "omega_max, a_max, alpha_max)"}},
@@ -258,7 +259,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "'maybe'"}},
         BadSpecCase{"UnknownGeneratorKind", "name: t\nmap: {generator: {kind: cave}}\n",
                     {"field 'map.generator.kind' (line 2): expected one of random, rooms, maze, "
-                     "corridors, got 'cave'"}},
+                     "corridors, barn, got 'cave'"}},
         BadSpecCase{"UnknownStartGoalMode", kHead + "start_goal:\n  mode: random\n",
                     {"field 'start_goal.mode' (line 4): expected one of sampled, fixed, got "
                      "'random'"}},
@@ -684,6 +685,35 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
       EXPECT_EQ(static_cast<int>(r.instance.obstacles.size()), expected_obstacles);
     }
   }
+}
+
+TEST(ScenarioLoaderShipped, TheBarnSetIsFiftyWorldsAtTwoRadii) {
+  // scripts/make-barn-set.sh: world_00..49 at the paper's 0.12 m robot, r025/ the same worlds
+  // at 0.25 m; the BARN task: start (2.25, 1) facing +y, goal 10 m ahead, 1 m success radius,
+  // 100 s, no moving obstacles.
+  const fs::path dir = fs::path(OFNAV_SOURCE_DIR) / "scenarios" / "barn";
+  for (int k = 0; k < 50; ++k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "world_%02d.yaml", k);
+    SCOPED_TRACE(name);
+    const Scenario a = loadScenario(dir / name);
+    const Scenario b = loadScenario(dir / "r025" / name);
+    EXPECT_DOUBLE_EQ(a.spec().robot_radius_m, 0.12);
+    EXPECT_DOUBLE_EQ(b.spec().robot_radius_m, 0.25);
+    EXPECT_DOUBLE_EQ(a.spec().goal_tolerance_m, 1.0);
+    EXPECT_EQ(a.spec().max_steps, 2000);
+    EXPECT_TRUE(a.spec().obstacles.empty());
+    const InstanceResult r = a.instantiate(1);
+    ASSERT_TRUE(r.ok()) << r.detail;
+    EXPECT_DOUBLE_EQ(r.instance.config.start.x, 2.25);
+    EXPECT_DOUBLE_EQ(r.instance.config.start.y, 1.0);
+    EXPECT_NEAR(r.instance.config.start.yaw, M_PI / 2, 1e-12);
+    EXPECT_DOUBLE_EQ(r.instance.config.goal.y(), 11.0);
+    EXPECT_TRUE(b.instantiate(1).ok());
+  }
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.path().extension() == ".yaml";
+  EXPECT_EQ(files, 50u);
 }
 
 TEST(ScenarioLoaderShipped, TheRecoveryVariantsDifferFromTheYieldScenariosOnlyInTheRecovery) {

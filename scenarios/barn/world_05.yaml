@@ -1,0 +1,8 @@
+# BARN-style world 5 of 50 (scripts/make-barn-set.sh; docs/scenarios.md#barn-style-worlds).
+name: barn_world_05
+description: BARN-style world 5, fill 0.2122, smoothing 4; no moving obstacles.
+map:
+  generator: {kind: barn, seed: 6, resolution: 0.05, fill_fraction: 0.2122, smoothing_iterations: 4, path_radius_m: 0.25}
+start_goal: {mode: fixed, start: [2.25, 1.0, 90], goal: [2.25, 11.0]}
+goal_tolerance_m: 1.0   # BARN's success radius
+max_steps: 2000         # 100 s at 20 Hz
