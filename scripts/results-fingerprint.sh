@@ -5,7 +5,7 @@
 #   - `ofnav eval --runs RUNS` with the default configurations of every shipped scenario;
 #   - optionally (TRAIN=1) `ofnav train --seed 1` with configs/train.yaml and train_escape.yaml.
 # Then `scripts/results-fingerprint.sh --compare A B` checks two such folders with cmp: every
-# runs.csv, every figure, the trained model's .pt and learning curve. Wall-clock timings
+# runs.csv (reproduce's table*_runs.csv included), every figure, the trained model's .pt and learning curve. Wall-clock timings
 # (timings.csv, the tables' timing rows, summary.json) are not results and are not compared.
 # Usage: scripts/results-fingerprint.sh OUT [RUNS]        (from a built checkout: build/ofnav)
 #        scripts/results-fingerprint.sh --compare A B
@@ -17,7 +17,7 @@ if [ "${1:-}" = "--compare" ]; then
     count=$((count + 1))
     if [ ! -f "$b/$f" ]; then echo "missing in $b: $f"; status=1; continue; fi
     cmp -s "$a/$f" "$b/$f" || { echo "differs: $f"; status=1; }
-  done < <(cd "$a" && find . -type f \( -name runs.csv -o -name '*.png' -o -name '*.pt' \
+  done < <(cd "$a" && find . -type f \( -name '*runs.csv' -o -name '*.png' -o -name '*.pt' \
              -o -name learning_curve.csv \) | sort)
   echo "compared $count files: $([ $status -eq 0 ] && echo identical || echo DIFFERENT)"
   exit $status

@@ -1,6 +1,7 @@
 #include "ofnav/learning/hybrid_expert.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -130,8 +131,8 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
   if (!best.found && escape && have_outcome) {
     // No candidate is clear: the best of the candidates and the escapes. An escape is projected
     // onto the output range; a stopped OFMPC (v_of = 0) leaves only its turn to learn.
-    Maneuver escapes_storage[kMaxManeuvers];
-    const int n = escapeManeuvers(evasion, std::span<Maneuver, kMaxManeuvers>(escapes_storage));
+    std::array<Maneuver, kMaxManeuvers> escapes_storage{};
+    const int n = escapeManeuvers(evasion, escapes_storage);
     int chosen = -1;
     for (int i = 0; i < n; ++i) {
       const ManeuverOutcome o =
