@@ -48,6 +48,20 @@ void TurnParams::validate() const {
   validateTable(*this, "evasion");
 }
 
+int bestManeuver(std::span<const Maneuver> maneuvers, const Pose2& pose, double s,
+                 const UnicycleCommand& previous, const ObstaclePrediction& prediction,
+                 const EvasionContext& context, ManeuverOutcome& best) {
+  int chosen = -1;
+  for (std::size_t i = 0; i < maneuvers.size(); ++i) {
+    const ManeuverOutcome o = rollOut(maneuvers[i], pose, s, previous, prediction, context);
+    if (betterOutcome(o, best)) {
+      best = o;
+      chosen = static_cast<int>(i);
+    }
+  }
+  return chosen;
+}
+
 int horizonSteps(const EvasionParams& params, double dt) {
   return wholeSteps(params.horizon_s, dt);
 }

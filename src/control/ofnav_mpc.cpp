@@ -56,15 +56,9 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
     if (!best.clear()) {
       last_.threat = true;
       ++counts_.threats;
-      int chosen = -1;
-      for (int i = 0; i < maneuver_count_; ++i) {
-        const ManeuverOutcome o =
-            rollOut(maneuvers_[i], input.pose, s, input.previous, prediction_, context_);
-        if (betterOutcome(o, best)) {
-          best = o;
-          chosen = i;
-        }
-      }
+      const int chosen = bestManeuver(
+          std::span<const Maneuver>(maneuvers_.data(), static_cast<std::size_t>(maneuver_count_)),
+          input.pose, s, input.previous, prediction_, context_, best);
       if (!best.clear()) ++counts_.unescaped;
       if (chosen >= 0) {
         ++counts_.escapes;

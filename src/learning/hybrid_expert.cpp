@@ -131,19 +131,13 @@ ExpertLabel expertLabel(const ControlInput& input, const UnicycleCommand& u_of,
   if (!best.found && escape && have_outcome) {
     // No candidate is clear: the best of the candidates and the escapes. An escape is projected
     // onto the output range; a stopped OFMPC (v_of = 0) leaves only its turn to learn.
-    std::array<Maneuver, kMaxManeuvers> escapes_storage{};
-    const int n = escapeManeuvers(evasion, escapes_storage);
-    int chosen = -1;
-    for (int i = 0; i < n; ++i) {
-      const ManeuverOutcome o =
-          rollOut(escapes_storage[i], input.pose, s0, input.previous, prediction, evasion);
-      if (betterOutcome(o, best_outcome)) {
-        best_outcome = o;
-        chosen = i;
-      }
-    }
+    std::array<Maneuver, kMaxManeuvers> escapes{};
+    const int n = escapeManeuvers(evasion, escapes);
+    const int chosen =
+        bestManeuver(std::span<const Maneuver>(escapes.data(), static_cast<std::size_t>(n)),
+                     input.pose, s0, input.previous, prediction, evasion, best_outcome);
     if (chosen >= 0) {
-      const Maneuver& m = escapes_storage[chosen];
+      const Maneuver& m = escapes[static_cast<std::size_t>(chosen)];
       const double v = m.kind == Maneuver::Kind::Hold ? m.v : best_outcome.first.v;
       const double w = m.kind == Maneuver::Kind::Hold ? m.omega : best_outcome.first.omega;
       best_alpha = u_of.v > 1e-9 ? std::clamp(v / u_of.v, 0.0, 2.0) : 1.0;

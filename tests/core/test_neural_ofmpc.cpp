@@ -570,6 +570,28 @@ TEST(HybridExpert, OnAnOpenStraightPathItAsksForSpeedAndNoTurn) {
   EXPECT_DOUBLE_EQ(label.command.v, 1.0);
 }
 
+/// The crossing of the next three tests: the robot at (5, 5) heading +x at 0.5 m/s on a path
+/// along y = 5, an obstacle (r = 0.25) crossing x = 5 along +y at 0.5 m/s from (5, 3.5); the
+/// limits do not bind, so each candidate is executed exactly and brakes to rest in one step.
+struct CrossingScene {
+  CrossingScene() = default;
+  CrossingScene(const CrossingScene&) = delete;  // input refers to obs
+  OpenPlane plane;
+  ReferencePath path{{{2.0, 5.0}, {15.0, 5.0}}};
+  std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
+  ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
+  OfmpcDiagnostics diag = [] {
+    OfmpcDiagnostics d;
+    d.progress_s = 3.0;
+    d.nominal = {1.0, 0.0};
+    return d;
+  }();
+  ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  ExpertLabel label(const UnicycleCommand& u_of, const ExpertParams& p) const {
+    return expertLabel(input, u_of, diag, path, ctx, p);
+  }
+};
+
 TEST(HybridExpert, WithADwellAStopInAnObstaclesWayIsNoPlaceToWait) {
   // Robot (5, 5) heading +x at 0.5 m/s; the limits do not bind, so each candidate is executed
   // exactly and brakes to rest in one step. Candidates alpha in {0, 2} on v_of = 0.5, no turn:
@@ -581,24 +603,17 @@ TEST(HybridExpert, WithADwellAStopInAnObstaclesWayIsNoPlaceToWait) {
   // d_safe(1) = 0.37 + 0.2 + 0.5 = 1.07, penalty 1 - 0.272 / 0.5 = 0.456: alpha = 0 wins.
   // With a 3 s dwell (60 steps) the obstacle walks into the stopped alpha = 0 robot (step 60),
   // while it passes 1 m behind the alpha = 2 robot: only alpha = 2 survives.
-  OpenPlane plane;
-  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
-  const std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
-  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
-  OfmpcDiagnostics diag;
-  diag.progress_s = 3.0;
-  diag.nominal = {1.0, 0.0};
-  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  const CrossingScene scene;
   ExpertParams p;
   p.alphas = {0.0, 2.0};
   p.omega_candidates = 1;
   p.w_progress = 0.0;
-  const ExpertLabel wait = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  const ExpertLabel wait = scene.label({0.5, 0.0}, p);
   ASSERT_TRUE(wait.found);
   EXPECT_EQ(wait.safe_candidates, 2);
   EXPECT_DOUBLE_EQ(wait.beta, 0.0);
   p.dwell_steps = 60;
-  const ExpertLabel go = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  const ExpertLabel go = scene.label({0.5, 0.0}, p);
   ASSERT_TRUE(go.found);
   EXPECT_EQ(go.safe_candidates, 1);
   EXPECT_DOUBLE_EQ(go.beta, 2.0);
@@ -613,21 +628,14 @@ TEST(HybridExpert, TheEscapeScreeningSeesTheStopAnObstacleWalksInto) {
   // once 1.5 - 0.5 t < 0.42, at t = 2.16 s < 4 s, so alpha = 0 is not clear. alpha = 2 comes no
   // closer than 1.342 m (t = 0.6 s) and then stands 1 m beside the obstacle's line: the only
   // survivor, where the 1 s contact screening kept both and let alpha = 0 win.
-  OpenPlane plane;
-  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
-  const std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
-  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
-  OfmpcDiagnostics diag;
-  diag.progress_s = 3.0;
-  diag.nominal = {1.0, 0.0};
-  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  const CrossingScene scene;
   ExpertParams p;
   p.alphas = {0.0, 2.0};
   p.omega_candidates = 1;
   p.w_progress = 0.0;
-  EXPECT_DOUBLE_EQ(expertLabel(input, {0.5, 0.0}, diag, path, ctx, p).beta, 0.0);
+  EXPECT_DOUBLE_EQ(scene.label({0.5, 0.0}, p).beta, 0.0);
   p.screening = ExpertScreening::Escape;
-  const ExpertLabel go = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  const ExpertLabel go = scene.label({0.5, 0.0}, p);
   ASSERT_TRUE(go.found);
   EXPECT_FALSE(go.evasive);
   EXPECT_EQ(go.safe_candidates, 1);
@@ -641,19 +649,12 @@ TEST(HybridExpert, WhenNoCandidateIsClearTheBestEscapeIsProjectedOntoTheOutputRa
   // (6, 5), clear, with the most progress; Hold (1, 0) ties and comes later. Projected on
   // v_of = 0.5: beta = 1 / 0.5 = 2, delta_omega = 0 - 0 = 0, so the label asks for 1 m/s.
   // With OFMPC stopped (v_of = 0) no beta can ask for speed: beta = 1, the robot stays.
-  OpenPlane plane;
-  const ReferencePath path({{2.0, 5.0}, {15.0, 5.0}});
-  const std::vector<ObstacleState> obs{{{5.0, 3.5}, {0.0, 0.5}, 0.25, true}};
-  const ControlInput input{{5.0, 5.0, 0.0}, {0.5, 0.0}, obs};
-  OfmpcDiagnostics diag;
-  diag.progress_s = 3.0;
-  diag.nominal = {1.0, 0.0};
-  const ExpertContext ctx{plane.field, looseLimits(), kRobotRadius, kDt, OfmpcParams{}};
+  const CrossingScene scene;
   ExpertParams p;
   p.alphas = {0.0};
   p.omega_candidates = 1;
   p.screening = ExpertScreening::Escape;
-  const ExpertLabel go = expertLabel(input, {0.5, 0.0}, diag, path, ctx, p);
+  const ExpertLabel go = scene.label({0.5, 0.0}, p);
   ASSERT_TRUE(go.found);
   EXPECT_TRUE(go.evasive);
   EXPECT_TRUE(go.projected);
@@ -662,7 +663,7 @@ TEST(HybridExpert, WhenNoCandidateIsClearTheBestEscapeIsProjectedOntoTheOutputRa
   EXPECT_NEAR(go.delta_omega, 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(go.target_v, 1.0);
   EXPECT_DOUBLE_EQ(go.command.v, 1.0);
-  const ExpertLabel stay = expertLabel(input, {0.0, 0.0}, diag, path, ctx, p);
+  const ExpertLabel stay = scene.label({0.0, 0.0}, p);
   EXPECT_TRUE(stay.projected);
   EXPECT_DOUBLE_EQ(stay.beta, 1.0);
   EXPECT_DOUBLE_EQ(stay.command.v, 0.0);

@@ -172,6 +172,13 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
                         const UnicycleCommand& previous, const ObstaclePrediction& prediction,
                         const EvasionContext& context);
 
+/// Rolls out each of `maneuvers` in order and keeps the first that is better (betterOutcome)
+/// than `best` and than every one before it: returns its index and leaves its outcome in `best`,
+/// or returns -1 and leaves `best` as it was. No allocation.
+int bestManeuver(std::span<const Maneuver> maneuvers, const Pose2& pose, double s,
+                 const UnicycleCommand& previous, const ObstaclePrediction& prediction,
+                 const EvasionContext& context, ManeuverOutcome& best);
+
 /// The control steps of the horizon.
 int horizonSteps(const EvasionParams& params, double dt);
 
