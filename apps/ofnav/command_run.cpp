@@ -39,6 +39,14 @@ nlohmann::json metricsJson(const EpisodeMetrics& m) {
   j["min_separation_m"] = finiteOrNull(m.min_separation_m);
   j["min_static_clearance_m"] = finiteOrNull(m.min_static_clearance_m);
   j["replans"] = m.replans;
+  j["collision_speed_mps"] = m.collision_speed_mps;
+  // The controller's steps by status and its own counters (docs/controllers.md).
+  nlohmann::json steps = nlohmann::json::object(), counters = nlohmann::json::object();
+  for (std::size_t i = 0; i < kControlStatusCount; ++i) {
+    steps[std::string(toString(static_cast<ControlStatus>(i)))] = m.controller.steps[i];
+  }
+  for (const ControllerCounter& c : m.controller.counters) counters[std::string(c.name)] = c.value;
+  j["controller"] = {{"steps", steps}, {"counters", counters}};
   return j;
 }
 
@@ -172,6 +180,16 @@ int runCommand(const RunArgs& a) {
     if (ec.recovery.enabled) {
       fmt::print("replans           {}  ({:.3f} ms)\n", m.replans, 1e3 * m.replanning_time_s);
     }
+    std::string counts;
+    for (std::size_t i = 0; i < kControlStatusCount; ++i) {
+      if (m.controller.steps[i] == 0) continue;
+      counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ",
+                            toString(static_cast<ControlStatus>(i)), m.controller.steps[i]);
+    }
+    for (const ControllerCounter& c : m.controller.counters) {
+      counts += fmt::format(", {} {}", c.name, c.value);
+    }
+    fmt::print("controller steps  {}\n", counts);
   }
   return m.outcome == EpisodeOutcome::Success ? kExitOk : kExitFailure;
 }

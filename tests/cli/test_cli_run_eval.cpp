@@ -61,6 +61,22 @@ TEST_F(CliTest, RunReportsTheRecoverysReplansInItsOutputTraceAndFigure) {
   EXPECT_EQ(nlohmann::json::parse(plain.out)["replans"], 0);
 }
 
+TEST_F(CliTest, RunPrintsTheControllersStepsByStatusAndItsCounters) {
+  const std::string cmd = "run --scenario " + source("scenarios/s2.yaml") +
+                          " --seed 7 --config improved-astar+ofnav-mpc";
+  const auto r = run(cmd + " --json");
+  ASSERT_LE(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  int steps = 0;
+  for (const auto& [status, n] : j["controller"]["steps"].items()) steps += n.get<int>();
+  EXPECT_EQ(steps, j["steps"].get<int>());  // every step has one status
+  const auto& c = j["controller"]["counters"];
+  ASSERT_TRUE(c.contains("evasion_threats") && c.contains("evasion_escapes"));
+  EXPECT_LE(c["evasion_escapes"].get<int>(), c["evasion_threats"].get<int>());  // only on threats
+  EXPECT_TRUE(j.contains("collision_speed_mps"));
+  EXPECT_THAT(run(cmd).out, HasSubstr("controller steps  Ok "));
+}
+
 TEST_F(CliTest, RunReproducesARowOfAnEvaluation) {
   const fs::path out = dir_ / "eval";
   const auto e = run("eval --scenario " + source("scenarios/s2.yaml") +
