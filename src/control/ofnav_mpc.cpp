@@ -29,6 +29,9 @@ void OfnavMpc::doReset(const ReferencePath& path) {
   counts_ = {};
   last_ = {};
   maneuver_count_ = escapeManeuvers(context_, maneuvers_);
+  EvasionContext open = context_;
+  open.params.speed_levels = params_.static_speed_levels;
+  static_count_ = escapeManeuvers(open, static_maneuvers_);
   turns_.reset();
 }
 
@@ -56,15 +59,22 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
     if (!best.clear()) {
       last_.threat = true;
       ++counts_.threats;
-      const int chosen = bestManeuver(
-          std::span<const Maneuver>(maneuvers_.data(), static_cast<std::size_t>(maneuver_count_)),
-          input.pose, s, input.previous, prediction_, context_, best);
+      // With no obstacle in reach only the walls threaten, and rollouts are cheap: the finer
+      // speed lattice finds the slow maneuver that still makes progress through a tight gap.
+      const bool open = prediction_.count() == 0;
+      const std::span<const Maneuver> escapes =
+          open ? std::span<const Maneuver>(static_maneuvers_.data(),
+                                           static_cast<std::size_t>(static_count_))
+               : std::span<const Maneuver>(maneuvers_.data(),
+                                           static_cast<std::size_t>(maneuver_count_));
+      const int chosen =
+          bestManeuver(escapes, input.pose, s, input.previous, prediction_, context_, best);
       if (!best.clear()) ++counts_.unescaped;
       if (chosen >= 0) {
         ++counts_.escapes;
         last_.escaped = true;
         last_.outcome = best;
-        last_.maneuver = maneuvers_[chosen];
+        last_.maneuver = escapes[static_cast<std::size_t>(chosen)];
         out.command = best.first;
         out.status =
             best.first.v < input.previous.v - 1e-12 ? ControlStatus::Braking : ControlStatus::Ok;

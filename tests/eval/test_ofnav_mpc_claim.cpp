@@ -1,7 +1,7 @@
 // ofnav-mpc's statistical claim (issue 18, §5): on a small scenario, over 200 paired seeds, it
 // completes significantly more runs than the paper-faithful Neural-OFMPC (exact two-sided
 // McNemar test on the runs only one of them completed), and it is rarely hit while it moves.
-// Issue 18 asks for never; over the 3000 runs of S1-S3 it is hit moving in 31 (1.0 %,
+// Issue 18 asks for never; over the 3000 runs of S1-S3 it is hit moving in 13 (0.43 %,
 // docs/results.md), so this test holds it to at most 2 % here, not to 0.
 // scenarios/small_traffic.yaml is the scenario of NeuralOfmpcClaim, fixed before either
 // controller was evaluated on it, with the same base seed.

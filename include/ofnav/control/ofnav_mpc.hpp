@@ -8,10 +8,11 @@
 //      against the obstacles' predicted tracks (constant velocity, eq. 3, turned off walls) and
 //      the distance field. Clear: u is sent, with RPP's status.
 //   3. Otherwise the escapes (pure pursuit along the path at each speed, and a lattice of held
-//      (v, omega) targets, each followed by a stop) are rolled out the same way, and the best
-//      is sent (evasion.hpp's betterOutcome: the clear one that gets furthest along the path,
-//      else the one hit last). u's own rollout competes too, so an escape is taken only when
-//      it is better.
+//      (v, omega) targets, each followed by a stop; on a finer speed lattice when no obstacle is
+//      within reach, so that tight static gaps can be crept through) are rolled out the same
+//      way, and the best is sent (evasion.hpp's betterOutcome: the clear one that gets furthest
+//      along the path, else the one hit last). u's own rollout competes too, so an escape is taken
+//      only when it is better.
 // The paper's Neural-OFMPC answers danger by stopping; a stop that an obstacle then walks into
 // is the failure this controller exists to avoid (docs/experiments/evasion.md has the
 // measurements that chose RPP over OFMPC as the tracker).
@@ -20,6 +21,7 @@
 #include <array>
 #include <vector>
 
+#include "ofnav/common/validation.hpp"
 #include "ofnav/control/evasion.hpp"
 #include "ofnav/control/regulated_pure_pursuit.hpp"
 
@@ -27,6 +29,10 @@ namespace ofnav {
 
 struct OfnavMpcParams {
   EvasionParams evasion{};
+  /// The escapes' target speeds when no obstacle is within reach (only walls threaten): steps
+  /// of 0.125 v_max, slow enough to creep through a gap a few centimetres wider than the robot
+  /// (docs/experiments/barn.md).
+  int static_speed_levels = 9;
   TurnParams turns{};
 
   /// The parameter table: the escape layer's and the turn prediction's (the tracker's is
@@ -34,10 +40,14 @@ struct OfnavMpcParams {
   template <class V>
   void describe(V& v) {
     evasion.describe(v);
+    v.integer({"static_speed_levels", "", 2, 11,
+               "target speeds of the escapes when no obstacle is within reach"},
+              static_speed_levels);
     turns.describe(v);
   }
   void validate() const {
     evasion.validate();
+    requireInRange(static_speed_levels, 2, 11, "ofnav-mpc", "static_speed_levels");
     turns.validate();
   }
 };
@@ -79,6 +89,8 @@ class OfnavMpc final : public Controller {
   double reach_m_ = 0.0;  ///< how far from the robot a maneuver can take it (PredictionScope)
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
   int maneuver_count_ = 0;
+  std::array<Maneuver, kMaxManeuvers> static_maneuvers_{};  ///< with static_speed_levels
+  int static_count_ = 0;
   struct Counts {
     std::size_t threats = 0;    ///< steps whose RPP command was not clear
     std::size_t escapes = 0;    ///< steps that sent an escape instead
