@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "mcnemar.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 
@@ -18,16 +19,6 @@ namespace ofnav::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-double mcnemarExact(std::size_t b, std::size_t c) {
-  const std::size_t n = b + c, k = std::min(b, c);
-  double tail = 0.0;
-  for (std::size_t i = 0; i <= k; ++i) {
-    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
-                     static_cast<double>(n) * std::log(2.0));
-  }
-  return std::min(1.0, 2.0 * tail);
-}
 
 TEST(BarnClaim, OfnavMpcCompletesHeldOutWorldsWithoutCollisions) {
   const fs::path dir =

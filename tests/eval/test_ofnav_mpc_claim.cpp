@@ -11,24 +11,13 @@
 #include <cmath>
 #include <memory>
 
+#include "mcnemar.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/io/model_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 
 namespace ofnav::eval {
 namespace {
-
-/// Exact two-sided McNemar p-value: 2 P(X <= min(b, c)), X ~ Binomial(b + c, 1/2), at most 1.
-double mcnemarExact(std::size_t b, std::size_t c) {
-  const std::size_t n = b + c, k = std::min(b, c);
-  double tail = 0.0;
-  for (std::size_t i = 0; i <= k; ++i) {
-    // C(n, i) / 2^n through logs: exact enough for n in the hundreds.
-    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
-                     static_cast<double>(n) * std::log(2.0));
-  }
-  return std::min(1.0, 2.0 * tail);
-}
 
 TEST(OfnavMpcClaim, McNemarExactMatchesHandWorkedValues) {
   // 8 vs 0: 2 * 1/256 = 0.0078125. 6 vs 1: 2 * (1 + 7)/128 = 0.125. 3 vs 3: capped at 1.
