@@ -142,6 +142,7 @@ if(OFNAV_BUILD_APPS)
     src/eval/statistics.cpp
     src/eval/evaluation.cpp
     src/eval/report.cpp
+    src/eval/barn_score.cpp
   )
   add_library(ofnav::eval ALIAS ofnav_eval)
   target_link_libraries(ofnav_eval PUBLIC ofnav_core PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

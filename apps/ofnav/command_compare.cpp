@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "ofnav/eval/evaluation.hpp"
@@ -33,6 +34,7 @@ struct CompareArgs {
   std::string root = ".";
   std::string out;
   bool quiet = false;
+  bool barn_score = false;
   bool list_configs = false;
   bool print_config = false;
 };
@@ -48,23 +50,40 @@ struct ScenarioInput {
   std::string given;  ///< as on the command line
   fs::path file;
   Scenario scenario;
-  std::string folder;  ///< the scenario's name: DIR/<folder>/
+  std::string folder;   ///< the scenario's name: DIR/<folder>/
+  std::size_t set = 0;  ///< index into the sets (ScenarioSet); kNoSet for a scenario of its own
+};
+constexpr std::size_t kNoSet = static_cast<std::size_t>(-1);
+
+/// A folder given to --scenarios: every scenario file directly in it, reported one by one and
+/// pooled (eval::pool).
+struct ScenarioSet {
+  std::string given;  ///< as on the command line
+  fs::path dir;
+  std::string folder;  ///< DIR/sets/<folder>/: `given` with '/' as '_', no leading '/'
 };
 
-/// Resolves and loads every scenario of the comma list; the scenario names become folder
-/// names, so they must be distinct and usable as one.
-std::vector<ScenarioInput> loadScenarios(const std::string& list, const fs::path& root) {
+/// The folder `name` names, if it names one: the path as given, else ROOT/scenarios/NAME.
+std::optional<fs::path> scenarioFolder(const std::string& name, const fs::path& root) {
+  std::error_code ec;
+  const fs::path given = name;
+  if (given.extension() == ".yaml" || given.extension() == ".yml") return std::nullopt;
+  if (fs::is_directory(given, ec)) return given;
+  if (fs::is_directory(root / "scenarios" / given, ec)) return root / "scenarios" / given;
+  return std::nullopt;
+}
+
+/// Resolves and loads every scenario of the comma list, expanding folders into their .yaml
+/// files (sorted by name, not recursive); the scenario names become folder names, so they must
+/// be distinct and usable as one.
+std::vector<ScenarioInput> loadScenarios(const std::string& list, const fs::path& root,
+                                         std::vector<ScenarioSet>* sets = nullptr) {
   std::vector<ScenarioInput> out;
-  std::size_t begin = 0;
-  while (begin <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', begin), list.size());
-    const std::string name = list.substr(begin, comma - begin);
-    begin = comma + 1;
-    if (name.empty()) throw InputError("--scenarios: empty scenario name in '" + list + "'");
-    const fs::path file = resolveScenario(name, root, "--scenarios");
+  std::vector<ScenarioSet> found;
+  const auto add = [&](const std::string& given, const fs::path& file, std::size_t set) {
     Scenario scenario = io::loadScenario(file);
     const std::string folder = scenario.spec().name;
-    const bool usable = !folder.empty() && folder != "." && folder != ".." &&
+    const bool usable = !folder.empty() && folder != "." && folder != ".." && folder != "sets" &&
                         folder.find_first_of("/\\") == std::string::npos;
     if (!usable) {
       throw InputError(fmt::format("{}: scenario name '{}' cannot name an output folder",
@@ -72,12 +91,46 @@ std::vector<ScenarioInput> loadScenarios(const std::string& list, const fs::path
     }
     for (const auto& s : out) {
       if (s.folder == folder) {
-        throw InputError(
-            fmt::format("--scenarios: '{}' and '{}' are both named '{}'", s.given, name, folder));
+        throw InputError(fmt::format("--scenarios: '{}' and '{}' are both named '{}'",
+                                     s.file.string(), file.string(), folder));
       }
     }
-    out.push_back({name, file, std::move(scenario), folder});
+    out.push_back({given, file, std::move(scenario), folder, set});
+  };
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, comma - begin);
+    begin = comma + 1;
+    if (name.empty()) throw InputError("--scenarios: empty scenario name in '" + list + "'");
+    if (const std::optional<fs::path> dir = scenarioFolder(name, root)) {
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(*dir)) {
+        const fs::path ext = e.path().extension();
+        if (e.is_regular_file() && (ext == ".yaml" || ext == ".yml")) files.push_back(e.path());
+      }
+      if (files.empty()) {
+        throw InputError(
+            fmt::format("--scenarios: folder '{}' holds no .yaml scenario file", dir->string()));
+      }
+      std::sort(files.begin(), files.end());
+      // "barn/r025" -> "barn_r025", "/data/worlds/" -> "data_worlds".
+      std::string folder = fs::path(name).lexically_normal().string();
+      while (!folder.empty() && folder.back() == '/') folder.pop_back();
+      while (!folder.empty() && folder.front() == '/') folder.erase(0, 1);
+      std::replace(folder.begin(), folder.end(), '/', '_');
+      if (folder.empty() || folder == ".") folder = "scenarios";
+      for (const ScenarioSet& s : found) {
+        if (s.folder == folder)
+          throw InputError("--scenarios: folder '" + name + "' is listed twice");
+      }
+      found.push_back({name, *dir, folder});
+      for (const fs::path& f : files) add(name, f, found.size() - 1);
+    } else {
+      add(name, resolveScenario(name, root, "--scenarios"), kNoSet);
+    }
   }
+  if (sets) *sets = std::move(found);
   return out;
 }
 
@@ -89,19 +142,21 @@ struct ScenarioComparison {
   std::string table;
 };
 
-/// Re-runs the shown run of every configuration with traces (the records keep none) and draws
-/// them over each other to `png`.
+/// Draws the shown run of every configuration over each other to `png`, re-running it with
+/// traces unless the evaluation kept them (EvaluationOptions::trace_run).
 void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
                   const std::shared_ptr<const ResidualMlp>& model, const fs::path& png) {
   const eval::EvaluationResult& r = c.result;
   std::vector<plot::ComparisonRun> runs;
   for (std::size_t k = 0; k < r.configs.size(); ++k) {
     const eval::RunConfig& config = r.configs[k];
+    const eval::RunRecord& record = r.records.at(c.shown_run * r.configs.size() + k);
     EpisodeResult episode =
-        eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true, model);
+        record.traced ? *record.traced
+                      : eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true, model);
     // Everything but the timings is deterministic, so the re-run is the recorded run; say so
     // if not, since the figure would then show another episode than the table counts.
-    const EpisodeMetrics& recorded = r.records.at(c.shown_run * r.configs.size() + k).metrics;
+    const EpisodeMetrics& recorded = record.metrics;
     if (episode.metrics.outcome != recorded.outcome || episode.metrics.steps != recorded.steps) {
       fmt::print(stderr,
                  "ofnav compare: warning: {} run {} of {} re-ran to {} in {} steps, recorded {} "
@@ -120,8 +175,16 @@ void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
                                ec.goal, fo, png);
 }
 
+/// One set's pooled table.
+struct SetComparison {
+  std::size_t scenarios = 0;
+  std::string table;
+};
+
 std::string compareMarkdown(const CompareArgs& a, const std::vector<ScenarioInput>& inputs,
+                            const std::vector<ScenarioSet>& sets,
                             const std::vector<ScenarioComparison>& comparisons,
+                            const std::vector<SetComparison>& pooled,
                             const std::vector<eval::RunConfig>& configs,
                             const std::shared_ptr<const ResidualMlp>& model,
                             const std::string& model_file, double seconds) {
@@ -148,6 +211,10 @@ std::string compareMarkdown(const CompareArgs& a, const std::vector<ScenarioInpu
       "ties). `ofnav run --seed <run seed>` replays a single configuration's run. "
       "docs/baselines.md "
       "describes the peer controllers.\n\n";
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    md += fmt::format("## {}: {} scenarios pooled ({})\n\n{}\n", sets[k].given, pooled[k].scenarios,
+                      sets[k].dir.string(), pooled[k].table);
+  }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const ScenarioInput& in = inputs[i];
     const ScenarioComparison& c = comparisons[i];
@@ -184,7 +251,8 @@ int compareCommand(const CompareArgs& a) {
     throw InputError("--out: '" + a.out + "' exists and is not a folder");
   }
   const fs::path root = a.root;
-  const std::vector<ScenarioInput> inputs = loadScenarios(a.scenarios, root);
+  std::vector<ScenarioSet> sets;
+  const std::vector<ScenarioInput> inputs = loadScenarios(a.scenarios, root, &sets);
   if (!a.configs.empty()) {
     for (const auto& config : configs) {
       if (config.controller != "oracle") continue;
@@ -207,6 +275,8 @@ int compareCommand(const CompareArgs& a) {
   options.seed = a.seed;
   options.threads = a.threads;
   options.model = model;
+  options.barn_score = a.barn_score;
+  if (a.runs == 1) options.trace_run = 0;  // the figure's run: no need to run it again
   if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
 
   // All or nothing: every file, and the folders made for them, appear only when all succeeded.
@@ -229,20 +299,28 @@ int compareCommand(const CompareArgs& a) {
     ScenarioComparison c;
     // The oracle needs obstacles whose future does not depend on the robot: by default it is
     // left out where they react (listing it explicitly there was refused up front).
+    // The scenarios of a set keep the same configurations, so that they pool.
+    bool independent = eval::robotIndependentTraffic(in.scenario);
+    for (const ScenarioInput& other : inputs) {
+      if (in.set != kNoSet && other.set == in.set) {
+        independent = independent && eval::robotIndependentTraffic(other.scenario);
+      }
+    }
     std::vector<eval::RunConfig> here;
     for (const auto& config : configs) {
-      if (config.controller != "oracle" || eval::robotIndependentTraffic(in.scenario)) {
-        here.push_back(config);
-      }
+      if (config.controller != "oracle" || independent) here.push_back(config);
     }
     c.result = eval::evaluate(in.scenario, here, options);
     c.shown_run = eval::showcaseRun(c.result);
     c.shown_seed = runSeed(a.seed, c.shown_run);
     c.table = eval::tableMarkdown(c.result) + "\n" + eval::failureClassesMarkdown(c.result);
     if (here.size() < configs.size()) {
-      c.table +=
-          "\nThe oracle is left out here: this scenario's obstacles react to the robot, "
-          "so their future is not known in advance.\n";
+      c.table += eval::robotIndependentTraffic(in.scenario)
+                     ? "\nThe oracle is left out here: the obstacles of another scenario of its "
+                       "set react to the robot, and the set is pooled over one list of "
+                       "configurations.\n"
+                     : "\nThe oracle is left out here: this scenario's obstacles react to the "
+                       "robot, so their future is not known in advance.\n";
     }
     fmt::print("## {}\n\n{}\n", in.folder, c.table);
 
@@ -257,11 +335,35 @@ int compareCommand(const CompareArgs& a) {
     summary["scenarios"].push_back(nlohmann::json::parse(scenario_summary));
     comparisons.push_back(std::move(c));
   }
+  // Each set pooled: one table over all its scenarios' runs.
+  std::vector<SetComparison> pooled;
+  summary["sets"] = nlohmann::json::array();
+  if (!sets.empty()) outputs.createFolder(out / "sets");
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    std::vector<const eval::EvaluationResult*> results;
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      if (inputs[i].set == k) results.push_back(&comparisons[i].result);
+    }
+    const eval::EvaluationResult all =
+        eval::pool(results, fmt::format("{} ({} scenarios pooled)", sets[k].given, results.size()));
+    SetComparison p{results.size(),
+                    eval::tableMarkdown(all) + "\n" + eval::failureClassesMarkdown(all)};
+    fmt::print("## {} pooled\n\n{}\n", sets[k].given, p.table);
+    const fs::path dir = out / "sets" / sets[k].folder;
+    outputs.createFolder(dir);
+    const std::string set_summary = eval::summaryJson(all);
+    outputs.write(dir / "table.md", p.table);
+    outputs.write(dir / "summary.json", set_summary);
+    nlohmann::json entry = nlohmann::json::parse(set_summary);
+    entry["folder"] = sets[k].dir.string();
+    summary["sets"].push_back(std::move(entry));
+    pooled.push_back(std::move(p));
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outputs.write(out / "summary.json", summary.dump(2) + "\n");
-  outputs.write(out / "COMPARE.md",
-                compareMarkdown(a, inputs, comparisons, configs, model, model_file, seconds));
+  outputs.write(out / "COMPARE.md", compareMarkdown(a, inputs, sets, comparisons, pooled, configs,
+                                                    model, model_file, seconds));
   outputs.commit();
   fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n", (out / "COMPARE.md").string(),
              seconds);
@@ -278,7 +380,8 @@ void registerCompareCommand(CLI::App& app, Action& action) {
       "overlay figure per scenario, OUT/summary.json and OUT/COMPARE.md "
       "(docs/experiments/controller_comparison.md).");
   c->add_option("--scenarios", a->scenarios,
-                "Comma-separated scenario names (ROOT/scenarios/NAME.yaml) or .yaml paths")
+                "Comma-separated scenario names (ROOT/scenarios/NAME.yaml), .yaml paths or "
+                "folders (every .yaml file in it, each reported and all pooled)")
       ->capture_default_str();
   c->add_option("--runs", a->runs, "Episodes per configuration and scenario")
       ->capture_default_str()
@@ -302,8 +405,13 @@ void registerCompareCommand(CLI::App& app, Action& action) {
       ->capture_default_str()
       ->check(CLI::ExistingDirectory);
   c->add_option("--out", a->out,
-                "Output folder: COMPARE.md, summary.json and per scenario NAME/table.md, "
-                "runs.csv, timings.csv, summary.json, paths.png");
+                "Output folder: COMPARE.md, summary.json, per scenario NAME/table.md, "
+                "runs.csv, timings.csv, summary.json, paths.png, and per folder of scenarios "
+                "sets/FOLDER/table.md, summary.json");
+  c->add_flag("--barn-score", a->barn_score,
+              "Also report the BARN score, success * T_opt / clip(T, 2 T_opt, 8 T_opt), with "
+              "T_opt each run's Theta* path length at the robot radius over v_max "
+              "(docs/experiments/barn.md)");
   c->add_flag("--quiet", a->quiet, "No progress output on stderr");
   c->add_flag("--print-config", a->print_config, kPrintConfigHelp);
   c->callback([a, &action] { action = [a] { return compareCommand(*a); }; });

@@ -14,6 +14,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "ofnav/eval/barn_score.hpp"
 #include "ofnav/eval/statistics.hpp"
 #include "ofnav/random/rng.hpp"
 #include "ofnav/world/obstacle_future.hpp"
@@ -178,6 +179,7 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     }
   }
   result.recovery = scenario.spec().recovery.enabled;
+  result.barn_score = options.barn_score;
   const std::size_t total = options.runs * configs.size();
   result.records.resize(total);
 
@@ -190,9 +192,11 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     r.run = run;
     r.run_seed = runSeed(options.seed, run);
     r.config = ci;
+    const bool traced = options.trace_run == run;
     EpisodeResult episode =
-        runScenarioEpisode(scenario, configs[ci], r.run_seed, false, options.model);
-    r.metrics = std::move(episode.metrics);
+        runScenarioEpisode(scenario, configs[ci], r.run_seed, traced, options.model);
+    r.metrics = episode.metrics;
+    if (traced) r.traced = std::make_shared<const EpisodeResult>(std::move(episode));
     // The drawn start/goal, recorded for runs.csv (cheap: instantiate is O(obstacles)).
     const InstanceResult drawn = scenario.instantiate(r.run_seed);
     r.start = drawn.instance.config.start;
@@ -211,6 +215,17 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t k = range.begin(); k != range.end(); ++k) task(k);
                       });
+    if (!options.barn_score) return;
+    // One T_opt a run: every configuration of the run has the same task.
+    tbb::parallel_for(std::size_t{0}, options.runs, [&](std::size_t run) {
+      const RunRecord& first = result.records[run * configs.size()];
+      const double v_max = scenario.instantiate(first.run_seed).instance.config.limits.v_max;
+      const double t_opt = optimalTimeS(scenario.map(), scenario.plannerSettings(),
+                                        Vec2(first.start.x, first.start.y), first.goal, v_max);
+      for (std::size_t ci = 0; ci < configs.size(); ++ci) {
+        result.records[run * configs.size() + ci].optimal_time_s = t_opt;
+      }
+    });
   });
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     result.summaries.push_back(summarize(result, ci));
@@ -219,6 +234,43 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   for (std::size_t ci = 0; ci < configs.size(); ++ci) result.summaries[ci].failures = failures[ci];
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+EvaluationResult pool(const std::vector<const EvaluationResult*>& results, std::string name) {
+  if (results.empty()) throw std::invalid_argument("pool: no results");
+  EvaluationResult out;
+  out.scenario = std::move(name);
+  out.seed = results.front()->seed;
+  out.configs = results.front()->configs;
+  out.barn_score = true;
+  std::set<std::string> reacting;
+  for (const EvaluationResult* r : results) {
+    const bool same =
+        r->configs.size() == out.configs.size() &&
+        std::equal(r->configs.begin(), r->configs.end(), out.configs.begin(),
+                   [](const RunConfig& a, const RunConfig& b) { return a.name == b.name; });
+    if (!same) {
+      throw std::invalid_argument("pool: scenario '" + r->scenario +
+                                  "' was not run with the same configurations as '" +
+                                  results.front()->scenario + "'");
+    }
+    for (RunRecord record : r->records) {
+      record.run += out.runs;
+      out.records.push_back(std::move(record));
+    }
+    out.runs += r->runs;
+    out.wall_time_s += r->wall_time_s;
+    out.recovery = out.recovery || r->recovery;
+    out.barn_score = out.barn_score && r->barn_score;
+    reacting.insert(r->reacting_groups.begin(), r->reacting_groups.end());
+  }
+  out.reacting_groups.assign(reacting.begin(), reacting.end());
+  for (std::size_t ci = 0; ci < out.configs.size(); ++ci) {
+    out.summaries.push_back(summarize(out, ci));
+  }
+  const std::vector<FailureClasses> failures = classifyFailures(out);
+  for (std::size_t ci = 0; ci < out.configs.size(); ++ci) out.summaries[ci].failures = failures[ci];
+  return out;
 }
 
 std::vector<FailureClasses> classifyFailures(const EvaluationResult& result) {
@@ -263,11 +315,17 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
   std::size_t cs = 0, cd = 0, passive = 0, to = 0, pf = 0;
   std::vector<double> step_us;
   std::size_t checks = 0, interventions = 0, evasions = 0;
-  double replans = 0.0, replanning = 0.0;
+  double replans = 0.0, replanning = 0.0, barn = 0.0;
   for (const RunRecord& r : result.records) {
     if (r.config != config) continue;
     const EpisodeMetrics& m = r.metrics;
     ++s.runs;
+    const double score =
+        barnScore(m.outcome == EpisodeOutcome::Success, m.sim_time_s, r.optimal_time_s);
+    if (std::isfinite(score)) {
+      barn += score;
+      ++s.barn_scored_runs;
+    }
     checks += m.shield_checks;
     interventions += m.shield_interventions;
     evasions += m.shield_evasions;
@@ -324,6 +382,7 @@ ConfigSummary summarize(const EvaluationResult& result, std::size_t config) {
       checks > 0 ? static_cast<double>(evasions) / static_cast<double>(checks) : nan;
   s.mean_replans = replans / n;
   s.mean_replanning_time_s = replanning / n;
+  if (s.barn_scored_runs > 0) s.mean_barn_score = barn / static_cast<double>(s.barn_scored_runs);
   s.step_time_us_p50 = percentileNearestRank(step_us, 50.0);
   s.step_time_us_p99 = percentileNearestRank(step_us, 99.0);
   s.step_time_us_max = percentileNearestRank(step_us, 100.0);

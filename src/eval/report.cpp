@@ -9,9 +9,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <initializer_list>
 #include <nlohmann/json.hpp>
 
+#include "ofnav/eval/barn_score.hpp"
 #include "ofnav/eval/statistics.hpp"
 
 namespace ofnav::eval {
@@ -42,7 +42,7 @@ std::string joined(const std::vector<std::string>& items) {
 }
 
 /// Appends one CSV row (the fields never contain commas: names, numbers, enum spellings).
-void appendRow(std::string& out, std::initializer_list<std::string> fields) {
+void appendRow(std::string& out, const std::vector<std::string>& fields) {
   bool first = true;
   for (const std::string& f : fields) {
     if (!first) out.push_back(',');
@@ -85,33 +85,40 @@ std::string runsCsv(const EvaluationResult& result) {
       "run,run_seed,config,planner,controller,outcome,plan_status,steps,sim_time_s,"
       "mean_speed_mps,path_length_m,tracking_error_m,min_separation_m,min_static_clearance_m,"
       "collision_speed_mps,shield_checks,shield_interventions,start_x,start_y,start_yaw,goal_x,"
-      "goal_y,replans\n";
+      "goal_y,replans" +
+      std::string(result.barn_score ? ",optimal_time_s,barn_score" : "") + "\n";
   for (const RunRecord& r : result.records) {
     const RunConfig& c = result.configs.at(r.config);
     const EpisodeMetrics& m = r.metrics;
-    appendRow(out, {std::to_string(r.run),
-                    std::to_string(r.run_seed),
-                    c.name,
-                    c.planner,
-                    c.controller,
-                    std::string(toString(m.outcome)),
-                    std::string(toString(m.plan_status)),
-                    std::to_string(m.steps),
-                    num(m.sim_time_s),
-                    num(m.mean_speed_mps),
-                    num(m.path_length_m),
-                    num(m.tracking_error_m),
-                    num(m.min_separation_m),
-                    num(m.min_static_clearance_m),
-                    num(m.collision_speed_mps),
-                    std::to_string(m.shield_checks),
-                    std::to_string(m.shield_interventions),
-                    num(r.start.x),
-                    num(r.start.y),
-                    num(r.start.yaw),
-                    num(r.goal.x()),
-                    num(r.goal.y()),
-                    std::to_string(m.replans)});
+    std::vector<std::string> row = {std::to_string(r.run),
+                                    std::to_string(r.run_seed),
+                                    c.name,
+                                    c.planner,
+                                    c.controller,
+                                    std::string(toString(m.outcome)),
+                                    std::string(toString(m.plan_status)),
+                                    std::to_string(m.steps),
+                                    num(m.sim_time_s),
+                                    num(m.mean_speed_mps),
+                                    num(m.path_length_m),
+                                    num(m.tracking_error_m),
+                                    num(m.min_separation_m),
+                                    num(m.min_static_clearance_m),
+                                    num(m.collision_speed_mps),
+                                    std::to_string(m.shield_checks),
+                                    std::to_string(m.shield_interventions),
+                                    num(r.start.x),
+                                    num(r.start.y),
+                                    num(r.start.yaw),
+                                    num(r.goal.x()),
+                                    num(r.goal.y()),
+                                    std::to_string(m.replans)};
+    if (result.barn_score) {
+      row.push_back(num(r.optimal_time_s));
+      row.push_back(
+          num(barnScore(m.outcome == EpisodeOutcome::Success, m.sim_time_s, r.optimal_time_s)));
+    }
+    appendRow(out, row);
   }
   return out;
 }
@@ -184,6 +191,9 @@ std::string tableMarkdown(const EvaluationResult& result) {
   row("Shield evasions⁷", [&](const ConfigSummary& s) {
     return std::isfinite(s.shield_evasion_rate) ? pct(s.shield_evasion_rate) : "–";
   });
+  if (result.barn_score) {
+    row("BARN score⁸", [&](const ConfigSummary& s) { return fixed(s.mean_barn_score, 3); });
+  }
   if (result.recovery) {
     row("Replans per run² (time [ms])", [&](const ConfigSummary& s) {
       return fixed(s.mean_replans, 2) + " (" + fixed(1e3 * s.mean_replanning_time_s, 3) + ")";
@@ -207,7 +217,19 @@ std::string tableMarkdown(const EvaluationResult& result) {
       (result.recovery ? std::string(" The scenario's recovery is on: a robot blocked next to "
                                      "standing obstacles replans around them (sim/recovery.hpp).")
                        : std::string()) +
-      " Timings are wall-clock on the machine that ran the evaluation.\n";
+      " Timings are wall-clock on the machine that ran the evaluation." +
+      (result.barn_score
+           ? " ⁸ Mean over the runs of success · T_opt / clip(T, 2 T_opt, 8 T_opt) (Perille et al. "
+             "2020; a failure scores 0), with T the time to goal and T_opt the run's Theta* path "
+             "length at the robot radius over v_max" +
+                 std::string(ss.empty() || ss.front().barn_scored_runs == result.runs
+                                 ? ""
+                                 : "; runs where Theta* finds no path are left out (" +
+                                       std::to_string(result.runs - ss.front().barn_scored_runs) +
+                                       " of " + std::to_string(result.runs) + ")") +
+                 "."
+           : std::string()) +
+      "\n";
   const PairedSummary paired = summarizePaired(result);
   out.append("\nPaired: means over the " + std::to_string(paired.runs) +
              " runs that every configuration completed.\n\n| Metric |");
@@ -295,6 +317,10 @@ std::string summaryJson(const EvaluationResult& result) {
     c["shield_evasion_rate"] = finiteOrNull(s.shield_evasion_rate);
     c["mean_replans"] = s.mean_replans;
     c["mean_replanning_time_s"] = s.mean_replanning_time_s;
+    if (result.barn_score) {
+      c["mean_barn_score"] = finiteOrNull(s.mean_barn_score);
+      c["barn_scored_runs"] = s.barn_scored_runs;
+    }
     const FailureClasses& f = s.failures;
     c["failure_classes"] = {
         {"planning_failed", f.planning_failed},

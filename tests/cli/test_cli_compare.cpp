@@ -1,6 +1,7 @@
 // `ofnav compare` end to end: the outputs and their schema (the same per scenario as
 // `ofnav eval`'s), scenario names under --root, the default configurations, and bad input
 // (exit 2, a message naming the value, no output folder).
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -137,6 +138,66 @@ TEST_F(CliTest, CompareThatFailsHalfwayLeavesTheOutputFolderAsItWas) {
   EXPECT_THAT(r.err, HasSubstr((out / "s1").string()));
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
   EXPECT_EQ(readFile(out / "s1"), "x");
+}
+
+TEST_F(CliTest, CompareReportsEachScenarioOfAFolderAndPoolsThemWithTheBarnScore) {
+  // Two BARN-style worlds in a folder of their own (a set), and s1 on its own beside it.
+  const fs::path set = dir_ / "worlds";
+  fs::create_directories(set);
+  for (const char* n : {"03", "07"}) {
+    std::ofstream(set / (std::string("w") + n + ".yaml"))
+        << "base: " << source("scenarios/barn/world_" + std::string(n) + ".yaml")
+        << "\nname: w" << n << "\n";
+  }
+  { std::ofstream(set / "notes.txt") << "not a scenario"; }
+  std::string folder = set.string().substr(1);  // DIR/sets/<the path without '/'s>
+  std::replace(folder.begin(), folder.end(), '/', '_');
+  const fs::path out = dir_ / "cmp";
+  const auto r = run("compare --root " + source("") + " --scenarios " + set.string() +
+                     ",small_traffic --runs 1 --barn-score --configs "
+                     "improved-astar+ofnav-mpc,improved-astar+rpp --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  ASSERT_EQ(summary["scenarios"].size(), 3u);  // w03, w07 (sorted), small_traffic
+  EXPECT_EQ(summary["scenarios"][0]["scenario"], "w03");
+  EXPECT_EQ(summary["scenarios"][1]["scenario"], "w07");
+  ASSERT_EQ(summary["sets"].size(), 1u);
+  const auto& pooled = summary["sets"][0];
+  EXPECT_EQ(pooled, [&] {
+    auto j = nlohmann::json::parse(readFile(out / "sets" / folder / "summary.json"));
+    j["folder"] = set.string();
+    return j;
+  }());
+  EXPECT_EQ(pooled["runs"], 2);
+  for (std::size_t c = 0; c < 2; ++c) {
+    // The pooled score is the mean of the two worlds' (one run each), and successes add up.
+    const auto& w03 = summary["scenarios"][0]["configs"][c];
+    const auto& w07 = summary["scenarios"][1]["configs"][c];
+    EXPECT_NEAR(pooled["configs"][c]["mean_barn_score"].get<double>(),
+                (w03["mean_barn_score"].get<double>() + w07["mean_barn_score"].get<double>()) / 2,
+                1e-12);
+    EXPECT_EQ(pooled["configs"][c]["successes"].get<int>(),
+              w03["successes"].get<int>() + w07["successes"].get<int>());
+    EXPECT_GE(w03["mean_barn_score"].get<double>(), 0.0);
+    EXPECT_LE(w03["mean_barn_score"].get<double>(), 0.5);
+  }
+  const std::string runs = readFile(out / "w03" / "runs.csv");
+  EXPECT_THAT(runs, HasSubstr(",optimal_time_s,barn_score\n"));
+  const std::string table = readFile(out / "sets" / folder / "table.md");
+  EXPECT_THAT(table, HasSubstr("(2 scenarios pooled)`, 2 runs"));
+  EXPECT_THAT(table, HasSubstr("| BARN score⁸ |"));
+  EXPECT_THAT(r.out, HasSubstr(table));
+  const std::string report = readFile(out / "COMPARE.md");
+  EXPECT_THAT(report, HasSubstr(": 2 scenarios pooled ("));
+  EXPECT_LT(report.find("scenarios pooled"), report.find("## w03"));  // the set leads
+
+  // A folder without scenarios is bad input, and nothing is written.
+  fs::create_directories(dir_ / "empty");
+  const auto e = run("compare --root " + source("") + " --scenarios " + (dir_ / "empty").string() +
+                     " --runs 1 --configs improved-astar+rpp --out " + (dir_ / "never").string());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_THAT(e.err, HasSubstr("folder '" + (dir_ / "empty").string() + "' holds no .yaml"));
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
 }
 
 TEST_F(CliTest, CompareRefusesTheOracleOnTrafficThatReactsToTheRobot) {

@@ -386,3 +386,28 @@ TEST(TableIClaim, ImprovedAStarTracksBetterOnTheStaticClutteredScenario) {
 
 }  // namespace
 }  // namespace ofnav::eval
+
+namespace ofnav::eval {
+namespace {
+
+TEST(Evaluation, TheTracedRunIsTheRunAsRecordedWithItsTrace) {
+  // `ofnav compare --runs 1` draws its figure from these instead of running the episodes again.
+  const Scenario scenario = io::loadScenario(scenarioPath("small_traffic.yaml"));
+  const auto configs = parseRunConfigs("improved-astar+ofmpc,improved-astar+rpp");
+  EvaluationOptions o;
+  o.runs = 3;
+  o.seed = 2;
+  const EvaluationResult plain = evaluate(scenario, configs, o);
+  o.trace_run = 1;
+  const EvaluationResult traced = evaluate(scenario, configs, o);
+  EXPECT_EQ(runsCsv(plain), runsCsv(traced));
+  for (const RunRecord& r : traced.records) {
+    ASSERT_EQ(r.traced != nullptr, r.run == 1) << r.run;
+    if (!r.traced) continue;
+    EXPECT_EQ(r.traced->metrics.steps, r.metrics.steps);
+    EXPECT_EQ(r.traced->trace.size(), static_cast<std::size_t>(r.metrics.steps));
+  }
+}
+
+}  // namespace
+}  // namespace ofnav::eval

@@ -10,7 +10,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -67,6 +69,11 @@ struct RunRecord {
   Pose2 start{};
   Vec2 goal{0.0, 0.0};
   EpisodeMetrics metrics;  ///< step_times_s is kept (for the percentiles)
+  /// The whole episode with its trace, for the run EvaluationOptions::trace_run names only.
+  std::shared_ptr<const EpisodeResult> traced;
+  /// T_opt of the run's task (barn_score.hpp), NaN when not asked for
+  /// (EvaluationOptions::barn_score) or when Theta* finds no path.
+  double optimal_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Aggregates of one configuration. Steps, time to goal, speed, tracking error and controller
@@ -124,6 +131,10 @@ struct ConfigSummary {
   /// all runs (0 when the scenario's recovery is off).
   double mean_replans = 0.0;
   double mean_replanning_time_s = 0.0;
+  /// The mean BARN score (barn_score.hpp) over the runs with a T_opt, failures counting 0; NaN
+  /// when none has one. barn_scored_runs counts those runs.
+  double mean_barn_score = std::numeric_limits<double>::quiet_NaN();
+  std::size_t barn_scored_runs = 0;
   FailureClasses failures{};
 };
 
@@ -145,6 +156,11 @@ struct EvaluationOptions {
   std::uint64_t seed = 1;
   int threads = 0;                           ///< 0: TBB's default (all cores)
   std::shared_ptr<const ResidualMlp> model;  ///< for neural-ofmpc configurations
+  /// Also compute each run's T_opt and every configuration's BARN score (one Theta* search a
+  /// run).
+  bool barn_score = false;
+  /// Keep this run's episodes whole, traces included (RunRecord::traced), e.g. to draw them.
+  std::optional<std::size_t> trace_run;
   /// Called after each finished task with (done, total), from worker threads but never
   /// concurrently with itself.
   std::function<void(std::size_t, std::size_t)> progress;
@@ -161,13 +177,20 @@ struct EvaluationResult {
   /// The scenario's obstacle groups that react to the robot (ObstacleReaction), as
   /// "name: reaction"; empty when none does (the default), so any of them can walk into it.
   std::vector<std::string> reacting_groups;
-  bool recovery = false;  ///< the scenario's recovery (replanning when blocked) is on
+  bool recovery = false;    ///< the scenario's recovery (replanning when blocked) is on
+  bool barn_score = false;  ///< EvaluationOptions::barn_score
 };
 
 /// Throws std::invalid_argument for no configurations or runs = 0, std::runtime_error when the
 /// scenario cannot produce an episode (see runScenarioEpisode).
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
                           const EvaluationOptions& options);
+
+/// The results of several scenarios as one: their runs one after another (run numbers offset,
+/// run seeds kept), summaries and failure classes recomputed over all of them, the wall times
+/// added. `name` becomes the pooled result's scenario. Throws std::invalid_argument when there
+/// are no results or they do not have the same configurations in the same order.
+EvaluationResult pool(const std::vector<const EvaluationResult*>& results, std::string name);
 
 /// The failure classes of every configuration (FailureClasses), in result.configs order; an
 /// `oracle` configuration's own failures are not called unavoidable.
