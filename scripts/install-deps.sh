@@ -22,6 +22,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
   # fonts for figures (cairo toy text API falls back to DejaVu)
   fonts-dejavu-core
+  # the libFuzzer harnesses (scripts/fuzz.sh, fuzz/): clang with its fuzzer and sanitizer
+  # runtimes
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
 
 missing=()

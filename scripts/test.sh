@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite:
 #  1. the Release build with every test (core, io, plot, CLI, packaging), via CTest;
-#  2. the core tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+#  2. the core tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
+#  3. every libFuzzer harness for 20 s over its corpus (scripts/fuzz.sh 20).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${OFNAV_JOBS:-2}"
@@ -30,3 +31,6 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOFNAV_SANITIZE=ON \
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
+
+# A regression in a parser shows up here: every fuzz target, 20 s over its corpus.
+scripts/fuzz.sh "${OFNAV_FUZZ_SECONDS:-20}"

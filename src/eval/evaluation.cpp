@@ -151,8 +151,12 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   ControllerSettings settings = scenario.spec().controller;
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
-  return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config, keep_trace,
-                    plannerOnMap(config.planner, scenario.plannerSettings()));
+  try {
+    return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config,
+                      keep_trace, plannerOnMap(config.planner, scenario.plannerSettings()));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("scenario '" + scenario.spec().name + "': " + e.what());
+  }
 }
 
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,

@@ -19,9 +19,25 @@ std::string readWholeFile(const std::filesystem::path& file, std::string_view wh
   if (std::filesystem::is_directory(file, ec)) {
     throw FormatError(file, "", prefix + ": it is a directory, not a file");
   }
+  const auto too_large = [&] {
+    return FormatError(file, "",
+                       "larger than the limit of " + std::to_string(kMaxInputFileBytes) +
+                           " bytes on an input file");
+  };
+  if (std::filesystem::is_regular_file(file, ec) &&
+      std::filesystem::file_size(file, ec) > kMaxInputFileBytes && !ec) {
+    throw too_large();
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw FormatError(file, "", prefix + ": " + std::strerror(errno));
-  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  // Read in blocks up to the limit: a device or pipe (/dev/zero) has no size to check first.
+  std::string bytes;
+  char block[1 << 16];
+  while (in) {
+    in.read(block, sizeof block);
+    bytes.append(block, static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kMaxInputFileBytes) throw too_large();
+  }
   if (in.bad()) throw FormatError(file, "", "read error");
   return bytes;
 }

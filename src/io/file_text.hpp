@@ -7,10 +7,13 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/limits.hpp"
+
 namespace ofnav::io::detail {
 
-/// The whole file as bytes. Throws FormatError naming the file when it is missing, a directory
-/// or unreadable; `what` ("image", or empty) goes into the message: "cannot open image: ...".
+/// The whole file as bytes. Throws FormatError naming the file when it is missing, a directory,
+/// unreadable or larger than kMaxInputFileBytes; `what` ("image", or empty) goes into the
+/// message: "cannot open image: ...".
 std::string readWholeFile(const std::filesystem::path& file, std::string_view what = "");
 
 /// The whitespace-separated fields of one line (spaces, tabs, CR, VT, FF separate).

@@ -131,6 +131,11 @@ OccupancyGrid loadMovingAiMap(const fs::path& file, double resolution) {
   }
   const int h = *height;
   const int w = *width;
+  if (static_cast<std::size_t>(h) * static_cast<std::size_t>(w) > kMaxGridCells) {
+    throw FormatError(file, lineLocation(map_line),
+                      fmt::format("height {} x width {} = {} cells exceeds the limit of {} cells",
+                                  h, w, static_cast<std::size_t>(h) * w, kMaxGridCells));
+  }
 
   // Check the shape of the whole grid before allocating it, so the allocation is bounded by
   // the file's size whatever the header claims.

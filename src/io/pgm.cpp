@@ -16,6 +16,7 @@
 
 #include "file_text.hpp"
 #include "ofnav/io/format_error.hpp"
+#include "ofnav/map/occupancy_grid.hpp"
 
 namespace ofnav::io {
 
@@ -23,10 +24,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A map image is at most ~10^4 pixels on a side in practice; these limits only exist so that a
-// corrupt header cannot make us allocate gigabytes (2^28 pixels of 4 x 16-bit samples = 2 GiB).
+// A map image becomes a grid of as many cells, so it may have at most kMaxGridCells pixels; the
+// header is checked against that before anything is allocated.
 constexpr long long kMaxSide = 1 << 20;
-constexpr long long kMaxPixels = 1LL << 28;
+constexpr long long kMaxPixels = static_cast<long long>(kMaxGridCells);
 
 bool isPgmSpace(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
@@ -125,7 +126,7 @@ RasterImage decodePgm(const fs::path& file, std::string_view data) {
   const long long maxval = scan.headerNumber("maxval", 65535);
   if (width * height > kMaxPixels) {
     throw FormatError(file, "header",
-                      fmt::format("{} x {} pixels exceeds the supported maximum of {} pixels",
+                      fmt::format("{} x {} pixels exceeds the limit of {} pixels (a map cell each)",
                                   width, height, kMaxPixels));
   }
 
@@ -335,7 +336,8 @@ RasterImage decodePng(const fs::path& file, std::string_view data) {
       static_cast<long long>(w) * h > kMaxPixels) {
     throw FormatError(
         file, "PNG header",
-        fmt::format("unsupported image size {} x {} (at most {} pixels)", w, h, kMaxPixels));
+        fmt::format("{} x {} pixels exceeds the limit of {} pixels (a map cell each)", w, h,
+                    kMaxPixels));
   }
 
   RasterImage img;

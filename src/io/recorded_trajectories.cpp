@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "file_text.hpp"
+#include "ofnav/common/limits.hpp"
 #include "ofnav/io/format_error.hpp"
 
 namespace ofnav::io {
@@ -41,6 +42,11 @@ std::vector<RecordedTrack> loadRecordedTrajectories(const std::filesystem::path&
     const auto f = detail::splitFields(line);
     if (f.empty()) continue;
     const std::string where = fmt::format("line {}", line_no);
+    if (rows.size() == kMaxRecordedRows) {
+      throw FormatError(file, where,
+                        fmt::format("more than {} rows: the limit on a recording's samples",
+                                    kMaxRecordedRows));
+    }
     if (f.size() != 4) {
       throw FormatError(file, where,
                         fmt::format("expected 4 fields (frame_id track_id x y), got {}", f.size()));

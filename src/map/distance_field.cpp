@@ -214,6 +214,13 @@ double DistanceField::distanceLowerBound(const Vec2& world, double cap) const {
 
 bool DistanceField::isClear(const Vec2& world, double radius) const {
   if (!(radius > 0.0)) return !std::isnan(radius);  // every distance is >= 0
+  // Not clear for sure when a blocked centre is nearer than the radius, by a margin far above
+  // rounding (a blocked square is no farther than its centre): the exact search below could
+  // not change the answer, and skipping it keeps wide radii in cluttered maps cheap.
+  if (const auto pr = probe(world);
+      pr && (pr->d_centre + pr->to_centre) * resolution_ < radius * (1.0 - 1e-9)) {
+    return false;
+  }
   return distanceLowerBound(world, radius) >= radius;
 }
 

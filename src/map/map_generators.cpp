@@ -360,9 +360,11 @@ void MapGeneratorOptions::validate() const {
     requireRange(field_cells * cell_m, 0.2, 8.5, "field_cells * cell_m");
   }
   const double cells = (width_m / resolution) * (height_m / resolution);
-  if (cells > 1e8) {
-    throw std::invalid_argument("map of " + std::to_string(cells) +
-                                " cells is larger than the 1e8-cell limit");
+  if (cells > static_cast<double>(kMaxGridCells)) {
+    throw std::invalid_argument("width_m / resolution x height_m / resolution = " +
+                                std::to_string(std::llround(cells)) +
+                                " cells exceeds the limit of " + std::to_string(kMaxGridCells) +
+                                " cells");
   }
 }
 

@@ -13,6 +13,11 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, Pose2 ori
     throw std::invalid_argument("OccupancyGrid: width and height must be positive, got " +
                                 std::to_string(width) + " x " + std::to_string(height));
   }
+  if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > kMaxGridCells) {
+    throw std::invalid_argument("OccupancyGrid: " + std::to_string(width) + " x " +
+                                std::to_string(height) + " cells exceeds the limit of " +
+                                std::to_string(kMaxGridCells) + " cells");
+  }
   if (!(std::isfinite(resolution) && resolution > 0.0)) {
     throw std::invalid_argument("OccupancyGrid: resolution must be a positive finite number, got " +
                                 std::to_string(resolution));

@@ -148,7 +148,16 @@ void ScenarioSpec::validate() const {
   }
   if (map.generator) map.generator->validate();
   if (start_goal.mode == StartGoalMode::Sampled) start_goal.sampling.validate();
-  for (const ObstacleGroupSpec& g : obstacles) g.validate();
+  std::size_t discs = 0;
+  for (const ObstacleGroupSpec& g : obstacles) {
+    g.validate();
+    if (g.model != MotionModel::Recorded) discs += static_cast<std::size_t>(g.count);
+  }
+  if (discs > kMaxScenarioObstacles) {
+    throw std::invalid_argument("obstacles: " + std::to_string(discs) +
+                                " obstacles in all exceed the limit of " +
+                                std::to_string(kMaxScenarioObstacles));
+  }
   perception.validate();
   planner.validate();
   validateTable(plan_limits, "planner");
@@ -168,8 +177,13 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
     throw std::invalid_argument("Scenario: more recorded track lists than obstacle groups");
   }
   recorded_.resize(spec_.obstacles.size());
+  std::size_t discs = 0;
   for (std::size_t g = 0; g < recorded_.size(); ++g) {
     const bool is_recorded = spec_.obstacles[g].model == MotionModel::Recorded;
+    const int n = spec_.obstacles[g].count;
+    discs += !is_recorded ? static_cast<std::size_t>(n)
+             : n > 0      ? static_cast<std::size_t>(n)
+                          : recorded_[g].size();
     if (!is_recorded && !recorded_[g].empty()) {
       throw std::invalid_argument("Scenario: group '" + spec_.obstacles[g].name +
                                   "' is not `recorded` but was given tracks");
@@ -186,6 +200,12 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
           " tracks asked for, but the recorded file " + spec_.obstacles[g].recorded.file + " has " +
           std::to_string(recorded_[g].size()) + " (count 0 takes every track)");
     }
+  }
+  if (discs > kMaxScenarioObstacles) {
+    throw std::invalid_argument("obstacles: " + std::to_string(discs) +
+                                " obstacles in all (the recorded groups' tracks counted) exceed "
+                                "the limit of " +
+                                std::to_string(kMaxScenarioObstacles));
   }
   PlanningMapOptions mo;
   mo.unknown = spec_.map.unknown;

@@ -40,6 +40,14 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
                          const PlannerOnMap& replanner) {
   using Clock = std::chrono::steady_clock;
   config.validate();
+  if (keep_trace &&
+      static_cast<std::size_t>(config.max_steps) * obstacles.size() > kMaxTracedObstacleStates) {
+    throw std::invalid_argument("max_steps: a trace of up to " + std::to_string(config.max_steps) +
+                                " steps with " + std::to_string(obstacles.size()) +
+                                " obstacles would keep more than " +
+                                std::to_string(kMaxTracedObstacleStates) +
+                                " obstacle states (lower max_steps, or run without a trace)");
+  }
   EpisodeResult result;
   EpisodeMetrics& m = result.metrics;
 

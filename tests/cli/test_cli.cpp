@@ -142,7 +142,7 @@ TEST_F(CliTest, GenerateRejectsBadValuesWithoutWriting) {
   EXPECT_THAT(r.err, HasSubstr("--obstacle-max-m: 1 is outside the allowed range [2, 10000]"));
   r = run("map generate --width-m 100000 --height-m 100000 --out " + out);
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("1e8-cell limit"));
+  EXPECT_THAT(r.err, HasSubstr("= 250000000000 cells exceeds the limit of 33554432 cells"));
   r = run("map generate --kind spiral --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("spiral"));

@@ -86,6 +86,29 @@ TEST(Episode, DrivingIntoAWallIsAStaticCollision) {
   EXPECT_LT(m.min_static_clearance_m, 0.0);
 }
 
+TEST(Episode, ATraceLargerThanItsLimitIsRefusedBeforeTheEpisodeRuns) {
+  // kMaxTracedObstacleStates = 2^24 = 16,777,216: 10^6 steps with 17 obstacles is 1.7 x 10^7.
+  Corridor c;
+  c.config.max_steps = 1'000'000;
+  auto planner = ofnav::makePlanner("astar", c.map);
+  FixedCommand still({0.0, 0.0});
+  const ofnav::StaticWorld world(c.map.distanceField());
+  Obstacles obstacles;
+  for (int k = 0; k < 17; ++k) {
+    obstacles.push_back(std::make_unique<ofnav::LinearMotion>(
+        world, ofnav::ObstacleState{{15.0, 0.5 + 0.2 * k}, {0.0, 0.0}, 0.05, true}));
+  }
+  try {
+    ofnav::runEpisode(c.map, *planner, still, obstacles, c.config, true);
+    ADD_FAILURE() << "expected the trace to be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_steps: a trace of up to 1000000 steps with 17 "
+                                         "obstacles would keep more than 16777216"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Episode, AnObstacleDrivingIntoAStillRobotIsADynamicCollision) {
   Corridor c;
   auto planner = ofnav::makePlanner("astar", c.map);

@@ -19,6 +19,10 @@ TEST(OccupancyGrid, RejectsInvalidGeometry) {
   EXPECT_THROW(OccupancyGrid(5, 5, std::nan("")), std::invalid_argument);
   EXPECT_THROW(OccupancyGrid(5, 5, 0.2, Pose2{std::numeric_limits<double>::infinity(), 0, 0}),
                std::invalid_argument);
+  // kMaxGridCells = 2^25: 8192 x 4096 is the limit itself, one row more is refused.
+  EXPECT_NO_THROW(OccupancyGrid(8192, 4096, 0.2));
+  EXPECT_THROW(OccupancyGrid(8192, 4097, 0.2), std::invalid_argument);
+  EXPECT_THROW(OccupancyGrid(1 << 30, 1 << 30, 0.2), std::invalid_argument);  // no overflow
 }
 
 TEST(OccupancyGrid, CellCentreFollowsRosConvention) {

@@ -148,6 +148,17 @@ INSTANTIATE_TEST_SUITE_P(
                      reseal(b);
                    },
                    "field 'layer_shape[0]': expected 64 x 15, got 32 x 15"},
+        // The layer shapes are fixed, so a header claiming a billion weights is refused before
+        // anything is allocated for them.
+        Corruption{"ABillionWeights",
+                   [](std::string& b) {
+                     const std::uint32_t billion = 1'000'000'000;
+                     for (int k = 0; k < 4; ++k) {
+                       b[kShapeOffset + k] = static_cast<char>((billion >> (8 * k)) & 0xff);
+                     }
+                     reseal(b);
+                   },
+                   "field 'layer_shape[0]': expected 64 x 15, got 1000000000 x 15"},
         Corruption{"TruncatedInTheWeights", [](std::string& b) { b.resize(b.size() - 100); },
                    "truncated"},
         Corruption{"TruncatedInTheHeader", [](std::string& b) { b.resize(30); }, "truncated"},

@@ -287,7 +287,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSpecCase{"DtZero", kHead + "dt: 0\n",
                     {"field 'dt' (line 3): '0' is outside the allowed range [0.0001, 10]"}},
         BadSpecCase{"MaxStepsZero", kHead + "max_steps: 0\n",
-                    {"field 'max_steps' (line 3): '0' is outside the allowed range [1, 1e+08]"}},
+                    {"field 'max_steps' (line 3): '0' is outside the allowed range [1, 1e+06]"}},
         BadSpecCase{"RobotVMaxNegative", kHead + "robot:\n  v_max: -1\n",
                     {"field 'robot.v_max' (line 4): '-1' is outside the allowed range [0.001, "
                      "100]"}},

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "ofnav/common/limits.hpp"
 #include "ofnav/control/neural_ofmpc.hpp"
 #include "ofnav/learning/dataset.hpp"
 #include "ofnav/learning/hybrid_expert.hpp"
@@ -58,7 +59,7 @@ struct LearningConfig {
   template <class V>
   void describe(V& v) {
     v.integer({"episodes", "", 1.0, 100000.0, "learning episodes (paper: 50)"}, episodes);
-    v.integer({"max_steps", "steps", 1.0, 1e8,
+    v.integer({"max_steps", "steps", 1.0, kMaxEpisodeSteps,
                "step limit of a learning episode (the scenario's own applies if lower)"},
               max_steps);
     v.seed({"seed", "", 0, 0, "seeds the episodes, the expert and the trainer"}, seed);

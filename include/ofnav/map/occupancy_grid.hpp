@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "ofnav/common/limits.hpp"
 #include "ofnav/geometry/types.hpp"
 
 namespace ofnav {
@@ -32,8 +33,8 @@ struct CellCounts {
 class OccupancyGrid {
  public:
   OccupancyGrid() = default;
-  /// Throws std::invalid_argument for non-positive sizes, a non-positive or non-finite
-  /// resolution, or a non-finite origin.
+  /// Throws std::invalid_argument for non-positive sizes, more than kMaxGridCells cells, a
+  /// non-positive or non-finite resolution, or a non-finite origin.
   OccupancyGrid(int width, int height, double resolution, Pose2 origin = {},
                 CellState fill = CellState::Free);
 

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/limits.hpp"
 #include "ofnav/common/parameters.hpp"
 #include "ofnav/control/controller_factory.hpp"
 #include "ofnav/map/map_generators.hpp"
@@ -282,7 +283,8 @@ struct ScenarioSpec {
     v.text({"name", "", 0, 0, "used in tables and figures (default: the file's stem)"}, name);
     v.text({"description", "", 0, 0, "free text"}, description);
     v.number({"dt", "s", 1e-4, 10.0, "control period (paper: 0.05 s, 20 Hz)"}, dt);
-    v.integer({"max_steps", "steps", 1.0, 1e8, "step limit, then `timeout` (paper: 12000)"},
+    v.integer({"max_steps", "steps", 1.0, kMaxEpisodeSteps,
+               "step limit, then `timeout` (paper: 12000)"},
               max_steps);
     v.number({"goal_tolerance_m", "m", 0.0, 100.0, "success radius around the goal"},
              goal_tolerance_m);

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/limits.hpp"
 #include "ofnav/control/controller.hpp"
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
@@ -98,7 +99,8 @@ struct EpisodeResult {
 /// that react to it: ObstacleReaction), then check for collisions (exact distance to
 /// static obstacles; disc overlap with present obstacles) and for the goal. With
 /// config.recovery enabled, `replanner` builds the planner a blocked robot replans with
-/// (sim/recovery.hpp); throws std::invalid_argument when it is enabled and `replanner` is empty.
+/// (sim/recovery.hpp); throws std::invalid_argument when it is enabled and `replanner` is empty,
+/// or when keep_trace asks for more than kMaxTracedObstacleStates.
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
                          const EpisodeConfig& config, bool keep_trace = false,

@@ -1,0 +1,14 @@
+# libFuzzer harnesses, one per input format (docs/robustness.md). Configured with OFNAV_FUZZ=ON
+# and clang; scripts/fuzz.sh builds and runs them. Every library they link is built with
+# -fsanitize=fuzzer-no-link,address,undefined (the top-level CMakeLists.txt), so the fuzzer sees
+# the parsers' coverage and the sanitizers their mistakes.
+set(OFNAV_FUZZ_TARGETS
+  ros_map_yaml ros_map_pgm ros_map_png moving_ai_map moving_ai_scen scenario
+  recorded_trajectories model_file training_config)
+add_custom_target(fuzzers)
+foreach(target IN LISTS OFNAV_FUZZ_TARGETS)
+  add_executable(fuzz_${target} ${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE ofnav_io)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzzers fuzz_${target})
+endforeach()

@@ -1,0 +1,15 @@
+// The image of a ROS map (`ofnav plan --map map.yaml`): the fuzzed bytes are map.pgm, named by
+// a fixed, valid map.yaml, so they reach the PGM reader (P2 and P5) through the loader the CLI
+// calls.
+#include "fuzz_input.hpp"
+#include "ofnav/io/map_loader.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace ofnav::fuzz;
+  static const auto yaml =
+      writeScratch("map.yaml",
+                   "image: map.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  writeScratch("map.pgm", data, size);
+  return expectLoadOrFormatError([&] { ofnav::io::loadMap(yaml); });
+}
