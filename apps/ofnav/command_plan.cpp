@@ -31,6 +31,7 @@ struct PlanArgs {
   bool planner_given = false;
   std::string scen;
   std::size_t limit = 0;
+  bool skip_unfit = false;  ///< --skip-unfit-queries
   bool json = false;
   std::string png;
   std::string unknown = "occupied";
@@ -241,14 +242,34 @@ int runBatch(PlanArgs a) {
                             fmt::format("map size {} x {} does not match {} ({} x {})", q.map_width,
                                         q.map_height, map_name, grid.width(), grid.height()));
     }
+  }
+  // A start or goal off the map, on an obstacle or within the robot radius of one: the line
+  // does not fit the map, which is bad input unless the user asked to skip such lines.
+  std::vector<io::MovingAiQuery> fitting;
+  std::size_t skipped = 0;
+  for (const auto& q : queries) {
+    std::string unfit;
     for (auto [x, y, what] :
          {std::tuple{q.start_x, q.start_y, "start"}, std::tuple{q.goal_x, q.goal_y, "goal"}}) {
-      if (!grid.contains(io::movingAiCell(x, y, grid.height()))) {
-        throw io::FormatError(a.scen, fmt::format("line {}", q.line),
-                              fmt::format("{} ({}, {}) is outside the map", what, x, y));
+      const Cell cell = io::movingAiCell(x, y, grid.height());
+      if (!unfit.empty()) break;
+      if (!grid.contains(cell)) {
+        unfit = fmt::format("{} ({}, {}) is outside the map", what, x, y);
+      } else if (!s.map->traversable(cell)) {
+        unfit = fmt::format("{} ({}, {}) is on an obstacle or within the robot radius {} m of one",
+                            what, x, y, a.robot_radius);
       }
     }
+    if (unfit.empty()) {
+      fitting.push_back(q);
+    } else if (a.skip_unfit) {
+      ++skipped;
+    } else {
+      throw io::FormatError(a.scen, fmt::format("line {}", q.line),
+                            unfit + " (--skip-unfit-queries skips such lines)");
+    }
   }
+  queries = std::move(fitting);
   if (a.limit > 0 && queries.size() > a.limit) queries.resize(a.limit);
 
   auto planner = makePlanner(a.planner, *s.map, s.settings);
@@ -310,14 +331,18 @@ int runBatch(PlanArgs a) {
   const double eps = total_time > 0.0 ? static_cast<double>(total_expansions) / total_time : 0.0;
   out["summary"] = {{"count", queries.size()},
                     {"matched", matched},
+                    {"skipped", skipped},
                     {"mean_time_s", mean},
                     {"median_time_s", median},
                     {"expansions_per_s", eps}};
   if (a.json) {
     fmt::print("{}\n", out.dump(2));
   } else {
-    fmt::print("{}: {} of {} queries matched the optimal length (planner {})\n", a.scen, matched,
-               queries.size(), a.planner);
+    fmt::print("{}: {} of {} queries matched the optimal length (planner {}){}\n", a.scen,
+               matched, queries.size(), a.planner,
+               skipped ? fmt::format("; {} lines skipped: their start or goal does not fit the map",
+                                     skipped)
+                       : std::string());
     fmt::print("time per query: mean {:.3f} ms, median {:.3f} ms; {:.3g} expansions/s\n",
                1e3 * mean, 1e3 * median, eps);
   }
@@ -352,6 +377,9 @@ void registerPlanCommand(CLI::App& app, Action& action) {
   plan->add_option("--scen", a->scen, "Moving AI .scen file: batch mode over its queries");
   plan->add_option("--limit", a->limit, "Batch mode: run only the first N queries (0 = all)")
       ->capture_default_str();
+  plan->add_flag("--skip-unfit-queries", a->skip_unfit,
+                 "Batch mode: skip the lines whose start or goal is on an obstacle or within the "
+                 "robot radius of one (otherwise bad input, exit 2)");
   plan->add_option(
           "--robot-radius", a->robot_radius,
           "Robot radius [m]: cells with less clearance are not traversable, and key-turning-node "

@@ -373,6 +373,34 @@ TEST_F(CliTest, BatchMismatchIsFailureAndBadScenarioIsBadInput) {
   EXPECT_THAT(r.err, HasSubstr("outside"));
 }
 
+TEST_F(CliTest, BatchLineOnAnObstacleIsBadInputNamingTheLineUnlessSkipped) {
+  // On an obstacle is as much a mistake as off the map (which the .scen reader refuses): the
+  // line does not fit the map. Lines 3 and 4 start and end on '@' cells of kMap.
+  std::ofstream(dir_ / "tiny.map", std::ios::binary) << kMap;
+  std::ofstream(dir_ / "unfit.scen") << "version 1\n"
+                                     << "0\ttiny.map\t6\t4\t0\t0\t5\t0\t5\n"
+                                     << "0\ttiny.map\t6\t4\t1\t1\t5\t0\t4.41421356\n"
+                                     << "0\ttiny.map\t6\t4\t0\t0\t2\t1\t3\n";
+  const std::string args = "plan --planner astar --robot-radius 0 --map " +
+                           (dir_ / "tiny.map").string() + " --scen " +
+                           (dir_ / "unfit.scen").string();
+  auto r = run(args);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("unfit.scen: line 3: start (1, 1) is on an obstacle or within the "
+                               "robot radius 0 m of one (--skip-unfit-queries skips such lines)"));
+  EXPECT_EQ(r.out, "");
+  // Skipped on request, and counted: the one line that fits runs and matches.
+  r = run(args + " --skip-unfit-queries --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["summary"]["count"], 1);
+  EXPECT_EQ(j["summary"]["matched"], 1);
+  EXPECT_EQ(j["summary"]["skipped"], 2);
+  EXPECT_THAT(run(args + " --skip-unfit-queries").out,
+              HasSubstr("1 of 1 queries matched the optimal length (planner astar); 2 lines "
+                        "skipped: their start or goal does not fit the map"));
+}
+
 TEST_F(CliTest, BundledMapsAreReproducibleFromTheirDocumentedCommands) {
   // The commands of docs/maps.md, writing into the scratch folder instead of maps/.
   const std::vector<std::pair<std::string, std::string>> maps{
