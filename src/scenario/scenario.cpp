@@ -166,6 +166,8 @@ void ScenarioSpec::validate() const {
   controller.dwa.validate();
   controller.rpp.validate();
   controller.mppi.validate();
+  controller.oracle.validate();
+  controller.ofnav_mpc.validate();
   recovery.validateFor(limits.v_max);
 }
 

@@ -288,6 +288,11 @@ INSTANTIATE_TEST_SUITE_P(
                     {"field 'dt' (line 3): '0' is outside the allowed range [0.0001, 10]"}},
         BadSpecCase{"MaxStepsZero", kHead + "max_steps: 0\n",
                     {"field 'max_steps' (line 3): '0' is outside the allowed range [1, 1e+06]"}},
+        // A check across two keys of ofnav-mpc's block, at load time rather than at the first
+        // episode.
+        BadSpecCase{"OfnavMpcHoldLongerThanItsHorizon",
+                    kHead + "controller:\n  ofnav-mpc:\n    hold_s: 5\n",
+                    {"evasion.hold_s = 5.000000 is longer than horizon_s = 4.000000"}},
         BadSpecCase{"RobotVMaxNegative", kHead + "robot:\n  v_max: -1\n",
                     {"field 'robot.v_max' (line 4): '-1' is outside the allowed range [0.001, "
                      "100]"}},
