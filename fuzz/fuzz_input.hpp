@@ -16,15 +16,19 @@
 
 namespace ofnav::fuzz {
 
-/// A folder of this process's own, made once: /tmp/ofnav-fuzz-<pid>/.
+/// A folder of this process's own, made once and removed at exit: /tmp/ofnav-fuzz-<pid>/.
 inline const std::filesystem::path& scratchFolder() {
-  static const std::filesystem::path dir = [] {
-    std::filesystem::path d =
+  struct Folder {
+    std::filesystem::path path =
         std::filesystem::temp_directory_path() / ("ofnav-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+    Folder() { std::filesystem::create_directories(path); }
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Folder folder;
+  return folder.path;
 }
 
 /// Writes `bytes` to scratchFolder()/name, replacing what was there, and returns the path.

@@ -125,6 +125,18 @@ bool containsNode(const YAML::Node& tree, const YAML::Node& node) {
   return false;
 }
 
+/// The path as the base chain compares it: weakly canonical, or, where the file system cannot
+/// resolve it (a name too long, a loop of links), a FormatError naming `file` and `where`.
+fs::path chainKey(const fs::path& path, const fs::path& file, const std::string& where) {
+  std::error_code ec;
+  fs::path key = fs::weakly_canonical(path, ec);
+  if (ec) {
+    throw FormatError(file, where,
+                      "cannot resolve '" + printable(path.string(), 80) + "': " + ec.message());
+  }
+  return key;
+}
+
 void load(const fs::path& file, std::string_view what, std::vector<fs::path>& chain,
           LayeredYaml& out) {
   const std::string text = readWholeFile(file, what);
@@ -135,7 +147,7 @@ void load(const fs::path& file, std::string_view what, std::vector<fs::path>& ch
     throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
   }
   refuseDuplicateKeys(doc, file, "");
-  chain.push_back(fs::weakly_canonical(file));
+  chain.push_back(chainKey(file, file, ""));
   const YAML::Node base = doc.IsMap() ? doc["base"] : YAML::Node(YAML::NodeType::Undefined);
   if (!base.IsDefined()) {
     out.doc = doc;
@@ -149,7 +161,7 @@ void load(const fs::path& file, std::string_view what, std::vector<fs::path>& ch
   const fs::path base_file = fs::path(base.Scalar()).is_absolute()
                                  ? fs::path(base.Scalar())
                                  : file.parent_path() / base.Scalar();
-  if (std::find(chain.begin(), chain.end(), fs::weakly_canonical(base_file)) != chain.end()) {
+  if (std::find(chain.begin(), chain.end(), chainKey(base_file, file, where)) != chain.end()) {
     throw FormatError(file, where, "'" + base.Scalar() + "' is this file's own base");
   }
   if (static_cast<int>(chain.size()) >= kMaxDepth) {

@@ -290,6 +290,11 @@ INSTANTIATE_TEST_SUITE_P(
                     {"field 'max_steps' (line 3): '0' is outside the allowed range [1, 1e+06]"}},
         // A check across two keys of ofnav-mpc's block, at load time rather than at the first
         // episode.
+        // Found by the training_config fuzzer: a base the file system cannot resolve was a
+        // std::filesystem::filesystem_error, not a FormatError naming the field.
+        BadSpecCase{"BaseNameTooLongForTheFileSystem",
+                    "base: " + std::string(5000, 'x') + "\n",
+                    {"field 'base' (line 1): cannot resolve '", "': File name too long"}},
         BadSpecCase{"OfnavMpcHoldLongerThanItsHorizon",
                     kHead + "controller:\n  ofnav-mpc:\n    hold_s: 5\n",
                     {"evasion.hold_s = 5.000000 is longer than horizon_s = 4.000000"}},
