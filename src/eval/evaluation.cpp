@@ -223,9 +223,9 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     // One T_opt a run: every configuration of the run has the same task.
     tbb::parallel_for(std::size_t{0}, options.runs, [&](std::size_t run) {
       const RunRecord& first = result.records[run * configs.size()];
-      const double v_max = scenario.instantiate(first.run_seed).instance.config.limits.v_max;
       const double t_opt = optimalTimeS(scenario.map(), scenario.plannerSettings(),
-                                        Vec2(first.start.x, first.start.y), first.goal, v_max);
+                                        Vec2(first.start.x, first.start.y), first.goal,
+                                        scenario.spec().limits.v_max);
       for (std::size_t ci = 0; ci < configs.size(); ++ci) {
         result.records[run * configs.size() + ci].optimal_time_s = t_opt;
       }
