@@ -141,6 +141,7 @@ if(OFNAV_BUILD_APPS)
     src/io/ros_map.cpp
     src/io/moving_ai.cpp
     src/io/atomic_file.cpp
+    src/io/output_folder.cpp
     src/io/map_loader.cpp
     src/io/recorded_trajectories.cpp
   )

@@ -1,17 +1,23 @@
 #include "cli_common.hpp"
 
 #include <fmt/core.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <string_view>
+#include <thread>
 
 #include "ofnav/io/model_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
@@ -191,5 +197,66 @@ void setCommandLine(int argc, const char* const* argv) {
 const std::string& commandLine() {
   return storedCommandLine();
 }
+
+io::OutputFolder outputFolder(const std::string& out) {
+  if (out.empty()) throw InputError("--out: expected a folder, got ''");
+  try {
+    return io::OutputFolder(out, "`" + commandLine() + "` (ofnav " + gitCommit() + ", " +
+                                     today() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--out: ") + e.what());
+  }
+}
+
+namespace {
+std::stop_source& interruptSource() {
+  static std::stop_source source;
+  return source;
+}
+std::atomic<bool> g_accept_interrupts{false};
+std::atomic<int> g_interrupt_signal{0};
+int g_wake_pipe[2] = {-1, -1};  // the handler writes a byte; the watcher thread requests the stop
+
+// Async-signal-safe: atomics, signal(), raise(), write(). Threads started by libraries before
+// main (OpenBLAS starts its pool when loaded) may take the signal too, hence a handler rather
+// than a blocked mask and sigwait.
+void onInterrupt(int sig) {
+  int expected = 0;
+  if (!g_accept_interrupts.load() || !g_interrupt_signal.compare_exchange_strong(expected, sig)) {
+    std::signal(sig, SIG_DFL);  // a second signal, or a command that cannot stop cleanly
+    std::raise(sig);            // delivered when the handler returns: the default action
+    return;
+  }
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t n = ::write(g_wake_pipe[1], &byte, 1);
+}
+}  // namespace
+
+void installInterruptHandling() {
+  if (::pipe2(g_wake_pipe, O_CLOEXEC) != 0) return;  // no clean stop: signals keep their default
+  std::thread([] {
+    char byte = 0;
+    for (;;) {
+      const ssize_t n = ::read(g_wake_pipe[0], &byte, 1);
+      if (n == 1) interruptSource().request_stop();
+      if (n == 0 || (n < 0 && errno != EINTR)) return;
+    }
+  }).detach();
+  for (const int sig : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;  // nohup, &
+    struct sigaction sa {};
+    sa.sa_handler = onInterrupt;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
+
+void acceptInterrupts() { g_accept_interrupts.store(true); }
+
+std::stop_token interruptToken() { return interruptSource().get_token(); }
+
+int interruptSignal() { return g_interrupt_signal.load(); }
 
 }  // namespace ofnav::cli

@@ -7,11 +7,13 @@
 #include <functional>
 #include <memory>
 #include <stdexcept>
+#include <stop_token>
 #include <string>
 #include <vector>
 
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/geometry/types.hpp"
+#include "ofnav/io/output_folder.hpp"
 
 namespace ofnav::cli {
 
@@ -73,6 +75,22 @@ std::string machine();
 std::string gitCommit();
 void setCommandLine(int argc, const char* const* argv);
 const std::string& commandLine();
+
+/// The output folder of `--out` (io::OutputFolder, its marker naming the command line);
+/// throws InputError naming the option when the folder may not be replaced.
+io::OutputFolder outputFolder(const std::string& out);
+
+/// Interrupts. installInterruptHandling() (first thing in main) handles SIGINT and SIGTERM,
+/// unless they are ignored (nohup, a background job of a script). A command that can stop
+/// cleanly calls acceptInterrupts() and passes interruptToken() to its computation: the first
+/// signal then requests a stop (the computation throws Cancelled, the staged output is
+/// discarded, and main exits 128 + the signal: 130 for SIGINT). A second signal, or a signal
+/// to a command that did not call acceptInterrupts(), kills the process at once, as by default.
+void installInterruptHandling();
+void acceptInterrupts();
+std::stop_token interruptToken();
+/// The signal that requested the stop (0 when none did).
+int interruptSignal();
 
 /// A subcommand's action: returns an exit code; may throw InputError, io::FormatError,
 /// std::invalid_argument (bad parameter values) — all mapped to kExitBadInput by main().

@@ -14,7 +14,6 @@
 #include "cli_common.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
-#include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/comparison_figure.hpp"
 
@@ -153,7 +152,8 @@ void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
     const eval::RunRecord& record = r.records.at(c.shown_run * r.configs.size() + k);
     EpisodeResult episode =
         record.traced ? *record.traced
-                      : eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true, model);
+                      : eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true, model,
+                                                 interruptToken());
     // Everything but the timings is deterministic, so the re-run is the recorded run; say so
     // if not, since the figure would then show another episode than the table counts.
     const EpisodeMetrics& recorded = record.metrics;
@@ -247,9 +247,7 @@ int compareCommand(const CompareArgs& a) {
   // Everything that can be bad input is checked before anything is run or written.
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
   if (a.out.empty()) throw InputError("--out: required (the folder for the tables and figures)");
-  if (fs::exists(a.out) && !fs::is_directory(a.out)) {
-    throw InputError("--out: '" + a.out + "' exists and is not a folder");
-  }
+  io::OutputFolder outputs = outputFolder(a.out);  // nothing appears before commit()
   const fs::path root = a.root;
   std::vector<ScenarioSet> sets;
   const std::vector<ScenarioInput> inputs = loadScenarios(a.scenarios, root, &sets);
@@ -279,10 +277,8 @@ int compareCommand(const CompareArgs& a) {
   if (a.runs == 1) options.trace_run = 0;  // the figure's run: no need to run it again
   if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
 
-  // All or nothing: every file, and the folders made for them, appear only when all succeeded.
-  io::AtomicOutputGroup outputs;
-  const fs::path out = a.out;
-  outputs.createFolder(out);
+  acceptInterrupts();
+  options.stop = interruptToken();
   std::vector<ScenarioComparison> comparisons;
   nlohmann::json summary = {{"command", commandLine()},
                             {"commit", gitCommit()},
@@ -324,8 +320,7 @@ int compareCommand(const CompareArgs& a) {
     }
     fmt::print("## {}\n\n{}\n", in.folder, c.table);
 
-    const fs::path dir = out / in.folder;
-    outputs.createFolder(dir);
+    const fs::path dir = in.folder;
     const std::string scenario_summary = eval::summaryJson(c.result);
     outputs.write(dir / "runs.csv", eval::runsCsv(c.result));
     outputs.write(dir / "timings.csv", eval::timingsCsv(c.result));
@@ -338,7 +333,6 @@ int compareCommand(const CompareArgs& a) {
   // Each set pooled: one table over all its scenarios' runs.
   std::vector<SetComparison> pooled;
   summary["sets"] = nlohmann::json::array();
-  if (!sets.empty()) outputs.createFolder(out / "sets");
   for (std::size_t k = 0; k < sets.size(); ++k) {
     std::vector<const eval::EvaluationResult*> results;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -349,8 +343,7 @@ int compareCommand(const CompareArgs& a) {
     SetComparison p{results.size(),
                     eval::tableMarkdown(all) + "\n" + eval::failureClassesMarkdown(all)};
     fmt::print("## {} pooled\n\n{}\n", sets[k].given, p.table);
-    const fs::path dir = out / "sets" / sets[k].folder;
-    outputs.createFolder(dir);
+    const fs::path dir = fs::path("sets") / sets[k].folder;
     const std::string set_summary = eval::summaryJson(all);
     outputs.write(dir / "table.md", p.table);
     outputs.write(dir / "summary.json", set_summary);
@@ -361,11 +354,11 @@ int compareCommand(const CompareArgs& a) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  outputs.write(out / "summary.json", summary.dump(2) + "\n");
-  outputs.write(out / "COMPARE.md", compareMarkdown(a, inputs, sets, comparisons, pooled, configs,
+  outputs.write("summary.json", summary.dump(2) + "\n");
+  outputs.write("COMPARE.md", compareMarkdown(a, inputs, sets, comparisons, pooled, configs,
                                                     model, model_file, seconds));
   outputs.commit();
-  fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n", (out / "COMPARE.md").string(),
+  fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n", (fs::path(a.out) / "COMPARE.md").string(),
              seconds);
   return kExitOk;
 }

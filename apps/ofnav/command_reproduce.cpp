@@ -11,7 +11,6 @@
 #include "cli_common.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
-#include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/map_loader.hpp"
 #include "ofnav/io/model_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
@@ -110,7 +109,8 @@ std::string comparison(const eval::EvaluationResult& r, const PaperColumn& p0,
 /// Fig. 2/4/5: one episode of `scenario` under `config`, drawn to `png`.
 void episodeFigure(const Scenario& scenario, const eval::RunConfig& config, std::uint64_t seed,
                    const std::shared_ptr<const ResidualMlp>& model, const fs::path& png) {
-  const EpisodeResult r = eval::runScenarioEpisode(scenario, config, seed, true, model);
+  const EpisodeResult r =
+      eval::runScenarioEpisode(scenario, config, seed, true, model, interruptToken());
   const EpisodeConfig ec = scenario.instantiate(seed).instance.config;
   plot::EpisodeFigureOptions fo;
   fo.title =
@@ -131,6 +131,7 @@ struct ReproduceInputs {
   Scenario s1, s2, s3;
   std::vector<Scenario> reacting;            ///< s1, s2, s3 for each reaction, in kReactions' order
   std::shared_ptr<const ResidualMlp> model;  ///< the shipped model (none with --train)
+  bool fig3 = false;  ///< prepareModel() wrote fig3_learning_curves.png
 #ifdef OFNAV_HAVE_TORCH
   io::TrainingConfigFile training;
   std::vector<Scenario> training_scenarios;
@@ -175,26 +176,29 @@ ReproduceInputs readInputs(const ReproduceArgs& a) {
 /// learning curve and Fig. 3), else the shipped one (copying its Fig. 3 when it has one).
 /// Returns the report's line on where the model came from.
 std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in,
-                         io::AtomicOutputGroup& outputs) {
-  const fs::path out = a.out;
+                         io::OutputFolder& outputs) {
   if (a.train) {
 #ifdef OFNAV_HAVE_TORCH
     std::vector<const Scenario*> ptrs;
     for (const auto& s : in.training_scenarios) ptrs.push_back(&s);
     fmt::print(stderr, "reproduce: training {} learning episodes\n", in.training.config.episodes);
-    train::LearningResult lr = train::runLearningLoop(ptrs, in.training.config);
+    train::LearningResult lr = train::runLearningLoop(
+        ptrs, in.training.config,
+        [](const train::LearningEpisode&) { throwIfStopRequested(interruptToken()); });
     lr.model.commit = gitCommit();
-    outputs.write(out / "neural_ofmpc.ofnn", io::serializeResidualModel(lr.model));
-    outputs.write(out / "learning_curve.csv", learningCurveCsv(lr));
-    renderLearningCurvesFor(lr, outputs.add(out / "fig3_learning_curves.png"));
+    outputs.write("neural_ofmpc.ofnn", io::serializeResidualModel(lr.model));
+    outputs.write("learning_curve.csv", learningCurveCsv(lr));
+    renderLearningCurvesFor(lr, outputs.add("fig3_learning_curves.png"));
+    in.fig3 = true;
     in.model = std::make_shared<const ResidualMlp>(lr.model);
     return fmt::format("retrained from scratch with configs/train.yaml, seed {}", a.seed);
 #endif
   }
   const fs::path curve = fs::path(a.model).parent_path() / "learning_curve.png";
   if (fs::exists(curve)) {
-    fs::copy_file(curve, outputs.add(out / "fig3_learning_curves.png"),
+    fs::copy_file(curve, outputs.add("fig3_learning_curves.png"),
                   fs::copy_options::overwrite_existing);
+    in.fig3 = true;
   }
   return fmt::format("the shipped model {} (trained at commit {}, seed {})", a.model,
                      in.model->commit.empty() ? "unknown" : in.model->commit,
@@ -212,13 +216,13 @@ struct ReproduceTables {
 };
 
 ReproduceTables runTables(const ReproduceArgs& a, const ReproduceInputs& in,
-                          io::AtomicOutputGroup& outputs) {
-  const fs::path out = a.out;
+                          io::OutputFolder& outputs) {
   eval::EvaluationOptions eo;
   eo.runs = a.runs;
   eo.seed = a.seed;
   eo.threads = a.threads;
   eo.model = in.model;
+  eo.stop = interruptToken();
   ReproduceTables t;
   t.t1 = eval::parseRunConfigs("astar+ofmpc,improved-astar+ofmpc");
   t.t2 = eval::parseRunConfigs("improved-astar+ofmpc,improved-astar+neural-ofmpc");
@@ -226,20 +230,20 @@ ReproduceTables runTables(const ReproduceArgs& a, const ReproduceInputs& in,
   t.r1 = eval::evaluate(in.s1, t.t1, eo);
   t.r2 = eval::evaluate(in.s2, t.t2, eo);
   t.r3 = eval::evaluate(in.s3, t.t2, eo);
-  outputs.write(out / "table1_s1_runs.csv", eval::runsCsv(t.r1));
-  outputs.write(out / "table2_s2_runs.csv", eval::runsCsv(t.r2));
-  outputs.write(out / "table2_s3_runs.csv", eval::runsCsv(t.r3));
+  outputs.write("table1_s1_runs.csv", eval::runsCsv(t.r1));
+  outputs.write("table2_s2_runs.csv", eval::runsCsv(t.r2));
+  outputs.write("table2_s3_runs.csv", eval::runsCsv(t.r3));
   // ofnav's controller on the same run seeds, in files of its own so that the paper's stay as
   // they were.
   t.ours = eval::parseRunConfigs("improved-astar+ofnav-mpc");
   t.o2 = eval::evaluate(in.s2, t.ours, eo);
   t.o3 = eval::evaluate(in.s3, t.ours, eo);
-  outputs.write(out / "table2_s2_ofnav_mpc_runs.csv", eval::runsCsv(t.o2));
-  outputs.write(out / "table2_s3_ofnav_mpc_runs.csv", eval::runsCsv(t.o3));
+  outputs.write("table2_s2_ofnav_mpc_runs.csv", eval::runsCsv(t.o2));
+  outputs.write("table2_s3_ofnav_mpc_runs.csv", eval::runsCsv(t.o3));
   for (std::size_t i = 0; i < in.reacting.size(); ++i) {
     t.reacting.push_back(eval::evaluate(in.reacting[i], i % 3 == 0 ? t.t1 : t.t2, eo));
     const std::string name = in.reacting[i].spec().name;
-    outputs.write(out / fmt::format("table{}_{}_runs.csv", i % 3 == 0 ? 1 : 2, name),
+    outputs.write(fmt::format("table{}_{}_runs.csv", i % 3 == 0 ? 1 : 2, name),
                   eval::runsCsv(t.reacting.back()));
   }
   return t;
@@ -262,8 +266,8 @@ std::optional<std::size_t> evasionRun(const eval::EvaluationResult& table,
 /// Fig. 1: the three planners on the office map; Fig. 2: run 0 of Table I under both planners;
 /// Figs. 4-5: run 0 of S2 / S3 under OFMPC and Neural-OFMPC; Figs. 6-7: an evasion.
 void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const ReproduceTables& t,
-                   io::AtomicOutputGroup& outputs) {
-  const fs::path root = a.root, out = a.out;
+                   io::OutputFolder& outputs) {
+  const fs::path root = a.root;
   {
     const OccupancyGrid grid = io::loadMap(root / "maps/office.yaml");
     PlanningMapOptions mo;
@@ -279,16 +283,16 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
       }
     }
     plot::renderPathFigure(grid, series, start, goal, {"Fig. 1: office map"},
-                           outputs.add(out / "fig1_paths.png"));
+                           outputs.add("fig1_paths.png"));
   }
   const std::uint64_t run0 = runSeed(a.seed, 0);
   const auto& model = in.model;
-  episodeFigure(in.s1, t.t1[0], run0, model, outputs.add(out / "fig2a_astar_ofmpc.png"));
-  episodeFigure(in.s1, t.t1[1], run0, model, outputs.add(out / "fig2b_improved_astar_ofmpc.png"));
-  episodeFigure(in.s2, t.t2[0], run0, model, outputs.add(out / "fig4a_s2_ofmpc.png"));
-  episodeFigure(in.s2, t.t2[1], run0, model, outputs.add(out / "fig4b_s2_neural_ofmpc.png"));
-  episodeFigure(in.s3, t.t2[0], run0, model, outputs.add(out / "fig5a_s3_ofmpc.png"));
-  episodeFigure(in.s3, t.t2[1], run0, model, outputs.add(out / "fig5b_s3_neural_ofmpc.png"));
+  episodeFigure(in.s1, t.t1[0], run0, model, outputs.add("fig2a_astar_ofmpc.png"));
+  episodeFigure(in.s1, t.t1[1], run0, model, outputs.add("fig2b_improved_astar_ofmpc.png"));
+  episodeFigure(in.s2, t.t2[0], run0, model, outputs.add("fig4a_s2_ofmpc.png"));
+  episodeFigure(in.s2, t.t2[1], run0, model, outputs.add("fig4b_s2_neural_ofmpc.png"));
+  episodeFigure(in.s3, t.t2[0], run0, model, outputs.add("fig5a_s3_ofmpc.png"));
+  episodeFigure(in.s3, t.t2[1], run0, model, outputs.add("fig5b_s3_neural_ofmpc.png"));
   // Figs. 6-7: the first run of S2 / S3 in which Neural-OFMPC was hit and ofnav-mpc reached the
   // goal, under both.
   const std::pair<const eval::EvaluationResult*, const eval::EvaluationResult*> tables[] = {
@@ -300,9 +304,9 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
     const std::uint64_t seed = tables[i].second->records.at(*run).run_seed;
     const std::string s = i == 0 ? "s2" : "s3";
     episodeFigure(*scenarios[i], t.t2[1], seed, model,
-                  outputs.add(out / fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s)));
+                  outputs.add(fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s)));
     episodeFigure(*scenarios[i], t.ours[0], seed, model,
-                  outputs.add(out / fmt::format("fig{}b_{}_ofnav_mpc.png", 6 + i, s)));
+                  outputs.add(fmt::format("fig{}b_{}_ofnav_mpc.png", 6 + i, s)));
   }
 }
 
@@ -310,7 +314,6 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
 std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
                            const ReproduceTables& t, const std::string& training_note,
                            double seconds) {
-  const fs::path out = a.out;
   const auto& r1 = t.r1;
   const auto& r2 = t.r2;
   const auto& r3 = t.r3;
@@ -370,7 +373,7 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
       "Fig. 2 — S1, run 0, (a) A*-OFMPC and (b) Improved A*-OFMPC:\n\n"
       "| (a) | (b) |\n|---|---|\n| ![](fig2a_astar_ofmpc.png) | "
       "![](fig2b_improved_astar_ofmpc.png) |\n\n";
-  if (fs::exists(out / "fig3_learning_curves.png") || a.train) {
+  if (in.fig3) {
     md += "Fig. 3 — learning curves:\n\n![Fig. 3](fig3_learning_curves.png)\n\n";
   }
   md +=
@@ -394,20 +397,17 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
 
 int reproduceCommand(const ReproduceArgs& a) {
   const fs::path out = a.out;
-  if (fs::exists(out) && !fs::is_directory(out)) {
-    throw InputError("--out: '" + a.out + "' exists and is not a folder");
-  }
+  io::OutputFolder outputs = outputFolder(a.out);  // nothing appears before commit()
   const auto t0 = std::chrono::steady_clock::now();
   ReproduceInputs in = readInputs(a);
-  io::AtomicOutputGroup outputs;
-  outputs.createFolder(out);  // names the folder that cannot be made, and undoes it on failure
+  acceptInterrupts();
   const std::string training_note = prepareModel(a, in, outputs);
   const ReproduceTables tables = runTables(a, in, outputs);
   renderFigures(a, in, tables, outputs);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string md = reportMarkdown(a, in, tables, training_note, seconds);
-  outputs.write(out / "REPORT.md", md);
+  outputs.write("REPORT.md", md);
   outputs.commit();
   fmt::print("{}", md);
   fmt::print(stderr, "reproduce: wrote {} in {:.1f} s\n", (out / "REPORT.md").string(), seconds);

@@ -127,8 +127,9 @@ int runCommand(const RunArgs& a) {
   const eval::RunConfig config = eval::parseRunConfig(a.config);
   const Scenario scenario = io::loadScenario(a.scenario);
   const bool keep_trace = !a.png.empty() || !a.trace.empty();
-  const EpisodeResult r =
-      eval::runScenarioEpisode(scenario, config, a.seed, keep_trace, modelFor({config}, a.model));
+  acceptInterrupts();
+  const EpisodeResult r = eval::runScenarioEpisode(scenario, config, a.seed, keep_trace,
+                                                   modelFor({config}, a.model), interruptToken());
   const InstanceResult drawn = scenario.instantiate(a.seed);
   const EpisodeConfig& ec = drawn.instance.config;
   const EpisodeMetrics& m = r.metrics;
@@ -211,9 +212,8 @@ int evalCommand(const EvalArgs& a) {
   if (a.print_config) return printScenarioConfig(a.scenario);
   const std::vector<eval::RunConfig> configs = eval::parseRunConfigs(a.configs);
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
-  if (!a.out.empty() && fs::exists(a.out) && !fs::is_directory(a.out)) {
-    throw InputError("--out: '" + a.out + "' exists and is not a folder");
-  }
+  std::optional<io::OutputFolder> outputs;  // nothing appears before commit()
+  if (!a.out.empty()) outputs.emplace(outputFolder(a.out));
   const Scenario scenario = io::loadScenario(a.scenario);
   eval::EvaluationOptions options;
   options.runs = a.runs;
@@ -221,17 +221,16 @@ int evalCommand(const EvalArgs& a) {
   options.threads = a.threads;
   options.model = modelFor(configs, a.model);
   if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
+  acceptInterrupts();
+  options.stop = interruptToken();
   const eval::EvaluationResult result = eval::evaluate(scenario, configs, options);
   const std::string table = eval::tableMarkdown(result);
-  if (!a.out.empty()) {
-    io::AtomicOutputGroup outputs;
-    outputs.createFolder(a.out);  // names the folder that cannot be made, and undoes it on failure
-    const fs::path dir = a.out;
-    outputs.write(dir / "runs.csv", eval::runsCsv(result));
-    outputs.write(dir / "timings.csv", eval::timingsCsv(result));
-    outputs.write(dir / "table.md", table);
-    outputs.write(dir / "summary.json", eval::summaryJson(result));
-    outputs.commit();
+  if (outputs) {
+    outputs->write("runs.csv", eval::runsCsv(result));
+    outputs->write("timings.csv", eval::timingsCsv(result));
+    outputs->write("table.md", table);
+    outputs->write("summary.json", eval::summaryJson(result));
+    outputs->commit();
   }
   fmt::print("{}", table);
   fmt::print(stderr, "ofnav eval: {} episodes in {:.2f} s wall time\n",

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli_common.hpp"
+#include "ofnav/common/cancellation.hpp"
 #include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/format_error.hpp"
 #include "ofnav/io/model_file.hpp"
@@ -124,9 +125,11 @@ int trainCommand(const TrainArgs& a) {
   }
   std::vector<const Scenario*> pointers;
   for (const auto& s : scenarios) pointers.push_back(&s);
+  acceptInterrupts();
   const auto t0 = std::chrono::steady_clock::now();
   train::LearningResult result =
       train::runLearningLoop(pointers, file.config, [&](const train::LearningEpisode& e) {
+        throwIfStopRequested(interruptToken());
         if (a.quiet) return;
         fmt::print(stderr,
                    "episode {:>3}/{}  {:<14} {:<7} {:<17} steps {:>5}  data {:>6}  "
@@ -141,6 +144,7 @@ int trainCommand(const TrainArgs& a) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Serialised before the folder is made: a model the format refuses leaves nothing behind.
   const std::string model_bytes = io::serializeResidualModel(result.model);
+  // The model's files only: the folder may hold others (models/ holds escape_teacher/).
   const fs::path dir = a.out;
   io::AtomicOutputGroup outputs;
   outputs.createFolder(dir);  // names the folder that cannot be made, and undoes it on failure

@@ -2,12 +2,14 @@
 #include <fmt/core.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "ofnav/common/cancellation.hpp"
 #include "ofnav/io/format_error.hpp"
 #ifdef OFNAV_HAVE_OMPL
 #include "ofnav/ompl/rrt_star.hpp"
@@ -15,11 +17,13 @@
 
 int main(int argc, char** argv) {
   using namespace ofnav::cli;
+  installInterruptHandling();
   CLI::App app{
       "ofnav: safe, fast navigation among moving obstacles.\n"
       "Improved A* global planning (Safety Distance Matrix + key turning nodes) on ROS\n"
       "map_server and Moving AI maps. Units: metres, seconds, radians unless stated.\n"
-      "Exit status: 0 success, 1 valid request that failed (no path, mismatch), 2 bad input."};
+      "Exit status: 0 success, 1 valid request that failed (no path, mismatch), 2 bad input,\n"
+      "130 or 143 stopped by SIGINT or SIGTERM (nothing written)."};
   // The adapters' planners first: the commands list plannerNames() in their help and checks.
 #ifdef OFNAV_HAVE_OMPL
   ofnav::ompl::registerPlanners();
@@ -56,6 +60,11 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
     return status;
+  } catch (const ofnav::Cancelled&) {
+    const int sig = interruptSignal();
+    fmt::print(stderr, "ofnav: interrupted by {}: stopped before writing any output\n",
+               sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "a stop request");
+    return 128 + (sig != 0 ? sig : SIGINT);
   } catch (const InputError& e) {
     fmt::print(stderr, "ofnav: error: {}\n", e.what());
   } catch (const ofnav::io::FormatError& e) {

@@ -124,7 +124,7 @@ bool robotIndependentTraffic(const Scenario& scenario) {
 
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
                                  std::uint64_t run_seed, bool keep_trace,
-                                 std::shared_ptr<const ResidualMlp> model) {
+                                 std::shared_ptr<const ResidualMlp> model, std::stop_token stop) {
   InstanceResult drawn = scenario.instantiate(run_seed);
   if (!drawn.ok()) {
     throw std::runtime_error("scenario '" + scenario.spec().name + "', run seed " +
@@ -132,6 +132,7 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
                              ": " + drawn.detail);
   }
   EpisodeInstance& inst = drawn.instance;
+  inst.config.stop = std::move(stop);
   auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
   // A sampling controller's noise gets its own stream of the run seed (so its draws never
   // repeat the scenario's), the same for every configuration of the run.
@@ -198,7 +199,7 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     r.config = ci;
     const bool traced = options.trace_run == run;
     EpisodeResult episode =
-        runScenarioEpisode(scenario, configs[ci], r.run_seed, traced, options.model);
+        runScenarioEpisode(scenario, configs[ci], r.run_seed, traced, options.model, options.stop);
     r.metrics = episode.metrics;
     if (traced) r.traced = std::make_shared<const EpisodeResult>(std::move(episode));
     // The drawn start/goal, recorded for runs.csv (cheap: instantiate is O(obstacles)).
@@ -222,6 +223,7 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     if (!options.barn_score) return;
     // One T_opt a run: every configuration of the run has the same task.
     tbb::parallel_for(std::size_t{0}, options.runs, [&](std::size_t run) {
+      throwIfStopRequested(options.stop);
       const RunRecord& first = result.records[run * configs.size()];
       const double t_opt = optimalTimeS(scenario.map(), scenario.plannerSettings(),
                                         Vec2(first.start.x, first.start.y), first.goal,

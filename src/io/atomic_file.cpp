@@ -1,14 +1,111 @@
 #include "ofnav/io/atomic_file.hpp"
 
+#include "staging.hpp"
+
+#include <fcntl.h>
 #include <unistd.h>
 
-#include <fstream>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
 #include <stdexcept>
 #include <system_error>
 
 namespace ofnav::io {
 
 namespace fs = std::filesystem;
+
+namespace detail {
+
+std::string stagingHost() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "host";
+  std::string h(buf);
+  for (char& c : h) {
+    if (c == '/' || c == '.') c = '_';
+  }
+  return h;
+}
+
+bool processGone(long pid) {
+  return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+}  // namespace detail
+
+namespace {
+
+// ".NAME.ofnav-tmp-HOST-": the hidden temporaries of `destination` written on this machine.
+std::string temporaryPrefix(const fs::path& destination) {
+  std::string prefix(1, '.');
+  prefix += destination.filename().string();
+  prefix += ".ofnav-tmp-";
+  prefix += detail::stagingHost();
+  prefix += '-';
+  return prefix;
+}
+
+// Removes temporaries of `destination` left by runs that were killed while writing.
+void removeStaleTemporaries(const fs::path& destination, const fs::path& folder) {
+  const std::string prefix = temporaryPrefix(destination);
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::end(it); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());  // PID-N
+    const std::size_t dash = rest.find('-');
+    const std::string pid = rest.substr(0, dash);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long p = std::strtol(pid.c_str(), nullptr, 10);
+    if (p == ::getpid() || !detail::processGone(p)) continue;
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+}
+
+}  // namespace
+
+void writeAndSync(const fs::path& path, const std::string& content, const fs::path& shown) {
+  const fs::path& name = shown.empty() ? path : shown;
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    throw std::runtime_error(name.string() + ": cannot open for writing: " + std::strerror(errno));
+  }
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw std::runtime_error(name.string() + ": write failed: " + std::strerror(err));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const int err = errno;
+    ::close(fd);
+    throw std::runtime_error(name.string() + ": cannot flush to disk: " + std::strerror(err));
+  }
+  if (::close(fd) != 0) {
+    throw std::runtime_error(name.string() + ": write failed: " + std::strerror(errno));
+  }
+}
+
+void syncToDisk(const fs::path& p, const fs::path& shown) {
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    // Some filesystems cannot sync a folder (EINVAL): the rename is still atomic there.
+    if (err == EINVAL && fs::is_directory(p)) return;
+    throw std::runtime_error(shown.string() + ": cannot flush to disk: " + std::strerror(err));
+  }
+  ::close(fd);
+}
 
 AtomicOutputGroup::~AtomicOutputGroup() {
   if (committed_) return;
@@ -53,20 +150,17 @@ fs::path AtomicOutputGroup::add(const fs::path& destination) {
     throw std::runtime_error(destination.string() + ": output folder '" + parent.string() +
                              "' does not exist");
   }
-  // The temporary sits in the destination's folder so that rename() is atomic.
-  fs::path tmp = destination;
-  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(entries_.size());
+  // The temporary sits in the destination's folder so that rename() is atomic; hidden, and
+  // named after this process so that the next writer removes it if this one is killed.
+  removeStaleTemporaries(destination, parent);
+  const fs::path tmp = parent / (temporaryPrefix(destination) + std::to_string(::getpid()) + "-" +
+                                 std::to_string(entries_.size()));
   entries_.push_back({tmp, destination});
   return tmp;
 }
 
 void AtomicOutputGroup::write(const fs::path& destination, const std::string& content) {
-  const fs::path tmp = add(destination);
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(destination.string() + ": cannot open for writing");
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.close();
-  if (!out) throw std::runtime_error(destination.string() + ": write failed");
+  writeAndSync(add(destination), content, destination);
 }
 
 void AtomicOutputGroup::commit() {
@@ -81,6 +175,7 @@ void AtomicOutputGroup::commit() {
       throw std::runtime_error(e.destination.string() +
                                ": is a folder, cannot replace it with a file");
     }
+    syncToDisk(e.temporary, e.destination);  // also the files written by others (cairo)
   }
   for (const auto& e : entries_) {
     std::error_code ec;

@@ -40,6 +40,7 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
                          const PlannerOnMap& replanner) {
   using Clock = std::chrono::steady_clock;
   config.validate();
+  throwIfStopRequested(config.stop);
   if (keep_trace &&
       static_cast<std::size_t>(config.max_steps) * obstacles.size() > kMaxTracedObstacleStates) {
     throw std::invalid_argument("max_steps: a trace of up to " + std::to_string(config.max_steps) +
@@ -77,6 +78,7 @@ EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Control
   double speed_sum = 0.0, tracking_sum = 0.0;
   m.outcome = EpisodeOutcome::Timeout;
   for (int k = 0; k < config.max_steps; ++k) {
+    throwIfStopRequested(config.stop);
     perceived.clear();
     for (const auto& o : obstacles) {
       perceived.push_back(config.perception.enabled()

@@ -125,21 +125,6 @@ TEST_F(CliTest, CompareRejectsBadInputWithExitTwoAndNoOutput) {
   EXPECT_THAT(no_out.err, HasSubstr("--out"));
 }
 
-TEST_F(CliTest, CompareThatFailsHalfwayLeavesTheOutputFolderAsItWas) {
-  // A file where the second scenario's folder would go: the first scenario is evaluated and its
-  // files prepared, then the command fails; nothing of it may remain.
-  const fs::path out = dir_ / "cmp";
-  fs::create_directories(out);
-  { std::ofstream(out / "s1") << "x"; }
-  const auto r = run("compare --root " + source("") +
-                     " --scenarios small_traffic,s1 --runs 1 --configs improved-astar+rpp --out " +
-                     out.string());
-  EXPECT_NE(r.code, 0);
-  EXPECT_THAT(r.err, HasSubstr((out / "s1").string()));
-  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
-  EXPECT_EQ(readFile(out / "s1"), "x");
-}
-
 TEST_F(CliTest, CompareReportsEachScenarioOfAFolderAndPoolsThemWithTheBarnScore) {
   // Two BARN-style worlds in a folder of their own (a set), and s1 on its own beside it.
   const fs::path set = dir_ / "worlds";

@@ -409,5 +409,32 @@ TEST(Evaluation, TheTracedRunIsTheRunAsRecordedWithItsTrace) {
   }
 }
 
+TEST(Evaluation, AStopRequestedMidwayThrowsCancelledAndRunsNoMoreEpisodes) {
+  // The CLI's SIGINT: the progress callback stands in for the signal, after the first episode.
+  const Scenario scenario = io::loadScenario(scenarioPath("small_traffic.yaml"));
+  const auto configs = parseRunConfigs("improved-astar+rpp");
+  std::stop_source stop;
+  std::size_t finished = 0;
+  EvaluationOptions o;
+  o.runs = 200;
+  o.threads = 1;
+  o.stop = stop.get_token();
+  o.progress = [&](std::size_t done, std::size_t) {
+    finished = done;
+    if (done == 1) stop.request_stop();
+  };
+  EXPECT_THROW(evaluate(scenario, configs, o), Cancelled);
+  EXPECT_EQ(finished, 1u);  // one thread: the second episode stopped at its first step
+}
+
+TEST(Evaluation, AStopRequestedBeforeAnEpisodeStopsItBeforeItPlans) {
+  const Scenario scenario = io::loadScenario(scenarioPath("small_traffic.yaml"));
+  std::stop_source stop;
+  stop.request_stop();
+  EXPECT_THROW(runScenarioEpisode(scenario, parseRunConfig("improved-astar+rpp"), 1, false,
+                                  nullptr, stop.get_token()),
+               Cancelled);
+}
+
 }  // namespace
 }  // namespace ofnav::eval

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -41,10 +42,11 @@ std::vector<RunConfig> parseRunConfigs(std::string_view text);
 
 /// Runs one episode of `scenario` for `config` with run seed `run_seed` (what `ofnav run`
 /// does). Throws std::runtime_error when the scenario cannot produce the episode (no start/goal
-/// pair, no spawn point), naming the run seed.
+/// pair, no spawn point), naming the run seed, and Cancelled when `stop` is triggered.
 EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
                                  std::uint64_t run_seed, bool keep_trace = false,
-                                 std::shared_ptr<const ResidualMlp> model = nullptr);
+                                 std::shared_ptr<const ResidualMlp> model = nullptr,
+                                 std::stop_token stop = {});
 
 /// True when no obstacle of `scenario` reacts to the robot, so that its future is known in
 /// advance (the `oracle` controller needs that).
@@ -164,6 +166,9 @@ struct EvaluationOptions {
   /// Called after each finished task with (done, total), from worker threads but never
   /// concurrently with itself.
   std::function<void(std::size_t, std::size_t)> progress;
+  /// Once a stop is requested, evaluate() throws Cancelled within about one control step of
+  /// each running episode (no result is returned).
+  std::stop_token stop;
 };
 
 struct EvaluationResult {
@@ -182,7 +187,7 @@ struct EvaluationResult {
 };
 
 /// Throws std::invalid_argument for no configurations or runs = 0, std::runtime_error when the
-/// scenario cannot produce an episode (see runScenarioEpisode).
+/// scenario cannot produce an episode (see runScenarioEpisode), Cancelled on options.stop.
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
                           const EvaluationOptions& options);
 

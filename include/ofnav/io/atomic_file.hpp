@@ -1,5 +1,5 @@
-// All-or-nothing output: files are written next to their destination under a temporary name
-// and renamed into place only when every file of the group was written. A failure (or an
+// All-or-nothing output: files are written next to their destination under a temporary name,
+// flushed to disk, and renamed into place only when every file of the group was written. A failure (or an
 // exception before commit()) removes the temporaries, and the folders the group created, so no
 // half-written output is left behind.
 #pragma once
@@ -41,6 +41,15 @@ class AtomicOutputGroup {
   std::vector<std::filesystem::path> created_folders_;  ///< parents before children
   bool committed_ = false;
 };
+
+/// Writes `content` to `path` (created or truncated) and flushes it to disk. Throws
+/// std::runtime_error naming `shown` (default: `path`) and the system's reason (no space left
+/// on the device, permission denied...).
+void writeAndSync(const std::filesystem::path& path, const std::string& content,
+                  const std::filesystem::path& shown = {});
+/// fsync of a file or folder (a folder a filesystem cannot sync is skipped). Throws
+/// std::runtime_error naming `shown` and the reason.
+void syncToDisk(const std::filesystem::path& path, const std::filesystem::path& shown);
 
 /// Convenience: one file, all or nothing.
 void writeFileAtomically(const std::filesystem::path& destination, const std::string& content);

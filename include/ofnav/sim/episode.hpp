@@ -5,9 +5,11 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <stop_token>
 #include <string_view>
 #include <vector>
 
+#include "ofnav/common/cancellation.hpp"
 #include "ofnav/common/limits.hpp"
 #include "ofnav/control/controller.hpp"
 #include "ofnav/planning/planner.hpp"
@@ -35,6 +37,8 @@ struct EpisodeConfig {
   PerceptionNoise perception{};       ///< none by default: the paper assumes perfect perception
   std::uint64_t perception_seed = 0;  ///< seeds the perception noise stream
   RecoveryOptions recovery{};  ///< replanning when blocked; off by default (sim/recovery.hpp)
+  /// Checked every control step: runEpisode throws Cancelled once a stop is requested.
+  std::stop_token stop{};
 
   void validate() const;
 };
@@ -100,7 +104,8 @@ struct EpisodeResult {
 /// static obstacles; disc overlap with present obstacles) and for the goal. With
 /// config.recovery enabled, `replanner` builds the planner a blocked robot replans with
 /// (sim/recovery.hpp); throws std::invalid_argument when it is enabled and `replanner` is empty,
-/// or when keep_trace asks for more than kMaxTracedObstacleStates.
+/// or when keep_trace asks for more than kMaxTracedObstacleStates; throws Cancelled when
+/// config.stop is triggered (checked before planning and at every step).
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
                          const EpisodeConfig& config, bool keep_trace = false,
