@@ -114,6 +114,11 @@ int trainCommand(const TrainArgs& a) {
   if (fs::exists(a.out) && !fs::is_directory(a.out)) {
     throw InputError("--out: '" + a.out + "' exists and is not a folder");
   }
+  try {  // before the training, not after it
+    io::requireWritableFolder(a.out);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("--out: ") + e.what());
+  }
   std::vector<Scenario> scenarios;
   for (std::size_t i = 0; i < file.scenarios.size(); ++i) {
     // The scenario's own error, behind the config file and the entry that names it.

@@ -3,6 +3,7 @@
 #include "staging.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -105,6 +106,25 @@ void syncToDisk(const fs::path& p, const fs::path& shown) {
     throw std::runtime_error(shown.string() + ": cannot flush to disk: " + std::strerror(err));
   }
   ::close(fd);
+}
+
+void requireWritableFolder(const fs::path& folder, const fs::path& shown) {
+  const std::string name = (shown.empty() ? folder : shown).string();
+  std::error_code ec;
+  fs::path at = fs::absolute(folder, ec).lexically_normal();
+  if (at.filename().empty()) at = at.parent_path();
+  while (!fs::exists(at, ec) && at != at.parent_path()) at = at.parent_path();
+  if (!fs::is_directory(at, ec)) {
+    throw std::runtime_error(name + ": '" + at.string() + "' is not a folder");
+  }
+  const fs::path probe = at / (".ofnav-probe-" + detail::stagingHost() + "-" +
+                               std::to_string(::getpid()));
+  if (::mkdir(probe.c_str(), 0700) != 0 && errno != EEXIST) {
+    const int err = errno;
+    throw std::runtime_error(name + ": cannot write in '" + at.string() +
+                             "': " + std::strerror(err));
+  }
+  ::rmdir(probe.c_str());
 }
 
 AtomicOutputGroup::~AtomicOutputGroup() {

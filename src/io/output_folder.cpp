@@ -95,6 +95,12 @@ OutputFolder::OutputFolder(const fs::path& destination, std::string provenance)
       }
     }
   }
+  // The staging folder goes beside the destination: fail now, not after the work.
+  try {
+    requireWritableFolder(d.parent_path(), destination);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
   if (fs::is_directory(d.parent_path(), ec)) removeStaleStaging(d);
 }
 

@@ -295,3 +295,24 @@ TEST_F(CliTest, ARerunReplacesTheWholeOutputFolder) {
   EXPECT_THAT(readFile(out / ".ofnav-output"), HasSubstr("--scenarios small_traffic"));
   EXPECT_EQ(entries(dir_), std::vector<std::string>{"cmp"});
 }
+
+TEST_F(CliTest, AnOutputFolderThatCannotBeMadeIsRefusedBeforeAnyWork) {
+  // /proc takes no new folders, even from root: the refusal comes before any episode is run.
+  const std::string out = "/proc/ofnav-no-such/out";
+  std::vector<std::string> commands = {
+      "eval --scenario " + source("scenarios/s1.yaml") + " --runs 1",
+      "compare --root " + source("") + " --scenarios s1 --runs 1 --configs improved-astar+rpp",
+      "reproduce --root " + source("") + " --runs 1"};
+#ifdef OFNAV_HAVE_TORCH
+  commands.push_back("train --config " + source("configs/train.yaml") + " --episodes 1");
+#endif
+  for (const std::string& c : commands) {
+    const auto r = run(c + " --out " + out);
+    EXPECT_EQ(r.code, 2) << c;
+    EXPECT_THAT(r.err, HasSubstr("--out: " + out + ": cannot write in '/proc'")) << c;
+    EXPECT_EQ(r.out, "") << c;
+    EXPECT_THAT(r.err, ::testing::Not(HasSubstr("episode"))) << c;  // train's progress lines
+    EXPECT_THAT(r.err, ::testing::Not(HasSubstr("configurations x"))) << c;  // compare's
+    EXPECT_EQ(fileCount(), 0u) << c;
+  }
+}

@@ -51,6 +51,14 @@ void writeAndSync(const std::filesystem::path& path, const std::string& content,
 /// std::runtime_error naming `shown` and the reason.
 void syncToDisk(const std::filesystem::path& path, const std::filesystem::path& shown);
 
+/// Checks, before any work is done, that `folder` can be written in: it is a folder, or the
+/// nearest folder above it that exists is one in which a folder can be made (tried with a
+/// hidden probe folder, made and removed again). Throws std::runtime_error naming `shown`
+/// (default: `folder`), the folder tried and the system's reason (permission denied, read-only
+/// file system, ...).
+void requireWritableFolder(const std::filesystem::path& folder,
+                           const std::filesystem::path& shown = {});
+
 /// Convenience: one file, all or nothing.
 void writeFileAtomically(const std::filesystem::path& destination, const std::string& content);
 

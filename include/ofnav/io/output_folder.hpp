@@ -19,7 +19,8 @@ class OutputFolder {
  public:
   /// Checks that `destination` may be replaced: it does not exist, or it is an empty folder, or
   /// it holds kOutputMarker (an earlier ofnav output). Throws std::invalid_argument naming the
-  /// folder otherwise (a file, or a folder of other files: replacing it would delete them).
+  /// folder otherwise (a file, or a folder of other files: replacing it would delete them), and
+  /// when the folder it would be made in cannot be written in (requireWritableFolder).
   /// `provenance` is written into the marker (e.g. the command line).
   OutputFolder(const std::filesystem::path& destination, std::string provenance);
   OutputFolder(const OutputFolder&) = delete;
