@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite:
 #  1. the Release build with every test (core, io, plot, CLI, packaging), via CTest;
-#  2. the core tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
-#  3. every libFuzzer harness for 20 s over its corpus (scripts/fuzz.sh 20).
+#  2. every test again under AddressSanitizer + UndefinedBehaviorSanitizer (core, io, plot, eval,
+#     OMPL, and the CLI tests, which then run the sanitized ofnav), except the training tests:
+#     libtorch is not built with the sanitizers (docs/robustness.md#sanitizers);
+#  3. the evaluation harness's thread-count determinism tests under ThreadSanitizer
+#     (scripts/tsan.sh);
+#  4. every libFuzzer harness for 20 s over its corpus (scripts/fuzz.sh 20).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${OFNAV_JOBS:-2}"
@@ -26,11 +30,14 @@ cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOFNAV_SANITIZE=ON \
-  -DOFNAV_BUILD_APPS=OFF -DOFNAV_BUILD_BENCHMARKS=OFF -DOFNAV_INSTALL=OFF "${launcher[@]}" \
-  "${asan_flags[@]}"
+  -DOFNAV_BUILD_APPS=ON -DOFNAV_WITH_TORCH=OFF -DOFNAV_BUILD_BENCHMARKS=OFF -DOFNAV_INSTALL=OFF \
+  "${launcher[@]}" "${asan_flags[@]}"
 cmake --build build-asan -j"$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp" \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
+
+scripts/tsan.sh
 
 # A regression in a parser shows up here: every fuzz target, 20 s over its corpus.
 scripts/fuzz.sh "${OFNAV_FUZZ_SECONDS:-20}"

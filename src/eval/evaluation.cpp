@@ -5,14 +5,17 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <compare>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "ofnav/eval/barn_score.hpp"
 #include "ofnav/eval/statistics.hpp"
@@ -22,6 +25,45 @@
 namespace ofnav::eval {
 
 namespace {
+
+// Runs fn(0) ... fn(n - 1) on `threads` threads, one index at a time, and rethrows the first
+// exception (TBB cancels the rest). Under ThreadSanitizer the threads are std::threads taking
+// indices from an atomic counter instead of TBB's: Debian's libtbb is not instrumented, so
+// TSan cannot see its synchronisation and would report its hand-offs as races
+// (scripts/tsan.sh). The tasks, and the data they share, are the same.
+template <class Fn>
+void forEachIndex(int threads, std::size_t n, const Fn& fn) {
+#if defined(__SANITIZE_THREAD__)
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr first;
+  std::mutex first_mutex;
+  const auto work = [&] {
+    for (std::size_t k; !failed.load() && (k = next.fetch_add(1)) < n;) {
+      try {
+        fn(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(first_mutex);
+        if (!first) first = std::current_exception();
+        failed.store(true);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (first) std::rethrow_exception(first);
+#else
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) fn(k);
+                      });
+  });
+#endif
+}
 
 constexpr double kPassiveSpeedMps = 0.01;
 // The stream of the run seed a sampling controller draws its noise from ("ctrl").
@@ -213,16 +255,11 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   };
   const int threads =
       options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    // Grain 1: episodes differ in length by orders of magnitude (a timeout runs 12,000 steps).
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, total, 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t k = range.begin(); k != range.end(); ++k) task(k);
-                      });
-    if (!options.barn_score) return;
+  // Grain 1: episodes differ in length by orders of magnitude (a timeout runs 12,000 steps).
+  forEachIndex(threads, total, task);
+  if (options.barn_score) {
     // One T_opt a run: every configuration of the run has the same task.
-    tbb::parallel_for(std::size_t{0}, options.runs, [&](std::size_t run) {
+    forEachIndex(threads, options.runs, [&](std::size_t run) {
       throwIfStopRequested(options.stop);
       const RunRecord& first = result.records[run * configs.size()];
       const double t_opt = optimalTimeS(scenario.map(), scenario.plannerSettings(),
@@ -232,7 +269,7 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
         result.records[run * configs.size() + ci].optimal_time_s = t_opt;
       }
     });
-  });
+  }
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     result.summaries.push_back(summarize(result, ci));
   }
