@@ -231,6 +231,26 @@ TEST_F(CliTest, AFailedWriteNamesTheFileAndTheReasonExits2AndKeepsThePreviousOut
   EXPECT_EQ(entries(dir_), std::vector<std::string>{"eval"});
 }
 
+TEST_F(CliTest, AFullDiskNamesTheFileWithExit2) {
+  // A real ENOSPC: a 64 KiB tmpfs, mounted in a mount namespace of the command's own (so
+  // nothing is left mounted), holding the output folder. Needs the right to make namespaces.
+  if (std::system("unshare -m true > /dev/null 2>&1") != 0) GTEST_SKIP() << "no unshare -m";
+  const fs::path disk = dir_ / "disk";
+  fs::create_directories(disk);
+  const std::string cmd = "unshare -m sh -c \"mount -t tmpfs -o size=64k tmpfs '" + disk.string() +
+                          "' && exec " + OFNAV_CLI + " eval --scenario " +
+                          source("scenarios/s3.yaml") + " --runs 300 --seed 3 --quiet --out '" +
+                          (disk / "eval").string() + "'\" > '" + (dir_ / "d.log").string() +
+                          "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  const std::string err = readFile(dir_ / "d.log");
+  if (err.find("mount:") != std::string::npos) GTEST_SKIP() << err;
+  EXPECT_EQ(WEXITSTATUS(status), 2) << err;
+  EXPECT_THAT(err, HasSubstr((disk / "eval").string() + "/"));
+  EXPECT_THAT(err, HasSubstr("No space left on device"));
+}
+
 TEST_F(CliTest, AFolderThatCannotBeWrittenIsNamedWithExit2) {
   // Permissions bind a user, not root (CI runs as root): run ofnav as `nobody` there.
   std::string as_user;
