@@ -1,7 +1,7 @@
 #include "cli_common.hpp"
 
-#include <fmt/core.h>
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <signal.h>
 #include <sys/utsname.h>
 #include <unistd.h>
@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -201,8 +201,8 @@ const std::string& commandLine() {
 io::OutputFolder outputFolder(const std::string& out) {
   if (out.empty()) throw InputError("--out: expected a folder, got ''");
   try {
-    return io::OutputFolder(out, "`" + commandLine() + "` (ofnav " + gitCommit() + ", " +
-                                     today() + ")");
+    return io::OutputFolder(out,
+                            "`" + commandLine() + "` (ofnav " + gitCommit() + ", " + today() + ")");
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--out: ") + e.what());
   }
@@ -253,10 +253,16 @@ void installInterruptHandling() {
   }
 }
 
-void acceptInterrupts() { g_accept_interrupts.store(true); }
+void acceptInterrupts() {
+  g_accept_interrupts.store(true);
+}
 
-std::stop_token interruptToken() { return interruptSource().get_token(); }
+std::stop_token interruptToken() {
+  return interruptSource().get_token();
+}
 
-int interruptSignal() { return g_interrupt_signal.load(); }
+int interruptSignal() {
+  return g_interrupt_signal.load();
+}
 
 }  // namespace ofnav::cli

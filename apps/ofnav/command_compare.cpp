@@ -150,10 +150,10 @@ void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
   for (std::size_t k = 0; k < r.configs.size(); ++k) {
     const eval::RunConfig& config = r.configs[k];
     const eval::RunRecord& record = r.records.at(c.shown_run * r.configs.size() + k);
-    EpisodeResult episode =
-        record.traced ? *record.traced
-                      : eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true, model,
-                                                 interruptToken());
+    EpisodeResult episode = record.traced
+                                ? *record.traced
+                                : eval::runScenarioEpisode(in.scenario, config, c.shown_seed, true,
+                                                           model, interruptToken());
     // Everything but the timings is deterministic, so the re-run is the recorded run; say so
     // if not, since the figure would then show another episode than the table counts.
     const EpisodeMetrics& recorded = record.metrics;
@@ -355,11 +355,11 @@ int compareCommand(const CompareArgs& a) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outputs.write("summary.json", summary.dump(2) + "\n");
-  outputs.write("COMPARE.md", compareMarkdown(a, inputs, sets, comparisons, pooled, configs,
-                                                    model, model_file, seconds));
+  outputs.write("COMPARE.md", compareMarkdown(a, inputs, sets, comparisons, pooled, configs, model,
+                                              model_file, seconds));
   outputs.commit();
-  fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n", (fs::path(a.out) / "COMPARE.md").string(),
-             seconds);
+  fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n",
+             (fs::path(a.out) / "COMPARE.md").string(), seconds);
   return kExitOk;
 }
 

@@ -81,10 +81,9 @@ std::string comparison(const eval::EvaluationResult& r, const PaperColumn& p0,
   };
   const auto row = [&](const std::string& name, double q0, double q1, const std::string& o0,
                        const std::string& o1, const std::string& o2) {
-    t += fmt::format("| {} | {} | {} | {} | {} |{}\n", name,
-                     std::isfinite(q0) ? fmt::format("{}", q0) : "–",
-                     std::isfinite(q1) ? fmt::format("{}", q1) : "–", o0, o1,
-                     ours ? " " + o2 + " |" : "");
+    t += fmt::format(
+        "| {} | {} | {} | {} | {} |{}\n", name, std::isfinite(q0) ? fmt::format("{}", q0) : "–",
+        std::isfinite(q1) ? fmt::format("{}", q1) : "–", o0, o1, ours ? " " + o2 + " |" : "");
   };
   const eval::ConfigSummary& c = ours ? *ours : a;  // read only when ours is given
   row("Success rate (%)", p0.success, p1.success, success(a), success(b), success(c));
@@ -101,8 +100,7 @@ std::string comparison(const eval::EvaluationResult& r, const PaperColumn& p0,
       num(b.mean_tracking_error_m, 4), num(c.mean_tracking_error_m, 4));
   row("Collision rate (%)", NAN, NAN, pct(a.collision_rate), pct(b.collision_rate),
       pct(c.collision_rate));
-  row("Timeout rate (%)", NAN, NAN, pct(a.timeout_rate), pct(b.timeout_rate),
-      pct(c.timeout_rate));
+  row("Timeout rate (%)", NAN, NAN, pct(a.timeout_rate), pct(b.timeout_rate), pct(c.timeout_rate));
   return t;
 }
 
@@ -131,7 +129,7 @@ struct ReproduceInputs {
   Scenario s1, s2, s3;
   std::vector<Scenario> reacting;            ///< s1, s2, s3 for each reaction, in kReactions' order
   std::shared_ptr<const ResidualMlp> model;  ///< the shipped model (none with --train)
-  bool fig3 = false;  ///< prepareModel() wrote fig3_learning_curves.png
+  bool fig3 = false;                         ///< prepareModel() wrote fig3_learning_curves.png
 #ifdef OFNAV_HAVE_TORCH
   io::TrainingConfigFile training;
   std::vector<Scenario> training_scenarios;
@@ -175,8 +173,7 @@ ReproduceInputs readInputs(const ReproduceArgs& a) {
 /// The model the tables run: retrained from scratch with --train (writing the model, its
 /// learning curve and Fig. 3), else the shipped one (copying its Fig. 3 when it has one).
 /// Returns the report's line on where the model came from.
-std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in,
-                         io::OutputFolder& outputs) {
+std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in, io::OutputFolder& outputs) {
   if (a.train) {
 #ifdef OFNAV_HAVE_TORCH
     std::vector<const Scenario*> ptrs;
@@ -210,8 +207,8 @@ std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in,
 struct ReproduceTables {
   std::vector<eval::RunConfig> t1, t2;  ///< the configurations of Table I and of Table II
   eval::EvaluationResult r1, r2, r3;
-  std::vector<eval::RunConfig> ours;  ///< ofnav's controller, Table II's third column
-  eval::EvaluationResult o2, o3;      ///< it on S2 and S3, the same episodes
+  std::vector<eval::RunConfig> ours;             ///< ofnav's controller, Table II's third column
+  eval::EvaluationResult o2, o3;                 ///< it on S2 and S3, the same episodes
   std::vector<eval::EvaluationResult> reacting;  ///< in ReproduceInputs::reacting's order
 };
 

@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
   } catch (const ofnav::Cancelled&) {
     const int sig = interruptSignal();
     fmt::print(stderr, "ofnav: interrupted by {}: stopped before writing any output\n",
-               sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "a stop request");
+               sig == SIGTERM  ? "SIGTERM"
+               : sig == SIGINT ? "SIGINT"
+                               : "a stop request");
     return 128 + (sig != 0 ? sig : SIGINT);
   } catch (const InputError& e) {
     fmt::print(stderr, "ofnav: error: {}\n", e.what());

@@ -1,7 +1,5 @@
 #include "ofnav/io/atomic_file.hpp"
 
-#include "staging.hpp"
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -9,9 +7,10 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
-
 #include <stdexcept>
 #include <system_error>
+
+#include "staging.hpp"
 
 namespace ofnav::io {
 
@@ -33,6 +32,21 @@ bool processGone(long pid) {
   return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
+void removeLeftovers(const fs::path& folder, const std::string& prefix) {
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::end(it); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());  // PID, PID-N or PID-old
+    const std::string pid = rest.substr(0, rest.find('-'));
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long p = std::strtol(pid.c_str(), nullptr, 10);
+    if (p == ::getpid() || !processGone(p)) continue;
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+  }
+}
+
 }  // namespace detail
 
 namespace {
@@ -45,24 +59,6 @@ std::string temporaryPrefix(const fs::path& destination) {
   prefix += detail::stagingHost();
   prefix += '-';
   return prefix;
-}
-
-// Removes temporaries of `destination` left by runs that were killed while writing.
-void removeStaleTemporaries(const fs::path& destination, const fs::path& folder) {
-  const std::string prefix = temporaryPrefix(destination);
-  std::error_code ec;
-  for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::end(it); it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string rest = name.substr(prefix.size());  // PID-N
-    const std::size_t dash = rest.find('-');
-    const std::string pid = rest.substr(0, dash);
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long p = std::strtol(pid.c_str(), nullptr, 10);
-    if (p == ::getpid() || !detail::processGone(p)) continue;
-    std::error_code rm;
-    fs::remove(it->path(), rm);
-  }
 }
 
 }  // namespace
@@ -117,8 +113,8 @@ void requireWritableFolder(const fs::path& folder, const fs::path& shown) {
   if (!fs::is_directory(at, ec)) {
     throw std::runtime_error(name + ": '" + at.string() + "' is not a folder");
   }
-  const fs::path probe = at / (".ofnav-probe-" + detail::stagingHost() + "-" +
-                               std::to_string(::getpid()));
+  const fs::path probe =
+      at / (".ofnav-probe-" + detail::stagingHost() + "-" + std::to_string(::getpid()));
   if (::mkdir(probe.c_str(), 0700) != 0 && errno != EEXIST) {
     const int err = errno;
     throw std::runtime_error(name + ": cannot write in '" + at.string() +
@@ -172,7 +168,7 @@ fs::path AtomicOutputGroup::add(const fs::path& destination) {
   }
   // The temporary sits in the destination's folder so that rename() is atomic; hidden, and
   // named after this process so that the next writer removes it if this one is killed.
-  removeStaleTemporaries(destination, parent);
+  detail::removeLeftovers(parent, temporaryPrefix(destination));
   const fs::path tmp = parent / (temporaryPrefix(destination) + std::to_string(::getpid()) + "-" +
                                  std::to_string(entries_.size()));
   entries_.push_back({tmp, destination});

@@ -1,8 +1,5 @@
 #include "ofnav/io/output_folder.hpp"
 
-#include "ofnav/io/atomic_file.hpp"
-#include "staging.hpp"
-
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -14,16 +11,22 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "ofnav/io/atomic_file.hpp"
+#include "staging.hpp"
+
 namespace ofnav::io {
 
 namespace fs = std::filesystem;
 
 namespace {
 
+// ".NAME.ofnav-staging-HOST-": the staging folders of `destination` made on this machine.
 std::string stagingPrefix(const fs::path& destination) {
   std::string prefix(1, '.');
   prefix += destination.filename().string();
   prefix += ".ofnav-staging-";
+  prefix += detail::stagingHost();
+  prefix += '-';
   return prefix;
 }
 
@@ -37,24 +40,6 @@ void syncTree(const fs::path& root, const fs::path& shown_root) {
   }
   if (ec) throw std::runtime_error(shown_root.string() + ": cannot read back: " + ec.message());
   syncToDisk(root, shown_root);
-}
-
-// Removes staging folders of runs that no longer exist on this host (killed while writing).
-void removeStaleStaging(const fs::path& destination) {
-  const std::string prefix = stagingPrefix(destination) + detail::stagingHost() + "-";
-  std::error_code ec;
-  for (auto it = fs::directory_iterator(destination.parent_path(), ec); !ec && it != fs::end(it);
-       it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    std::string pid_text = name.substr(prefix.size());
-    if (pid_text.size() > 4 && pid_text.ends_with("-old")) pid_text.resize(pid_text.size() - 4);
-    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-    if (pid == ::getpid() || !detail::processGone(pid)) continue;
-    std::error_code rm;
-    fs::remove_all(it->path(), rm);
-  }
 }
 
 }  // namespace
@@ -75,7 +60,7 @@ OutputFolder::OutputFolder(const fs::path& destination, std::string provenance)
     throw std::invalid_argument(destination.string() + ": cannot be replaced as an output folder");
   }
   destination_ = d;
-  staging_ = d.parent_path() / (stagingPrefix(d) + detail::stagingHost() + "-" + std::to_string(::getpid()));
+  staging_ = d.parent_path() / (stagingPrefix(d) + std::to_string(::getpid()));
   if (fs::exists(d, ec)) {
     if (!fs::is_directory(d, ec)) {
       throw std::invalid_argument(destination.string() + ": exists and is not a folder");
@@ -83,8 +68,8 @@ OutputFolder::OutputFolder(const fs::path& destination, std::string provenance)
     if (!fs::exists(d / kOutputMarker, ec)) {
       auto it = fs::directory_iterator(d, ec);
       if (ec) {
-        throw std::invalid_argument(destination.string() + ": cannot read the folder: " +
-                                    ec.message());
+        throw std::invalid_argument(destination.string() +
+                                    ": cannot read the folder: " + ec.message());
       }
       if (it != fs::end(it)) {
         throw std::invalid_argument(
@@ -101,7 +86,9 @@ OutputFolder::OutputFolder(const fs::path& destination, std::string provenance)
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(e.what());
   }
-  if (fs::is_directory(d.parent_path(), ec)) removeStaleStaging(d);
+  if (fs::is_directory(d.parent_path(), ec)) {
+    detail::removeLeftovers(d.parent_path(), stagingPrefix(d));
+  }
 }
 
 OutputFolder::OutputFolder(OutputFolder&& other) noexcept
@@ -184,17 +171,17 @@ void OutputFolder::commit() {
       swapped = true;
       staged_ = false;  // nothing left to remove
     } else if (errno != EEXIST && errno != ENOTEMPTY) {
-      throw std::runtime_error(destination_.string() + ": cannot move into place: " +
-                               std::strerror(errno));
+      throw std::runtime_error(destination_.string() +
+                               ": cannot move into place: " + std::strerror(errno));
     }
   }
   if (!swapped) {
     // Atomic swap: the old folder takes the staging name and is removed below.
-    if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, destination_.c_str(),
-                    RENAME_EXCHANGE) != 0) {
+    if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, destination_.c_str(), RENAME_EXCHANGE) !=
+        0) {
       if (errno != EINVAL && errno != ENOSYS) {
-        throw std::runtime_error(destination_.string() + ": cannot replace: " +
-                                 std::strerror(errno));
+        throw std::runtime_error(destination_.string() +
+                                 ": cannot replace: " + std::strerror(errno));
       }
       // A filesystem without the exchange: move the old folder aside, then the new one in. A
       // kill between the two renames leaves no output at the destination, never a mix.
@@ -204,8 +191,7 @@ void OutputFolder::commit() {
           ::rename(staging_.c_str(), destination_.c_str()) != 0) {
         const int err = errno;
         if (!fs::exists(destination_, ec)) ::rename(aside.c_str(), destination_.c_str());
-        throw std::runtime_error(destination_.string() + ": cannot replace: " +
-                                 std::strerror(err));
+        throw std::runtime_error(destination_.string() + ": cannot replace: " + std::strerror(err));
       }
       fs::remove_all(aside, ec);
       staged_ = false;

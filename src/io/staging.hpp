@@ -2,6 +2,7 @@
 // Private to the io module.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 namespace ofnav::io::detail {
@@ -12,5 +13,9 @@ std::string stagingHost();
 /// True when no process `pid` runs on this machine (it was killed, or exited without cleaning
 /// up); false for a running one, or when that cannot be told.
 bool processGone(long pid);
+
+/// Removes what runs killed while writing left in `folder`: the entries named `prefix` + PID,
+/// optionally followed by '-' and more, whose process PID is gone (processGone).
+void removeLeftovers(const std::filesystem::path& folder, const std::string& prefix);
 
 }  // namespace ofnav::io::detail

@@ -126,19 +126,30 @@ std::size_t completeEvalRuns(const fs::path& dir) {
   return runs;
 }
 
+/// `ofnav eval` of S3 into `out`, as CliTest::run takes it.
+std::string evalLine(std::size_t runs, const fs::path& out) {
+  return "eval --scenario " + source("scenarios/s3.yaml") + " --runs " + std::to_string(runs) +
+         " --seed 3 --quiet --out " + out.string();
+}
+
 std::vector<std::string> evalArgs(std::size_t runs, const fs::path& out) {
-  return {"eval",   "--scenario", source("scenarios/s3.yaml"), "--runs", std::to_string(runs),
-          "--seed", "3",          "--out",                      out.string(), "--quiet"};
+  return {"eval",
+          "--scenario",
+          source("scenarios/s3.yaml"),
+          "--runs",
+          std::to_string(runs),
+          "--seed",
+          "3",
+          "--out",
+          out.string(),
+          "--quiet"};
 }
 
 }  // namespace
 
 TEST_F(CliTest, SigintStopsAnEvalWithinASecondWithStatus130AndThePreviousOutputKept) {
   const fs::path out = dir_ / "eval";
-  ASSERT_EQ(run("eval --scenario " + source("scenarios/s3.yaml") +
-                " --runs 2 --seed 3 --quiet --out " + out.string())
-                .code,
-            0);
+  ASSERT_EQ(run(evalLine(2, out)).code, 0);
   const auto before = snapshot(out);
   // 3000 runs x 3 configurations take about a minute on the 2-core machine.
   const Stopped s = signalWhileRunning(evalArgs(3000, out), dir_ / "eval.log", SIGINT);
@@ -154,10 +165,10 @@ TEST_F(CliTest, SigintStopsAnEvalWithinASecondWithStatus130AndThePreviousOutputK
 
 TEST_F(CliTest, SigtermStopsACompareWithStatus143AndNoOutput) {
   const fs::path out = dir_ / "cmp";
-  const Stopped s = signalWhileRunning({"compare", "--root", source(""), "--scenarios", "s3,s2",
-                                        "--runs", "2000", "--configs", "improved-astar+rpp",
-                                        "--out", out.string(), "--quiet"},
-                                       dir_ / "cmp.log", SIGTERM);
+  const Stopped s =
+      signalWhileRunning({"compare", "--root", source(""), "--scenarios", "s3,s2", "--runs", "2000",
+                          "--configs", "improved-astar+rpp", "--out", out.string(), "--quiet"},
+                         dir_ / "cmp.log", SIGTERM);
   ASSERT_TRUE(WIFEXITED(s.status)) << readFile(dir_ / "cmp.log");
   EXPECT_EQ(WEXITSTATUS(s.status), 143);
   EXPECT_LT(s.seconds, 5.0);
@@ -166,12 +177,7 @@ TEST_F(CliTest, SigtermStopsACompareWithStatus143AndNoOutput) {
 
 TEST_F(CliTest, SigkillAtAnyPointLeavesThePreviousOutputOrTheNewOneComplete) {
   const fs::path out = dir_ / "eval";
-  const auto previous = [&] {
-    ASSERT_EQ(run("eval --scenario " + source("scenarios/s3.yaml") +
-                  " --runs 2 --seed 3 --quiet --out " + out.string())
-                  .code,
-              0);
-  };
+  const auto previous = [&] { ASSERT_EQ(run(evalLine(2, out)).code, 0); };
   // The new run's duration T, measured on this machine as it is loaded now; then kills at
   // fractions of T: while loading, running episodes, writing, or after it finished. Whatever
   // the moment, the folder holds one run's complete output.
@@ -213,10 +219,7 @@ TEST_F(CliTest, AFailedWriteNamesTheFileAndTheReasonExits2AndKeepsThePreviousOut
   // file passes 4 KiB; runs.csv of 60 runs is about 45 KiB. SIGXFSZ is ignored, as it would be
   // for a write that fails with ENOSPC.
   const fs::path out = dir_ / "eval";
-  ASSERT_EQ(run("eval --scenario " + source("scenarios/s3.yaml") +
-                " --runs 2 --seed 3 --quiet --out " + out.string())
-                .code,
-            0);
+  ASSERT_EQ(run(evalLine(2, out)).code, 0);
   const auto before = snapshot(out);
   const std::string cmd = "ulimit -f 4; trap '' XFSZ; exec " + std::string(OFNAV_CLI) +
                           " eval --scenario " + source("scenarios/s3.yaml") +
@@ -261,10 +264,7 @@ TEST_F(CliTest, AFolderThatCannotBeWrittenIsNamedWithExit2) {
   const fs::path locked = dir_ / "locked";
   fs::create_directories(locked);
   const fs::path previous = locked / "previous";
-  ASSERT_EQ(run("eval --scenario " + source("scenarios/s3.yaml") +
-                " --runs 2 --seed 3 --quiet --out " + previous.string())
-                .code,
-            0);
+  ASSERT_EQ(run(evalLine(2, previous)).code, 0);
   const auto before = snapshot(previous);
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
                               fs::perms::group_exec | fs::perms::others_read |
@@ -292,9 +292,9 @@ TEST_F(CliTest, AFolderOfOtherFilesIsNotReplaced) {
   const fs::path out = dir_ / "cmp";
   fs::create_directories(out);
   { std::ofstream(out / "notes.txt") << "x"; }
-  const auto r = run("compare --root " + source("") +
-                     " --scenarios small_traffic --runs 1 --configs improved-astar+rpp --out " +
-                     out.string());
+  const auto r =
+      run("compare --root " + source("") +
+          " --scenarios small_traffic --runs 1 --configs improved-astar+rpp --out " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--out: " + out.string()));
   EXPECT_THAT(r.err, HasSubstr("'notes.txt'"));

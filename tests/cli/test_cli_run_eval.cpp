@@ -229,8 +229,8 @@ TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
   r = run("eval --scenario " + small + " --runs 1 --configs improved-astar+ofmpc --out " +
           (dir_ / "plain" / "x").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr((dir_ / "plain" / "x").string() + ": '" +
-                               (dir_ / "plain").string() + "' is not a folder"));
+  EXPECT_THAT(r.err, HasSubstr((dir_ / "plain" / "x").string() + ": '" + (dir_ / "plain").string() +
+                               "' is not a folder"));
   // --png and --trace into a folder that does not exist: refused before the episode runs.
   for (const char* flag : {"--png", "--trace"}) {
     r = run("run --scenario " + small + " --seed 1 --config improved-astar+ofmpc " + flag + " " +

@@ -80,10 +80,10 @@ TEST(RunConfigs, ParseAndRejectWithTheKnownNames) {
   };
   EXPECT_NE(message("dijkstra+ofmpc").find("unknown planner 'dijkstra' (known: astar"),
             std::string::npos);
-  EXPECT_NE(
-      message("astar+teb")
-          .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi, ofnav-mpc, oracle)"),
-      std::string::npos);
+  EXPECT_NE(message("astar+teb")
+                .find("unknown controller 'teb' (known: ofmpc, neural-ofmpc, dwa, rpp, mppi, "
+                      "ofnav-mpc, oracle)"),
+            std::string::npos);
   EXPECT_NE(message("astar").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc+x").find("expected PLANNER+CONTROLLER"), std::string::npos);
   EXPECT_NE(message("astar+ofmpc,astar+ofmpc").find("listed twice"), std::string::npos);
@@ -431,8 +431,8 @@ TEST(Evaluation, AStopRequestedBeforeAnEpisodeStopsItBeforeItPlans) {
   const Scenario scenario = io::loadScenario(scenarioPath("small_traffic.yaml"));
   std::stop_source stop;
   stop.request_stop();
-  EXPECT_THROW(runScenarioEpisode(scenario, parseRunConfig("improved-astar+rpp"), 1, false,
-                                  nullptr, stop.get_token()),
+  EXPECT_THROW(runScenarioEpisode(scenario, parseRunConfig("improved-astar+rpp"), 1, false, nullptr,
+                                  stop.get_token()),
                Cancelled);
 }
 

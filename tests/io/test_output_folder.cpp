@@ -7,8 +7,9 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <string>
 
+#include "io_test_util.hpp"
 #include "ofnav/io/output_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -16,20 +17,8 @@ using ofnav::io::OutputFolder;
 
 namespace {
 
-fs::path scratchDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ofnav_outfolder_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ofnav::io::test::readFile;
+using ofnav::io::test::TempDir;
 
 std::size_t count(const fs::path& dir) {
   return static_cast<std::size_t>(
@@ -39,7 +28,8 @@ std::size_t count(const fs::path& dir) {
 }  // namespace
 
 TEST(OutputFolder, NothingAppearsBeforeCommitAndAnAbandonedFolderLeavesNothing) {
-  const fs::path dir = scratchDir("abandon");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   {
     OutputFolder out(dir / "a" / "b", "test");
     out.write("x.txt", "1");
@@ -47,25 +37,25 @@ TEST(OutputFolder, NothingAppearsBeforeCommitAndAnAbandonedFolderLeavesNothing) 
     EXPECT_FALSE(fs::exists(dir / "a" / "b"));
   }
   EXPECT_EQ(count(dir), 0u);  // the staging folder and the parent "a" it made are gone
-  fs::remove_all(dir);
 }
 
 TEST(OutputFolder, CommitPutsEveryFileInPlaceWithTheMarker) {
-  const fs::path dir = scratchDir("commit");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   OutputFolder out(dir / "o", "the provenance");
   out.write("x.txt", "1");
   out.write("sub/y.txt", "2");
   out.commit();
-  EXPECT_EQ(readAll(dir / "o" / "x.txt"), "1");
-  EXPECT_EQ(readAll(dir / "o" / "sub" / "y.txt"), "2");
-  EXPECT_NE(readAll(dir / "o" / ofnav::io::kOutputMarker).find("the provenance"),
+  EXPECT_EQ(readFile(dir / "o" / "x.txt"), "1");
+  EXPECT_EQ(readFile(dir / "o" / "sub" / "y.txt"), "2");
+  EXPECT_NE(readFile(dir / "o" / ofnav::io::kOutputMarker).find("the provenance"),
             std::string::npos);
   EXPECT_EQ(count(dir), 1u);  // no staging folder left
-  fs::remove_all(dir);
 }
 
 TEST(OutputFolder, ReplacesAnEarlierOutputAsAWhole) {
-  const fs::path dir = scratchDir("replace");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   {
     OutputFolder first(dir / "o", "first");
     first.write("old.txt", "old");
@@ -75,17 +65,17 @@ TEST(OutputFolder, ReplacesAnEarlierOutputAsAWhole) {
   {
     OutputFolder second(dir / "o", "second");
     second.write("keep.txt", "v2");
-    EXPECT_EQ(readAll(dir / "o" / "keep.txt"), "v1");  // until commit
+    EXPECT_EQ(readFile(dir / "o" / "keep.txt"), "v1");  // until commit
     second.commit();
   }
   EXPECT_FALSE(fs::exists(dir / "o" / "old.txt"));
-  EXPECT_EQ(readAll(dir / "o" / "keep.txt"), "v2");
+  EXPECT_EQ(readFile(dir / "o" / "keep.txt"), "v2");
   EXPECT_EQ(count(dir), 1u);
-  fs::remove_all(dir);
 }
 
 TEST(OutputFolder, RefusesAFileAndAFolderOfOtherFilesButTakesAnEmptyOne) {
-  const fs::path dir = scratchDir("refuse");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   { std::ofstream(dir / "file") << "x"; }
   fs::create_directories(dir / "theirs");
   { std::ofstream(dir / "theirs" / "notes.txt") << "x"; }
@@ -101,22 +91,22 @@ TEST(OutputFolder, RefusesAFileAndAFolderOfOtherFilesButTakesAnEmptyOne) {
   OutputFolder empty(dir / "empty", "t");
   empty.write("a.txt", "a");
   empty.commit();
-  EXPECT_EQ(readAll(dir / "empty" / "a.txt"), "a");
-  EXPECT_EQ(readAll(dir / "theirs" / "notes.txt"), "x");
-  fs::remove_all(dir);
+  EXPECT_EQ(readFile(dir / "empty" / "a.txt"), "a");
+  EXPECT_EQ(readFile(dir / "theirs" / "notes.txt"), "x");
 }
 
 TEST(OutputFolder, RefusesPathsThatLeaveTheFolder) {
-  const fs::path dir = scratchDir("escape");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   OutputFolder out(dir / "o", "t");
   EXPECT_THROW(out.add("../x"), std::invalid_argument);
   EXPECT_THROW(out.add("/etc/x"), std::invalid_argument);
   EXPECT_THROW(out.add(""), std::invalid_argument);
-  fs::remove_all(dir);
 }
 
 TEST(OutputFolder, TheStagingFolderOfAKilledRunIsRemovedByTheNextOne) {
-  const fs::path dir = scratchDir("stale");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   // A pid that no longer runs: a child that has exited and been reaped.
   const pid_t child = ::fork();
   if (child == 0) ::_exit(0);
@@ -136,7 +126,6 @@ TEST(OutputFolder, TheStagingFolderOfAKilledRunIsRemovedByTheNextOne) {
   OutputFolder out(dir / "o", "t");
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(live));
-  fs::remove_all(dir);
 }
 
 // Exits 0 when a write past the file size limit fails naming the file and the reason, and
@@ -160,7 +149,7 @@ TEST(OutputFolder, TheStagingFolderOfAKilledRunIsRemovedByTheNextOne) {
 
 TEST(OutputFolder, AFailedWriteNamesTheDestinationFileAndTheReason) {
   // The process's file size limit stands in for a full disk: write() fails (EFBIG) past 1 KiB.
-  const fs::path dir = scratchDir("full");
+  const TempDir tmp;
+  const fs::path& dir = tmp.path();
   EXPECT_EXIT(writePastTheSizeLimit(dir), ::testing::ExitedWithCode(0), "");
-  fs::remove_all(dir);
 }

@@ -1,7 +1,7 @@
 // All-or-nothing output: files are written next to their destination under a temporary name,
-// flushed to disk, and renamed into place only when every file of the group was written. A failure (or an
-// exception before commit()) removes the temporaries, and the folders the group created, so no
-// half-written output is left behind.
+// flushed to disk, and renamed into place only when every file of the group was written. A failure
+// (or an exception before commit()) removes the temporaries, and the folders the group created, so
+// no half-written output is left behind.
 #pragma once
 
 #include <filesystem>
