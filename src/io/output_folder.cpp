@@ -165,6 +165,9 @@ void OutputFolder::commit() {
   syncTree(staging_, destination_);
   std::error_code ec;
   const bool exists = fs::exists(destination_, ec);
+  if (exists && !fs::is_directory(destination_, ec)) {  // put there while this run worked
+    throw std::runtime_error(destination_.string() + ": exists and is not a folder");
+  }
   bool swapped = false;
   if (!exists) {
     if (::rename(staging_.c_str(), destination_.c_str()) == 0) {
