@@ -32,6 +32,17 @@ bool processGone(long pid) {
   return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
+std::string stagedPrefix(const fs::path& destination, const char* kind) {
+  std::string prefix(1, '.');
+  prefix += destination.filename().string();
+  prefix += ".ofnav-";
+  prefix += kind;
+  prefix += '-';
+  prefix += stagingHost();
+  prefix += '-';
+  return prefix;
+}
+
 void removeLeftovers(const fs::path& folder, const std::string& prefix) {
   std::error_code ec;
   for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::end(it); it.increment(ec)) {
@@ -48,20 +59,6 @@ void removeLeftovers(const fs::path& folder, const std::string& prefix) {
 }
 
 }  // namespace detail
-
-namespace {
-
-// ".NAME.ofnav-tmp-HOST-": the hidden temporaries of `destination` written on this machine.
-std::string temporaryPrefix(const fs::path& destination) {
-  std::string prefix(1, '.');
-  prefix += destination.filename().string();
-  prefix += ".ofnav-tmp-";
-  prefix += detail::stagingHost();
-  prefix += '-';
-  return prefix;
-}
-
-}  // namespace
 
 void writeAndSync(const fs::path& path, const std::string& content, const fs::path& shown) {
   const fs::path& name = shown.empty() ? path : shown;
@@ -168,9 +165,10 @@ fs::path AtomicOutputGroup::add(const fs::path& destination) {
   }
   // The temporary sits in the destination's folder so that rename() is atomic; hidden, and
   // named after this process so that the next writer removes it if this one is killed.
-  detail::removeLeftovers(parent, temporaryPrefix(destination));
-  const fs::path tmp = parent / (temporaryPrefix(destination) + std::to_string(::getpid()) + "-" +
-                                 std::to_string(entries_.size()));
+  detail::removeLeftovers(parent, detail::stagedPrefix(destination, "tmp"));
+  const fs::path tmp =
+      parent / (detail::stagedPrefix(destination, "tmp") + std::to_string(::getpid()) + "-" +
+                std::to_string(entries_.size()));
   entries_.push_back({tmp, destination});
   return tmp;
 }

@@ -20,16 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// ".NAME.ofnav-staging-HOST-": the staging folders of `destination` made on this machine.
-std::string stagingPrefix(const fs::path& destination) {
-  std::string prefix(1, '.');
-  prefix += destination.filename().string();
-  prefix += ".ofnav-staging-";
-  prefix += detail::stagingHost();
-  prefix += '-';
-  return prefix;
-}
-
 void syncTree(const fs::path& root, const fs::path& shown_root) {
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::end(it);
@@ -60,7 +50,7 @@ OutputFolder::OutputFolder(const fs::path& destination, std::string provenance)
     throw std::invalid_argument(destination.string() + ": cannot be replaced as an output folder");
   }
   destination_ = d;
-  staging_ = d.parent_path() / (stagingPrefix(d) + std::to_string(::getpid()));
+  staging_ = d.parent_path() / (detail::stagedPrefix(d, "staging") + std::to_string(::getpid()));
   if (fs::exists(d, ec)) {
     if (!fs::is_directory(d, ec)) {
       throw std::invalid_argument(destination.string() + ": exists and is not a folder");
@@ -87,7 +77,7 @@ OutputFolder::OutputFolder(const fs::path& destination, std::string provenance)
     throw std::invalid_argument(e.what());
   }
   if (fs::is_directory(d.parent_path(), ec)) {
-    detail::removeLeftovers(d.parent_path(), stagingPrefix(d));
+    detail::removeLeftovers(d.parent_path(), detail::stagedPrefix(d, "staging"));
   }
 }
 
