@@ -12,6 +12,7 @@ option(OFNAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehavio
 option(OFNAV_WITH_TORCH "Build Neural-OFMPC training (ofnav train) when libtorch is found" ON)
 option(OFNAV_WITH_OMPL "Build the rrt-star planner (ofnav::ompl: OMPL's RRT*) if OMPL is found" ON)
 option(OFNAV_FUZZ "Build the libFuzzer harnesses under fuzz/ (clang; scripts/fuzz.sh)" OFF)
+option(OFNAV_WITH_PYTHON "Build the Python module ofnav._core (python/) when pybind11 is found" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,6 +40,33 @@ endif()
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# The Python module (python/) links the static libraries into a shared object, so they are
+# compiled as position-independent code when it is built. -fno-semantic-interposition keeps
+# GCC's inlining what it is without -fPIC (the libraries are never interposed), so the CLI's
+# results do not depend on whether the module is built.
+set(OFNAV_HAVE_PYTHON OFF)
+if(OFNAV_WITH_PYTHON AND OFNAV_BUILD_APPS AND NOT OFNAV_SANITIZE AND NOT OFNAV_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    # Debian's interpreter, the one python3-numpy and python3-pytest are installed for.
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(OFNAV_HAVE_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
+    message(STATUS "ofnav: pybind11 ${pybind11_VERSION} and Python ${Python_VERSION} found, "
+                   "building the Python module")
+  else()
+    message(STATUS "ofnav: pybind11 or the Python headers not found, the Python module is "
+                   "disabled (apt install pybind11-dev python3-dev python3-numpy)")
+  endif()
+endif()
 
 # ---------------------------------------------------------------------------
 # ofnav::core — framework-free: std + Eigen only.
@@ -250,6 +278,11 @@ endif()
 
 if(OFNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# After enable_testing(): python/ adds the pytest suite to CTest.
+if(OFNAV_HAVE_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(OFNAV_INSTALL)

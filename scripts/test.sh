@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite:
-#  1. the Release build with every test (core, io, plot, CLI, packaging), via CTest;
+#  1. the Release build with every test (core, io, plot, CLI, packaging, and the Python
+#     module's pytest suite, python/tests), via CTest;
 #  2. every test again under AddressSanitizer + UndefinedBehaviorSanitizer (core, io, plot, eval,
 #     OMPL, and the CLI tests, which then run the sanitized ofnav), except the training tests:
 #     libtorch is not built with the sanitizers (docs/robustness.md#sanitizers);
@@ -27,10 +28,16 @@ fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build build -j"$jobs"
+# install-deps.sh installed pybind11, so a build without the Python module is a broken setup.
+if ! compgen -G "build/python/ofnav/_core*.so" >/dev/null; then
+  echo "test.sh: the Python module was not built (see 'ofnav:' lines of the cmake output)" >&2
+  exit 1
+fi
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOFNAV_SANITIZE=ON \
-  -DOFNAV_BUILD_APPS=ON -DOFNAV_WITH_TORCH=OFF -DOFNAV_BUILD_BENCHMARKS=OFF -DOFNAV_INSTALL=OFF \
+  -DOFNAV_BUILD_APPS=ON -DOFNAV_WITH_TORCH=OFF -DOFNAV_WITH_PYTHON=OFF -DOFNAV_BUILD_BENCHMARKS=OFF \
+  -DOFNAV_INSTALL=OFF \
   "${launcher[@]}" "${asan_flags[@]}"
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp" \

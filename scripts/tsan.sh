@@ -17,7 +17,8 @@ fi
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS=-fsanitize=thread -fdebug-prefix-map=$PWD=." \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread \
-  -DOFNAV_WITH_TORCH=OFF -DOFNAV_BUILD_BENCHMARKS=OFF -DOFNAV_INSTALL=OFF "${launcher[@]}" \
+  -DOFNAV_WITH_TORCH=OFF -DOFNAV_WITH_PYTHON=OFF -DOFNAV_BUILD_BENCHMARKS=OFF \
+  -DOFNAV_INSTALL=OFF "${launcher[@]}" \
   > build-tsan.log 2>&1 || { cat build-tsan.log >&2; exit 1; }
 cmake --build build-tsan --target ofnav_eval_tests -j"$jobs" >> build-tsan.log 2>&1 ||
   { tail -50 build-tsan.log >&2; exit 1; }

@@ -15,9 +15,9 @@ std::string readWholeFile(const std::filesystem::path& file, std::string_view wh
   const std::string prefix = what.empty() ? "cannot open" : "cannot open " + std::string(what);
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
-    throw FormatError(file, "", prefix + ": file does not exist");
+    throw FileAccessError(file, prefix + ": file does not exist", ENOENT);
   if (std::filesystem::is_directory(file, ec)) {
-    throw FormatError(file, "", prefix + ": it is a directory, not a file");
+    throw FileAccessError(file, prefix + ": it is a directory, not a file", EISDIR);
   }
   const auto too_large = [&] {
     return FormatError(file, "",
@@ -29,7 +29,10 @@ std::string readWholeFile(const std::filesystem::path& file, std::string_view wh
     throw too_large();
   }
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw FormatError(file, "", prefix + ": " + std::strerror(errno));
+  if (!in) {
+    const int error = errno;
+    throw FileAccessError(file, prefix + ": " + std::strerror(error), error);
+  }
   // Read in blocks up to the limit: a device or pipe (/dev/zero) has no size to check first.
   std::string bytes;
   char block[1 << 16];

@@ -22,4 +22,17 @@ class FormatError : public std::runtime_error {
   std::string location_;
 };
 
+/// A file that could not be opened at all: missing, a directory, or not readable.
+/// errorNumber() is the system's reason (ENOENT, EISDIR, EACCES, ...), so an adapter can tell
+/// a missing file from a malformed one (the Python module raises FileNotFoundError for it).
+class FileAccessError : public FormatError {
+ public:
+  FileAccessError(const std::filesystem::path& file, const std::string& message, int error_number)
+      : FormatError(file, "", message), error_number_(error_number) {}
+  int errorNumber() const { return error_number_; }
+
+ private:
+  int error_number_;
+};
+
 }  // namespace ofnav::io
