@@ -58,6 +58,8 @@ if(OFNAV_WITH_PYTHON AND OFNAV_BUILD_APPS AND NOT OFNAV_SANITIZE AND NOT OFNAV_F
   endif()
   if(pybind11_FOUND)
     set(OFNAV_HAVE_PYTHON ON)
+    set(OFNAV_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+        "Where `cmake --install` puts the ofnav Python package (relative to the prefix)")
     set(CMAKE_POSITION_INDEPENDENT_CODE ON)
     add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-semantic-interposition>)
     message(STATUS "ofnav: pybind11 ${pybind11_VERSION} and Python ${Python_VERSION} found, "

@@ -11,6 +11,7 @@ pybind11_add_module(ofnav_python MODULE NO_EXTRAS
   src/planning.cpp
   src/control.cpp
   src/scenarios.cpp
+  src/session.cpp
 )
 set(OFNAV_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/ofnav)
 set_target_properties(ofnav_python PROPERTIES
@@ -44,18 +45,23 @@ add_custom_target(ofnav_python_package ALL
 add_dependencies(ofnav_python ofnav_python_package)
 
 if(OFNAV_INSTALL)
-  set(OFNAV_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
-      "Where `cmake --install` puts the ofnav Python package (relative to the prefix)")
   install(TARGETS ofnav_python LIBRARY DESTINATION ${OFNAV_PYTHON_INSTALL_DIR}/ofnav)
   install(FILES ${OFNAV_PYTHON_SOURCES} DESTINATION ${OFNAV_PYTHON_INSTALL_DIR}/ofnav)
   install(FILES ${OFNAV_PYTHON_MODEL} DESTINATION ${OFNAV_PYTHON_INSTALL_DIR}/ofnav/models)
 endif()
 
 if(OFNAV_BUILD_TESTS)
-  # pytest over python/tests (and the examples), against this build's module and CLI.
+  # pytest over python/tests (the examples included), against this build's module and CLI. The
+  # tests marked `serial` measure that two threads run faster than one: they run alone.
+  set(OFNAV_PYTEST_ENV
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;OFNAV_CLI=$<TARGET_FILE:ofnav>;OFNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   add_test(NAME python.pytest
-    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;OFNAV_CLI=$<TARGET_FILE:ofnav>;OFNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    TIMEOUT 900)
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider -m "not serial"
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  add_test(NAME python.pytest_serial
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider -m serial
+            ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.pytest python.pytest_serial PROPERTIES
+    ENVIRONMENT "${OFNAV_PYTEST_ENV}" TIMEOUT 900)
+  set_tests_properties(python.pytest_serial PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -58,6 +58,7 @@ from ._core import (
     register_controller,
     run_seed,
 )
+from .env import NavEnv, Reward
 
 __all__ = [
     "CellState",
@@ -73,6 +74,7 @@ __all__ = [
     "FormatError",
     "HAVE_OMPL",
     "MapGenerationFailed",
+    "NavEnv",
     "OccupancyGrid",
     "PlanResult",
     "PlanStatus",
@@ -81,6 +83,7 @@ __all__ = [
     "Pose2",
     "ReferencePath",
     "ResidualModel",
+    "Reward",
     "Scenario",
     "UnknownCells",
     "controller_names",

@@ -22,6 +22,7 @@ void bindMaps(py::module_& m);
 void bindPlanning(py::module_& m);
 void bindControl(py::module_& m);
 void bindScenarios(py::module_& m);
+void bindSession(py::module_& m);
 
 /// An (N, 2) float64 array of points (a copy).
 py::array_t<double> pointsToArray(const std::vector<Vec2>& points);

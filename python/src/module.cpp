@@ -20,4 +20,5 @@ PYBIND11_MODULE(_core, m) {
   ofnav::python::bindPlanning(m);
   ofnav::python::bindControl(m);
   ofnav::python::bindScenarios(m);
+  ofnav::python::bindSession(m);
 }

@@ -11,9 +11,9 @@ namespace ofnav::python {
 
 namespace {
 
-/// A planner with the map it plans on (kept alive with it).
+/// A planner with the map it plans on (make_planner keeps the map's Python object alive).
 struct PyPlanner {
-  std::shared_ptr<const PlanningMap> map;
+  const PlanningMap* map = nullptr;
   std::unique_ptr<GlobalPlanner> planner;
 };
 
@@ -141,15 +141,14 @@ void bindPlanning(py::module_& m) {
   m.def("planner_names", &plannerNames, "Every registered planner, built-in first.");
   m.def(
       "make_planner",
-      [](const std::string& name, std::shared_ptr<PlanningMap> map, py::kwargs settings) {
-        if (!map) throw std::invalid_argument("make_planner: map is None");
-        const PlannerSettings s = plannerSettings(*map, settings);
+      [](const std::string& name, const PlanningMap& map, py::kwargs settings) {
+        const PlannerSettings s = plannerSettings(map, settings);
         PyPlanner p;
-        p.planner = makePlanner(name, *map, s);
-        p.map = std::move(map);
+        p.planner = makePlanner(name, map, s);
+        p.map = &map;
         return p;
       },
-      py::arg("name"), py::arg("map"),
+      py::arg("name"), py::arg("map"), py::keep_alive<0, 2>(),
       "Builds a planner by name on a PlanningMap. The keyword arguments are a scenario's "
       "planner keys (planner_parameters()); unknown keys raise ValueError.");
   m.def(

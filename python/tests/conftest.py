@@ -15,6 +15,10 @@ SOURCE_DIR = Path(os.environ.get("OFNAV_SOURCE_DIR", Path(__file__).resolve().pa
 CLI = os.environ.get("OFNAV_CLI", str(SOURCE_DIR / "build" / "ofnav"))
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "serial: measures parallel speed-up; CTest runs it alone")
+
+
 @pytest.fixture(scope="session")
 def source_dir() -> Path:
     return SOURCE_DIR

@@ -37,6 +37,7 @@ def episodes(scenario, seeds):
         ofnav.run_episode(scenario, seed, config="improved-astar+ofmpc", trace=False)
 
 
+@pytest.mark.serial
 def test_two_threads_run_episodes_faster_than_one(s3):
     seeds = list(range(8))
     ratios = []

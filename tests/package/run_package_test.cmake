@@ -40,3 +40,18 @@ message(STATUS "consumer: ${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the consumer failed: ${rc}")
 endif()
+
+# The Python package, when built: importable from the prefix alone (outside the source and build
+# trees), with its shipped model.
+if(PYTHON_EXECUTABLE)
+  set(site ${WORK_DIR}/prefix/${PYTHON_INSTALL_DIR})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} PYTHONDONTWRITEBYTECODE=1
+                          ${PYTHON_EXECUTABLE} -c
+                          "import ofnav; assert ofnav.__file__.startswith('${site}'), ofnav.__file__; print(ofnav.load_model(ofnav.default_model_path()), len(ofnav.planner_names()))"
+                  WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  message(STATUS "python: ${out}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "importing the installed Python package failed: ${err}")
+  endif()
+endif()

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stop_token>
 #include <string_view>
 #include <vector>
@@ -96,16 +97,79 @@ struct EpisodeResult {
   int collided_obstacle = -1;  ///< index of the obstacle hit (CollisionDynamic), else -1
 };
 
-/// Runs one episode. The planner plans from config.start to config.goal (timed); the controller
-/// tracks the dense reference. Each step: perceive (the controller gets the obstacles' true
-/// states, plus config.perception noise when enabled), compute (timed on a steady clock), move the
-/// robot exactly along the arc, move the obstacles (which see the robot's new disc, for those
-/// that react to it: ObstacleReaction), then check for collisions (exact distance to
-/// static obstacles; disc overlap with present obstacles) and for the goal. With
-/// config.recovery enabled, `replanner` builds the planner a blocked robot replans with
-/// (sim/recovery.hpp); throws std::invalid_argument when it is enabled and `replanner` is empty,
-/// or when keep_trace asks for more than kMaxTracedObstacleStates; throws Cancelled when
-/// config.stop is triggered (checked before planning and at every step).
+/// One episode advanced a step at a time, for a caller that chooses each command itself (the
+/// Python environment); runEpisode() below is this loop with the controller choosing them.
+///
+/// The constructor plans once (timed) and, when a path was found, resets `controller` on its
+/// dense reference. Then, while running(): input() is what a controller sees at this step
+/// (perceived obstacles: perception noise is drawn once per step), and advance() applies the
+/// command chosen for it: it records the step, lets the recovery replan (resetting
+/// `controller` on a new path, as its reference changed), moves the robot exactly along the arc
+/// and the obstacles after it (they see its new disc), and checks for collisions (exact
+/// distance to static obstacles; disc overlap with present obstacles), the goal and the step
+/// limit. finish() completes the metrics (the controller's counters included) and hands the
+/// result over, once.
+///
+/// Throws as runEpisode does: std::invalid_argument for an invalid config, a trace over
+/// kMaxTracedObstacleStates, or the recovery on with no replanner. The map, planner, controller
+/// and obstacles must outlive the stepper.
+class EpisodeStepper {
+ public:
+  EpisodeStepper(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
+                 std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
+                 const EpisodeConfig& config, bool keep_trace = false,
+                 const PlannerOnMap& replanner = {});
+  EpisodeStepper(const EpisodeStepper&) = delete;
+  EpisodeStepper& operator=(const EpisodeStepper&) = delete;
+
+  /// Planned, not ended by a collision or the goal, and below max_steps.
+  bool running() const { return running_; }
+  /// The control step's input (pose, previous command, perceived obstacles, step index);
+  /// valid until advance(). Only while running().
+  const ControlInput& input();
+  /// Applies `control` (chosen for input()) and moves the world one step. `step_time_s` is the
+  /// time the caller took to choose it (the metrics' controller time). Only while running().
+  void advance(const ControlResult& control, double step_time_s = 0.0);
+
+  /// The metrics so far (outcome: Timeout while running).
+  const EpisodeMetrics& metrics() const { return result_.metrics; }
+  const Pose2& pose() const { return pose_; }
+  const UnicycleCommand& previous() const { return previous_; }
+  /// The reference being tracked (the recovery's latest path once it replanned). Only after a
+  /// successful plan.
+  const ReferencePath& reference() const { return *reference_; }
+  const EpisodeConfig& config() const { return config_; }
+  /// New paths the recovery switched to so far.
+  std::size_t replans() const { return result_.replanned.size(); }
+  /// The result; the stepper is spent afterwards.
+  EpisodeResult finish();
+
+ private:
+  const PlanningMap& map_;
+  Controller& controller_;
+  std::vector<std::unique_ptr<ObstacleMotion>>& obstacles_;
+  const EpisodeConfig& config_;
+  bool keep_trace_;
+  EpisodeResult result_;
+  std::optional<ReferencePath> reference_;
+  std::optional<BlockedRecovery> recovery_;
+  Pose2 pose_{};
+  UnicycleCommand previous_{};
+  std::vector<ObstacleState> perceived_;
+  Rng perception_rng_;
+  ControlInput input_{};
+  bool perceived_this_step_ = false;
+  bool running_ = false;
+  int step_ = 0;
+  double speed_sum_ = 0.0;
+  double tracking_sum_ = 0.0;
+};
+
+/// Runs one episode: an EpisodeStepper whose commands `controller` computes, each call timed on
+/// a steady clock. With config.recovery enabled, `replanner` builds the planner a blocked robot
+/// replans with (sim/recovery.hpp); throws std::invalid_argument when it is enabled and
+/// `replanner` is empty, or when keep_trace asks for more than kMaxTracedObstacleStates; throws
+/// Cancelled when config.stop is triggered (checked before planning and at every step).
 EpisodeResult runEpisode(const PlanningMap& map, GlobalPlanner& planner, Controller& controller,
                          std::vector<std::unique_ptr<ObstacleMotion>>& obstacles,
                          const EpisodeConfig& config, bool keep_trace = false,
