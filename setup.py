@@ -41,4 +41,6 @@ class CMakeBuild(build_ext):
                 shutil.copy2(item, target)
 
 
-setup(ext_modules=[Extension("ofnav._core", sources=[])], cmdclass={"build_ext": CMakeBuild})
+setup(ext_modules=[Extension("ofnav._core", sources=[])], cmdclass={"build_ext": CMakeBuild},
+      # setuptools' own staging stays out of build/, the CMake build folder.
+      options={"build": {"build_base": "build-pip/setuptools"}, "egg_info": {"egg_base": "build-pip"}})
