@@ -7,7 +7,9 @@
 2. A Python controller run by the C++ episode runner: a trivial Controller subclass against
    the C++ rpp on the same episodes, per step.
 3. evaluate() of RUNS S3 runs from Python against `ofnav eval` with the same configurations,
-   seed and thread count, alternated REPEATS times; medians and their ratio.
+   seed and thread count (printing its table, without --out: no files to fsync), alternated
+   REPEATS times; medians and their ratio. One more CLI run with --out checks that runs.csv is
+   the same.
 """
 
 import argparse
@@ -26,11 +28,11 @@ ROOT = Path(__file__).resolve().parents[1]
 CLI = os.environ.get("OFNAV_CLI", str(ROOT / "build" / "ofnav"))
 
 
-def compute_cost(scenario, calls=20000):
+def compute_cost(scenario, name, calls=20000):
     inst = scenario.instantiate(ofnav.run_seed(1, 0))
     planner = ofnav.make_planner("improved-astar", scenario.map)
     path = planner.plan(tuple(inst.start)[:2], inst.goal)
-    controller = ofnav.make_controller("ofnav-mpc", scenario.map, settings=scenario.controller_settings)
+    controller = ofnav.make_controller(name, scenario.map, settings=scenario.controller_settings)
     controller.reset(path.dense)
     pose, obstacles = tuple(inst.start), inst.obstacles
     for _ in range(100):
@@ -78,14 +80,17 @@ def evaluate_vs_cli(scenario_file, runs, repeats, threads):
         for k in range(repeats):
             t0 = time.perf_counter()
             subprocess.run([CLI, "eval", "--scenario", scenario_file, "--runs", str(runs),
-                            "--configs", configs, "--threads", str(threads), "--quiet",
-                            "--out", f"{tmp}/e{k}"], check=True, capture_output=True)
+                            "--configs", configs, "--threads", str(threads), "--quiet"],
+                           check=True, capture_output=True)
             cli.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             result = ofnav.evaluate(scenario, configs.split(","), runs=runs, threads=threads)
             result.runs_csv()
             py.append(time.perf_counter() - t0)
-        same = (Path(f"{tmp}/e0/runs.csv").read_text() == result.runs_csv())
+        subprocess.run([CLI, "eval", "--scenario", scenario_file, "--runs", str(runs),
+                        "--configs", configs, "--threads", str(threads), "--quiet",
+                        "--out", f"{tmp}/e"], check=True, capture_output=True)
+        same = (Path(f"{tmp}/e/runs.csv").read_text() == result.runs_csv())
     return statistics.median(py), statistics.median(cli), py, cli, same
 
 
@@ -98,11 +103,13 @@ def main():
     s3_file = str(ROOT / "scenarios" / "s3.yaml")
     s3 = ofnav.load_scenario(s3_file)
 
-    call, m = compute_cost(s3)
-    harness = ofnav.evaluate(s3, ["improved-astar+ofnav-mpc"], runs=10, threads=1).summaries[0]
-    print(f"compute() from Python, ofnav-mpc, {m} obstacles: {1e6 * call:.1f} us a call "
-          f"(median of 5 batches); the C++ step inside the runner: p50 "
-          f"{harness['step_time_us_p50']:.1f} us")
+    harness = ofnav.evaluate(s3, ["improved-astar+ofnav-mpc", "improved-astar+rpp"], runs=10,
+                             threads=1).summaries
+    for name, summary in zip(("ofnav-mpc", "rpp"), harness):
+        call, m = compute_cost(s3, name)
+        print(f"compute() from Python, {name}, {m} obstacles: {1e6 * call:.2f} us a call "
+              f"(median of 5 batches of the first state); the C++ step inside the runner: p50 "
+              f"{summary['step_time_us_p50']:.2f} us (10 runs)")
 
     per_step = python_controller_cost(s3, 20)
     hold, rpp = per_step["improved-astar+bench-hold"], per_step["improved-astar+rpp"]

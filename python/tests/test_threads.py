@@ -1,5 +1,7 @@
 """The GIL is released while episodes, evaluations and plans run."""
 
+import os
+import signal
 import threading
 import time
 
@@ -57,3 +59,21 @@ def test_two_threads_run_episodes_faster_than_one(s3):
             break
     # On two free cores the ratio is about 0.5; with the GIL held it would be about 1.
     assert min(ratios) < 0.9, ratios
+
+
+@pytest.mark.parametrize("call", ["evaluate", "run_episode"])
+def test_ctrl_c_stops_a_long_call_with_keyboard_interrupt(s3, call):
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        if call == "evaluate":
+            ofnav.evaluate(s3, ["improved-astar+mppi"], runs=50, threads=1)
+        else:  # mppi takes about a millisecond a step: 12000 steps would take several seconds
+            for seed in range(20):
+                ofnav.run_episode(s3, seed, config="improved-astar+mppi", trace=False)
+    timer.join()
+    # 50 MPPI runs take about a minute; the stop comes within a control step of the signal.
+    assert time.perf_counter() - start < 3.0
+    # And the next call runs normally.
+    assert ofnav.run_episode(s3, 1, config="improved-astar+rpp", trace=False).steps > 0
