@@ -24,9 +24,11 @@ if(OFNAV_HAVE_OMPL)
   target_compile_definitions(ofnav_python PRIVATE OFNAV_HAVE_OMPL=1)
 endif()
 
-# The pure-Python files and the shipped model, copied next to the module at build time.
+# The pure-Python files, the type stubs of _core (_core.pyi, from mypy's stubgen: regenerate with
+# `PYTHONPATH=build/python stubgen -m ofnav._core -o python`; a test checks it is current) and
+# the shipped model, copied next to the module at build time.
 file(GLOB OFNAV_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ofnav/*.py
-     ${CMAKE_CURRENT_SOURCE_DIR}/ofnav/py.typed)
+     ${CMAKE_CURRENT_SOURCE_DIR}/ofnav/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/ofnav/py.typed)
 set(OFNAV_PYTHON_COPIES "")
 foreach(src IN LISTS OFNAV_PYTHON_SOURCES)
   get_filename_component(name ${src} NAME)

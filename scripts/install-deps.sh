@@ -26,8 +26,9 @@ packages=(
   # runtimes
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   # the Python module (python/, OFNAV_WITH_PYTHON): pybind11 and Debian's Python headers;
-  # NumPy at run time; pytest for python/tests; matplotlib for the examples
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  # NumPy at run time; pytest for python/tests; matplotlib for the examples; mypy's stubgen
+  # for the type stubs of ofnav._core (a test checks they are current)
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib mypy
 )
 
 missing=()

@@ -261,7 +261,7 @@ void bindControl(py::module_& m) {
       py::arg("path"), "Reads a Neural-OFMPC model file (.ofnn).");
 
   py::class_<Controller, PyController, std::shared_ptr<Controller>>(
-      m, "Controller",
+      m, "Controller", py::dynamic_attr(),
       "A local controller. Built-in ones come from make_controller(); a subclass defines "
       "reset(self, path) and compute(self, pose, previous, obstacles, step), returning "
       "(v, omega), (v, omega, status) or a ControlResult, and calls "
@@ -269,13 +269,21 @@ void bindControl(py::module_& m) {
       .def(py::init<std::string>(), py::arg("name"))
       .def_property_readonly("name", [](const Controller& c) { return std::string(c.name()); })
       .def(
-          "reset", [](Controller& c, const py::object& path) { c.reset(toReferencePath(path)); },
+          "reset",
+          [](py::object self, const py::object& path) {
+            py::cast<Controller&>(self).reset(toReferencePath(path));
+            self.attr("_ofnav_has_path") = true;  // compute() before any reset() is refused
+          },
           py::arg("path"),
           "Starts tracking a path: a ReferencePath or an (N, 2) array of points [m].")
       .def(
           "compute",
-          [](Controller& c, const py::object& pose, const py::object& previous,
+          [](py::object self, const py::object& pose, const py::object& previous,
              const py::object& obstacles, int step) {
+            if (!py::hasattr(self, "_ofnav_has_path")) {
+              throw std::runtime_error("Controller.compute: call reset(path) first");
+            }
+            Controller& c = py::cast<Controller&>(self);
             ControlInput input;
             input.pose = toPose(pose, "pose");
             const Vec2 prev = toPoint(previous, "previous");

@@ -36,3 +36,17 @@ def test_the_module_docstring_and_public_callables_have_docstrings():
     undocumented = [n for n in ofnav.__all__
                     if callable(getattr(ofnav, n)) and not (getattr(ofnav, n).__doc__ or "").strip()]
     assert not undocumented
+
+
+def test_the_type_stubs_of_the_module_are_current(tmp_path, source_dir):
+    # python/ofnav/_core.pyi is mypy's stubgen output for this build's module.
+    import subprocess
+    import sys
+
+    # Debian's mypy is compiled (mypyc): `python3 -m mypy.stubgen` does not run, its main() does.
+    subprocess.run([sys.executable, "-c", "import sys; from mypy.stubgen import main; main(sys.argv[1:])",
+                    "-m", "ofnav._core", "-o", str(tmp_path)], check=True, capture_output=True)
+    fresh = (tmp_path / "ofnav" / "_core.pyi").read_text()
+    shipped = (source_dir / "python" / "ofnav" / "_core.pyi").read_text()
+    assert fresh == shipped, ("python/ofnav/_core.pyi is stale: regenerate it with "
+                              "PYTHONPATH=build/python stubgen -m ofnav._core -o python")

@@ -303,3 +303,55 @@ TEST(Episode, EveryCommandRespectsTheLimitsOverWholeEpisodes) {
   }
   EXPECT_GT(steps_checked, 3000);
 }
+
+TEST(EpisodeStepper, PerceivesOnceAStepAndEndsLikeRunEpisode) {
+  // A still obstacle seen through noise (sigma 0.1 m): asking input() twice in one step gives
+  // the same draw, and a caller sending OFMPC's commands ends where runEpisode ends.
+  Corridor c;
+  c.config.perception = {0.1, 0.0};
+  c.config.perception_seed = 5;
+  auto planner = ofnav::makePlanner("improved-astar", c.map);
+  const ofnav::StaticWorld world(c.map.distanceField());
+  auto obstacle = [&] {
+    Obstacles o;
+    o.push_back(std::make_unique<ofnav::LinearMotion>(
+        world, ofnav::ObstacleState{{10.0, 3.3}, {0.0, 0.0}, 0.25, true}));
+    return o;
+  };
+  ofnav::Ofmpc a(c.map.distanceField(), c.config.limits, c.config.robot_radius_m, c.config.dt);
+  Obstacles oa = obstacle();
+  const auto expected = ofnav::runEpisode(c.map, *planner, a, oa, c.config);
+
+  ofnav::Ofmpc b(c.map.distanceField(), c.config.limits, c.config.robot_radius_m, c.config.dt);
+  Obstacles ob = obstacle();
+  ofnav::EpisodeStepper stepper(c.map, *planner, b, ob, c.config);
+  int steps = 0;
+  while (stepper.running()) {
+    const Vec2 first = stepper.input().obstacles[0].position;
+    EXPECT_EQ(stepper.input().obstacles[0].position, first);  // no second draw
+    EXPECT_EQ(stepper.input().step, steps);
+    stepper.advance(b.compute(stepper.input()));
+    ++steps;
+  }
+  const auto got = stepper.finish();
+  EXPECT_EQ(got.metrics.outcome, expected.metrics.outcome);
+  EXPECT_EQ(got.metrics.steps, expected.metrics.steps);
+  EXPECT_EQ(got.final_pose, expected.final_pose);
+  EXPECT_EQ(got.metrics.path_length_m, expected.metrics.path_length_m);
+  EXPECT_EQ(got.metrics.controller.steps, expected.metrics.controller.steps);
+  EXPECT_THROW(stepper.input(), std::logic_error);  // ended: nothing to perceive
+}
+
+TEST(EpisodeStepper, AFailedPlanEndsBeforeTheFirstStep) {
+  Corridor c;
+  c.config.goal = {50.0, 2.0};  // off the map
+  auto planner = ofnav::makePlanner("astar", c.map);
+  FixedCommand still({0.0, 0.0});
+  Obstacles none;
+  ofnav::EpisodeStepper stepper(c.map, *planner, still, none, c.config);
+  EXPECT_FALSE(stepper.running());
+  const auto r = stepper.finish();
+  EXPECT_EQ(r.metrics.outcome, EpisodeOutcome::PlanningFailed);
+  EXPECT_EQ(r.metrics.plan_status, ofnav::PlanStatus::GoalOutOfBounds);
+  EXPECT_EQ(r.metrics.steps, 0);
+}
