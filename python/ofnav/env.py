@@ -228,6 +228,11 @@ class NavEnv:
     def close(self) -> None:
         self._session = None
 
+    def __repr__(self) -> str:
+        return (f"NavEnv('{self.scenario.name}', controller_base={self.controller_base!r}, "
+                f"planner={self.planner!r}, observation={self.observation!r}, "
+                f"run_seed={self.run_seed})")
+
     # -- helpers ----------------------------------------------------------------------------
     @property
     def run_seed(self) -> Optional[int]:

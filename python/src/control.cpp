@@ -187,7 +187,11 @@ void bindControl(py::module_& m) {
             return f.isClear(Vec2(x, y), radius);
           },
           py::arg("x"), py::arg("y"), py::arg("radius"),
-          "True when a disc of that radius [m] at the point touches no obstacle.");
+          "True when a disc of that radius [m] at the point touches no obstacle.")
+      .def("__repr__", [](const DistanceField& f) {
+        return "DistanceField(" + std::to_string(f.width()) + "x" + std::to_string(f.height()) +
+               " cells, resolution=" + std::string(py::str(py::float_(f.resolution()))) + ")";
+      });
 
   py::enum_<ControlStatus>(m, "ControlStatus", "What a controller decided at one step.")
       .value("OK", ControlStatus::Ok)

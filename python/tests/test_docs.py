@@ -31,6 +31,12 @@ def test_every_public_name_is_documented(source_dir):
     assert not missing, f"not in docs/python.md: {missing}"
 
 
+def test_every_public_class_has_its_own_repr():
+    plain = [n for n in ofnav.__all__
+             if inspect.isclass(getattr(ofnav, n)) and getattr(ofnav, n).__repr__ is object.__repr__]
+    assert not plain
+
+
 def test_the_module_docstring_and_public_callables_have_docstrings():
     assert ofnav.__doc__ and "run_episode" in ofnav.__doc__
     undocumented = [n for n in ofnav.__all__

@@ -101,3 +101,15 @@ def test_instantiate_draws_the_same_episode_every_time(s2):
     assert np.array_equal(a.obstacles, b.obstacles)
     assert a.obstacles.shape == (8, 5)
     assert not np.array_equal(a.obstacles, s2.instantiate(5).obstacles)
+
+
+def test_to_pandas_needs_pandas_only_when_called(s2):
+    result = ofnav.evaluate(s2, ["improved-astar+rpp"], runs=2, threads=1)
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError):
+            result.to_pandas()
+        return
+    frame = result.to_pandas()
+    assert len(frame) == 2 and list(frame["run_seed"]) == [ofnav.run_seed(1, i) for i in range(2)]
