@@ -223,6 +223,19 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav_plot PUBLIC ofnav_core PRIVATE ofnav_io PkgConfig::CAIRO fmt::fmt)
   target_compile_options(ofnav_plot PRIVATE -Wall -Wextra)
 
+  # ofnav::replay — the episode replay page: web/replay.html compiled in as a string (re-run
+  # when the page changes), with the episode's data inlined by replayHtml().
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/replay.html)
+  file(READ ${PROJECT_SOURCE_DIR}/web/replay.html OFNAV_REPLAY_TEMPLATE)
+  configure_file(src/replay/page_template.cpp.in
+                 ${PROJECT_BINARY_DIR}/generated/replay/page_template.cpp @ONLY)
+  add_library(ofnav_replay src/replay/replay.cpp
+              ${PROJECT_BINARY_DIR}/generated/replay/page_template.cpp)
+  add_library(ofnav::replay ALIAS ofnav_replay)
+  target_include_directories(ofnav_replay PRIVATE ${PROJECT_SOURCE_DIR}/src/replay)
+  target_link_libraries(ofnav_replay PUBLIC ofnav_core PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_options(ofnav_replay PRIVATE -Wall -Wextra)
+
   # The CLI.
   add_executable(ofnav
     apps/ofnav/main.cpp
@@ -235,7 +248,7 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/command_compare.cpp
     apps/ofnav/command_params.cpp
   )
-  target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot ofnav_replay CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
   # The commit the reports name (configure time; "unknown" outside a git checkout).
   execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                   OUTPUT_VARIABLE OFNAV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
@@ -298,7 +311,7 @@ if(OFNAV_INSTALL)
           # libraries are not (tests/package checks that every installed header's includes are
           # installed too).
           PATTERN "io" EXCLUDE PATTERN "plot" EXCLUDE PATTERN "eval" EXCLUDE
-          PATTERN "ompl" EXCLUDE PATTERN "train" EXCLUDE)
+          PATTERN "ompl" EXCLUDE PATTERN "train" EXCLUDE PATTERN "replay" EXCLUDE)
   install(EXPORT ofnavTargets NAMESPACE ofnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ofnav)
   configure_package_config_file(cmake/ofnavConfig.cmake.in
     ${PROJECT_BINARY_DIR}/ofnavConfig.cmake

@@ -15,7 +15,7 @@ set(OFNAV_LAYERS
   "scenario=6"                        # seeded episodes from a scenario specification
   "eval=7" "train=7"                  # the evaluation harness; libtorch training
   "io=8"                              # file formats
-  "plot=9"                            # figures (write files through io)
+  "plot=9" "replay=9"                 # figures (write files through io); the replay page
 )
 
 if(NOT DEFINED ROOT)

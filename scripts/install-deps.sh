@@ -29,6 +29,9 @@ packages=(
   # NumPy at run time; pytest for python/tests; matplotlib for the examples; mypy's stubgen
   # for the type stubs of ofnav._core (a test checks they are current)
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib mypy
+  # the replay page's browser tests (web/tests): Debian's chromium, headless, driven by
+  # chromium-driver through selenium (nothing downloads a browser)
+  chromium chromium-driver python3-selenium
 )
 
 missing=()

@@ -30,6 +30,11 @@ if(OFNAV_BUILD_APPS)
   target_link_libraries(ofnav_plot_tests PRIVATE ofnav::plot ofnav::core PkgConfig::CAIRO GTest::gtest GTest::gtest_main)
   gtest_discover_tests(ofnav_plot_tests DISCOVERY_TIMEOUT 120)
 
+  file(GLOB OFNAV_REPLAY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp)
+  add_executable(ofnav_replay_tests ${OFNAV_REPLAY_TEST_SOURCES})
+  target_link_libraries(ofnav_replay_tests PRIVATE ofnav::replay ofnav::core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(ofnav_replay_tests DISCOVERY_TIMEOUT 120)
+
   file(GLOB OFNAV_EVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
   add_executable(ofnav_eval_tests ${OFNAV_EVAL_TEST_SOURCES})
   target_link_libraries(ofnav_eval_tests PRIVATE ofnav::eval ofnav::io ofnav::core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
@@ -60,6 +65,18 @@ if(OFNAV_BUILD_APPS)
     target_link_libraries(ofnav_eval_tests PRIVATE ofnav::ompl)
   endif()
   gtest_discover_tests(ofnav_cli_tests DISCOVERY_TIMEOUT 120)
+
+  # The replay page in a real browser: Debian's chromium, headless, through chromium-driver and
+  # python3-selenium (web/tests; scripts/install-deps.sh installs them). Not in the sanitizer
+  # builds: the page is the same, and the browser would only run twice.
+  find_program(OFNAV_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(OFNAV_SYSTEM_PYTHON3 AND NOT OFNAV_SANITIZE)
+    add_test(NAME web.replay
+      COMMAND ${OFNAV_SYSTEM_PYTHON3} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/web/tests)
+    set_tests_properties(web.replay PROPERTIES
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;OFNAV_CLI=$<TARGET_FILE:ofnav>;OFNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      TIMEOUT 600)
+  endif()
 endif()
 
 # Packaging: install into a scratch prefix, then configure and build a consumer that does

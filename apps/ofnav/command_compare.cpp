@@ -16,6 +16,7 @@
 #include "ofnav/eval/report.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/comparison_figure.hpp"
+#include "ofnav/replay/replay.hpp"
 
 namespace ofnav::cli {
 
@@ -141,10 +142,12 @@ struct ScenarioComparison {
   std::string table;
 };
 
-/// Draws the shown run of every configuration over each other to `png`, re-running it with
-/// traces unless the evaluation kept them (EvaluationOptions::trace_run).
-void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
-                  const std::shared_ptr<const ResidualMlp>& model, const fs::path& png) {
+/// Draws the shown run of every configuration over each other to `png`, and returns the
+/// replay page of the same runs (docs/replay.md), re-running it with traces unless the
+/// evaluation kept them (EvaluationOptions::trace_run).
+std::string renderFigureAndReplay(const ScenarioInput& in, const ScenarioComparison& c,
+                                  const std::shared_ptr<const ResidualMlp>& model,
+                                  const fs::path& png) {
   const eval::EvaluationResult& r = c.result;
   std::vector<plot::ComparisonRun> runs;
   for (std::size_t k = 0; k < r.configs.size(); ++k) {
@@ -173,6 +176,19 @@ void renderFigure(const ScenarioInput& in, const ScenarioComparison& c,
                          in.folder, c.shown_run, c.shown_seed);
   plot::renderComparisonFigure(in.scenario.map().grid(), runs, Vec2(ec.start.x, ec.start.y),
                                ec.goal, fo, png);
+  replay::ReplayScene scene;
+  scene.title = fo.title;
+  scene.start = ec.start;
+  scene.goal = ec.goal;
+  scene.dt = ec.dt;
+  scene.robot_radius_m = ec.robot_radius_m;
+  scene.goal_tolerance_m = ec.goal_tolerance_m;
+  scene.speed_max_mps = ec.limits.v_max;
+  std::vector<replay::ReplayRun> replayed;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    replayed.push_back({r.configs[k].name, runs[k].label, &runs[k].result});
+  }
+  return replay::replayHtml(in.scenario.map().grid(), scene, replayed);
 }
 
 /// One set's pooled table.
@@ -221,9 +237,10 @@ std::string compareMarkdown(const CompareArgs& a, const std::vector<ScenarioInpu
     md += fmt::format("## {} ({})\n\n{}\n", in.folder, in.file.string(), c.table);
     md += fmt::format(
         "Run {} (run seed {}) under every configuration:\n\n![{}: run {}]({}/paths.png)\n\n"
-        "Replay one of them: `ofnav run --scenario {} --seed {} --config {} --png run.png`\n\n",
-        c.shown_run, c.shown_seed, in.folder, c.shown_run, in.folder, in.file.string(),
-        c.shown_seed, configs.front().name);
+        "Scrub through it in a browser: [{}/replay.html]({}/replay.html). "
+        "Replay one of them: `ofnav run --scenario {} --seed {} --config {} --html run.html`\n\n",
+        c.shown_run, c.shown_seed, in.folder, c.shown_run, in.folder, in.folder, in.folder,
+        in.file.string(), c.shown_seed, configs.front().name);
   }
   return md;
 }
@@ -326,7 +343,8 @@ int compareCommand(const CompareArgs& a) {
     outputs.write(dir / "timings.csv", eval::timingsCsv(c.result));
     outputs.write(dir / "table.md", c.table);
     outputs.write(dir / "summary.json", scenario_summary);
-    renderFigure(in, c, model, outputs.add(dir / "paths.png"));
+    outputs.write(dir / "replay.html",
+                  renderFigureAndReplay(in, c, model, outputs.add(dir / "paths.png")));
     summary["scenarios"].push_back(nlohmann::json::parse(scenario_summary));
     comparisons.push_back(std::move(c));
   }
@@ -399,7 +417,8 @@ void registerCompareCommand(CLI::App& app, Action& action) {
       ->check(CLI::ExistingDirectory);
   c->add_option("--out", a->out,
                 "Output folder: COMPARE.md, summary.json, per scenario NAME/table.md, "
-                "runs.csv, timings.csv, summary.json, paths.png, and per folder of scenarios "
+                "runs.csv, timings.csv, summary.json, paths.png, replay.html, and per folder of "
+                "scenarios "
                 "sets/FOLDER/table.md, summary.json");
   c->add_flag("--barn-score", a->barn_score,
               "Also report the BARN score, success * T_opt / clip(T, 2 T_opt, 8 T_opt), with "

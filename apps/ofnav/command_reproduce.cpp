@@ -18,6 +18,7 @@
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/plot/episode_figure.hpp"
 #include "ofnav/plot/path_figure.hpp"
+#include "ofnav/replay/replay.hpp"
 #ifdef OFNAV_HAVE_TORCH
 #include "ofnav/train/learning_loop.hpp"
 #include "ofnav/train/trainer.hpp"
@@ -104,9 +105,10 @@ std::string comparison(const eval::EvaluationResult& r, const PaperColumn& p0,
   return t;
 }
 
-/// Fig. 2/4/5: one episode of `scenario` under `config`, drawn to `png`.
-void episodeFigure(const Scenario& scenario, const eval::RunConfig& config, std::uint64_t seed,
-                   const std::shared_ptr<const ResidualMlp>& model, const fs::path& png) {
+/// Fig. 2/4/5: one episode of `scenario` under `config`, drawn to `png`; returns the run.
+EpisodeResult episodeFigure(const Scenario& scenario, const eval::RunConfig& config,
+                            std::uint64_t seed, const std::shared_ptr<const ResidualMlp>& model,
+                            const fs::path& png) {
   const EpisodeResult r =
       eval::runScenarioEpisode(scenario, config, seed, true, model, interruptToken());
   const EpisodeConfig ec = scenario.instantiate(seed).instance.config;
@@ -116,9 +118,29 @@ void episodeFigure(const Scenario& scenario, const eval::RunConfig& config, std:
                   toString(r.metrics.outcome), r.metrics.sim_time_s);
   fo.speed_max_mps = ec.limits.v_max;
   fo.robot_radius_m = ec.robot_radius_m;
-  if (r.trace.empty()) return;  // planning failed: no episode to draw
+  if (r.trace.empty()) return r;  // planning failed: no episode to draw
   plot::renderEpisodeFigure(scenario.map().grid(), r, Vec2(ec.start.x, ec.start.y), ec.goal, fo,
                             png);
+  return r;
+}
+
+/// The replay page (docs/replay.md) of one figure's episode under its configurations.
+std::string figureReplay(const Scenario& scenario, std::uint64_t seed, const std::string& title,
+                         const std::vector<std::pair<eval::RunConfig, const EpisodeResult*>>& runs) {
+  const EpisodeConfig ec = scenario.instantiate(seed).instance.config;
+  replay::ReplayScene scene;
+  scene.title = title;
+  scene.start = ec.start;
+  scene.goal = ec.goal;
+  scene.dt = ec.dt;
+  scene.robot_radius_m = ec.robot_radius_m;
+  scene.goal_tolerance_m = ec.goal_tolerance_m;
+  scene.speed_max_mps = ec.limits.v_max;
+  std::vector<replay::ReplayRun> list;
+  for (const auto& [config, episode] : runs) {
+    list.push_back({config.name, eval::displayName(config), episode});
+  }
+  return replay::replayHtml(scenario.map().grid(), scene, list);
 }
 
 /// Everything `reproduce` reads, read before anything is written: bad input exits 2 with
@@ -284,12 +306,27 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
   }
   const std::uint64_t run0 = runSeed(a.seed, 0);
   const auto& model = in.model;
-  episodeFigure(in.s1, t.t1[0], run0, model, outputs.add("fig2a_astar_ofmpc.png"));
-  episodeFigure(in.s1, t.t1[1], run0, model, outputs.add("fig2b_improved_astar_ofmpc.png"));
-  episodeFigure(in.s2, t.t2[0], run0, model, outputs.add("fig4a_s2_ofmpc.png"));
-  episodeFigure(in.s2, t.t2[1], run0, model, outputs.add("fig4b_s2_neural_ofmpc.png"));
-  episodeFigure(in.s3, t.t2[0], run0, model, outputs.add("fig5a_s3_ofmpc.png"));
-  episodeFigure(in.s3, t.t2[1], run0, model, outputs.add("fig5b_s3_neural_ofmpc.png"));
+  // Each figure's pair of runs, also as one replay page (replay_figN.html).
+  struct Pair {
+    const Scenario* scenario;
+    const char* name;
+    const char* title;
+    const eval::RunConfig* configs[2];
+    const char* pngs[2];
+  };
+  const Pair pairs[] = {
+      {&in.s1, "fig2", "Fig. 2 — S1, run 0", {&t.t1[0], &t.t1[1]},
+       {"fig2a_astar_ofmpc.png", "fig2b_improved_astar_ofmpc.png"}},
+      {&in.s2, "fig4", "Fig. 4 — S2, run 0", {&t.t2[0], &t.t2[1]},
+       {"fig4a_s2_ofmpc.png", "fig4b_s2_neural_ofmpc.png"}},
+      {&in.s3, "fig5", "Fig. 5 — S3, run 0", {&t.t2[0], &t.t2[1]},
+       {"fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png"}}};
+  for (const Pair& p : pairs) {
+    const EpisodeResult a = episodeFigure(*p.scenario, *p.configs[0], run0, model, outputs.add(p.pngs[0]));
+    const EpisodeResult b = episodeFigure(*p.scenario, *p.configs[1], run0, model, outputs.add(p.pngs[1]));
+    outputs.write(fmt::format("replay_{}.html", p.name),
+                  figureReplay(*p.scenario, run0, p.title, {{*p.configs[0], &a}, {*p.configs[1], &b}}));
+  }
   // Figs. 6-7: the first run of S2 / S3 in which Neural-OFMPC was hit and ofnav-mpc reached the
   // goal, under both.
   const std::pair<const eval::EvaluationResult*, const eval::EvaluationResult*> tables[] = {
@@ -300,10 +337,15 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
     if (!run) continue;
     const std::uint64_t seed = tables[i].second->records.at(*run).run_seed;
     const std::string s = i == 0 ? "s2" : "s3";
-    episodeFigure(*scenarios[i], t.t2[1], seed, model,
+    const EpisodeResult a = episodeFigure(*scenarios[i], t.t2[1], seed, model,
                   outputs.add(fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s)));
-    episodeFigure(*scenarios[i], t.ours[0], seed, model,
+    const EpisodeResult b = episodeFigure(*scenarios[i], t.ours[0], seed, model,
                   outputs.add(fmt::format("fig{}b_{}_ofnav_mpc.png", 6 + i, s)));
+    outputs.write(fmt::format("replay_fig{}.html", 6 + i),
+                  figureReplay(*scenarios[i], seed,
+                               fmt::format("Fig. {} — {}, run seed {}: hit, and the evasion", 6 + i,
+                                           i == 0 ? "S2" : "S3", seed),
+                               {{t.t2[1], &a}, {t.ours[0], &b}}));
   }
 }
 
@@ -369,16 +411,19 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
   md +=
       "Fig. 2 — S1, run 0, (a) A*-OFMPC and (b) Improved A*-OFMPC:\n\n"
       "| (a) | (b) |\n|---|---|\n| ![](fig2a_astar_ofmpc.png) | "
-      "![](fig2b_improved_astar_ofmpc.png) |\n\n";
+      "![](fig2b_improved_astar_ofmpc.png) |\n\n"
+      "Both runs in a browser, in sync: [replay_fig2.html](replay_fig2.html)\n\n";
   if (in.fig3) {
     md += "Fig. 3 — learning curves:\n\n![Fig. 3](fig3_learning_curves.png)\n\n";
   }
   md +=
       "Fig. 4 — S2, run 0, (a) Improved A*-OFMPC and (b) Improved A*-Neural-OFMPC:\n\n"
-      "| (a) | (b) |\n|---|---|\n| ![](fig4a_s2_ofmpc.png) | ![](fig4b_s2_neural_ofmpc.png) |\n\n";
+      "| (a) | (b) |\n|---|---|\n| ![](fig4a_s2_ofmpc.png) | ![](fig4b_s2_neural_ofmpc.png) |\n\n"
+      "Both runs in a browser, in sync: [replay_fig4.html](replay_fig4.html)\n\n";
   md +=
       "Fig. 5 — S3, run 0, (a) Improved A*-OFMPC and (b) Improved A*-Neural-OFMPC:\n\n"
-      "| (a) | (b) |\n|---|---|\n| ![](fig5a_s3_ofmpc.png) | ![](fig5b_s3_neural_ofmpc.png) |\n";
+      "| (a) | (b) |\n|---|---|\n| ![](fig5a_s3_ofmpc.png) | ![](fig5b_s3_neural_ofmpc.png) |\n\n"
+      "Both runs in a browser, in sync: [replay_fig5.html](replay_fig5.html)\n";
   for (int i = 0; i < 2; ++i) {
     const std::string s = i == 0 ? "s2" : "s3";
     const std::string a_png = fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s);
@@ -386,7 +431,8 @@ std::string reportMarkdown(const ReproduceArgs& a, const ReproduceInputs& in,
     md += fmt::format(
         "\nFig. {0} — beyond the paper: {1}, the first run in which (a) Improved "
         "A*-Neural-OFMPC was hit and (b) Improved A*-ofnav-mpc reached the goal; the same run "
-        "seed:\n\n| (a) | (b) |\n|---|---|\n| ![]({2}) | ![](fig{0}b_{3}_ofnav_mpc.png) |\n",
+        "seed:\n\n| (a) | (b) |\n|---|---|\n| ![]({2}) | ![](fig{0}b_{3}_ofnav_mpc.png) |\n\n"
+        "Both runs in a browser, in sync: [replay_fig{0}.html](replay_fig{0}.html)\n",
         6 + i, i == 0 ? "S2" : "S3", a_png, s);
   }
   return md;

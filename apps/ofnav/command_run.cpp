@@ -14,6 +14,7 @@
 #include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/episode_figure.hpp"
+#include "ofnav/replay/replay.hpp"
 
 namespace ofnav::cli {
 
@@ -81,9 +82,13 @@ std::string traceJson(const std::string& scenario, const eval::RunConfig& config
   j["obstacle_fields"] = {"x", "y", "vx", "vy", "radius", "present"};
   j["steps"] = nlohmann::json::array();
   for (const TraceStep& s : r.trace) {
+    nlohmann::json diagnostics = nlohmann::json::object();
+    for (const Diagnostic& d : s.diagnostics) diagnostics[std::string(d.name)] = finiteOrNull(d.value);
     j["steps"].push_back({{"t", s.t},
                           {"pose", {s.pose.x, s.pose.y, s.pose.yaw}},
                           {"command", {s.command.v, s.command.omega}},
+                          {"status", std::string(toString(s.status))},
+                          {"diagnostics", std::move(diagnostics)},
                           {"obstacles", obstaclesJson(s.obstacles)}});
   }
   j["final"] = {{"t", r.final_time_s},
@@ -98,7 +103,7 @@ struct RunArgs {
   std::string scenario;
   std::uint64_t seed = 1;
   std::string config = "improved-astar+ofnav-mpc";
-  std::string png, trace;
+  std::string png, trace, html;
   bool json = false;
   bool print_config = false;
 };
@@ -109,13 +114,23 @@ int runCommand(const RunArgs& a) {
   if (!a.png.empty() && fs::path(a.png).extension() != ".png") {
     throw InputError("--png: expected a path ending in .png, got '" + a.png + "'");
   }
-  if (!a.png.empty() && !a.trace.empty() &&
-      fs::absolute(a.png).lexically_normal() == fs::absolute(a.trace).lexically_normal()) {
-    throw InputError("--png and --trace name the same file '" + a.png +
-                     "': one would overwrite the other");
+  if (!a.html.empty() && fs::path(a.html).extension() != ".html") {
+    throw InputError("--html: expected a path ending in .html, got '" + a.html + "'");
   }
-  for (const auto& [flag, file] :
-       {std::pair<const char*, const std::string&>{"--png", a.png}, {"--trace", a.trace}}) {
+  const std::pair<const char*, const std::string&> files[] = {
+      {"--png", a.png}, {"--trace", a.trace}, {"--html", a.html}};
+  for (std::size_t i = 0; i < std::size(files); ++i) {
+    for (std::size_t j = i + 1; j < std::size(files); ++j) {
+      if (!files[i].second.empty() && !files[j].second.empty() &&
+          fs::absolute(files[i].second).lexically_normal() ==
+              fs::absolute(files[j].second).lexically_normal()) {
+        throw InputError(std::string(files[i].first) + " and " + files[j].first +
+                         " name the same file '" + files[i].second +
+                         "': one would overwrite the other");
+      }
+    }
+  }
+  for (const auto& [flag, file] : files) {
     if (file.empty()) continue;
     const fs::path p(file);
     const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
@@ -126,7 +141,7 @@ int runCommand(const RunArgs& a) {
   }
   const eval::RunConfig config = eval::parseRunConfig(a.config);
   const Scenario scenario = io::loadScenario(a.scenario);
-  const bool keep_trace = !a.png.empty() || !a.trace.empty();
+  const bool keep_trace = !a.png.empty() || !a.trace.empty() || !a.html.empty();
   acceptInterrupts();
   const EpisodeResult r = eval::runScenarioEpisode(scenario, config, a.seed, keep_trace,
                                                    modelFor({config}, a.model), interruptToken());
@@ -138,6 +153,20 @@ int runCommand(const RunArgs& a) {
   io::AtomicOutputGroup outputs;
   if (!a.trace.empty())
     outputs.write(a.trace, traceJson(scenario.spec().name, config, a.seed, ec, r));
+  if (!a.html.empty()) {
+    replay::ReplayScene scene;
+    scene.title = fmt::format("{} · {} · seed {} · {} in {:.1f} s", scenario.spec().name,
+                              eval::displayName(config), a.seed, toString(m.outcome),
+                              m.sim_time_s);
+    scene.start = ec.start;
+    scene.goal = ec.goal;
+    scene.dt = ec.dt;
+    scene.robot_radius_m = ec.robot_radius_m;
+    scene.goal_tolerance_m = ec.goal_tolerance_m;
+    scene.speed_max_mps = ec.limits.v_max;
+    outputs.write(a.html, replay::replayHtml(scenario.map().grid(), scene,
+                                             {{config.name, eval::displayName(config), &r}}));
+  }
   if (!a.png.empty() && !r.trace.empty()) {
     plot::EpisodeFigureOptions fo;
     fo.title = fmt::format("{} · {} · seed {} · {} in {:.1f} s", scenario.spec().name,
@@ -256,6 +285,8 @@ void registerRunCommands(CLI::App& app, Action& action) {
       ->capture_default_str();
   run->add_option("--png", run_args->png, "Write the paper's Fig. 2 for this episode");
   run->add_option("--trace", run_args->trace, "Write the per-step trace as JSON");
+  run->add_option("--html", run_args->html,
+                  "Write a self-contained replay page of the episode (docs/replay.md)");
   run->add_flag("--json", run_args->json, "Print the metrics as JSON");
   run->add_flag("--print-config", run_args->print_config, kPrintConfigHelp);
   run->add_option("--model", run_args->model, "Neural-OFMPC model file (.ofnn)")

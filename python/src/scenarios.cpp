@@ -1,6 +1,7 @@
 // Scenarios, episodes and the evaluation harness: the same C++ calls `ofnav run` and
 // `ofnav eval` make, so the same run seed gives the same episode.
 #include <chrono>
+#include <limits>
 #include <future>
 #include <memory>
 #include <stop_token>
@@ -132,7 +133,26 @@ py::dict traceArrays(const EpisodeResult& r) {
       prv(i, j) = o.present;
     }
   }
+  // The controller's own values a step, by name (its fixed order; NaN where a step has none).
+  py::dict diagnostics;
+  std::vector<std::string> names;
+  for (const TraceStep& s : r.trace) {
+    if (s.diagnostics.empty()) continue;
+    for (const Diagnostic& x : s.diagnostics) names.emplace_back(x.name);
+    break;
+  }
+  for (std::size_t n = 0; n < names.size(); ++n) {
+    py::array_t<double> values(static_cast<py::ssize_t>(k));
+    for (std::size_t i = 0; i < k; ++i) {
+      const auto& ds = r.trace[i].diagnostics;
+      values.mutable_at(i) = n < ds.size() && ds[n].name == names[n]
+                                 ? ds[n].value
+                                 : std::numeric_limits<double>::quiet_NaN();
+    }
+    diagnostics[py::str(names[n])] = values;
+  }
   py::dict d;
+  d["diagnostics"] = diagnostics;
   d["t"] = t;
   d["pose"] = pose;
   d["command"] = command;
@@ -389,8 +409,9 @@ void bindScenarios(py::module_& m) {
       .def_property_readonly(
           "trace", [](const PyEpisode& e) { return traceArrays(e.result); },
           "Per step: t (K,), pose (K, 3), command (K, 2), status (K,) ControlStatus values, "
-          "obstacles (K, M, 5) x, y, vx, vy, radius (true states) and present (K, M). Empty "
-          "when run with trace=False.")
+          "obstacles (K, M, 5) x, y, vx, vy, radius (true states), present (K, M), and "
+          "diagnostics, the controller's own values by name ({name: (K,)}). Empty when run "
+          "with trace=False.")
       .def_property_readonly("final_pose", [](const PyEpisode& e) { return e.result.final_pose; })
       .def_property_readonly("collided_obstacle",
                              [](const PyEpisode& e) { return e.result.collided_obstacle; })

@@ -48,6 +48,10 @@ def test_an_episode_is_the_cli_run_of_the_same_seed(source_dir, cli, s2, tmp_pat
     assert np.array_equal(episode.trace["obstacles"], obstacles[:, :, :5])
     assert np.array_equal(episode.trace["present"], obstacles[:, :, 5].astype(bool))
     assert episode.reference.tolist() == trace["reference"]
+    # The controller's own values of each step, as the trace file holds them.
+    for name, values in episode.trace["diagnostics"].items():
+        expected_values = [s["diagnostics"][name] for s in trace["steps"]]
+        assert [None if not np.isfinite(v) else v for v in values] == expected_values, name
 
 
 def test_trace_can_be_left_out(s2):

@@ -103,7 +103,8 @@ void EpisodeStepper::advance(const ControlResult& control, double step_time_s) {
   m.step_times_s.push_back(step_time_s);
   m.controller_time_s += step_time_s;
   if (keep_trace_) {
-    TraceStep step{k * config_.dt, pose_, u, {}, control.status};
+    TraceStep step{k * config_.dt, pose_, u, {}, control.status,
+                   {control.diagnostics.begin(), control.diagnostics.end()}};
     step.obstacles.reserve(obstacles_.size());
     for (const auto& o : obstacles_) step.obstacles.push_back(o->state());
     result_.trace.push_back(std::move(step));

@@ -58,6 +58,10 @@ TEST_F(CliTest, CompareWritesATableSummaryAndFigurePerScenario) {
     EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 7);  // header + 2 runs x 3 configs
     EXPECT_TRUE(fs::exists(dir / "timings.csv"));
     EXPECT_TRUE(isPng(dir / "paths.png"));
+    // The figure's episode as a replay page, every configuration in it.
+    const std::string replay = readFile(dir / "replay.html");
+    EXPECT_THAT(replay, HasSubstr("\"name\":\"improved-astar+rpp\""));
+    EXPECT_THAT(replay, HasSubstr("\"name\":\"astar+ofmpc\""));
   }
   const std::string report = readFile(out / "COMPARE.md");
   EXPECT_THAT(report, HasSubstr("## small_traffic"));

@@ -37,7 +37,23 @@ TEST_F(CliTest, RunPrintsMetricsAndWritesFigureAndTrace) {
   ASSERT_FALSE(j["steps"].empty());
   EXPECT_EQ(j["steps"].size(), j["metrics"]["steps"].get<std::size_t>());
   EXPECT_EQ(j["steps"][0]["obstacles"].size(), 3u);  // s1 has three walkers
+  EXPECT_EQ(j["steps"][0]["status"], "Ok");
+  EXPECT_TRUE(j["steps"][0]["diagnostics"].contains("d_min"));  // OFMPC's values of the step
   EXPECT_EQ(r.code == 0, j["metrics"]["outcome"] == "success");
+}
+
+TEST_F(CliTest, RunWritesASelfContainedReplayPage) {
+  const fs::path html = dir_ / "replay.html";
+  const auto r = run("run --scenario " + source("scenarios/s1.yaml") +
+                     " --seed 7 --config improved-astar+ofnav-mpc --html " + html.string());
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  const std::string page = readFile(html);
+  EXPECT_THAT(page, HasSubstr("<!DOCTYPE html>"));
+  EXPECT_THAT(page, HasSubstr("\"name\":\"improved-astar+ofnav-mpc\""));
+  EXPECT_THAT(page, ::testing::Not(HasSubstr("/*OFNAV_REPLAY_DATA*/")));  // the data is in
+  // Self-contained: no script, style or image is fetched from anywhere.
+  EXPECT_THAT(page, ::testing::Not(HasSubstr("src=\"http")));
+  EXPECT_THAT(page, ::testing::Not(HasSubstr("href=\"http")));
 }
 
 TEST_F(CliTest, RunReportsTheRecoverysReplansInItsOutputTraceAndFigure) {
@@ -231,14 +247,27 @@ TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr((dir_ / "plain" / "x").string() + ": '" + (dir_ / "plain").string() +
                                "' is not a folder"));
-  // --png and --trace into a folder that does not exist: refused before the episode runs.
-  for (const char* flag : {"--png", "--trace"}) {
+  // --png, --trace and --html into a folder that does not exist: refused before the episode
+  // runs.
+  for (const char* flag : {"--png", "--trace", "--html"}) {
+    const std::string name = std::string(flag) == "--png"     ? "f.png"
+                             : std::string(flag) == "--html" ? "r.html"
+                                                             : "t.json";
     r = run("run --scenario " + small + " --seed 1 --config improved-astar+ofmpc " + flag + " " +
-            (dir_ / "nowhere" / (std::string(flag) == "--png" ? "f.png" : "t.json")).string());
+            (dir_ / "nowhere" / name).string());
     EXPECT_EQ(r.code, 2) << flag;
     EXPECT_THAT(r.err, HasSubstr(std::string(flag) + ": output folder '")) << flag;
   }
   EXPECT_FALSE(fs::exists(dir_ / "nowhere"));
+  // --html must end in .html, and may not name the --trace file.
+  r = run("run --scenario " + small + " --seed 1 --html " + (dir_ / "r.htm").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--html: expected a path ending in .html"));
+  r = run("run --scenario " + small + " --seed 1 --html " + (dir_ / "r.html").string() +
+          " --trace " + (dir_ / "r.html").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--trace and --html name the same file"));
+  EXPECT_FALSE(fs::exists(dir_ / "r.html"));
 }
 
 TEST_F(CliTest, EvalOutIntoAFileIsRejected) {
@@ -340,9 +369,11 @@ TEST_F(CliTest, ReproduceWritesTheReportTablesAndFigures) {
   for (const char* f :
        {"fig1_paths.png", "fig2a_astar_ofmpc.png", "fig2b_improved_astar_ofmpc.png",
         "fig3_learning_curves.png", "fig4a_s2_ofmpc.png", "fig4b_s2_neural_ofmpc.png",
-        "fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png", "table1_s1_runs.csv"}) {
+        "fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png", "table1_s1_runs.csv",
+        "replay_fig2.html", "replay_fig4.html", "replay_fig5.html"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
+  EXPECT_THAT(readFile(out / "REPORT.md"), HasSubstr("[replay_fig4.html](replay_fig4.html)"));
   const auto bad =
       run("reproduce --root " + source("") + " --model " + (dir_ / "none.ofnn").string() +
           " --runs 1 --out " + (dir_ / "never").string());

@@ -6,14 +6,14 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed: ${rc}")
 endif()
 # Install what is built, and only that: every ofnav header an installed header includes is
-# installed too, and no header of a library that is not installed (io, plot, eval, ompl, train).
+# installed too, and no header of a library that is not installed (io, plot, eval, ompl, train, replay).
 file(GLOB_RECURSE installed RELATIVE ${WORK_DIR}/prefix/include ${WORK_DIR}/prefix/include/ofnav/*.hpp)
 list(LENGTH installed count)
 if(count EQUAL 0)
   message(FATAL_ERROR "no headers were installed")
 endif()
 foreach(h IN LISTS installed)
-  if(h MATCHES "^ofnav/(io|plot|eval|ompl|train)/")
+  if(h MATCHES "^ofnav/(io|plot|eval|ompl|train|replay)/")
     message(FATAL_ERROR "installed ${h}, but its library is not installed")
   endif()
   file(STRINGS ${WORK_DIR}/prefix/include/${h} lines REGEX "#include [\"<]ofnav/")

@@ -52,6 +52,9 @@ struct TraceStep {
   UnicycleCommand command{};
   std::vector<ObstacleState> obstacles;
   ControlStatus status = ControlStatus::Ok;  ///< what the controller reported for `command`
+  /// The controller's own values of the step (ControlResult::diagnostics, copied), in its
+  /// fixed order: OFMPC's risk and blocked flags, the shield's decision, the escape taken, ...
+  std::vector<Diagnostic> diagnostics;
 };
 
 struct EpisodeMetrics {
