@@ -176,14 +176,7 @@ std::string renderFigureAndReplay(const ScenarioInput& in, const ScenarioCompari
                          in.folder, c.shown_run, c.shown_seed);
   plot::renderComparisonFigure(in.scenario.map().grid(), runs, Vec2(ec.start.x, ec.start.y),
                                ec.goal, fo, png);
-  replay::ReplayScene scene;
-  scene.title = fo.title;
-  scene.start = ec.start;
-  scene.goal = ec.goal;
-  scene.dt = ec.dt;
-  scene.robot_radius_m = ec.robot_radius_m;
-  scene.goal_tolerance_m = ec.goal_tolerance_m;
-  scene.speed_max_mps = ec.limits.v_max;
+  const replay::ReplayScene scene = replay::ReplayScene::of(ec, fo.title);
   std::vector<replay::ReplayRun> replayed;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     replayed.push_back({r.configs[k].name, runs[k].label, &runs[k].result});

@@ -128,14 +128,7 @@ EpisodeResult episodeFigure(const Scenario& scenario, const eval::RunConfig& con
 std::string figureReplay(const Scenario& scenario, std::uint64_t seed, const std::string& title,
                          const std::vector<std::pair<eval::RunConfig, const EpisodeResult*>>& runs) {
   const EpisodeConfig ec = scenario.instantiate(seed).instance.config;
-  replay::ReplayScene scene;
-  scene.title = title;
-  scene.start = ec.start;
-  scene.goal = ec.goal;
-  scene.dt = ec.dt;
-  scene.robot_radius_m = ec.robot_radius_m;
-  scene.goal_tolerance_m = ec.goal_tolerance_m;
-  scene.speed_max_mps = ec.limits.v_max;
+  const replay::ReplayScene scene = replay::ReplayScene::of(ec, title);
   std::vector<replay::ReplayRun> list;
   for (const auto& [config, episode] : runs) {
     list.push_back({config.name, eval::displayName(config), episode});

@@ -154,16 +154,9 @@ int runCommand(const RunArgs& a) {
   if (!a.trace.empty())
     outputs.write(a.trace, traceJson(scenario.spec().name, config, a.seed, ec, r));
   if (!a.html.empty()) {
-    replay::ReplayScene scene;
-    scene.title = fmt::format("{} · {} · seed {} · {} in {:.1f} s", scenario.spec().name,
-                              eval::displayName(config), a.seed, toString(m.outcome),
-                              m.sim_time_s);
-    scene.start = ec.start;
-    scene.goal = ec.goal;
-    scene.dt = ec.dt;
-    scene.robot_radius_m = ec.robot_radius_m;
-    scene.goal_tolerance_m = ec.goal_tolerance_m;
-    scene.speed_max_mps = ec.limits.v_max;
+    const replay::ReplayScene scene = replay::ReplayScene::of(
+        ec, fmt::format("{} · {} · seed {} · {} in {:.1f} s", scenario.spec().name,
+                        eval::displayName(config), a.seed, toString(m.outcome), m.sim_time_s));
     outputs.write(a.html, replay::replayHtml(scenario.map().grid(), scene,
                                              {{config.name, eval::displayName(config), &r}}));
   }

@@ -166,6 +166,18 @@ Json runJson(const ReplayRun& run) {
 
 }  // namespace
 
+ReplayScene ReplayScene::of(const EpisodeConfig& episode, std::string title) {
+  ReplayScene scene;
+  scene.title = std::move(title);
+  scene.start = episode.start;
+  scene.goal = episode.goal;
+  scene.dt = episode.dt;
+  scene.robot_radius_m = episode.robot_radius_m;
+  scene.goal_tolerance_m = episode.goal_tolerance_m;
+  scene.speed_max_mps = episode.limits.v_max;
+  return scene;
+}
+
 std::string replayJson(const OccupancyGrid& grid, const ReplayScene& scene,
                        const std::vector<ReplayRun>& runs) {
   Json j;

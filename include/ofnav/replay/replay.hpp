@@ -30,6 +30,9 @@ struct ReplayScene {
   /// How far ahead the page draws the command's arc and the obstacles' constant-velocity
   /// prediction [s].
   double horizon_s = 2.0;
+
+  /// The scene of an episode: its start, goal, period, robot and top speed.
+  static ReplayScene of(const EpisodeConfig& episode, std::string title);
 };
 
 /// The data the page replays, as JSON (format version 1, docs/replay.md): positions in mm,
