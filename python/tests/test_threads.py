@@ -41,7 +41,9 @@ def episodes(scenario, seeds):
 
 @pytest.mark.serial
 def test_two_threads_run_episodes_faster_than_one(s3):
-    seeds = list(range(8))
+    # 80 OFMPC episodes of S3 (about 5 ms each): some 0.4 s of work a pass, long enough that
+    # thread start-up and timer noise do not decide the ratio.
+    seeds = list(range(80))
     ratios = []
     for _ in range(3):  # the machine is shared: best of three
         t0 = time.perf_counter()
