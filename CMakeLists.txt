@@ -174,9 +174,12 @@ if(OFNAV_BUILD_APPS)
     src/io/output_folder.cpp
     src/io/map_loader.cpp
     src/io/recorded_trajectories.cpp
+    src/io/evaluation_shard.cpp
   )
   add_library(ofnav::io ALIAS ofnav_io)
-  target_link_libraries(ofnav_io PUBLIC ofnav_core PRIVATE yaml-cpp fmt::fmt PkgConfig::STB)
+  # ofnav_eval: the shard files of a partial evaluation (io/evaluation_shard.hpp).
+  target_link_libraries(ofnav_io PUBLIC ofnav_core ofnav_eval
+                        PRIVATE yaml-cpp fmt::fmt PkgConfig::STB nlohmann_json::nlohmann_json)
   target_compile_options(ofnav_io PRIVATE -Wall -Wextra)
 
   # ofnav::eval — the evaluation harness (parallel seeded runs on TBB, Table I reports).
@@ -247,6 +250,8 @@ if(OFNAV_BUILD_APPS)
     apps/ofnav/command_reproduce.cpp
     apps/ofnav/command_compare.cpp
     apps/ofnav/command_params.cpp
+    apps/ofnav/command_merge.cpp
+    apps/ofnav/shard_study.cpp
   )
   target_link_libraries(ofnav PRIVATE ofnav_core ofnav_io ofnav_eval ofnav_plot ofnav_replay CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
   # The commit the reports name (configure time; "unknown" outside a git checkout).

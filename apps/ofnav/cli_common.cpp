@@ -45,6 +45,11 @@ std::string& storedCommandLine() {
   return line;
 }
 
+std::vector<std::string>& storedCommandArgs() {
+  static std::vector<std::string> args;
+  return args;
+}
+
 /// POSIX shell quoting, only where needed, so that the logged command can be pasted back.
 std::string shellQuoted(const std::string& arg) {
   const bool plain = !arg.empty() && std::all_of(arg.begin(), arg.end(), [](char c) {
@@ -189,13 +194,30 @@ std::string gitCommit() {
 }
 
 void setCommandLine(int argc, const char* const* argv) {
+  setCommandLine(std::vector<std::string>(argv + std::min(argc, 1), argv + argc));
+}
+
+void setCommandLine(const std::vector<std::string>& args) {
   std::string line = "ofnav";  // not argv[0]: the build folder's path says nothing
-  for (int i = 1; i < argc; ++i) line += " " + shellQuoted(argv[i]);
+  for (const std::string& a : args) line += " " + shellQuoted(a);
   storedCommandLine() = line;
+  storedCommandArgs() = args;
 }
 
 const std::string& commandLine() {
   return storedCommandLine();
+}
+
+const std::vector<std::string>& commandArgs() {
+  return storedCommandArgs();
+}
+
+eval::Shard parseShardOption(const std::string& text) {
+  try {
+    return eval::parseShard(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--shard: ") + e.what());
+  }
 }
 
 io::OutputFolder outputFolder(const std::string& out) {

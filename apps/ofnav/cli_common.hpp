@@ -74,7 +74,11 @@ std::string today();
 std::string machine();
 std::string gitCommit();
 void setCommandLine(int argc, const char* const* argv);
+/// The same from the arguments after argv[0] (`ofnav merge` records the command it stands for).
+void setCommandLine(const std::vector<std::string>& args);
 const std::string& commandLine();
+/// The arguments after argv[0], as setCommandLine() received them.
+const std::vector<std::string>& commandArgs();
 
 /// The output folder of `--out` (io::OutputFolder, its marker naming the command line);
 /// throws InputError naming the option when the folder may not be replaced.
@@ -110,5 +114,16 @@ void registerReproduceCommand(CLI::App& app, Action& action);
 void registerCompareCommand(CLI::App& app, Action& action);
 /// Registers "params" (every controller's parameter table, as Markdown).
 void registerParamsCommand(CLI::App& app, Action& action);
+/// Registers "merge" (the shards of a sharded eval or compare, as the unsharded command).
+void registerMergeCommand(CLI::App& app, Action& action);
+
+class ShardedStudy;
+/// `ofnav merge`: runs `ofnav eval` / `ofnav compare` with `args` (the subcommand first, as
+/// ShardedStudy::mergedArgs gives them) on the shards' records instead of new episodes.
+int mergeEvalStudy(const std::vector<std::string>& args, const ShardedStudy& study);
+int mergeCompareStudy(const std::vector<std::string>& args, const ShardedStudy& study);
+
+/// Parses "K/N" for --shard (eval::parseShard); throws InputError naming the option.
+eval::Shard parseShardOption(const std::string& text);
 
 }  // namespace ofnav::cli

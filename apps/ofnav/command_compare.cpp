@@ -12,6 +12,8 @@
 #include <optional>
 
 #include "cli_common.hpp"
+#include "ofnav/io/evaluation_shard.hpp"
+#include "shard_study.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
 #include "ofnav/io/scenario_loader.hpp"
@@ -37,6 +39,8 @@ struct CompareArgs {
   bool barn_score = false;
   bool list_configs = false;
   bool print_config = false;
+  std::string shard;                     ///< "K/N" (docs/cluster.md); empty: the whole study
+  const ShardedStudy* merged = nullptr;  ///< `ofnav merge`: the records come from these shards
 };
 
 std::string joinedNames(const std::vector<eval::RunConfig>& configs) {
@@ -196,7 +200,8 @@ std::string compareMarkdown(const CompareArgs& a, const std::vector<ScenarioInpu
                             const std::vector<SetComparison>& pooled,
                             const std::vector<eval::RunConfig>& configs,
                             const std::shared_ptr<const ResidualMlp>& model,
-                            const std::string& model_file, double seconds) {
+                            const std::string& model_file, double seconds,
+                            const ShardedStudy* merged) {
   std::string md = "# ofnav compare: peer baselines on identical episodes\n\n";
   std::string config_list;
   for (const auto& c : configs) {
@@ -213,6 +218,12 @@ std::string compareMarkdown(const CompareArgs& a, const std::vector<ScenarioInpu
                           model->commit.empty() ? "unknown" : model->commit, model->training_seed)
             : std::string("not used"),
       seconds);
+  if (merged) {
+    md.insert(md.find("- wall time:"),
+              fmt::format("- merged by `ofnav merge` from {} shards (run i in shard i mod {}), "
+                          "each run on its own machine; the wall time is theirs added\n",
+                          merged->count(), merged->count()));
+  }
   md +=
       "Each figure shows one run of its scenario driven by every configuration: among the runs "
       "in which every configuration planned a path, the one whose outcomes differ most, then "
@@ -257,6 +268,8 @@ int compareCommand(const CompareArgs& a) {
   // Everything that can be bad input is checked before anything is run or written.
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
   if (a.out.empty()) throw InputError("--out: required (the folder for the tables and figures)");
+  std::optional<eval::Shard> shard;
+  if (!a.shard.empty()) shard = parseShardOption(a.shard);
   io::OutputFolder outputs = outputFolder(a.out);  // nothing appears before commit()
   const fs::path root = a.root;
   std::vector<ScenarioSet> sets;
@@ -276,6 +289,14 @@ int compareCommand(const CompareArgs& a) {
   const std::string model_file =
       a.model.empty() ? (root / kDefaultModel).lexically_normal().string() : a.model;
   const std::shared_ptr<const ResidualMlp> model = modelFor(configs, model_file);
+  std::vector<StudyScenario> studied;
+  for (const ScenarioInput& in : inputs) {
+    studied.push_back({in.folder, in.file.string(), scenarioChecksum(in.file, in.scenario)});
+  }
+  if (a.merged) {
+    a.merged->checkScenarios(studied);
+    a.merged->checkModel(model_file, model ? fileChecksum(model_file) : "");
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   eval::EvaluationOptions options;
@@ -284,7 +305,9 @@ int compareCommand(const CompareArgs& a) {
   options.threads = a.threads;
   options.model = model;
   options.barn_score = a.barn_score;
-  if (a.runs == 1) options.trace_run = 0;  // the figure's run: no need to run it again
+  options.shard = shard;
+  // The figure's run: no need to run it again.
+  if (a.runs == 1 && !shard && !a.merged) options.trace_run = 0;
   if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
 
   acceptInterrupts();
@@ -299,8 +322,11 @@ int compareCommand(const CompareArgs& a) {
   for (const auto& c : configs) summary["configs"].push_back(c.name);
   for (const ScenarioInput& in : inputs) {
     if (!a.quiet) {
-      fmt::print(stderr, "ofnav compare: {}: {} configurations x {} runs\n", in.folder,
-                 configs.size(), a.runs);
+      fmt::print(stderr, "ofnav compare: {}: {} configurations x {} runs{}\n", in.folder,
+                 configs.size(), a.runs,
+                 a.merged ? ", merged from the shards"
+                 : shard  ? fmt::format(", shard {}/{}", shard->index, shard->count)
+                          : "");
     }
     ScenarioComparison c;
     // The oracle needs obstacles whose future does not depend on the robot: by default it is
@@ -316,7 +342,18 @@ int compareCommand(const CompareArgs& a) {
     for (const auto& config : configs) {
       if (config.controller != "oracle" || independent) here.push_back(config);
     }
-    c.result = eval::evaluate(in.scenario, here, options);
+    c.result = a.merged ? a.merged->merged(in.folder) : eval::evaluate(in.scenario, here, options);
+    if (shard) {
+      // A shard's records for `ofnav merge`, readable as CSV too (docs/cluster.md).
+      const fs::path dir = in.folder;
+      const io::ShardFiles files = io::shardFiles(c.result);
+      outputs.write(dir / "runs.csv", eval::runsCsv(c.result));
+      outputs.write(dir / "timings.csv", eval::timingsCsv(c.result));
+      outputs.write(dir / io::kShardRecordsFile, files.records_json);
+      outputs.write(dir / io::kShardStepTimesFile, files.step_times);
+      comparisons.push_back(std::move(c));
+      continue;
+    }
     c.shown_run = eval::showcaseRun(c.result);
     c.shown_seed = runSeed(a.seed, c.shown_run);
     c.table = eval::tableMarkdown(c.result) + "\n" + eval::failureClassesMarkdown(c.result);
@@ -341,6 +378,19 @@ int compareCommand(const CompareArgs& a) {
     summary["scenarios"].push_back(nlohmann::json::parse(scenario_summary));
     comparisons.push_back(std::move(c));
   }
+  if (shard) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    outputs.write(kShardManifestFile,
+                  manifestJson(shardManifest(*shard, a.runs, a.seed, studied,
+                                             model ? model_file : std::string(), a.threads,
+                                             seconds)));
+    outputs.commit();
+    fmt::print(stderr, "ofnav compare: shard {}/{}: {} runs of {} scenarios in {:.1f} s, wrote {}\n",
+               shard->index, shard->count, shard->runsOf(a.runs).size(), inputs.size(), seconds,
+               a.out);
+    return kExitOk;
+  }
   // Each set pooled: one table over all its scenarios' runs.
   std::vector<SetComparison> pooled;
   summary["sets"] = nlohmann::json::array();
@@ -364,14 +414,57 @@ int compareCommand(const CompareArgs& a) {
     pooled.push_back(std::move(p));
   }
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      a.merged ? a.merged->wallTime()
+               : std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   outputs.write("summary.json", summary.dump(2) + "\n");
   outputs.write("COMPARE.md", compareMarkdown(a, inputs, sets, comparisons, pooled, configs, model,
-                                              model_file, seconds));
+                                              model_file, seconds, a.merged));
   outputs.commit();
   fmt::print(stderr, "ofnav compare: wrote {} in {:.1f} s\n",
              (fs::path(a.out) / "COMPARE.md").string(), seconds);
   return kExitOk;
+}
+
+void addCompareOptions(CLI::App* c, CompareArgs& a) {
+  c->add_option("--scenarios", a.scenarios,
+                "Comma-separated scenario names (ROOT/scenarios/NAME.yaml), .yaml paths or "
+                "folders (every .yaml file in it, each reported and all pooled)")
+      ->capture_default_str();
+  c->add_option("--runs", a.runs, "Episodes per configuration and scenario")
+      ->capture_default_str()
+      ->check(notNegative())
+      ->check(CLI::Range(0, 1'000'000));
+  c->add_option("--seed", a.seed, "Base seed; run i uses runSeed(seed, i)")
+      ->capture_default_str()
+      ->check(notNegative());
+  c->add_option("--configs", a.configs,
+                "Comma-separated PLANNER+CONTROLLER list (default: improved-astar with every "
+                "controller, then astar+ofmpc: " +
+                    joinedNames(eval::comparisonConfigs()) + ")");
+  c->add_flag("--list-configs", a.list_configs,
+              "Print the configurations that would run (name, display name) and exit");
+  c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  c->add_option("--model", a.model,
+                std::string("Neural-OFMPC model file (.ofnn; default ROOT/") + kDefaultModel + ")");
+  c->add_option("--root", a.root, "Repository root (scenarios/, models/)")
+      ->capture_default_str()
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--out", a.out,
+                "Output folder: COMPARE.md, summary.json, per scenario NAME/table.md, "
+                "runs.csv, timings.csv, summary.json, paths.png, replay.html, and per folder of "
+                "scenarios "
+                "sets/FOLDER/table.md, summary.json");
+  c->add_flag("--barn-score", a.barn_score,
+              "Also report the BARN score, success * T_opt / clip(T, 2 T_opt, 8 T_opt), with "
+              "T_opt each run's Theta* path length at the robot radius over v_max "
+              "(docs/experiments/barn.md)");
+  c->add_flag("--quiet", a.quiet, "No progress output on stderr");
+  c->add_flag("--print-config", a.print_config, kPrintConfigHelp);
+  c->add_option("--shard", a.shard,
+                "Run only shard K of N (runs i with i mod N = K, K from 0) and write its records "
+                "to --out for `ofnav merge` (docs/cluster.md)");
 }
 
 }  // namespace
@@ -383,43 +476,23 @@ void registerCompareCommand(CLI::App& app, Action& action) {
       "Run every configuration on identical episodes of several scenarios: one table and one "
       "overlay figure per scenario, OUT/summary.json and OUT/COMPARE.md "
       "(docs/experiments/controller_comparison.md).");
-  c->add_option("--scenarios", a->scenarios,
-                "Comma-separated scenario names (ROOT/scenarios/NAME.yaml), .yaml paths or "
-                "folders (every .yaml file in it, each reported and all pooled)")
-      ->capture_default_str();
-  c->add_option("--runs", a->runs, "Episodes per configuration and scenario")
-      ->capture_default_str()
-      ->check(notNegative())
-      ->check(CLI::Range(0, 1'000'000));
-  c->add_option("--seed", a->seed, "Base seed; run i uses runSeed(seed, i)")
-      ->capture_default_str()
-      ->check(notNegative());
-  c->add_option("--configs", a->configs,
-                "Comma-separated PLANNER+CONTROLLER list (default: improved-astar with every "
-                "controller, then astar+ofmpc: " +
-                    joinedNames(eval::comparisonConfigs()) + ")");
-  c->add_flag("--list-configs", a->list_configs,
-              "Print the configurations that would run (name, display name) and exit");
-  c->add_option("--threads", a->threads, "Worker threads (0: all cores)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
-  c->add_option("--model", a->model,
-                std::string("Neural-OFMPC model file (.ofnn; default ROOT/") + kDefaultModel + ")");
-  c->add_option("--root", a->root, "Repository root (scenarios/, models/)")
-      ->capture_default_str()
-      ->check(CLI::ExistingDirectory);
-  c->add_option("--out", a->out,
-                "Output folder: COMPARE.md, summary.json, per scenario NAME/table.md, "
-                "runs.csv, timings.csv, summary.json, paths.png, replay.html, and per folder of "
-                "scenarios "
-                "sets/FOLDER/table.md, summary.json");
-  c->add_flag("--barn-score", a->barn_score,
-              "Also report the BARN score, success * T_opt / clip(T, 2 T_opt, 8 T_opt), with "
-              "T_opt each run's Theta* path length at the robot radius over v_max "
-              "(docs/experiments/barn.md)");
-  c->add_flag("--quiet", a->quiet, "No progress output on stderr");
-  c->add_flag("--print-config", a->print_config, kPrintConfigHelp);
+  addCompareOptions(c, *a);
   c->callback([a, &action] { action = [a] { return compareCommand(*a); }; });
+}
+
+int mergeCompareStudy(const std::vector<std::string>& args, const ShardedStudy& study) {
+  CompareArgs a;
+  CLI::App app;
+  addCompareOptions(app.add_subcommand("compare"), a);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError("merge: the shards' command `" + commandLine() +
+                     "` does not parse here: " + e.what());
+  }
+  a.merged = &study;
+  return compareCommand(a);
 }
 
 }  // namespace ofnav::cli

@@ -9,6 +9,8 @@
 #include <utility>
 
 #include "cli_common.hpp"
+#include "ofnav/io/evaluation_shard.hpp"
+#include "shard_study.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
 #include "ofnav/io/atomic_file.hpp"
@@ -226,14 +228,21 @@ struct EvalArgs {
   std::string configs = "improved-astar+ofnav-mpc,astar+ofmpc,improved-astar+ofmpc";
   int threads = 0;
   std::string out;
+  std::string shard;  ///< "K/N" (docs/cluster.md); empty: the whole study
   bool quiet = false;
   bool print_config = false;
+  const ShardedStudy* merged = nullptr;  ///< `ofnav merge`: the records come from these shards
 };
 
 int evalCommand(const EvalArgs& a) {
   if (a.print_config) return printScenarioConfig(a.scenario);
   const std::vector<eval::RunConfig> configs = eval::parseRunConfigs(a.configs);
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
+  std::optional<eval::Shard> shard;
+  if (!a.shard.empty()) {
+    shard = parseShardOption(a.shard);
+    if (a.out.empty()) throw InputError("--shard: needs --out, the folder for the shard's records");
+  }
   std::optional<io::OutputFolder> outputs;  // nothing appears before commit()
   if (!a.out.empty()) outputs.emplace(outputFolder(a.out));
   const Scenario scenario = io::loadScenario(a.scenario);
@@ -242,10 +251,36 @@ int evalCommand(const EvalArgs& a) {
   options.seed = a.seed;
   options.threads = a.threads;
   options.model = modelFor(configs, a.model);
+  options.shard = shard;
   if (!a.quiet && isatty(STDERR_FILENO)) options.progress = drawProgress;
+  const std::string model_file = options.model ? a.model : std::string();
+  const std::vector<StudyScenario> scenarios = {
+      {".", a.scenario, scenarioChecksum(a.scenario, scenario)}};
   acceptInterrupts();
   options.stop = interruptToken();
-  const eval::EvaluationResult result = eval::evaluate(scenario, configs, options);
+  eval::EvaluationResult result;
+  if (a.merged) {
+    a.merged->checkScenarios(scenarios);
+    a.merged->checkModel(a.model, model_file.empty() ? "" : fileChecksum(model_file));
+    result = a.merged->merged(".");
+  } else {
+    result = eval::evaluate(scenario, configs, options);
+  }
+  if (shard) {
+    // A shard's folder: its records for `ofnav merge`, readable as CSV too (docs/cluster.md).
+    const io::ShardFiles files = io::shardFiles(result);
+    outputs->write("runs.csv", eval::runsCsv(result));
+    outputs->write("timings.csv", eval::timingsCsv(result));
+    outputs->write(io::kShardRecordsFile, files.records_json);
+    outputs->write(io::kShardStepTimesFile, files.step_times);
+    outputs->write(kShardManifestFile,
+                   manifestJson(shardManifest(*shard, a.runs, a.seed, scenarios, model_file,
+                                              a.threads, result.wall_time_s)));
+    outputs->commit();
+    fmt::print(stderr, "ofnav eval: shard {}/{}: {} episodes in {:.2f} s, wrote {}\n", shard->index,
+               shard->count, result.records.size(), result.wall_time_s, a.out);
+    return kExitOk;
+  }
   const std::string table = eval::tableMarkdown(result);
   if (outputs) {
     outputs->write("runs.csv", eval::runsCsv(result));
@@ -255,9 +290,35 @@ int evalCommand(const EvalArgs& a) {
     outputs->commit();
   }
   fmt::print("{}", table);
-  fmt::print(stderr, "ofnav eval: {} episodes in {:.2f} s wall time\n",
-             result.runs * configs.size(), result.wall_time_s);
+  fmt::print(stderr, "ofnav eval: {} episodes in {:.2f} s wall time{}\n",
+             result.runs * configs.size(), result.wall_time_s,
+             a.merged ? fmt::format(" (the {} shards' added)", a.merged->count()) : "");
   return kExitOk;
+}
+
+void addEvalOptions(CLI::App* ev, EvalArgs& a) {
+  ev->add_option("--scenario", a.scenario, "Scenario file (docs/scenarios.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  ev->add_option("--runs", a.runs, "Episodes per configuration")
+      ->capture_default_str()
+      ->check(notNegative())
+      ->check(CLI::Range(0, 1'000'000));
+  ev->add_option("--seed", a.seed, "Base seed; run i uses runSeed(seed, i)")
+      ->capture_default_str()
+      ->check(notNegative());
+  ev->add_option("--configs", a.configs, "Comma-separated PLANNER+CONTROLLER list")
+      ->capture_default_str();
+  ev->add_option("--threads", a.threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  ev->add_option("--out", a.out, "Folder for runs.csv, timings.csv, table.md and summary.json");
+  ev->add_option("--shard", a.shard,
+                 "Run only shard K of N (runs i with i mod N = K, K from 0) and write its records "
+                 "to --out for `ofnav merge` (docs/cluster.md)");
+  ev->add_flag("--quiet", a.quiet, "No progress bar");
+  ev->add_flag("--print-config", a.print_config, kPrintConfigHelp);
+  ev->add_option("--model", a.model, "Neural-OFMPC model file (.ofnn)")->capture_default_str();
 }
 
 }  // namespace
@@ -291,28 +352,23 @@ void registerRunCommands(CLI::App& app, Action& action) {
       "eval",
       "Run paired seeded episodes of a scenario for several configurations in parallel and "
       "print a Table I analogue (docs/cli.md).");
-  ev->add_option("--scenario", eval_args->scenario, "Scenario file (docs/scenarios.md)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  ev->add_option("--runs", eval_args->runs, "Episodes per configuration")
-      ->capture_default_str()
-      ->check(notNegative())
-      ->check(CLI::Range(0, 1'000'000));
-  ev->add_option("--seed", eval_args->seed, "Base seed; run i uses runSeed(seed, i)")
-      ->capture_default_str()
-      ->check(notNegative());
-  ev->add_option("--configs", eval_args->configs, "Comma-separated PLANNER+CONTROLLER list")
-      ->capture_default_str();
-  ev->add_option("--threads", eval_args->threads, "Worker threads (0: all cores)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
-  ev->add_option("--out", eval_args->out,
-                 "Folder for runs.csv, timings.csv, table.md and summary.json");
-  ev->add_flag("--quiet", eval_args->quiet, "No progress bar");
-  ev->add_flag("--print-config", eval_args->print_config, kPrintConfigHelp);
-  ev->add_option("--model", eval_args->model, "Neural-OFMPC model file (.ofnn)")
-      ->capture_default_str();
+  addEvalOptions(ev, *eval_args);
   ev->callback([eval_args, &action] { action = [eval_args] { return evalCommand(*eval_args); }; });
+}
+
+int mergeEvalStudy(const std::vector<std::string>& args, const ShardedStudy& study) {
+  EvalArgs a;
+  CLI::App app;
+  addEvalOptions(app.add_subcommand("eval"), a);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError("merge: the shards' command `" + commandLine() +
+                     "` does not parse here: " + e.what());
+  }
+  a.merged = &study;
+  return evalCommand(a);
 }
 
 }  // namespace ofnav::cli

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   registerReproduceCommand(app, action);
   registerCompareCommand(app, action);
   registerParamsCommand(app, action);
+  registerMergeCommand(app, action);
   setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);

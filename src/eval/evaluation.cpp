@@ -1,3 +1,9 @@
+// GCC 12 reports a false -Wrestrict in std::operator+(const char*, std::string&&) once inlined
+// (GCC bug 105651, fixed in GCC 13); the string building below is ordinary.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
 #include "ofnav/eval/evaluation.hpp"
 
 #include <tbb/global_control.h>
@@ -6,6 +12,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <compare>
@@ -139,7 +146,46 @@ bool needsModel(const std::vector<RunConfig>& configs) {
   return false;
 }
 
+std::vector<std::size_t> Shard::runsOf(std::size_t runs) const {
+  std::vector<std::size_t> out;
+  for (std::size_t run = index; run < runs; run += count) out.push_back(run);
+  return out;
+}
+
+Shard parseShard(std::string_view text) {
+  const auto number = [](std::string_view digits, std::size_t& value) {
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    return !digits.empty() && ec == std::errc() && end == digits.data() + digits.size();
+  };
+  const std::string quoted = "'" + std::string(text) + "'";
+  const auto slash = text.find('/');
+  Shard s;
+  if (slash == std::string_view::npos || !number(text.substr(0, slash), s.index) ||
+      !number(text.substr(slash + 1), s.count)) {
+    throw std::invalid_argument("shard " + quoted +
+                                ": expected K/N with whole numbers, e.g. 0/4 (the first of 4)");
+  }
+  if (s.count == 0) throw std::invalid_argument("shard " + quoted + ": N must be at least 1");
+  if (s.index >= s.count) {
+    throw std::invalid_argument("shard " + quoted + ": K counts from 0 to N - 1 = " +
+                                std::to_string(s.count - 1));
+  }
+  return s;
+}
+
 namespace {
+
+/// Every configuration's summary and failure classes, from the records.
+void summarizeAll(EvaluationResult& result) {
+  result.summaries.clear();
+  for (std::size_t ci = 0; ci < result.configs.size(); ++ci) {
+    result.summaries.push_back(summarize(result, ci));
+  }
+  const std::vector<FailureClasses> failures = classifyFailures(result);
+  for (std::size_t ci = 0; ci < result.configs.size(); ++ci) {
+    result.summaries[ci].failures = failures[ci];
+  }
+}
 
 /// The first obstacle group that reacts to the robot, or nullptr.
 const ObstacleGroupSpec* firstReactingGroup(const Scenario& scenario) {
@@ -227,13 +273,17 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   }
   result.recovery = scenario.spec().recovery.enabled;
   result.barn_score = options.barn_score;
-  const std::size_t total = options.runs * configs.size();
+  result.shard = options.shard;
+  // The runs to do: all of them, or the shard's (run-major either way).
+  const std::vector<std::size_t> runs =
+      options.shard ? options.shard->runsOf(options.runs) : Shard{}.runsOf(options.runs);
+  const std::size_t total = runs.size() * configs.size();
   result.records.resize(total);
 
   std::mutex progress_mutex;
   std::size_t done = 0;
   const auto task = [&](std::size_t k) {
-    const std::size_t run = k / configs.size();
+    const std::size_t run = runs[k / configs.size()];
     const std::size_t ci = k % configs.size();
     RunRecord& r = result.records[k];
     r.run = run;
@@ -259,7 +309,7 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
   forEachIndex(threads, total, task);
   if (options.barn_score) {
     // One T_opt a run: every configuration of the run has the same task.
-    forEachIndex(threads, options.runs, [&](std::size_t run) {
+    forEachIndex(threads, runs.size(), [&](std::size_t run) {
       throwIfStopRequested(options.stop);
       const RunRecord& first = result.records[run * configs.size()];
       const double t_opt = optimalTimeS(scenario.map(), scenario.plannerSettings(),
@@ -270,13 +320,84 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
       }
     });
   }
-  for (std::size_t ci = 0; ci < configs.size(); ++ci) {
-    result.summaries.push_back(summarize(result, ci));
-  }
-  const std::vector<FailureClasses> failures = classifyFailures(result);
-  for (std::size_t ci = 0; ci < configs.size(); ++ci) result.summaries[ci].failures = failures[ci];
+  if (!result.shard) summarizeAll(result);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+EvaluationResult mergeShards(std::vector<EvaluationResult> shards) {
+  if (shards.empty()) throw std::invalid_argument("mergeShards: no shards");
+  for (const EvaluationResult& s : shards) {
+    if (!s.shard) {
+      throw std::invalid_argument("mergeShards: the evaluation of '" + s.scenario +
+                                  "' is not a shard's partial result");
+    }
+  }
+  const EvaluationResult& first = shards.front();
+  const std::size_t n = first.shard->count;
+  const std::size_t nc = first.configs.size();
+  const auto name = [](const EvaluationResult& s) {
+    return "shard " + std::to_string(s.shard->index) + "/" + std::to_string(s.shard->count);
+  };
+  std::vector<const EvaluationResult*> by_index(n, nullptr);
+  for (const EvaluationResult& s : shards) {
+    const auto differs = [&](const std::string& what) {
+      return std::invalid_argument("mergeShards: " + name(s) + " of '" + s.scenario +
+                                   "' belongs to another study than " + name(first) + ": " + what);
+    };
+    if (s.shard->count != n) throw differs("the shard count differs");
+    if (s.scenario != first.scenario) throw differs("scenario '" + first.scenario + "'");
+    if (s.runs != first.runs) throw differs(std::to_string(s.runs) + " runs");
+    if (s.seed != first.seed) throw differs("seed " + std::to_string(s.seed));
+    const bool same_configs =
+        s.configs.size() == nc &&
+        std::equal(s.configs.begin(), s.configs.end(), first.configs.begin(),
+                   [](const RunConfig& a, const RunConfig& b) { return a.name == b.name; });
+    if (!same_configs) throw differs("other configurations");
+    if (s.barn_score != first.barn_score || s.recovery != first.recovery ||
+        s.reacting_groups != first.reacting_groups) {
+      throw differs("other options or scenario settings");
+    }
+    const EvaluationResult*& slot = by_index.at(s.shard->index);
+    if (slot) throw std::invalid_argument("mergeShards: " + name(s) + " is given twice");
+    slot = &s;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!by_index[k]) {
+      throw std::invalid_argument("mergeShards: shard " + std::to_string(k) + "/" +
+                                  std::to_string(n) + " is missing");
+    }
+  }
+  EvaluationResult out;
+  out.scenario = first.scenario;
+  out.runs = first.runs;
+  out.seed = first.seed;
+  out.configs = first.configs;
+  out.reacting_groups = first.reacting_groups;
+  out.recovery = first.recovery;
+  out.barn_score = first.barn_score;
+  out.records.resize(out.runs * nc);
+  std::vector<bool> filled(out.records.size(), false);
+  for (EvaluationResult& s : shards) {
+    if (s.records.size() != s.shard->runsOf(s.runs).size() * nc) {
+      throw std::invalid_argument("mergeShards: " + name(s) + " holds " +
+                                  std::to_string(s.records.size()) + " records, expected " +
+                                  std::to_string(s.shard->runsOf(s.runs).size() * nc));
+    }
+    for (RunRecord& r : s.records) {
+      if (r.run >= out.runs || !s.shard->covers(r.run) || r.config >= nc ||
+          r.run_seed != runSeed(out.seed, r.run) || filled[r.run * nc + r.config]) {
+        throw std::invalid_argument("mergeShards: " + name(s) + " holds a record of run " +
+                                    std::to_string(r.run) + ", configuration " +
+                                    std::to_string(r.config) + " that is not its own");
+      }
+      filled[r.run * nc + r.config] = true;
+      out.records[r.run * nc + r.config] = std::move(r);
+    }
+    out.wall_time_s += s.wall_time_s;
+  }
+  summarizeAll(out);
+  return out;
 }
 
 EvaluationResult pool(const std::vector<const EvaluationResult*>& results, std::string name) {
@@ -288,6 +409,10 @@ EvaluationResult pool(const std::vector<const EvaluationResult*>& results, std::
   out.barn_score = true;
   std::set<std::string> reacting;
   for (const EvaluationResult* r : results) {
+    if (r->shard) {
+      throw std::invalid_argument("pool: scenario '" + r->scenario +
+                                  "' is a shard's partial result: merge the shards first");
+    }
     const bool same =
         r->configs.size() == out.configs.size() &&
         std::equal(r->configs.begin(), r->configs.end(), out.configs.begin(),
@@ -308,11 +433,7 @@ EvaluationResult pool(const std::vector<const EvaluationResult*>& results, std::
     reacting.insert(r->reacting_groups.begin(), r->reacting_groups.end());
   }
   out.reacting_groups.assign(reacting.begin(), reacting.end());
-  for (std::size_t ci = 0; ci < out.configs.size(); ++ci) {
-    out.summaries.push_back(summarize(out, ci));
-  }
-  const std::vector<FailureClasses> failures = classifyFailures(out);
-  for (std::size_t ci = 0; ci < out.configs.size(); ++ci) out.summaries[ci].failures = failures[ci];
+  summarizeAll(out);
   return out;
 }
 

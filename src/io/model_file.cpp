@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "file_text.hpp"
+#include "ofnav/common/hash.hpp"
 #include "ofnav/io/atomic_file.hpp"
 #include "ofnav/io/format_error.hpp"
 
@@ -30,12 +31,7 @@ constexpr std::uint32_t kMaxCommitLength = 256;
 constexpr std::uint32_t kResidualBaseOfmpc = 0;
 
 std::uint64_t fnv1a64(const char* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
+  return ofnav::fnv1a64(std::string_view(data, n));
 }
 
 class Writer {

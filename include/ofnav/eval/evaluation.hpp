@@ -153,6 +153,22 @@ struct PairedSummary {
   std::vector<PerConfig> configs;  ///< NaN when runs = 0
 };
 
+/// A share of a study's runs, for one task of a cluster job (`--shard K/N`, docs/cluster.md):
+/// run i belongs to shard i mod count, with every configuration of the run. Each run keeps the
+/// run seed runSeed(seed, i) of the whole study, so the shards' records together are exactly
+/// the unsharded evaluation's (mergeShards).
+struct Shard {
+  std::size_t index = 0;  ///< K, from 0 to count - 1 (as SLURM_ARRAY_TASK_ID counts)
+  std::size_t count = 1;  ///< N
+  bool covers(std::size_t run) const { return run % count == index; }
+  /// The runs of a study of `runs` runs that this shard covers, ascending.
+  std::vector<std::size_t> runsOf(std::size_t runs) const;
+  bool operator==(const Shard&) const = default;
+};
+
+/// Parses "K/N" (integers, N >= 1, 0 <= K < N). Throws std::invalid_argument naming the text.
+Shard parseShard(std::string_view text);
+
 struct EvaluationOptions {
   std::size_t runs = 100;
   std::uint64_t seed = 1;
@@ -169,6 +185,9 @@ struct EvaluationOptions {
   /// Once a stop is requested, evaluate() throws Cancelled within about one control step of
   /// each running episode (no result is returned).
   std::stop_token stop;
+  /// Runs only this shard's runs of the `runs`-run study: the result is partial
+  /// (EvaluationResult::shard), to be merged with the other shards' by mergeShards.
+  std::optional<Shard> shard;
 };
 
 struct EvaluationResult {
@@ -176,9 +195,13 @@ struct EvaluationResult {
   std::size_t runs = 0;
   std::uint64_t seed = 0;
   std::vector<RunConfig> configs;
-  std::vector<RunRecord> records;  ///< run-major: records[run * configs.size() + config]
-  std::vector<ConfigSummary> summaries;
-  double wall_time_s = 0.0;
+  /// Run-major: records[run * configs.size() + config]. A partial result holds only its
+  /// shard's runs, in the same order.
+  std::vector<RunRecord> records;
+  std::vector<ConfigSummary> summaries;  ///< empty for a partial result
+  double wall_time_s = 0.0;  ///< a merged result: the shards' wall times added
+  /// Set for a partial result (EvaluationOptions::shard): `runs` is the whole study's run count.
+  std::optional<Shard> shard;
   /// The scenario's obstacle groups that react to the robot (ObstacleReaction), as
   /// "name: reaction"; empty when none does (the default), so any of them can walk into it.
   std::vector<std::string> reacting_groups;
@@ -190,6 +213,14 @@ struct EvaluationResult {
 /// scenario cannot produce an episode (see runScenarioEpisode), Cancelled on options.stop.
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
                           const EvaluationOptions& options);
+
+/// The whole evaluation from its partial results, one per shard of one study: the records of
+/// every shard in run-major order, summaries and failure classes computed as evaluate() does,
+/// the wall times added. Equal to the unsharded evaluate() in everything but the wall-clock
+/// timings. Throws std::invalid_argument, naming the shard, when a result is not partial, the
+/// shards disagree on the scenario, runs, seed, configurations, options or shard count, a
+/// shard is missing or given twice, or a shard's records are not exactly its runs'.
+EvaluationResult mergeShards(std::vector<EvaluationResult> shards);
 
 /// The results of several scenarios as one: their runs one after another (run numbers offset,
 /// run seeds kept), summaries and failure classes recomputed over all of them, the wall times
