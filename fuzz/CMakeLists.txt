@@ -4,7 +4,7 @@
 # the parsers' coverage and the sanitizers their mistakes.
 set(OFNAV_FUZZ_TARGETS
   ros_map_yaml ros_map_pgm ros_map_png moving_ai_map moving_ai_scen scenario
-  recorded_trajectories model_file training_config)
+  recorded_trajectories model_file training_config shard_records)
 add_custom_target(fuzzers)
 foreach(target IN LISTS OFNAV_FUZZ_TARGETS)
   if(target MATCHES "^ros_map_(pgm|png)$")

@@ -9,7 +9,7 @@ bin=build-fuzz/fuzz
 [ -x "$bin/fuzz_scenario" ] || { echo "fuzz-corpus: build the fuzzers first (scripts/fuzz.sh 0)" >&2; exit 2; }
 raw=$(mktemp -d)
 trap 'rm -rf "$raw"' EXIT
-mkdir -p "$raw"/{ros_map_yaml,ros_map_pgm,ros_map_png,moving_ai_map,moving_ai_scen,scenario,recorded_trajectories,model_file,training_config}
+mkdir -p "$raw"/{ros_map_yaml,ros_map_pgm,ros_map_png,moving_ai_map,moving_ai_scen,scenario,recorded_trajectories,model_file,training_config,shard_records}
 
 # ROS map YAML: the shipped ones, pointed at the images the harness writes beside them.
 for f in maps/*.yaml; do
@@ -75,6 +75,19 @@ text = re.sub(r"^base: .*$", "base: base.yaml", text, flags=re.M)
 open(sys.argv[2], "w").write(text)
 PY
 done
+# Shard records: small shards of `ofnav eval --shard` (build/ofnav), records.json, a NUL,
+# step_times.bin, as the harness splits them.
+if [ -x build/ofnav ]; then
+  for spec in "s2 0/3 improved-astar+rpp,astar+ofmpc" "s3 1/4 improved-astar+ofnav-mpc" \
+              "small_traffic 0/1 improved-astar+dwa"; do
+    read -r s shard configs <<< "$spec"
+    d="$raw/shard-$s"
+    build/ofnav eval --scenario "scenarios/$s.yaml" --runs 3 --configs "$configs" --shard "$shard" \
+      --out "$d" --quiet 2> /dev/null
+    { cat "$d/records.json"; printf '\0'; cat "$d/step_times.bin"; } > "$raw/shard_records/$s"
+    rm -rf "$d"
+  done
+fi
 
 # Dictionaries: the formats' keywords; for the YAML formats every key of the shipped files and
 # of the parameter tables in the docs (the last part of each `a.b.c` name), and their enums.
@@ -120,6 +133,10 @@ write("moving_ai_map", {"type", "octile", "height", "width", "map", "\n", "\r\n"
       "G", "S", "W", "O", "2000000000"})
 write("moving_ai_scen", {"version", "1", "1.0", "\t", ".map", "\n", "2000000000", "nan", "inf", "-1"})
 write("recorded_trajectories", {"\t", " ", "\n", "nan", "inf", "-", "e+308", "e-320", "0x1p3", "."})
+write("shard_records", {"\"format\"", "ofnav-shard-records", "\"records\"", "\"inf\"", "\"nan\"",
+      "\"-inf\"", "\"step_times\"", "\"outcome\"", "collision_dynamic", "timeout", "success",
+      "\"controller_counters\"", "\x00OFNAVST1", "OFNAVST1", "\xff\xff\xff\xff\xff\xff\xff\xff\xff\x01",
+      "18446744073709551615", "1e308", "-1", "null", "[]", "{}"})
 write("model_file", {"OFNAVMLP", "\x02\x00\x00\x00", "\x03\x00\x00\x00",
       "\x04\x00\x00\x00", "\x0f\x00\x00\x00", "\x40\x00\x00\x00", "\xff\xff\xff\xff"})
 PY

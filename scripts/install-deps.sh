@@ -32,6 +32,9 @@ packages=(
   # the replay page's browser tests (web/tests): Debian's chromium, headless, driven by
   # chromium-driver through selenium (nothing downloads a browser)
   chromium chromium-driver python3-selenium
+  # sharded studies on Slurm (scripts/slurm/): the single-node local cluster that the CTest
+  # slurm.array runs a real job array on (slurmctld, slurmd, the client commands, munge)
+  slurm-wlm munge
 )
 
 missing=()

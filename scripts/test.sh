@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite:
-#  1. the Release build with every test (core, io, plot, CLI, packaging, and the Python
-#     module's pytest suite, python/tests), via CTest;
+#  1. the Release build with every test (core, io, plot, CLI, packaging, the Python
+#     module's pytest suite, python/tests, the replay page in headless Chromium, and a real
+#     Slurm job array on a local single-node cluster, tests/slurm), via CTest;
 #  2. every test again under AddressSanitizer + UndefinedBehaviorSanitizer (core, io, plot, eval,
 #     OMPL, and the CLI tests, which then run the sanitized ofnav), except the training tests:
 #     libtorch is not built with the sanitizers (docs/robustness.md#sanitizers);

@@ -77,6 +77,18 @@ if(OFNAV_BUILD_APPS)
       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;OFNAV_CLI=$<TARGET_FILE:ofnav>;OFNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       TIMEOUT 600)
   endif()
+
+  # A real Slurm job array (tests/slurm): the local single-node cluster of
+  # scripts/slurm/local-cluster.sh (root, slurm-wlm and munge from scripts/install-deps.sh), a
+  # 4-task sharded `ofnav compare` and its merge against the unsharded command. Alone: it
+  # starts daemons on fixed ports and uses every core. Not in the sanitizer builds: Slurm only
+  # runs the same binary there.
+  if(NOT OFNAV_SANITIZE)
+    add_test(NAME slurm.array
+      COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/test_slurm_array.sh $<TARGET_FILE:ofnav>
+              ${PROJECT_SOURCE_DIR})
+    set_tests_properties(slurm.array PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200 LABELS slurm)
+  endif()
 endif()
 
 # Packaging: install into a scratch prefix, then configure and build a consumer that does

@@ -39,6 +39,10 @@ std::string_view raw(const T& v) {
   return std::string_view(reinterpret_cast<const char*>(&v), sizeof v);
 }
 
+std::string shown(const json& v) {
+  return v.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 80);
+}
+
 /// Reads manifest fields, naming the field at fault.
 struct ManifestReader {
   fs::path file;
@@ -52,12 +56,12 @@ struct ManifestReader {
   }
   std::string text(const json& o, const std::string& key) const {
     const json& v = at(o, key);
-    if (!v.is_string()) fail(key, "expected a string, got " + v.dump());
+    if (!v.is_string()) fail(key, "expected a string, got " + shown(v));
     return v.get<std::string>();
   }
   std::uint64_t whole(const json& o, const std::string& key) const {
     const json& v = at(o, key);
-    if (!v.is_number_unsigned()) fail(key, "expected a whole number >= 0, got " + v.dump());
+    if (!v.is_number_unsigned()) fail(key, "expected a whole number >= 0, got " + shown(v));
     return v.get<std::uint64_t>();
   }
 };
@@ -160,6 +164,8 @@ ShardManifest readManifest(const fs::path& folder) {
     j = json::parse(bytesOf(file));
   } catch (const json::parse_error& e) {
     throw io::FormatError(file, "byte " + std::to_string(e.byte), std::string("not JSON: ") + e.what());
+  } catch (const json::exception& e) {  // a number out of range
+    throw io::FormatError(file, "", std::string("not readable JSON: ") + e.what());
   }
   const ManifestReader r{file};
   if (!j.is_object()) r.fail("format", "expected a JSON object");
@@ -178,7 +184,7 @@ ShardManifest readManifest(const fs::path& folder) {
   const json& args = r.at(j, "args");
   if (!args.is_array()) r.fail("args", "expected an array of strings");
   for (const json& a : args) {
-    if (!a.is_string()) r.fail("args", "expected an array of strings, got " + a.dump());
+    if (!a.is_string()) r.fail("args", "expected an array of strings, got " + shown(a));
     m.args.push_back(a.get<std::string>());
   }
   m.command = r.text(j, "command");
@@ -193,7 +199,7 @@ ShardManifest readManifest(const fs::path& folder) {
   const json& indices = r.at(j, "run_indices");
   if (!indices.is_array()) r.fail("run_indices", "expected an array");
   for (const json& i : indices) {
-    if (!i.is_number_unsigned()) r.fail("run_indices", "expected whole numbers, got " + i.dump());
+    if (!i.is_number_unsigned()) r.fail("run_indices", "expected whole numbers, got " + shown(i));
     m.run_indices.push_back(i.get<std::size_t>());
   }
   if (m.run_indices != m.shard.runsOf(m.runs)) {
@@ -203,7 +209,7 @@ ShardManifest readManifest(const fs::path& folder) {
   const json& scenarios = r.at(j, "scenarios");
   if (!scenarios.is_array() || scenarios.empty()) r.fail("scenarios", "expected a non-empty array");
   for (const json& s : scenarios) {
-    if (!s.is_object()) r.fail("scenarios", "expected objects, got " + s.dump());
+    if (!s.is_object()) r.fail("scenarios", "expected objects, got " + shown(s));
     m.scenarios.push_back({r.text(s, "folder"), r.text(s, "file"), r.text(s, "checksum")});
   }
   const json& model = r.at(j, "model");

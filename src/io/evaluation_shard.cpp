@@ -130,7 +130,9 @@ class Fields {
   static std::string join(const std::string& where, const char* key) {
     return where.empty() ? std::string(key) : where + "." + key;
   }
-  static std::string shown(const json& v) { return detail::printable(v.dump(), 60); }
+  static std::string shown(const json& v) {
+    return detail::printable(v.dump(-1, ' ', false, json::error_handler_t::replace), 60);
+  }
 
  private:
   fs::path file_;
@@ -222,6 +224,8 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw FormatError(records_file, "byte " + std::to_string(e.byte), std::string("not JSON: ") + e.what());
+  } catch (const json::exception& e) {  // a number out of range
+    throw FormatError(records_file, "", std::string("not readable JSON: ") + e.what());
   }
   const Fields f(records_file);
   if (!j.is_object()) f.fail("", "expected a JSON object");
