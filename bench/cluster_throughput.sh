@@ -57,6 +57,9 @@ print("| | wall time [s] |\n|---|---:|")
 print(f"| unsharded, `--threads 0` (all {cores} cores) | {t_u:.1f} |")
 print(f"| 4-task array (1 CPU each) + merge, local Slurm cluster | {t_s:.1f} |")
 print(f"\nRatio sharded / unsharded: {t_s / t_u:.2f}. The merged `runs.csv` are byte-identical.\n")
+shard_walls = [json.load(open(f"{work}/sharded/shards/{k}/manifest.json"))["wall_time_s"] for k in range(4)]
+print(f"The shards took {min(shard_walls):.1f}-{max(shard_walls):.1f} s each, 2 at a time on the 2 cores; "
+      f"their wall times add up to {sum(shard_walls):.1f} s.\n")
 print(f"Cost per run, one thread (`ofnav eval --threads 1 --runs {cost_runs}`, mean of S2 and S3):\n")
 print("| configuration | S2 [s/run] | S3 [s/run] | mean [s/run] |\n|---|---:|---:|---:|")
 total = 0.0
@@ -67,13 +70,19 @@ for c in configs:
     total += mean
     print(f"| `{c}` | {per[0]:.3f} | {per[1]:.3f} | {mean:.3f} |")
 print(f"| all {len(configs)} | | | {total:.3f} |")
+# The unsharded run against the one-thread costs: how well 2 threads scale.
+efficiency = 2 * runs * total / (cores * t_u)
+print(f"\nThe unsharded run's {2 * runs} runs of each configuration cost {2 * runs * total:.1f} "
+      f"CPU-s at these rates; it took {t_u:.1f} s on {cores} threads: a parallel efficiency of "
+      f"{efficiency:.2f}.\n")
 cpu_h = 10000 * total / 3600
-print(f"\nA 10,000-run study of these {len(configs)} configurations is {cpu_h:.1f} CPU-hours "
-      f"(10,000 × {total:.3f} s). Projected wall time, N nodes of C cores, one task per node "
-      f"with `--threads C`:\n")
+print(f"A 10,000-run study of these {len(configs)} configurations on one scenario (the mean of "
+      f"S2 and S3) is {cpu_h:.1f} CPU-hours (10,000 × {total:.3f} s). Projected wall time on N "
+      f"nodes of C cores like these, one task per node with `--threads C`, at that efficiency:\n")
 print("| nodes × cores | projected wall time |\n|---|---:|")
 for n, c in [(1, cores), (1, 32), (4, 32), (16, 32), (64, 32)]:
-    hours = cpu_h / (n * c)
-    text = f"{hours:.1f} h" if hours >= 1 else f"{hours * 60:.0f} min"
+    seconds = 3600 * cpu_h / (n * c * efficiency)
+    text = (f"{seconds / 3600:.1f} h" if seconds >= 3600 else
+            f"{seconds / 60:.0f} min" if seconds >= 60 else f"{seconds:.0f} s")
     print(f"| {n} × {c} | {text} |")
 PY

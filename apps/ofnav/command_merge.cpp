@@ -2,12 +2,17 @@
 // cluster's job array) into exactly what the unsharded command writes (docs/cluster.md).
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <filesystem>
+
 #include "cli_common.hpp"
 #include "shard_study.hpp"
 
 namespace ofnav::cli {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 struct MergeArgs {
   std::string out;
@@ -18,6 +23,17 @@ int mergeCommand(const MergeArgs& m) {
   // Everything is checked before anything is written: the manifests here, the scenarios, model
   // and records in the command, which stages its output until it is complete.
   const ShardedStudy study(m.shards);
+  // The output replaces --out as a whole: it must not be, or hold, a shard folder.
+  std::error_code ec;
+  const fs::path out = fs::weakly_canonical(fs::absolute(m.out), ec);
+  for (const std::string& shard : m.shards) {
+    const fs::path s = fs::weakly_canonical(fs::absolute(shard), ec);
+    const auto [end, rest] = std::mismatch(out.begin(), out.end(), s.begin(), s.end());
+    if (end == out.end()) {
+      throw InputError("--out '" + m.out + "' is or holds the shard folder '" + shard +
+                       "', which the merged output would replace");
+    }
+  }
   const std::vector<std::string> args = study.mergedArgs(m.out);
   setCommandLine(args);  // the outputs' provenance: the unsharded command this stands for
   fmt::print(stderr, "ofnav merge: {} shards of `{}`\n", study.count(), commandLine());

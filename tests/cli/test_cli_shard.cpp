@@ -138,6 +138,13 @@ TEST_F(ShardCli, AMissingDuplicatedOrForeignShardIsBadInputWithNothingWritten) {
       {s0 + " " + s1 + " " + (dir_ / "nowhere").string(), "nowhere: not a shard folder"},
       {s0 + " " + s1 + " " + source("scenarios"), "no manifest.json"},
   };
+  // --out may not be, or hold, a shard folder: the merged output replaces it.
+  for (const std::string& bad : {s1, (dir_ / "shards").string()}) {
+    const auto r = run("merge --out " + bad + " " + s0 + " " + s1 + " " + s2);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_THAT(r.err, HasSubstr("is or holds the shard folder"));
+    EXPECT_TRUE(fs::exists(dir_ / "shards/1/manifest.json"));
+  }
   for (const Case& c : cases) {
     const auto r = run("merge" + out + " " + c.args);
     EXPECT_EQ(r.code, 2) << c.args;

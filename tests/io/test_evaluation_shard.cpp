@@ -158,6 +158,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Damage{"NotJson", [](std::string) { return std::string("{\"format\": "); }, same,
                "records.json: byte"},
+        Damage{"NumberOverflow",
+               [](std::string s) { return replaced(s, "\"runs\": 4", "\"runs\": 1e3084"); },
+               same, "records.json: not readable JSON"},
         Damage{"OtherFormat",
                [](std::string s) { return replaced(s, "ofnav-shard-records", "ofnav-model"); },
                same, "format: expected 'ofnav-shard-records', got 'ofnav-model'"},
