@@ -24,6 +24,7 @@ trap cleanup EXIT
 conf=$(scripts/slurm/local-cluster.sh start)
 eval "$conf"
 
+# shellcheck disable=SC2054  # the commas are inside --scenarios
 args=(compare --root "$root" --scenarios s2,s3 --runs "$runs" --seed 1 --configs "$configs")
 ms() { echo $(($(date +%s%N) / 1000000)); }
 t0=$(ms)
@@ -33,9 +34,12 @@ t0=$(ms)
 scripts/slurm/submit.sh --shards 4 --cpus 1 --out "$work/sharded" --ofnav "$ofnav" --wait \
   -- "${args[@]}" > /dev/null 2>&1
 t_sharded=$(($(ms) - t0))
-cmp -s "$work/unsharded/s2/runs.csv" "$work/sharded/result/s2/runs.csv" &&
-  cmp -s "$work/unsharded/s3/runs.csv" "$work/sharded/result/s3/runs.csv" ||
-  { echo "cluster_throughput: the merged runs.csv differ from the unsharded ones" >&2; exit 1; }
+for s in s2 s3; do
+  if ! cmp -s "$work/unsharded/$s/runs.csv" "$work/sharded/result/$s/runs.csv"; then
+    echo "cluster_throughput: the merged $s/runs.csv differs from the unsharded one" >&2
+    exit 1
+  fi
+done
 
 for c in ${configs//,/ }; do
   for s in s2 s3; do

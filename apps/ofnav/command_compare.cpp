@@ -269,7 +269,10 @@ int compareCommand(const CompareArgs& a) {
   if (a.runs == 0) throw InputError("--runs: expected at least 1 run, got 0");
   if (a.out.empty()) throw InputError("--out: required (the folder for the tables and figures)");
   std::optional<eval::Shard> shard;
-  if (!a.shard.empty()) shard = parseShardOption(a.shard);
+  if (!a.shard.empty()) {
+    shard = parseShardOption(a.shard);
+    checkShardSize(*shard, a.runs, configs.size());
+  }
   io::OutputFolder outputs = outputFolder(a.out);  // nothing appears before commit()
   const fs::path root = a.root;
   std::vector<ScenarioSet> sets;

@@ -24,10 +24,14 @@ int mergeCommand(const MergeArgs& m) {
   // and records in the command, which stages its output until it is complete.
   const ShardedStudy study(m.shards);
   // The output replaces --out as a whole: it must not be, or hold, a shard folder.
-  std::error_code ec;
-  const fs::path out = fs::weakly_canonical(fs::absolute(m.out), ec);
+  const auto normal = [](const std::string& p) {
+    std::error_code ec;
+    const fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+    return ec ? fs::absolute(p).lexically_normal() : c;
+  };
+  const fs::path out = normal(m.out);
   for (const std::string& shard : m.shards) {
-    const fs::path s = fs::weakly_canonical(fs::absolute(shard), ec);
+    const fs::path s = normal(shard);
     const auto [end, rest] = std::mismatch(out.begin(), out.end(), s.begin(), s.end());
     if (end == out.end()) {
       throw InputError("--out '" + m.out + "' is or holds the shard folder '" + shard +

@@ -242,6 +242,7 @@ int evalCommand(const EvalArgs& a) {
   if (!a.shard.empty()) {
     shard = parseShardOption(a.shard);
     if (a.out.empty()) throw InputError("--shard: needs --out, the folder for the shard's records");
+    checkShardSize(*shard, a.runs, configs.size());
   }
   std::optional<io::OutputFolder> outputs;  // nothing appears before commit()
   if (!a.out.empty()) outputs.emplace(outputFolder(a.out));

@@ -7,11 +7,13 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <string_view>
 
 #include "cli_common.hpp"
 #include "ofnav/common/hash.hpp"
+#include "ofnav/common/limits.hpp"
 #include "ofnav/io/evaluation_shard.hpp"
 #include "ofnav/io/format_error.hpp"
 #include "ofnav/io/scenario_loader.hpp"
@@ -95,6 +97,27 @@ std::string scenarioChecksum(const fs::path& file, const Scenario& scenario) {
 
 std::string fileChecksum(const fs::path& file) { return hex(fnv1a64(bytesOf(file))); }
 
+const std::string& binaryChecksum() {
+  static const std::string checksum = [] {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("unknown") : fileChecksum(self);
+  }();
+  return checksum;
+}
+
+void checkShardSize(const eval::Shard& shard, std::size_t runs, std::size_t configs) {
+  const std::size_t records = shard.runsOf(runs).size() * configs;
+  if (records > kMaxShardRecords) {
+    const std::size_t per_shard = kMaxShardRecords / configs;
+    throw InputError(fmt::format(
+        "--shard {}/{}: {} runs x {} configurations is {} records per scenario, more than the "
+        "{} a shard holds: use --shard K/N with N at least {}",
+        shard.index, shard.count, shard.runsOf(runs).size(), configs, records, kMaxShardRecords,
+        (runs + per_shard - 1) / per_shard));
+  }
+}
+
 ShardManifest shardManifest(const eval::Shard& shard, std::size_t runs, std::uint64_t seed,
                             std::vector<StudyScenario> scenarios, const std::string& model_file,
                             int threads, double wall_time_s) {
@@ -104,6 +127,7 @@ ShardManifest shardManifest(const eval::Shard& shard, std::size_t runs, std::uin
   m.args.assign(args.begin() + (args.empty() ? 0 : 1), args.end());
   m.command = commandLine();
   m.commit = gitCommit();
+  m.binary = binaryChecksum();
   m.shard = shard;
   m.runs = runs;
   m.seed = seed;
@@ -129,6 +153,7 @@ std::string manifestJson(const ShardManifest& m) {
   j["args"] = m.args;
   j["command"] = m.command;
   j["commit"] = m.commit;
+  j["binary"] = m.binary;
   j["shard"] = {{"index", m.shard.index}, {"count", m.shard.count}};
   j["runs"] = m.runs;
   j["seed"] = m.seed;
@@ -189,12 +214,16 @@ ShardManifest readManifest(const fs::path& folder) {
   }
   m.command = r.text(j, "command");
   m.commit = r.text(j, "commit");
+  m.binary = r.text(j, "binary");
   const json& shard = r.at(j, "shard");
   m.shard = {r.whole(shard, "index"), r.whole(shard, "count")};
-  if (m.shard.count == 0 || m.shard.index >= m.shard.count) {
+  if (m.shard.count == 0 || m.shard.index >= m.shard.count || m.shard.count > kMaxEvaluationRuns) {
     r.fail("shard", fmt::format("expected 0 <= index < count, got {}/{}", m.shard.index, m.shard.count));
   }
   m.runs = r.whole(j, "runs");
+  if (m.runs > kMaxEvaluationRuns) {
+    r.fail("runs", fmt::format("at most {}, got {}", kMaxEvaluationRuns, m.runs));
+  }
   m.seed = r.whole(j, "seed");
   const json& indices = r.at(j, "run_indices");
   if (!indices.is_array()) r.fail("run_indices", "expected an array");
@@ -274,9 +303,7 @@ ShardedStudy::ShardedStudy(const std::vector<std::string>& folders) {
     return s;
   };
   const std::size_t n = a.shard.count;
-  folders_.resize(n);
-  manifests_.resize(n);
-  std::vector<bool> have(n, false);
+  std::map<std::size_t, std::size_t> by_index;  // shard index -> position in `folders`
   for (std::size_t k = 0; k < read.size(); ++k) {
     const ShardManifest& b = read[k];
     const auto foreign = [&](const std::string& what, const std::string& theirs,
@@ -291,6 +318,7 @@ ShardedStudy::ShardedStudy(const std::vector<std::string>& folders) {
                     quoted(studyArgs(b.args)), quoted(a_args));
     }
     if (b.commit != a.commit) throw foreign("commit", b.commit, a.commit);
+    if (b.binary != a.binary) throw foreign("ofnav binary", b.binary, a.binary);
     if (b.shard.count != n) {
       throw foreign("shard count", std::to_string(b.shard.count), std::to_string(n));
     }
@@ -302,22 +330,30 @@ ShardedStudy::ShardedStudy(const std::vector<std::string>& folders) {
     if (b.model_checksum != a.model_checksum) {
       throw foreign("model checksum", b.model_checksum, a.model_checksum);
     }
-    const std::size_t index = b.shard.index;
-    if (have[index]) {
+    const auto [at, inserted] = by_index.emplace(b.shard.index, k);
+    if (!inserted) {
       throw InputError(fmt::format("merge: shard folders '{}' and '{}' are both shard {}/{}",
-                                   folders_[index], folders[k], index, n));
+                                   folders[at->second], folders[k], b.shard.index, n));
     }
-    have[index] = true;
-    folders_[index] = folders[k];
-    manifests_[index] = b;
   }
   for (std::size_t index = 0; index < n; ++index) {
-    if (!have[index]) {
+    if (!by_index.count(index)) {
       throw InputError(fmt::format(
           "merge: shard {}/{} is missing (run it with --shard {}/{}, or pass its folder): got "
           "{} of {} shard folders",
           index, n, index, n, read.size(), n));
     }
+  }
+  // The merge re-runs the figures' episodes: with the shards' code.
+  if (a.commit != gitCommit()) {
+    throw InputError(fmt::format(
+        "merge: the shards were run by ofnav at commit {}, this is ofnav at commit {}: merge "
+        "with a build of the shards' commit",
+        a.commit, gitCommit()));
+  }
+  for (const auto& [index, k] : by_index) {
+    folders_.push_back(folders[k]);
+    manifests_.push_back(std::move(read[k]));
   }
 }
 

@@ -29,6 +29,7 @@ struct ShardManifest {
   std::vector<std::string> args;  ///< the arguments after the subcommand, as given
   std::string command;            ///< the whole command line, for people
   std::string commit;             ///< the commit the binary was built from
+  std::string binary;             ///< binaryChecksum() of the binary that ran the shard
   eval::Shard shard;
   std::size_t runs = 0;  ///< the whole study's
   std::uint64_t seed = 0;
@@ -49,6 +50,13 @@ struct ShardManifest {
 std::string scenarioChecksum(const std::filesystem::path& file, const Scenario& scenario);
 /// The same of a file's bytes. Throws io::FormatError naming the file when it cannot be read.
 std::string fileChecksum(const std::filesystem::path& file);
+/// fileChecksum of this process's own binary ("unknown" when /proc/self/exe cannot be read):
+/// the commit is taken when the build is configured, so it cannot tell two builds apart.
+const std::string& binaryChecksum();
+
+/// Throws InputError when the shard would hold more records per scenario than a shard file may
+/// (kMaxShardRecords), naming the N that would do: checked before anything runs.
+void checkShardSize(const eval::Shard& shard, std::size_t runs, std::size_t configs);
 
 /// The manifest of the shard this process ran: the command from commandArgs() (its first
 /// argument is the subcommand), the commit, the shard's runs, and the model's checksum when
@@ -69,9 +77,10 @@ std::vector<std::string> studyArgs(const std::vector<std::string>& args);
 class ShardedStudy {
  public:
   /// Reads every folder's manifest and checks that they are the shards of one study: the same
-  /// subcommand, study arguments (studyArgs), commit, scenario and model checksums and shard
-  /// count, each shard once and none missing. Throws InputError naming the folder at fault,
-  /// io::FormatError for a missing or malformed manifest.
+  /// subcommand, study arguments (studyArgs), commit, binary, scenario and model checksums and
+  /// shard count, each shard once and none missing; and that this binary is of their commit.
+  /// Throws InputError naming the folder at fault, io::FormatError for a missing or malformed
+  /// manifest.
   explicit ShardedStudy(const std::vector<std::string>& folders);
 
   const ShardManifest& first() const { return manifests_.front(); }

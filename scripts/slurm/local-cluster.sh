@@ -222,15 +222,10 @@ write_conf() {
   mem=$((mem > 2 * margin ? mem - margin : 1))
 
   # Slurm has no bind-address setting: its daemons listen on every interface, or, with
-  # NoCtldInAddrAny/NoInAddrAny, on the address the host name resolves to. Use those only
-  # where that address is 127.0.0.1 (elsewhere, e.g. 127.0.1.1 on a laptop, slurmd would
-  # not be reachable at NodeAddr). Either way the fresh munge key keeps others out.
-  local bind_line='' addr=''
-  read -r addr _ < <(getent ahostsv4 "$(uname -n)" 2>/dev/null) || true
-  if [[ $addr == 127.0.0.1 ]]; then
-    bind_line=$'# The host name resolves to 127.0.0.1: listen there only, not on every interface.\n'
-    bind_line+=$'CommunicationParameters=NoCtldInAddrAny,NoInAddrAny\n'
-  fi
+  # NoCtldInAddrAny/NoInAddrAny, on their own host's address only. So the node is called
+  # `localhost` (slurmd -N localhost), whatever this machine's name resolves to (127.0.1.1 on
+  # a laptop, a bridge address in a container), and both daemons listen on 127.0.0.1 only.
+  node=localhost
 
   cat > "$conf" <<EOF
 # Written by scripts/slurm/local-cluster.sh: a single-node cluster on loopback.
@@ -238,7 +233,9 @@ ClusterName=ofnav-local
 SlurmctldHost=$node(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
-${bind_line}# No mail: without this slurmctld logs "Configured MailProg is invalid".
+# Listen on the hosts' own addresses (127.0.0.1), not on every interface.
+CommunicationParameters=NoCtldInAddrAny,NoInAddrAny
+# No mail: without this slurmctld logs "Configured MailProg is invalid".
 MailProg=/bin/true
 AuthType=auth/munge
 CredType=cred/munge
@@ -259,7 +256,7 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
 MpiDefault=none
-NodeName=$node NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem
+NodeName=$node NodeHostname=localhost NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem
 PartitionName=local Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
   echo "$node CPUs=$cpus RealMemory=${mem}M"
@@ -349,7 +346,7 @@ cmd_start() {
   node=$(write_conf) || fail_start
   slurmctld -f "$conf" < /dev/null >&2 || fail_start
   started+=(slurmctld)
-  slurmd -f "$conf" < /dev/null >&2 || fail_start
+  slurmd -N "${node%% *}" -f "$conf" < /dev/null >&2 || fail_start
   started+=(slurmd)
   if ! wait_for "node ${node%% *} to be idle" node_idle; then
     log "last \`sinfo -h -N -o %T\`: ${node_state:-(nothing)}"

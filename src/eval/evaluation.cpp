@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ofnav/common/limits.hpp"
 #include "ofnav/eval/barn_score.hpp"
 #include "ofnav/eval/statistics.hpp"
 #include "ofnav/random/rng.hpp"
@@ -166,6 +167,10 @@ Shard parseShard(std::string_view text) {
                                 ": expected K/N with whole numbers, e.g. 0/4 (the first of 4)");
   }
   if (s.count == 0) throw std::invalid_argument("shard " + quoted + ": N must be at least 1");
+  if (s.count > kMaxEvaluationRuns) {
+    throw std::invalid_argument("shard " + quoted + ": N may be at most " +
+                                std::to_string(kMaxEvaluationRuns) + ", the most runs a study has");
+  }
   if (s.index >= s.count) {
     throw std::invalid_argument("shard " + quoted + ": K counts from 0 to N - 1 = " +
                                 std::to_string(s.count - 1));

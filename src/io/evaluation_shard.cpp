@@ -6,8 +6,11 @@
 
 #include "ofnav/io/evaluation_shard.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <cstdint>
 #include <limits>
 #include <mutex>
@@ -17,6 +20,7 @@
 #include <string_view>
 
 #include "file_text.hpp"
+#include "ofnav/common/limits.hpp"
 #include "ofnav/io/format_error.hpp"
 
 namespace ofnav::io {
@@ -54,6 +58,42 @@ void putLeb128(std::string& out, std::uint64_t v) {
     out.push_back(static_cast<char>(byte));
   } while (v != 0);
 }
+
+/// A file's bytes one at a time, read in blocks.
+class ByteStream {
+ public:
+  explicit ByteStream(const fs::path& file) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) throw FileAccessError(file, "cannot open: file does not exist", ENOENT);
+    if (fs::is_directory(file, ec)) {
+      throw FileAccessError(file, "cannot open: it is a directory, not a file", EISDIR);
+    }
+    in_.open(file, std::ios::binary);
+    if (!in_) {
+      const int error = errno;
+      throw FileAccessError(file, std::string("cannot open: ") + std::strerror(error), error);
+    }
+  }
+  bool get(unsigned char& byte) {
+    if (at_ == size_) {
+      in_.read(block_, sizeof block_);
+      size_ = static_cast<std::size_t>(in_.gcount());
+      at_ = 0;
+      if (size_ == 0) return false;
+    }
+    byte = static_cast<unsigned char>(block_[at_++]);
+    ++position_;
+    return true;
+  }
+  /// Bytes read so far.
+  std::uint64_t position() const { return position_; }
+
+ private:
+  std::ifstream in_;
+  char block_[1 << 16];
+  std::size_t at_ = 0, size_ = 0;
+  std::uint64_t position_ = 0;
+};
 
 /// Walks a JSON document, naming the field at fault in every error.
 class Fields {
@@ -239,10 +279,11 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
   }
   eval::EvaluationResult r;
   r.scenario = f.stringAt(j, "", "scenario");
-  r.runs = f.sizeAt(j, "", "runs");
+  r.runs = f.sizeAt(j, "", "runs", kMaxEvaluationRuns);
   r.seed = f.unsignedAt(j, "", "seed");
   const json& shard = f.at(j, "", "shard");
-  eval::Shard s{f.sizeAt(shard, "shard", "index"), f.sizeAt(shard, "shard", "count")};
+  eval::Shard s{f.sizeAt(shard, "shard", "index", kMaxEvaluationRuns),
+                f.sizeAt(shard, "shard", "count", kMaxEvaluationRuns)};
   if (s.count == 0 || s.index >= s.count) {
     f.fail("shard", "expected 0 <= index < count, got " + std::to_string(s.index) + "/" +
                         std::to_string(s.count));
@@ -265,17 +306,25 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
   }
   r.wall_time_s = f.doubleAt(j, "", "wall_time_s");
 
-  const std::string times = detail::readWholeFile(times_file);
-  if (times.size() < sizeof kStepTimesMagic ||
-      times.compare(0, sizeof kStepTimesMagic, kStepTimesMagic, sizeof kStepTimesMagic) != 0) {
+  // Read as a stream: the step times of a large shard can be larger than an input file may be
+  // (kMaxInputFileBytes), and memory then grows with what the file holds, as the unsharded
+  // evaluation's does.
+  ByteStream times(times_file);
+  char magic[sizeof kStepTimesMagic];
+  for (char& c : magic) {
+    unsigned char byte = 0;
+    c = times.get(byte) ? static_cast<char>(byte) : '\0';
+  }
+  if (std::memcmp(magic, kStepTimesMagic, sizeof magic) != 0) {
     throw FormatError(times_file, "header", "expected the magic OFNAVST1");
   }
-  std::size_t pos = sizeof kStepTimesMagic;
   const auto leb128 = [&](const std::string& what) {
     std::uint64_t v = 0;
     for (int shift = 0;; shift += 7) {
-      if (pos >= times.size()) throw FormatError(times_file, what, "cut short at byte " + std::to_string(pos));
-      const auto byte = static_cast<unsigned char>(times[pos++]);
+      unsigned char byte = 0;
+      if (!times.get(byte)) {
+        throw FormatError(times_file, what, "cut short at byte " + std::to_string(times.position()));
+      }
       if (shift == 63 && byte > 1) throw FormatError(times_file, what, "number too large");
       v |= static_cast<std::uint64_t>(byte & 0x7f) << shift;
       if (!(byte & 0x80)) return v;
@@ -283,6 +332,10 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
   };
 
   const json& records = f.arrayAt(j, "", "records");
+  if (records.size() > kMaxShardRecords) {
+    f.fail("records", std::to_string(records.size()) + " records, more than the limit of " +
+                          std::to_string(kMaxShardRecords) + " a shard's scenario holds");
+  }
   for (std::size_t i = 0; i < records.size(); ++i) {
     const json& o = records[i];
     const std::string w = "records[" + std::to_string(i) + "]";
@@ -355,9 +408,9 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
     }
     r.records.push_back(std::move(rec));
   }
-  if (pos != times.size()) {
-    throw FormatError(times_file, "byte " + std::to_string(pos),
-                      std::to_string(times.size() - pos) + " bytes after the last record");
+  if (unsigned char extra = 0; times.get(extra)) {
+    throw FormatError(times_file, "byte " + std::to_string(times.position() - 1),
+                      "more bytes after the last record");
   }
   return r;
 }

@@ -151,9 +151,34 @@ TEST_F(ShardCli, AMissingDuplicatedOrForeignShardIsBadInputWithNothingWritten) {
     EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.args;
     EXPECT_FALSE(fs::exists(dir_ / "merged")) << c.args;
   }
+  // Shards of another build: one of another binary, or all of another commit than the merge's.
+  const auto edit = [&](const fs::path& folder, const char* key, const char* value) {
+    auto manifest = nlohmann::json::parse(readFile(folder / "manifest.json"));
+    manifest[key] = value;
+    std::ofstream(folder / "manifest.json", std::ios::trunc) << manifest.dump(2);
+  };
+  fs::create_directories(dir_ / "edited");
+  for (const char* f : {"shards/0", "shards/1", "shards/2"}) {
+    fs::copy(dir_ / f, dir_ / "edited" / fs::path(f).filename(), fs::copy_options::recursive);
+  }
+  const std::string e0 = (dir_ / "edited/0").string(), e1 = (dir_ / "edited/1").string(),
+                    e2 = (dir_ / "edited/2").string();
+  edit(dir_ / "edited/1", "binary", "fnv1a64:0000000000000000");
+  auto r = run("merge" + out + " " + e0 + " " + e1 + " " + e2);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("belongs to another study than '" + e0 + "': ofnav binary"));
+  for (const std::string& e : {e0, e1, e2}) {
+    edit(e, "commit", "deadbee");
+    edit(e, "binary", "fnv1a64:0000000000000000");
+  }
+  r = run("merge" + out + " " + e0 + " " + e1 + " " + e2);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("the shards were run by ofnav at commit deadbee"));
+  EXPECT_FALSE(fs::exists(dir_ / "merged"));
+
   // A damaged records file is named too.
   std::ofstream(dir_ / "shards/1/records.json") << "{}";
-  const auto r = run("merge" + out + " " + s0 + " " + s1 + " " + s2);
+  r = run("merge" + out + " " + s0 + " " + s1 + " " + s2);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("shards/1/./records.json: format: missing"));
   EXPECT_FALSE(fs::exists(dir_ / "merged"));
@@ -200,12 +225,25 @@ TEST_F(ShardCli, AScenarioChangedAfterTheShardsRanIsRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "m"));
 }
 
+TEST_F(ShardCli, AShardTooLargeForItsFilesIsRefusedBeforeItRuns) {
+  // 1,000,000 runs over 2 shards x 3 configurations: 1,500,000 records a shard, over the
+  // 200,000 a shard file holds; 16 would do (200,000 / 3 = 66,666 runs a shard, and
+  // 1,000,000 / 66,666 = 15.0002).
+  const auto r = run("eval --scenario " + source("scenarios/s2.yaml") + " --runs 1000000 --configs " +
+                     kConfigs + " --shard 0/2 --out " + (dir_ / "x").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("1500000 records per scenario"));
+  EXPECT_THAT(r.err, HasSubstr("N at least 16"));
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
 TEST_F(ShardCli, BadShardOptionsAreBadInput) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--shard 3/3 --out " + (dir_ / "x").string(), "--shard: shard '3/3': K counts from 0"},
       {"--shard 0/0 --out " + (dir_ / "x").string(), "N must be at least 1"},
       {"--shard 1of3 --out " + (dir_ / "x").string(), "expected K/N"},
       {"--shard 0/3", "--shard: needs --out"},
+      {"--shard 0/2000000 --out " + (dir_ / "x").string(), "N may be at most 1000000"},
   };
   for (const auto& [extra, expected] : cases) {
     const auto r = run(eval(extra));

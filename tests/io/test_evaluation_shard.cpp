@@ -184,7 +184,7 @@ INSTANTIATE_TEST_SUITE_P(
         Damage{"CutShort", same, [](std::string s) { return s.substr(0, s.size() - 3); },
                "step_times.bin: record 3 (run 3, configuration 1): cut short at byte 49"},
         Damage{"TrailingBytes", same, [](std::string s) { return s + "x"; },
-               "step_times.bin: byte 52: 1 bytes after the last record"},
+               "step_times.bin: byte 52: more bytes after the last record"},
         Damage{"CountMismatch",
                [](std::string s) { return replaced(s, "\"step_times\": 3", "\"step_times\": 2"); },
                same, "step_times.bin: record 0 (run 1, configuration 0): 3 step times, but "

@@ -14,37 +14,43 @@ ofnav=$(realpath "$1")
 src=$(realpath "$2")
 work=$(mktemp -d /tmp/ofnav-slurm-test.XXXXXX)
 chmod 755 "$work"  # munged wants every folder above its socket searchable by all
-# Its own state directory and ports, so that a cluster someone started by hand is left alone.
-export OFNAV_SLURM_DIR=$work/cluster
+# Its own state folder and ports, so that a cluster someone started by hand is left alone. The
+# folder is fixed: if CTest's timeout killed an earlier run before its cleanup, the daemons it
+# left are found by their pid files there and stopped first.
+export OFNAV_SLURM_DIR=/tmp/ofnav-slurm-ctest
 export OFNAV_SLURM_CTLD_PORT=${OFNAV_SLURM_CTLD_PORT:-16917}
 export OFNAV_SLURM_SLURMD_PORT=${OFNAV_SLURM_SLURMD_PORT:-16918}
+# shellcheck disable=SC2317  # called by the EXIT trap
 cleanup() {
   local status=$?
   "$src/scripts/slurm/local-cluster.sh" stop || status=1
   rm -rf "$work"
-  exit $status
+  exit "$status"
 }
 trap cleanup EXIT
+"$src/scripts/slurm/local-cluster.sh" stop
 
 conf=$("$src/scripts/slurm/local-cluster.sh" start)
 eval "$conf"
 
+# shellcheck disable=SC2054  # the commas are inside --configs
 args=(compare --root "$src" --scenarios s2,s3 --runs 40 --seed 1
   --configs improved-astar+ofnav-mpc,improved-astar+rpp,astar+ofmpc)
 cd "$work"
 t0=$SECONDS
-"$src/scripts/slurm/submit.sh" --shards 4 --cpus 1 --time 0:20:00 --out sharded \
-  --ofnav "$ofnav" --wait --timeout 900 -- "${args[@]}"
+# Timeouts well inside CTest's (1200 s), so that the cleanup runs.
+"$src/scripts/slurm/submit.sh" --shards 4 --cpus 1 --time 0:10:00 --out sharded \
+  --ofnav "$ofnav" --wait --timeout 600 -- "${args[@]}"
 t_sharded=$((SECONDS - t0))
 t0=$SECONDS
-"$ofnav" "${args[@]}" --out unsharded --quiet > /dev/null
+timeout 300 "$ofnav" "${args[@]}" --out unsharded --quiet > /dev/null
 t_unsharded=$((SECONDS - t0))
 echo "slurm.array: 4-task array + merge ${t_sharded} s, unsharded ${t_unsharded} s"
 
 a=unsharded
 b=sharded/result
 status=0
-for f in s2/runs.csv s3/runs.csv s2/paths.png s3/paths.png; do
+for f in s2/runs.csv s3/runs.csv s2/paths.png s3/paths.png s2/replay.html s3/replay.html; do
   if cmp -s "$a/$f" "$b/$f"; then echo "identical: $f"; else echo "DIFFERS: $f"; status=1; fi
 done
 /usr/bin/python3 - "$a" "$b" <<'PY' || status=1

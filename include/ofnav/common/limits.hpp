@@ -26,6 +26,13 @@ inline constexpr std::size_t kMaxScenarioObstacles = 10'000;
 /// times ETH's largest sequence.
 inline constexpr std::size_t kMaxRecordedRows = std::size_t{1} << 22;
 
+/// Runs of one evaluation (`--runs`), and so shards of one study (`--shard K/N`): 10^6.
+inline constexpr std::size_t kMaxEvaluationRuns = 1'000'000;
+
+/// (run, configuration) records of one shard's scenario (records.json, about 1 kB each): 200,000,
+/// so that the file stays under kMaxInputFileBytes. A larger study takes more shards.
+inline constexpr std::size_t kMaxShardRecords = 200'000;
+
 /// Obstacle states a traced episode keeps (max_steps x obstacles): 2^24, 800 MB.
 inline constexpr std::size_t kMaxTracedObstacleStates = std::size_t{1} << 24;
 
