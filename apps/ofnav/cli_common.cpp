@@ -212,6 +212,20 @@ const std::vector<std::string>& commandArgs() {
   return storedCommandArgs();
 }
 
+void parseRecordedCommand(const std::vector<std::string>& args,
+                          const std::function<void(CLI::App*)>& add) {
+  if (args.empty()) throw InputError("merge: the shards recorded no command");
+  CLI::App app;
+  add(app.add_subcommand(args.front()));
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError("merge: the shards' command `" + commandLine() +
+                     "` does not parse here: " + e.what());
+  }
+}
+
 eval::Shard parseShardOption(const std::string& text) {
   try {
     return eval::parseShard(text);

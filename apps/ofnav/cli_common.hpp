@@ -123,6 +123,12 @@ class ShardedStudy;
 int mergeEvalStudy(const std::vector<std::string>& args, const ShardedStudy& study);
 int mergeCompareStudy(const std::vector<std::string>& args, const ShardedStudy& study);
 
+/// Parses a recorded command line for `ofnav merge`: `args` (the subcommand first) with the
+/// options `add` registers on that subcommand. Throws InputError naming the command when it
+/// does not parse (e.g. a scenario file that is gone).
+void parseRecordedCommand(const std::vector<std::string>& args,
+                          const std::function<void(CLI::App*)>& add);
+
 /// Parses "K/N" for --shard (eval::parseShard); throws InputError naming the option.
 eval::Shard parseShardOption(const std::string& text);
 

@@ -12,13 +12,13 @@
 #include <optional>
 
 #include "cli_common.hpp"
-#include "ofnav/io/evaluation_shard.hpp"
-#include "shard_study.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
+#include "ofnav/io/evaluation_shard.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/comparison_figure.hpp"
 #include "ofnav/replay/replay.hpp"
+#include "shard_study.hpp"
 
 namespace ofnav::cli {
 
@@ -485,15 +485,7 @@ void registerCompareCommand(CLI::App& app, Action& action) {
 
 int mergeCompareStudy(const std::vector<std::string>& args, const ShardedStudy& study) {
   CompareArgs a;
-  CLI::App app;
-  addCompareOptions(app.add_subcommand("compare"), a);
-  std::vector<std::string> reversed(args.rbegin(), args.rend());
-  try {
-    app.parse(reversed);
-  } catch (const CLI::ParseError& e) {
-    throw InputError("merge: the shards' command `" + commandLine() +
-                     "` does not parse here: " + e.what());
-  }
+  parseRecordedCommand(args, [&](CLI::App* c) { addCompareOptions(c, a); });
   a.merged = &study;
   return compareCommand(a);
 }

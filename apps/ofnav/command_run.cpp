@@ -9,14 +9,14 @@
 #include <utility>
 
 #include "cli_common.hpp"
-#include "ofnav/io/evaluation_shard.hpp"
-#include "shard_study.hpp"
 #include "ofnav/eval/evaluation.hpp"
 #include "ofnav/eval/report.hpp"
 #include "ofnav/io/atomic_file.hpp"
+#include "ofnav/io/evaluation_shard.hpp"
 #include "ofnav/io/scenario_loader.hpp"
 #include "ofnav/plot/episode_figure.hpp"
 #include "ofnav/replay/replay.hpp"
+#include "shard_study.hpp"
 
 namespace ofnav::cli {
 
@@ -359,15 +359,7 @@ void registerRunCommands(CLI::App& app, Action& action) {
 
 int mergeEvalStudy(const std::vector<std::string>& args, const ShardedStudy& study) {
   EvalArgs a;
-  CLI::App app;
-  addEvalOptions(app.add_subcommand("eval"), a);
-  std::vector<std::string> reversed(args.rbegin(), args.rend());
-  try {
-    app.parse(reversed);
-  } catch (const CLI::ParseError& e) {
-    throw InputError("merge: the shards' command `" + commandLine() +
-                     "` does not parse here: " + e.what());
-  }
+  parseRecordedCommand(args, [&](CLI::App* c) { addEvalOptions(c, a); });
   a.merged = &study;
   return evalCommand(a);
 }
