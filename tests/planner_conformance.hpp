@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ofnav/map/map_generators.hpp"
@@ -99,6 +100,29 @@ TEST_P(PlannerConformance, ThePathJoinsTheRequestAndIsFreeForTheInflatedRobot) {
       through_gap = pts[i].y() > 2.0 && pts[i].y() < 3.2;
   }
   EXPECT_TRUE(through_gap);
+}
+
+// The harness builds one planner per thread and reuses it for every episode the thread runs
+// (eval::evaluate), so an answer must not depend on the queries asked before it: a planner that
+// has answered others (a success, a refusal, an unreachable goal, a long detour) gives the same
+// path as a fresh one.
+TEST_P(PlannerConformance, AnAnswerDoesNotDependOnEarlierQueries) {
+  const Vec2 start{2.05, 10.3}, goal{18.3, 1.1};
+  auto used = makePlanner(GetParam(), map);
+  for (const auto& [a, b] : std::vector<std::pair<Vec2, Vec2>>{{{18.0, 11.0}, {1.0, 1.0}},
+                                                                 {{2.0, 6.0}, {16.1, 9.1}},
+                                                                 {{4.1, 6.1}, {18.0, 2.0}},
+                                                                 {{12.0, 2.0}, {10.0, 11.0}}}) {
+    used->plan({a, b, {}});
+  }
+  const PlanResult again = used->plan({start, goal, {}});
+  const PlanResult fresh = plan(start, goal);
+  ASSERT_EQ(again.status, fresh.status);
+  EXPECT_EQ(again.path.waypoints, fresh.path.waypoints);
+  EXPECT_EQ(again.path.dense, fresh.path.dense);
+  EXPECT_EQ(again.path.cells, fresh.path.cells);
+  EXPECT_EQ(again.stats.expansions, fresh.stats.expansions);
+  EXPECT_EQ(again.stats.search_cost, fresh.stats.search_cost);
 }
 
 /// "improved-astar" -> "improved_astar": gtest's parameter names allow [A-Za-z0-9_] only.

@@ -137,7 +137,8 @@ double Dwa::contactMargins(const Vec2& p, const ControlInput& input) {
   for (const ObstacleState& o : input.obstacles) {
     obstacle_margin_.push_back(marginFor((p - o.position).norm() - robot_radius_ - o.radius));
   }
-  return marginFor(field_.obstacleDistance(p) - robot_radius_);
+  return marginFor(field_.obstacleDistanceBelow(p, robot_radius_ + params_.safety_margin_m + 1e-6) -
+                   robot_radius_);
 }
 
 bool Dwa::turnLocked(const Vec2& p, double yaw) {

@@ -34,8 +34,10 @@ namespace ofnav::eval {
 
 namespace {
 
-// Runs fn(0) ... fn(n - 1) on `threads` threads, one index at a time, and rethrows the first
-// exception (TBB cancels the rest). Under ThreadSanitizer the threads are std::threads taking
+// Runs fn(0, slot) ... fn(n - 1, slot) on `threads` threads, one index at a time, and rethrows
+// the first exception (TBB cancels the rest). `slot` in [0, threads) names the thread running
+// the call: no two calls with the same slot run at once, so per-thread state can be kept in a
+// vector indexed by it. Under ThreadSanitizer the threads are std::threads taking
 // indices from an atomic counter instead of TBB's: Debian's libtbb is not instrumented, so
 // TSan cannot see its synchronisation and would report its hand-offs as races
 // (scripts/tsan.sh). The tasks, and the data they share, are the same.
@@ -46,10 +48,10 @@ void forEachIndex(int threads, std::size_t n, const Fn& fn) {
   std::atomic<bool> failed{false};
   std::exception_ptr first;
   std::mutex first_mutex;
-  const auto work = [&] {
+  const auto work = [&](int slot) {
     for (std::size_t k; !failed.load() && (k = next.fetch_add(1)) < n;) {
       try {
-        fn(k);
+        fn(k, slot);
       } catch (...) {
         std::lock_guard<std::mutex> lock(first_mutex);
         if (!first) first = std::current_exception();
@@ -58,8 +60,8 @@ void forEachIndex(int threads, std::size_t n, const Fn& fn) {
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
   for (auto& t : pool) t.join();
   if (first) std::rethrow_exception(first);
 #else
@@ -67,7 +69,8 @@ void forEachIndex(int threads, std::size_t n, const Fn& fn) {
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t k = range.begin(); k != range.end(); ++k) fn(k);
+                        const int slot = tbb::this_task_arena::current_thread_index();
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) fn(k, slot);
                       });
   });
 #endif
@@ -215,18 +218,43 @@ bool robotIndependentTraffic(const Scenario& scenario) {
   return firstReactingGroup(scenario) == nullptr;
 }
 
-EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
-                                 std::uint64_t run_seed, bool keep_trace,
-                                 std::shared_ptr<const ResidualMlp> model, std::stop_token stop) {
+namespace {
+
+/// The planners of one worker thread, each built on first use and reused for every later
+/// episode the thread runs: building one is O(cells) (its per-cell search state, the SDM),
+/// a query only touches what it searches. A grid planner stamps its state per query, so a
+/// query's result never depends on the ones before it (the conformance suite checks that), and
+/// runs stay bit-identical at any thread count.
+class PlannerCache {
+ public:
+  GlobalPlanner& get(const Scenario& scenario, const std::string& name) {
+    for (auto& [n, p] : planners_) {
+      if (n == name) return *p;
+    }
+    planners_.emplace_back(name, makePlanner(name, scenario.map(), scenario.plannerSettings()));
+    return *planners_.back().second;
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::unique_ptr<GlobalPlanner>>> planners_;
+};
+
+InstanceResult drawInstance(const Scenario& scenario, std::uint64_t run_seed) {
   InstanceResult drawn = scenario.instantiate(run_seed);
   if (!drawn.ok()) {
     throw std::runtime_error("scenario '" + scenario.spec().name + "', run seed " +
                              std::to_string(run_seed) + ": " + std::string(toString(drawn.status)) +
                              ": " + drawn.detail);
   }
-  EpisodeInstance& inst = drawn.instance;
+  return drawn;
+}
+
+/// One episode of the drawn instance `inst` with `planner` (built for config.planner).
+EpisodeResult runInstance(const Scenario& scenario, const RunConfig& config,
+                          std::uint64_t run_seed, EpisodeInstance& inst, GlobalPlanner& planner,
+                          bool keep_trace, std::shared_ptr<const ResidualMlp> model,
+                          std::stop_token stop) {
   inst.config.stop = std::move(stop);
-  auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
   // A sampling controller's noise gets its own stream of the run seed (so its draws never
   // repeat the scenario's), the same for every configuration of the run.
   ControllerContext context{scenario.map().distanceField(),
@@ -246,11 +274,22 @@ EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& conf
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
   try {
-    return runEpisode(scenario.map(), *planner, *controller, inst.obstacles, inst.config,
+    return runEpisode(scenario.map(), planner, *controller, inst.obstacles, inst.config,
                       keep_trace, plannerOnMap(config.planner, scenario.plannerSettings()));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("scenario '" + scenario.spec().name + "': " + e.what());
   }
+}
+
+}  // namespace
+
+EpisodeResult runScenarioEpisode(const Scenario& scenario, const RunConfig& config,
+                                 std::uint64_t run_seed, bool keep_trace,
+                                 std::shared_ptr<const ResidualMlp> model, std::stop_token stop) {
+  InstanceResult drawn = drawInstance(scenario, run_seed);
+  auto planner = makePlanner(config.planner, scenario.map(), scenario.plannerSettings());
+  return runInstance(scenario, config, run_seed, drawn.instance, *planner, keep_trace,
+                     std::move(model), std::move(stop));
 }
 
 EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>& configs,
@@ -287,7 +326,10 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
 
   std::mutex progress_mutex;
   std::size_t done = 0;
-  const auto task = [&](std::size_t k) {
+  const int threads =
+      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  std::vector<PlannerCache> planners(static_cast<std::size_t>(threads));
+  const auto task = [&](std::size_t k, int slot) {
     const std::size_t run = runs[k / configs.size()];
     const std::size_t ci = k % configs.size();
     RunRecord& r = result.records[k];
@@ -295,26 +337,28 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     r.run_seed = runSeed(options.seed, run);
     r.config = ci;
     const bool traced = options.trace_run == run;
-    EpisodeResult episode =
-        runScenarioEpisode(scenario, configs[ci], r.run_seed, traced, options.model, options.stop);
-    r.metrics = episode.metrics;
-    if (traced) r.traced = std::make_shared<const EpisodeResult>(std::move(episode));
-    // The drawn start/goal, recorded for runs.csv (cheap: instantiate is O(obstacles)).
-    const InstanceResult drawn = scenario.instantiate(r.run_seed);
+    const auto t_run = std::chrono::steady_clock::now();
+    InstanceResult drawn = drawInstance(scenario, r.run_seed);
     r.start = drawn.instance.config.start;
     r.goal = drawn.instance.config.goal;
+    EpisodeResult episode = runInstance(scenario, configs[ci], r.run_seed, drawn.instance,
+                                        planners.at(static_cast<std::size_t>(slot))
+                                            .get(scenario, configs[ci].planner),
+                                        traced, options.model, options.stop);
+    r.metrics = episode.metrics;
+    r.run_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+    if (traced) r.traced = std::make_shared<const EpisodeResult>(std::move(episode));
     if (options.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
       options.progress(++done, total);
     }
   };
-  const int threads =
-      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   // Grain 1: episodes differ in length by orders of magnitude (a timeout runs 12,000 steps).
   forEachIndex(threads, total, task);
   if (options.barn_score) {
     // One T_opt a run: every configuration of the run has the same task.
-    forEachIndex(threads, runs.size(), [&](std::size_t run) {
+    forEachIndex(threads, runs.size(), [&](std::size_t run, int) {
       throwIfStopRequested(options.stop);
       const RunRecord& first = result.records[run * configs.size()];
       const double t_opt = optimalTimeS(scenario.map(), scenario.plannerSettings(),

@@ -31,7 +31,7 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 constexpr std::string_view kRecordsFormat = "ofnav-shard-records";
-constexpr int kRecordsVersion = 1;
+constexpr int kRecordsVersion = 2;
 constexpr char kStepTimesMagic[8] = {'O', 'F', 'N', 'A', 'V', 'S', 'T', '1'};
 constexpr std::uint64_t kMaxStepTimeNs = 86'400'000'000'000ULL;  // a day
 
@@ -194,6 +194,7 @@ json recordJson(const eval::RunRecord& r) {
           {"start", {number(r.start.x), number(r.start.y), number(r.start.yaw)}},
           {"goal", {number(r.goal.x()), number(r.goal.y())}},
           {"optimal_time_s", number(r.optimal_time_s)},
+          {"run_time_s", number(r.run_time_s)},
           {"outcome", std::string(toString(m.outcome))},
           {"plan_status", std::string(toString(m.plan_status))},
           {"steps", m.steps},
@@ -353,6 +354,7 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
                       f.doubleOf(start[2], w + ".start[2]")};
     rec.goal = Vec2(f.doubleOf(goal[0], w + ".goal[0]"), f.doubleOf(goal[1], w + ".goal[1]"));
     rec.optimal_time_s = f.doubleAt(o, w, "optimal_time_s");
+    rec.run_time_s = f.doubleAt(o, w, "run_time_s");
     EpisodeMetrics& m = rec.metrics;
     m.outcome = f.enumAt<EpisodeOutcome>(o, w, "outcome", 5);
     m.plan_status = f.enumAt<PlanStatus>(o, w, "plan_status", 9);

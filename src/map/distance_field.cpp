@@ -198,6 +198,17 @@ double DistanceField::obstacleDistance(const Vec2& world) const {
   return exactGridDistance(g, reach, bound + 1.0) * resolution_;
 }
 
+double DistanceField::obstacleDistanceBelow(const Vec2& world, double limit) const {
+  if (const auto pr = probe(world)) {
+    // A blocked square is at least (distance to its centre - half diagonal) away; the margin,
+    // far above rounding, keeps a value returned from here >= the exact distance's any bit.
+    constexpr double kHalfDiagonal = 0.70710678118654752440;
+    const double lower = (pr->d_centre - pr->to_centre - kHalfDiagonal) * resolution_;
+    if (lower > limit + 1e-9 * std::max(1.0, std::abs(limit))) return lower;
+  }
+  return obstacleDistance(world);
+}
+
 double DistanceField::distanceLowerBound(const Vec2& world, double cap) const {
   const auto pr = probe(world);
   if (!pr) return 0.0;

@@ -214,6 +214,9 @@ Scenario::Scenario(ScenarioSpec spec, OccupancyGrid grid,
   mo.inflation_radius_m = spec_.robot_radius_m;
   map_ = std::make_unique<PlanningMap>(std::move(grid), mo);
   world_ = std::make_unique<StaticWorld>(map_->distanceField());
+  if (spec_.start_goal.mode == StartGoalMode::Sampled) {
+    sampler_ = std::make_unique<StartGoalSampler>(*map_);
+  }
   // What only the map can check. A fixed start or goal in a wall, or a route off the map, is a
   // mistake in the file, not an outcome to report run after run as a planning failure.
   const OccupancyGrid& g = map_->grid();
@@ -427,7 +430,7 @@ InstanceResult Scenario::instantiate(std::uint64_t run_seed) const {
     c.goal = spec_.start_goal.goal;
   } else {
     Rng rng = root.split(0);
-    const auto pair = sampleStartGoal(*map_, spec_.start_goal.sampling, rng);
+    const auto pair = sampler_->sample(spec_.start_goal.sampling, rng);
     if (!pair) {
       out.status = InstanceStatus::NoStartGoal;
       const StartGoalSampling& sg = spec_.start_goal.sampling;

@@ -136,8 +136,12 @@ void EpisodeStepper::advance(const ControlResult& control, double step_time_s) {
   perceived_this_step_ = false;
 
   // Collisions after the move: the robot disc against static obstacles and obstacle discs.
+  // Exact where it can lower the minimum (and so where it can be a collision, the minimum
+  // being >= 0 while the episode runs).
   const double static_clearance =
-      map_.distanceField().obstacleDistance(p) - config_.robot_radius_m;
+      map_.distanceField().obstacleDistanceBelow(
+          p, m.min_static_clearance_m + config_.robot_radius_m) -
+      config_.robot_radius_m;
   m.min_static_clearance_m = std::min(m.min_static_clearance_m, static_clearance);
   bool hit_dynamic = false;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {

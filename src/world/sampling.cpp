@@ -12,11 +12,20 @@ void StartGoalSampling::validate() const {
   validateTable(*this, "start_goal");
 }
 
+StartGoalSampler::StartGoalSampler(const PlanningMap& map)
+    : map_(map), components_(traversableComponents(map)) {}
+
 std::optional<std::pair<Pose2, Vec2>> sampleStartGoal(const PlanningMap& map,
                                                       const StartGoalSampling& options, Rng& rng) {
+  return StartGoalSampler(map).sample(options, rng);
+}
+
+std::optional<std::pair<Pose2, Vec2>> StartGoalSampler::sample(const StartGoalSampling& options,
+                                                               Rng& rng) const {
   options.validate();
+  const PlanningMap& map = map_;
   const OccupancyGrid& g = map.grid();
-  const auto labels = traversableComponents(map);
+  const std::vector<std::int32_t>& labels = components_;
   auto drawCell = [&]() -> std::optional<std::size_t> {
     const auto i =
         static_cast<std::size_t>(rng.uniformInt(0, static_cast<std::int64_t>(g.cellCount()) - 1));

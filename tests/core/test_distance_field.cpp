@@ -470,3 +470,35 @@ TEST(DistanceFieldExact, MatchesBruteForceOnRandomGridsAndPoints) {
     }
   }
 }
+
+// obstacleDistanceBelow(p, limit): the exact distance wherever it is below the limit, and never
+// a value below the limit elsewhere (so a running minimum or a threshold test sees no
+// difference), on fine maps where the O(1) bound answers most far points.
+TEST(DistanceFieldExact, BelowALimitItIsExactAndAboveItNeverUnder) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    ofnav::Rng r(seed * 3571);
+    const int w = static_cast<int>(r.uniformInt(40, 120));
+    const int h = static_cast<int>(r.uniformInt(40, 120));
+    ofnav::OccupancyGrid g(w, h, 0.03);
+    const double density = r.uniform(0.001, 0.02);
+    for (auto& s : g.cells())
+      s = r.uniform01() < density ? ofnav::CellState::Occupied : ofnav::CellState::Free;
+    const ofnav::DistanceField f(g, {ofnav::UnknownCells::Occupied, seed % 2 == 0});
+    int shortcut = 0;
+    for (int k = 0; k < 400; ++k) {
+      const ofnav::Vec2 p{r.uniform(0.0, w * 0.03), r.uniform(0.0, h * 0.03)};
+      const double exact = f.obstacleDistance(p);
+      for (double limit : {0.0, 0.1, 0.3, 1.0, std::numeric_limits<double>::infinity()}) {
+        const double got = f.obstacleDistanceBelow(p, limit);
+        if (exact < limit) {
+          EXPECT_EQ(got, exact) << "seed " << seed << " limit " << limit;
+        } else {
+          EXPECT_GE(got, limit) << "seed " << seed << " exact " << exact;
+          EXPECT_LE(got, exact) << "seed " << seed;  // the shortcut is a lower bound
+          shortcut += got != exact;
+        }
+      }
+    }
+    EXPECT_GT(shortcut, 0) << "seed " << seed << ": the O(1) bound never answered";
+  }
+}

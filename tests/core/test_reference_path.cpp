@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "ofnav/control/reference_path.hpp"
+#include "ofnav/random/rng.hpp"
 
 using ofnav::ReferencePath;
 using ofnav::Vec2;
@@ -52,4 +54,27 @@ TEST(ReferencePath, SinglePointAndBadInput) {
   EXPECT_DOUBLE_EQ(p.project({2, 3}).distance, 1.0);
   EXPECT_THROW(ReferencePath({}), std::invalid_argument);
   EXPECT_THROW(ReferencePath({{0, 0}, {std::nan(""), 1}}), std::invalid_argument);
+}
+
+// distanceTo() skips runs of segments by their bounding boxes; it must give the full scan's
+// value, project(p).distance, to the last bit, on long folded paths and on points anywhere.
+TEST(ReferencePath, DistanceToIsBitIdenticalToTheFullProjection) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    ofnav::Rng r(seed * 104729);
+    std::vector<ofnav::Vec2> pts{{r.uniform(-5.0, 5.0), r.uniform(-5.0, 5.0)}};
+    const int n = static_cast<int>(r.uniformInt(2, 700));
+    for (int i = 1; i < n; ++i) {  // a random walk: it folds back and crosses itself
+      const double a = r.uniform(-3.1416, 3.1416), step = r.uniform(0.0, 0.3);
+      pts.push_back(pts.back() + step * ofnav::Vec2(std::cos(a), std::sin(a)));
+    }
+    const ofnav::ReferencePath path(pts);
+    for (int k = 0; k < 400; ++k) {
+      const ofnav::Vec2 p{r.uniform(-15.0, 15.0), r.uniform(-15.0, 15.0)};
+      EXPECT_EQ(path.distanceTo(p), path.project(p).distance) << "seed " << seed << " k " << k;
+    }
+    // On the path's own vertices the distance is 0.
+    for (std::size_t i = 0; i < path.points().size(); i += 37) {
+      EXPECT_EQ(path.distanceTo(path.points()[i]), 0.0);
+    }
+  }
 }

@@ -42,6 +42,7 @@ eval::EvaluationResult partial() {
       rec.start = Pose2{0.1, 1.0 / 3.0, -3.141592653589793};
       rec.goal = Vec2(1e-300, 5e300);
       rec.optimal_time_s = c == 0 ? std::numeric_limits<double>::quiet_NaN() : 12.000000000000002;
+      rec.run_time_s = 0.1 + 1e-17 * run;  // 0.1 is not a binary fraction
       EpisodeMetrics& m = rec.metrics;
       m.outcome = c == 0 ? EpisodeOutcome::CollisionDynamic : EpisodeOutcome::Success;
       m.plan_status = PlanStatus::Success;
@@ -98,6 +99,7 @@ TEST(EvaluationShard, ReadsBackEveryFieldExactly) {
     EXPECT_EQ(y.goal, x.goal);
     EXPECT_EQ(std::isnan(y.optimal_time_s), std::isnan(x.optimal_time_s));
     if (!std::isnan(x.optimal_time_s)) EXPECT_EQ(y.optimal_time_s, x.optimal_time_s);
+    EXPECT_EQ(y.run_time_s, x.run_time_s);
     const EpisodeMetrics& m = x.metrics;
     const EpisodeMetrics& n = y.metrics;
     EXPECT_EQ(n.outcome, m.outcome);

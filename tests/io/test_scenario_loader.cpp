@@ -697,6 +697,25 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
   }
 }
 
+TEST(ScenarioLoaderShipped, TheLargeSiteScenariosLoadAndInstantiateAtTheirSizes) {
+  // (file, cells): 1300 x 1300 at 0.03 m and 2000 x 2000 at 0.05 m.
+  const std::pair<const char*, std::size_t> large[] = {{"site_warehouse.yaml", 1300u * 1300u},
+                                                       {"rooms_100m.yaml", 2000u * 2000u}};
+  for (const auto& [file, cells] : large) {
+    SCOPED_TRACE(file);
+    const Scenario scenario = loadScenario(fs::path(OFNAV_SOURCE_DIR) / "scenarios/large" / file);
+    EXPECT_EQ(scenario.map().grid().cellCount(), cells);
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      const InstanceResult r = scenario.instantiate(seed);
+      ASSERT_TRUE(r.ok()) << "seed " << seed << ": " << r.detail;
+      EXPECT_EQ(r.instance.obstacles.size(), 6u);
+      const Vec2 start(r.instance.config.start.x, r.instance.config.start.y);
+      EXPECT_GE((r.instance.config.goal - start).norm(),
+                scenario.spec().start_goal.sampling.min_distance_m);
+    }
+  }
+}
+
 TEST(ScenarioLoaderShipped, TheBarnSetIsFiftyWorldsAtTwoRadii) {
   // scripts/make-barn-set.sh: world_00..49 at the paper's 0.12 m robot, r025/ the same worlds
   // at 0.25 m; the BARN task: start (2.25, 1) facing +y, goal 10 m ahead, 1 m success radius,

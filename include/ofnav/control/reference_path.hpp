@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "ofnav/geometry/types.hpp"
@@ -33,13 +34,22 @@ class ReferencePath {
   /// The point at arc length s (clamped to [0, length()]).
   Vec2 pointAt(double s) const;
 
-  /// Distance from p to the whole polyline [m] (the tracking-error metric).
-  double distanceTo(const Vec2& p) const { return project(p).distance; }
+  /// Distance from p to the whole polyline [m] (the tracking-error metric): project(p).distance
+  /// to the last bit, but it skips the runs of segments whose bounding box is farther than the
+  /// best so far, so a step costs O(sqrt-ish) of a long path's segments, not all of them.
+  double distanceTo(const Vec2& p) const;
 
  private:
   std::size_t segmentAt(double s) const;
+  /// Squared distance from p to segment i's points with arc length in [s_min, s_max], and the
+  /// foot's parameter t in [0, 1] on the segment.
+  double segmentDistance2(std::size_t i, const Vec2& p, double s_min, double s_max,
+                          double& t) const;
   std::vector<Vec2> points_;
   std::vector<double> cumulative_;  ///< arc length at each vertex
+  /// Bounding boxes (min corner, max corner) of the runs of kRun segments, slightly inflated.
+  static constexpr std::size_t kRun = 16;
+  std::vector<std::pair<Vec2, Vec2>> run_boxes_;
 };
 
 /// A controller's progress along its reference: the whole path is searched on the first update

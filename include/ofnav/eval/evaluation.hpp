@@ -76,6 +76,10 @@ struct RunRecord {
   /// T_opt of the run's task (barn_score.hpp), NaN when not asked for
   /// (EvaluationOptions::barn_score) or when Theta* finds no path.
   double optimal_time_s = std::numeric_limits<double>::quiet_NaN();
+  /// Wall time of the whole run [s]: drawing the instance, building the controller (and, on a
+  /// thread's first run, the planner), and the episode itself. What it holds beyond the
+  /// metrics' planning, controller and replanning times is the harness's per-episode overhead.
+  double run_time_s = 0.0;
 };
 
 /// Aggregates of one configuration. Steps, time to goal, speed, tracking error and controller

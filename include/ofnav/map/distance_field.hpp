@@ -65,6 +65,12 @@ class DistanceField {
   /// blocked anywhere.
   double obstacleDistance(const Vec2& world) const;
 
+  /// obstacleDistance(world) where that is below `limit` [m]; elsewhere some value >= limit,
+  /// from the field's O(1) bound when it suffices. For callers that only act on small
+  /// distances (a running minimum, a slow-down radius): the exact search scans O((d/res)^2)
+  /// cells at distance d, which far from walls on fine maps dominates a simulation step.
+  double obstacleDistanceBelow(const Vec2& world, double limit) const;
+
   /// obstacleDistance(world) >= radius, answered without the exact search when the field alone
   /// proves it (the common case away from obstacles).
   bool isClear(const Vec2& world, double radius) const;

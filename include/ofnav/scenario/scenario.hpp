@@ -340,6 +340,7 @@ class Scenario {
   ScenarioSpec spec_;
   std::unique_ptr<PlanningMap> map_;
   std::unique_ptr<StaticWorld> world_;
+  std::unique_ptr<StartGoalSampler> sampler_;  ///< in start_goal mode `sampled`
   std::vector<std::vector<RecordedTrack>> recorded_;
 };
 

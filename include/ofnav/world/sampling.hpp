@@ -2,6 +2,7 @@
 // plus the optional perception noise. Every function takes its Rng explicitly.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -32,9 +33,24 @@ struct StartGoalSampling {
   void validate() const;
 };
 
-/// A start pose (facing the goal) and a goal, uniformly among the map's cells whose centres
-/// satisfy the clearance, at least min_distance_m apart and in the same connected region of the
-/// planner's traversable cells (so a path exists). nullopt when max_attempts draws find none.
+/// Draws start/goal pairs on one map. The connected regions of the planner's traversable cells
+/// are labelled once, here (O(cells)); each draw is then O(attempts).
+class StartGoalSampler {
+ public:
+  /// `map` must outlive the sampler.
+  explicit StartGoalSampler(const PlanningMap& map);
+  /// A start pose (facing the goal) and a goal, uniformly among the map's cells whose centres
+  /// satisfy the clearance, at least min_distance_m apart and in the same connected region (so
+  /// a path exists). nullopt when max_attempts draws find none.
+  std::optional<std::pair<Pose2, Vec2>> sample(const StartGoalSampling& options, Rng& rng) const;
+
+ private:
+  const PlanningMap& map_;
+  std::vector<std::int32_t> components_;  ///< traversableComponents(map_)
+};
+
+/// StartGoalSampler(map).sample(options, rng): for one draw. Drawing many on the same map, keep
+/// a StartGoalSampler, which labels the map once.
 std::optional<std::pair<Pose2, Vec2>> sampleStartGoal(const PlanningMap& map,
                                                       const StartGoalSampling& options, Rng& rng);
 
