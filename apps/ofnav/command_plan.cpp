@@ -65,7 +65,10 @@ Setup makeSetup(const PlanArgs& a) {
   s.settings.key_turning_nodes.validate();
   s.settings.rrt_star.validate();
   if (a.planner == "all") {
-    s.planners = plannerNames();
+    // Every planner that can take these settings: jps searches 8-connected grids only.
+    for (const std::string& p : plannerNames()) {
+      if (p != "jps" || s.settings.connectivity == Connectivity::Eight) s.planners.push_back(p);
+    }
   } else {
     s.planners = {a.planner};
   }

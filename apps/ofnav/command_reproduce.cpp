@@ -288,6 +288,8 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
     std::vector<plot::PathSeries> series;
     const Vec2 start(1.5, 1.5), goal(28.5, 18.5);
     for (const std::string& p : plannerNames()) {
+      // Fig. 1 is the paper's planners and the peers; jps only finds astar's optimum faster.
+      if (p == "jps") continue;
       auto planner = makePlanner(p, map);
       const PlanResult pr = planner->plan({start, goal, {}});
       if (pr.ok()) {

@@ -1,8 +1,10 @@
 #include "ofnav/planning/grid_astar.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #include "ofnav/common/validation.hpp"
@@ -44,13 +46,24 @@ void GridAStarOptions::validate() const {
   // [1 mm, 100 m], as in scenario files: finer spacings only multiply points (1e-8 m asked for
   // billions of them).
   requireInRange(dense_spacing_m, 1e-3, 100.0, "", "dense_spacing_m");
+  if (jump_points && connectivity != Connectivity::Eight) {
+    throw std::invalid_argument(
+        "connectivity: jps searches 8-connected grids only, got 4 (use astar for 4)");
+  }
+  if (jump_points && (sdm || key_turning_nodes)) {
+    throw std::invalid_argument(
+        "jps needs uniform step costs: it cannot take the SDM penalty or the key turning nodes");
+  }
 }
 
 GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::string name)
     : GridPlanner(map), options_(std::move(options)), name_(std::move(name)) {
   options_.validate();
   if (name_.empty()) {
-    name_ = options_.key_turning_nodes ? "improved-astar" : options_.sdm ? "sdm-astar" : "astar";
+    name_ = options_.jump_points         ? "jps"
+            : options_.key_turning_nodes ? "improved-astar"
+            : options_.sdm               ? "sdm-astar"
+                                         : "astar";
   }
   if (options_.sdm)
     sdm_ = SafetyDistanceMatrix(map_.distanceField(), options_.sdm->safety_distance_m);
@@ -72,10 +85,30 @@ GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::stri
           penalised ? kPenalised : kFree;
     }
   }
-  nodes_.assign(n, NodeState{0.0, 0, 0});
-  // With decrease-key a node is in the heap at most once, so this never grows.
-  open_.resize(kHeapPad + n);
-  pos_.assign(n, 0);
+  if (options_.jump_points) {
+    const int pw = padded_width_, ph = grid.height() + 2;
+    row_words_ = (static_cast<std::size_t>(pw) + 128 + 63) / 64 + 1;  // + 1: reads past the end
+    col_words_ = (static_cast<std::size_t>(ph) + 128 + 63) / 64 + 1;
+    row_bits_.assign(row_words_ * ph, 0);
+    col_bits_.assign(col_words_ * pw, 0);
+    for (int r = 0; r < ph; ++r) {
+      for (int c = 0; c < pw; ++c) {
+        if (cell_class_[static_cast<std::size_t>(r) * pw + c] == kBlocked) continue;
+        const std::size_t rb = static_cast<std::size_t>(c) + 64, cb = static_cast<std::size_t>(r) + 64;
+        row_bits_[r * row_words_ + rb / 64] |= std::uint64_t{1} << (rb % 64);
+        col_bits_[c * col_words_ + cb / 64] |= std::uint64_t{1} << (cb % 64);
+      }
+    }
+  }
+  cells_ = n;
+  const auto allocated = [](void* p) {
+    if (!p) throw std::bad_alloc();
+    return p;
+  };
+  nodes_.p.reset(static_cast<NodeState*>(allocated(std::calloc(n, sizeof(NodeState)))));
+  const std::size_t heap_bytes = ((kHeapPad + n) * sizeof(HeapEntry) + 63) / 64 * 64;
+  open_.p.reset(static_cast<HeapEntry*>(allocated(std::aligned_alloc(64, heap_bytes))));
+  pos_.p.reset(static_cast<std::uint32_t*>(allocated(std::malloc(n * sizeof(std::uint32_t)))));
 }
 
 namespace {
@@ -190,7 +223,7 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
   };
 
   if (stamp_ >= 0x7fffffffu) {  // 2*stamp+1 would overflow: reset the states once
-    for (auto& node : nodes_) node.state = 0;
+    for (std::size_t i = 0; i < cells_; ++i) nodes_[i].state = 0;
     stamp_ = 0;
   }
   ++stamp_;
@@ -207,6 +240,13 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
     heapSiftUp(0, HeapEntry{hw * h0 + f_penalty[cell_class_[start_idx]], start_idx,
                             static_cast<std::uint16_t>(start_cell.col + 1),
                             static_cast<std::uint16_t>(start_cell.row + 1)});
+  }
+
+  if (options_.jump_points) {
+    const PlanStatus status =
+        jumpPointSearch(start_idx, goal_idx, limits, deadline, result.stats);
+    if (status != PlanStatus::Success) return status;
+    return finishPath(request, start_idx, goal_idx, result);
   }
 
   // Neighbours: 4 orthogonal first, then 4 diagonal.
@@ -267,13 +307,31 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
     }
   }
   if (!found) return PlanStatus::NoPath;
+  return finishPath(request, start_idx, goal_idx, result);
+}
 
-  // Reconstruct the cell path, start to goal.
+PlanStatus GridAStar::finishPath(const PlanRequest& request, std::uint32_t start_idx,
+                                 std::uint32_t goal_idx, PlanResult& result) const {
+  const OccupancyGrid& grid = map_.grid();
+  const auto W = static_cast<std::uint32_t>(padded_width_);
+  // Reconstruct the cell path, start to goal. Jump point search's parents are jump points, so
+  // the straight or diagonal run between each and its parent is filled in cell by cell.
   std::vector<Cell>& cells = result.path.cells;
+  const auto cellOf = [&](std::uint32_t i) {
+    return Cell{static_cast<int>(i % W) - 1, static_cast<int>(i / W) - 1};
+  };
   for (std::uint32_t i = goal_idx;; i = nodes_[i].parent) {
-    cells.push_back(Cell{static_cast<int>(i % static_cast<std::uint32_t>(W)) - 1,
-                         static_cast<int>(i / static_cast<std::uint32_t>(W)) - 1});
-    if (i == start_idx) break;
+    const Cell c = cellOf(i);
+    if (i == start_idx) {
+      cells.push_back(c);
+      break;
+    }
+    const Cell parent = cellOf(nodes_[i].parent);
+    const int dc = (parent.col > c.col) - (parent.col < c.col);
+    const int dr = (parent.row > c.row) - (parent.row < c.row);
+    for (Cell k = c; k.col != parent.col || k.row != parent.row; k.col += dc, k.row += dr) {
+      cells.push_back(k);
+    }
   }
   std::reverse(cells.begin(), cells.end());
   result.stats.search_cost = nodes_[goal_idx].g;
@@ -297,6 +355,191 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
   result.path.waypoints = std::move(points);
   result.path.dense = densify(result.path.waypoints, options_.dense_spacing_m);
   return PlanStatus::Success;
+}
+
+namespace {
+
+/// Bits [bit, bit + 64) of a bit line (bit i of the result is bit + i).
+inline std::uint64_t bits64(const std::uint64_t* line, std::size_t bit) {
+  const std::size_t q = bit / 64, r = bit % 64;
+  return r == 0 ? line[q] : (line[q] >> r) | (line[q + 1] << (64 - r));
+}
+
+}  // namespace
+
+int GridAStar::scan(const std::vector<std::uint64_t>& bits, int line, int pos, int dir,
+                    int goal_line, int goal_pos) const {
+  const std::size_t words = &bits == &row_bits_ ? row_words_ : col_words_;
+  const std::uint64_t* here = bits.data() + static_cast<std::size_t>(line) * words;
+  const std::uint64_t* above = here + words;  // the padded ring keeps line +- 1 inside
+  const std::uint64_t* below = here - words;
+  // Cell x (bit x + 64) is an event when it is blocked, is the goal, or has a forced neighbour:
+  // a side cell free while the one behind it (x - dir) is blocked.
+  if (dir > 0) {
+    for (int s = pos + 1;; s += 64) {  // the window [s, s + 64)
+      const std::size_t b = static_cast<std::size_t>(s) + 64;
+      const std::uint64_t blocked = ~bits64(here, b);
+      const std::uint64_t forced = (bits64(above, b) & ~bits64(above, b - 1)) |
+                                   (bits64(below, b) & ~bits64(below, b - 1));
+      std::uint64_t events = blocked | forced;
+      if (goal_line == line && goal_pos >= s && goal_pos < s + 64) {
+        events |= std::uint64_t{1} << (goal_pos - s);
+      }
+      if (events != 0) {
+        const int i = std::countr_zero(events);
+        return (blocked >> i) & 1u ? -1 : s + i;
+      }
+    }
+  }
+  for (int e = pos - 1;; e -= 64) {  // the window [e - 63, e], nearest first from the top
+    const int s = e - 63;
+    const std::size_t b = static_cast<std::size_t>(s + 64);
+    const std::uint64_t blocked = ~bits64(here, b);
+    const std::uint64_t forced = (bits64(above, b) & ~bits64(above, b + 1)) |
+                                 (bits64(below, b) & ~bits64(below, b + 1));
+    std::uint64_t events = blocked | forced;
+    if (goal_line == line && goal_pos >= s && goal_pos <= e) {
+      events |= std::uint64_t{1} << (goal_pos - s);
+    }
+    if (events != 0) {
+      const int i = 63 - std::countl_zero(events);
+      return (blocked >> i) & 1u ? -1 : s + i;
+    }
+  }
+}
+
+// Jump point search with the grid planners' move rule: a diagonal step needs both cells it
+// passes between free (no corner cutting). Under that rule a diagonal move has no forced
+// neighbours, and a straight move along +x reaches (x, y +- 1) optimally only through x when
+// (x - 1, y +- 1) is blocked (the diagonal from behind would cut that corner); a diagonal jump
+// stops where one of its two straight sub-jumps finds a jump point. Straight scans read 64
+// cells a word (GridAStar::scan).
+std::uint32_t GridAStar::jump(std::uint32_t from, int col, int row, int dc, int dr,
+                              std::uint32_t goal, std::uint32_t& steps) const {
+  const auto W = static_cast<std::uint32_t>(padded_width_);
+  const int goal_col = static_cast<int>(goal % W), goal_row = static_cast<int>(goal / W);
+  const auto at = [&](int c, int r) {
+    return static_cast<std::uint32_t>(r) * W + static_cast<std::uint32_t>(c);
+  };
+  if (dr == 0) {
+    const int c = scan(row_bits_, row, col, dc, goal_row, goal_col);
+    if (c < 0) return 0;
+    steps = static_cast<std::uint32_t>(std::abs(c - col));
+    return at(c, row);
+  }
+  if (dc == 0) {
+    const int r = scan(col_bits_, col, row, dr, goal_col, goal_row);
+    if (r < 0) return 0;
+    steps = static_cast<std::uint32_t>(std::abs(r - row));
+    return at(col, r);
+  }
+  steps = 0;
+  std::uint32_t cur = from;
+  const std::int64_t across = dc, up = static_cast<std::int64_t>(dr) * W;
+  while (true) {
+    if (!free(static_cast<std::uint32_t>(cur + across)) ||
+        !free(static_cast<std::uint32_t>(cur + up))) {
+      return 0;  // the diagonal would cut a corner
+    }
+    const auto next = static_cast<std::uint32_t>(cur + across + up);
+    if (!free(next)) return 0;
+    cur = next;
+    col += dc;
+    row += dr;
+    ++steps;
+    if (cur == goal) return cur;
+    if (scan(row_bits_, row, col, dc, goal_row, goal_col) >= 0 ||
+        scan(col_bits_, col, row, dr, goal_col, goal_row) >= 0) {
+      return cur;
+    }
+  }
+}
+
+PlanStatus GridAStar::jumpPointSearch(std::uint32_t start_idx, std::uint32_t goal_idx,
+                                      const PlanLimits& limits, const PlanDeadline& deadline,
+                                      PlanStats& stats) {
+  const auto W = static_cast<std::uint32_t>(padded_width_);
+  const double res = map_.grid().resolution();
+  const double step_cost[2] = {res, res * kSqrt2};
+  const double hw = 1.0 + kTieBreak;
+  const int goal_col = static_cast<int>(goal_idx % W), goal_row = static_cast<int>(goal_idx / W);
+  const auto heuristic = [&](int col, int row) {
+    const int dx = std::abs(col - goal_col), dy = std::abs(row - goal_row);
+    return res * (std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy));
+  };
+  const std::uint32_t kOpen = 2 * stamp_;
+  const std::uint32_t kClosed = kOpen + 1;
+  NodeState* nodes = nodes_.data();
+  while (heap_size_ > 0) {
+    const HeapEntry top = heapPop();
+    const std::uint32_t cur = top.index;
+    NodeState& current = nodes[cur];
+    current.state = kClosed;
+    if (cur == goal_idx) return PlanStatus::Success;
+    if (stats.expansions >= limits.max_expansions) return PlanStatus::IterationLimit;
+    ++stats.expansions;
+    if ((stats.expansions & 1023u) == 0 && deadline.passed()) return PlanStatus::TimeLimit;
+    const int col = top.col, row = top.row;
+    const double g_cur = current.g;
+    // The directions to jump in: all eight from the start; otherwise the ones pruning leaves
+    // for the move that arrived here (natural and possibly forced neighbours).
+    int dirs[8][2];
+    int n = 0;
+    const auto add = [&](int dc, int dr) {
+      dirs[n][0] = dc;
+      dirs[n][1] = dr;
+      ++n;
+    };
+    if (cur == start_idx) {
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (dc != 0 || dr != 0) add(dc, dr);
+        }
+      }
+    } else {
+      const int pc = static_cast<int>(current.parent % W), pr = static_cast<int>(current.parent / W);
+      const int dc = (col > pc) - (col < pc), dr = (row > pr) - (row < pr);
+      if (dc != 0 && dr != 0) {
+        add(dc, 0);
+        add(0, dr);
+        add(dc, dr);
+      } else if (dr == 0) {
+        add(dc, 0);
+        add(0, 1);
+        add(0, -1);
+        add(dc, 1);
+        add(dc, -1);
+      } else {
+        add(0, dr);
+        add(1, 0);
+        add(-1, 0);
+        add(1, dr);
+        add(-1, dr);
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const int dc = dirs[k][0], dr = dirs[k][1];
+      std::uint32_t steps;
+      const std::uint32_t jp = jump(cur, col, row, dc, dr, goal_idx, steps);
+      if (jp == 0) continue;
+      NodeState& next = nodes[jp];
+      if (next.state == kClosed) continue;
+      const double g_new = g_cur + steps * step_cost[dc != 0 && dr != 0 ? 1 : 0];
+      const bool is_open = next.state == kOpen;
+      if (is_open && g_new >= next.g) continue;
+      next = NodeState{g_new, cur, kOpen};
+      const int nc = col + dc * static_cast<int>(steps), nr = row + dr * static_cast<int>(steps);
+      const HeapEntry entry{g_new + hw * heuristic(nc, nr), jp, static_cast<std::uint16_t>(nc),
+                            static_cast<std::uint16_t>(nr)};
+      if (is_open) {
+        heapSiftUp(pos_[jp], entry);
+      } else {
+        heapSiftUp(heap_size_++, entry);
+        ++stats.generated;
+      }
+    }
+  }
+  return PlanStatus::NoPath;
 }
 
 }  // namespace ofnav

@@ -11,12 +11,14 @@ namespace {
 
 /// A grid A* variant: astar, sdm-astar (+ the safety distance matrix), improved-astar (+ the
 /// key turning nodes).
-PlannerBuilder gridAStar(std::string name, bool sdm, bool key_turning_nodes) {
-  return [name = std::move(name), sdm, key_turning_nodes](const PlanningMap& map,
-                                                          const PlannerSettings& settings) {
+PlannerBuilder gridAStar(std::string name, bool sdm, bool key_turning_nodes,
+                         bool jump_points = false) {
+  return [name = std::move(name), sdm, key_turning_nodes, jump_points](
+             const PlanningMap& map, const PlannerSettings& settings) {
     GridAStarOptions options;
     options.connectivity = settings.connectivity;
     options.dense_spacing_m = settings.dense_spacing_m;
+    options.jump_points = jump_points;
     if (sdm) options.sdm = settings.sdm;
     if (key_turning_nodes) options.key_turning_nodes = settings.key_turning_nodes;
     return std::unique_ptr<GlobalPlanner>(
@@ -35,7 +37,8 @@ NamedRegistry<PlannerBuilder>& registry() {
           ThetaStarOptions t;
           t.dense_spacing_m = settings.dense_spacing_m;
           return std::unique_ptr<GlobalPlanner>(std::make_unique<ThetaStar>(map, t));
-        }}});
+        }},
+       {"jps", gridAStar("jps", false, false, true)}});
   return r;
 }
 

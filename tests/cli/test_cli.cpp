@@ -221,14 +221,18 @@ TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
 #ifdef OFNAV_HAVE_OMPL
-  ASSERT_EQ(j["planners"].size(), 5u);
-  EXPECT_EQ(j["planners"][4]["planner"], "rrt-star");
+  ASSERT_EQ(j["planners"].size(), 6u);
+  EXPECT_EQ(j["planners"][5]["planner"], "rrt-star");
 #else
-  ASSERT_EQ(j["planners"].size(), 4u);
+  ASSERT_EQ(j["planners"].size(), 5u);
 #endif
   EXPECT_EQ(j["planners"][0]["planner"], "astar");
   EXPECT_EQ(j["planners"][2]["planner"], "improved-astar");
   EXPECT_EQ(j["planners"][3]["planner"], "theta-star");
+  EXPECT_EQ(j["planners"][4]["planner"], "jps");
+  // jps finds astar's optimal length (perhaps by another path among the equally short ones).
+  EXPECT_NEAR(j["planners"][4]["metrics"]["length_m"].get<double>(),
+              j["planners"][0]["metrics"]["length_m"].get<double>(), 1e-9);
   for (const auto& p : j["planners"]) {
     EXPECT_EQ(p["status"], "Success");
     const auto& m = p["metrics"];
@@ -340,6 +344,14 @@ TEST_F(CliTest, BatchScenarioMatchesOptimalLengths) {
   }
   EXPECT_EQ(q["start"], (std::vector<int>{2, 2}));
   EXPECT_NEAR(q["length"].get<double>(), 2.0 + std::sqrt(2.0), 1e-9);
+  // jps answers the same batch with the same optimal lengths.
+  const std::string jps_args = "plan --planner jps --map " + (dir_ / "tiny.map").string() +
+                               " --scen " + (dir_ / "tiny.map.scen").string() + " --json";
+  const auto jr = run(jps_args);
+  ASSERT_EQ(jr.code, 0) << jr.out << jr.err;
+  const auto jj = nlohmann::json::parse(jr.out);
+  EXPECT_EQ(jj["summary"]["matched"], 3);
+  EXPECT_NEAR(jj["queries"][1]["length"].get<double>(), 2.0 + std::sqrt(2.0), 1e-9);
   // --limit runs only the first N lines.
   r = run(args + " --json --limit 2");
   ASSERT_EQ(r.code, 0);

@@ -22,8 +22,8 @@ TEST_F(CliTest, PlanAllIncludesRrtStarWithMetricsAndFigure) {
   const auto r = run(base + " --planner all --json --png " + png.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["planners"].size(), 5u);
-  const auto& rrt = j["planners"][4];
+  ASSERT_EQ(j["planners"].size(), 6u);
+  const auto& rrt = j["planners"][5];
   EXPECT_EQ(rrt["planner"], "rrt-star");
   EXPECT_EQ(rrt["status"], "Success");
   EXPECT_EQ(rrt["waypoints"].front(), (std::vector<double>{1.5, 1.5}));

@@ -672,3 +672,156 @@ TEST(GridAStarLimits, HugeTimeBudgetMeansNoBudget) {
     EXPECT_EQ(res.stats.expansions, 200u * 200u - 9u) << budget;
   }
 }
+
+// --- Jump point search (jps) ----------------------------------------------------------------
+
+namespace {
+
+GridAStarOptions jpsOptions() {
+  GridAStarOptions o;
+  o.jump_points = true;
+  return o;
+}
+
+}  // namespace
+
+TEST(JumpPointSearch, HandWorkedOnAnEmptyMap) {
+  // 10 x 6 cells at 1 m, nothing blocked, (0,0) -> (7,3). From the start only the diagonal
+  // north-east finds a jump point: at (3,3) its sub-jump east reaches the goal's row and the
+  // goal (every other ray runs into the map's edge). Expanding (3,3) jumps east 4 cells to the
+  // goal. So 2 expansions (the start, (3,3)), 2 nodes generated, cost 3*sqrt(2) + 4 = 8.2426 m,
+  // and the cell path is the 3 diagonal then 4 straight steps, 8 cells.
+  const OccupancyGrid g(10, 6, 1.0);
+  const PlanningMap map(g, noBorder());
+  GridAStar jps(map, jpsOptions());
+  EXPECT_EQ(jps.name(), "jps");
+  const PlanRequest req = request(g, {0, 0}, {7, 3});
+  const PlanResult r = jps.plan(req);
+  ASSERT_EQ(r.status, PlanStatus::Success);
+  EXPECT_EQ(r.stats.expansions, 2u);
+  EXPECT_EQ(r.stats.generated, 2u);
+  EXPECT_DOUBLE_EQ(r.stats.search_cost, 3 * kSqrt2 + 4);
+  const std::vector<Cell> expected{{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 3}, {5, 3}, {6, 3}, {7, 3}};
+  EXPECT_EQ(r.path.cells, expected);
+  expectValidPath(map, req, r, Connectivity::Eight);
+  // Plain A* finds the same cost by expanding every cell it settles on the way.
+  GridAStar astar(map, astarOptions());
+  const PlanResult a = astar.plan(req);
+  EXPECT_NEAR(a.stats.search_cost, r.stats.search_cost, 1e-12);
+  EXPECT_GT(a.stats.expansions, r.stats.expansions);
+}
+
+TEST(JumpPointSearch, OptimalAgainstDijkstraAndAStarOnRandomMaps) {
+  int successes = 0, nopaths = 0;
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    Rng r(seed * 104723);
+    const int w = static_cast<int>(r.uniformInt(1, 60));
+    const int h = static_cast<int>(r.uniformInt(1, 60));
+    const OccupancyGrid g = randomGrid(r, w, h, seed % 2 ? 0.2 : 0.05, r.uniform(0.0, 0.45));
+    const double inflation = seed % 4 == 1 ? 0.12 : 0.0;
+    const PlanningMap map(g, seed % 3 ? PlanningMapOptions{} : noBorder(inflation));
+    GridAStar jps(map, jpsOptions());  // one planner for every query: reuse is exercised too
+    GridAStar astar(map, astarOptions());
+    for (int q = 0; q < 4; ++q) {
+      const auto s = randomTraversable(r, map);
+      const auto t = randomTraversable(r, map);
+      if (!s || !t) continue;
+      const PlanRequest req = request(g, *s, *t);
+      const PlanResult j = jps.plan(req);
+      const double expected = dijkstra(map, *s, Connectivity::Eight)[g.index(*t)];
+      if (expected == kInf) {
+        EXPECT_EQ(j.status, PlanStatus::NoPath) << "seed " << seed;
+        ++nopaths;
+        continue;
+      }
+      ASSERT_EQ(j.status, PlanStatus::Success) << "seed " << seed;
+      expectValidPath(map, req, j, Connectivity::Eight);
+      EXPECT_NEAR(j.stats.search_cost, expected, 1e-9 * (1 + expected)) << "seed " << seed;
+      EXPECT_NEAR(cellPathLength(g, j.path.cells), expected, 1e-9 * (1 + expected));
+      EXPECT_NEAR(j.stats.search_cost, astar.plan(req).stats.search_cost, 1e-9 * (1 + expected));
+      ++successes;
+    }
+  }
+  EXPECT_GE(successes, 600);
+  EXPECT_GE(nopaths, 30);
+}
+
+TEST(JumpPointSearch, WideSparseMapsWhereScansRunManyWordsAgreeWithAStar) {
+  // Lines of up to 400 cells: a straight scan crosses several 64-cell words and starts at
+  // every offset within one (GridAStar::scan), in both directions and both axes.
+  int planned = 0;
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    Rng r(seed * 15485863);
+    const int w = static_cast<int>(r.uniformInt(64, 400));
+    const int h = static_cast<int>(r.uniformInt(64, 400));
+    const OccupancyGrid g = randomGrid(r, w, h, 0.05, r.uniform(0.0, 0.12));
+    const PlanningMap map(g, seed % 2 ? PlanningMapOptions{} : noBorder());
+    GridAStar jps(map, jpsOptions());
+    GridAStar astar(map, astarOptions());
+    for (int q = 0; q < 6; ++q) {
+      const auto s = randomTraversable(r, map);
+      const auto t = randomTraversable(r, map);
+      if (!s || !t) continue;
+      const PlanRequest req = request(g, *s, *t);
+      const PlanResult j = jps.plan(req), a = astar.plan(req);
+      ASSERT_EQ(j.status, a.status) << "seed " << seed;
+      if (!a.ok()) continue;
+      expectValidPath(map, req, j, Connectivity::Eight);
+      EXPECT_NEAR(j.stats.search_cost, a.stats.search_cost, 1e-9 * a.stats.search_cost)
+          << "seed " << seed;
+      ++planned;
+    }
+  }
+  EXPECT_GE(planned, 120);
+}
+
+TEST(JumpPointSearch, ExpandsFarFewerNodesThanAStarOnRoomMaps) {
+  // Rooms and doors at 0.05 m: long straight runs, where pruning leaves few jump points.
+  // Deterministic counts (a fixed map and fixed queries), not timings.
+  ofnav::MapGeneratorOptions o;
+  o.kind = ofnav::MapKind::Rooms;
+  o.width_m = 20;
+  o.height_m = 20;
+  o.resolution = 0.05;
+  o.seed = 4;
+  const PlanningMap map(ofnav::generateMap(o));
+  GridAStar jps(map, jpsOptions());
+  GridAStar astar(map, astarOptions());
+  Rng r(11);
+  std::size_t jps_expanded = 0, astar_expanded = 0;
+  int planned = 0;
+  for (int q = 0; q < 40; ++q) {
+    const auto s = randomTraversable(r, map);
+    const auto t = randomTraversable(r, map);
+    if (!s || !t) continue;
+    const PlanRequest req = request(map.grid(), *s, *t);
+    const PlanResult j = jps.plan(req), a = astar.plan(req);
+    ASSERT_EQ(j.status, a.status);
+    if (!j.ok()) continue;
+    EXPECT_NEAR(j.stats.search_cost, a.stats.search_cost, 1e-9 * a.stats.search_cost);
+    jps_expanded += j.stats.expansions;
+    astar_expanded += a.stats.expansions;
+    ++planned;
+  }
+  ASSERT_GE(planned, 30);
+  EXPECT_LT(10 * jps_expanded, astar_expanded)
+      << "jps " << jps_expanded << " vs astar " << astar_expanded << " expansions";
+}
+
+TEST(JumpPointSearch, RefusesFourConnectivityAndNonUniformCosts) {
+  const PlanningMap map(OccupancyGrid(5, 5, 0.2));
+  GridAStarOptions four = jpsOptions();
+  four.connectivity = Connectivity::Four;
+  EXPECT_THROW(GridAStar(map, four), std::invalid_argument);
+  GridAStarOptions sdm = jpsOptions();
+  sdm.sdm = SdmOptions{};
+  EXPECT_THROW(GridAStar(map, sdm), std::invalid_argument);
+  ofnav::PlannerSettings settings;
+  settings.connectivity = Connectivity::Four;
+  try {
+    ofnav::makePlanner("jps", map, settings);
+    FAIL() << "jps took 4-connectivity";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("connectivity: jps"), std::string::npos) << e.what();
+  }
+}

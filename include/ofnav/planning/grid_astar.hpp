@@ -9,9 +9,11 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <new>
+#include <cstdlib>
+#include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "ofnav/common/parameters.hpp"
@@ -77,6 +79,10 @@ struct GridAStarOptions {
   std::optional<SdmOptions> sdm;
   /// Enables key-turning-node extraction on the result (improved-astar).
   std::optional<KeyTurningNodeOptions> key_turning_nodes;
+  /// Jump point search (jps; Harabor and Grastien, AAAI 2011) in place of expanding every
+  /// neighbour: the same optimal octile costs as plain A*, expanding only the jump points. It
+  /// needs uniform costs and 8-connectivity, so validate() refuses it with an SDM or with 4.
+  bool jump_points = false;
   /// Spacing of Path::dense [m].
   double dense_spacing_m = 0.1;
 
@@ -113,6 +119,7 @@ class GridAStar final : public GridPlanner {
     std::uint32_t parent;
     std::uint32_t state;
   };
+  static_assert(std::is_trivially_copyable_v<NodeState> && std::is_trivially_copyable_v<HeapEntry>);
   enum CellClass : std::uint8_t { kBlocked = 0, kFree = 1, kPenalised = 2 };
 
   GridAStarOptions options_;
@@ -120,32 +127,52 @@ class GridAStar final : public GridPlanner {
   SafetyDistanceMatrix sdm_;
   int padded_width_ = 0;
   std::vector<std::uint8_t> cell_class_;  ///< CellClass per padded cell
-  std::vector<NodeState> nodes_;          ///< per padded cell, reused across queries
   std::uint32_t stamp_ = 0;
-  /// 64-byte aligned storage, so that with kHeapPad leading unused entries the four 16-byte
-  /// children of every heap node fill exactly one cache line.
+  /// Per-cell arrays from malloc, calloc or aligned_alloc, never written up front: a large
+  /// block is mapped from the kernel's zero pages, so only the cells a search reaches become
+  /// resident (a 4 M-cell map would otherwise commit 144 MB per planner before its first
+  /// query). The element types are trivial, so the raw storage is their array.
   template <class T>
-  struct CacheAligned {
-    using value_type = T;
-    CacheAligned() = default;
-    template <class U>
-    CacheAligned(const CacheAligned<U>&) {}
-    T* allocate(std::size_t n) {
-      return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{64}));
-    }
-    void deallocate(T* p, std::size_t) { ::operator delete (p, std::align_val_t{64}); }
-    template <class U>
-    bool operator==(const CacheAligned<U>&) const {
-      return true;
-    }
+  struct CellArray {
+    std::unique_ptr<T[], void (*)(void*)> p{nullptr, &std::free};
+    T* data() const { return p.get(); }
+    T& operator[](std::size_t i) const { return p[i]; }
   };
+  std::size_t cells_ = 0;           ///< padded cells
+  CellArray<NodeState> nodes_;      ///< zeroed (calloc): state 0 is "never seen"
+  /// The indexed 4-ary min-heap, 64-byte aligned so that with kHeapPad leading unused entries
+  /// the four 16-byte children of every heap node fill exactly one cache line. With
+  /// decrease-key a node is in it at most once, so it never grows.
   static constexpr std::size_t kHeapPad = 3;
-  std::vector<HeapEntry, CacheAligned<HeapEntry>> open_;  ///< indexed 4-ary min-heap
-  std::size_t heap_size_ = 0;                             ///< entries in open_ past kHeapPad
-  std::vector<std::uint32_t> pos_;                        ///< heap position of each open node
+  CellArray<HeapEntry> open_;
+  std::size_t heap_size_ = 0;        ///< entries in open_ past kHeapPad
+  CellArray<std::uint32_t> pos_;     ///< heap position of each open node (read only when open)
 
   void heapSiftUp(std::size_t i, const HeapEntry& e);
   HeapEntry heapPop();
+  /// The cell path from the parent chain, its cost, the waypoints and the dense path.
+  PlanStatus finishPath(const PlanRequest& request, std::uint32_t start_idx,
+                        std::uint32_t goal_idx, PlanResult& result) const;
+  /// Jump point search's main loop: fills the parent chain of jump points from start to goal.
+  PlanStatus jumpPointSearch(std::uint32_t start_idx, std::uint32_t goal_idx,
+                             const PlanLimits& limits, const PlanDeadline& deadline,
+                             PlanStats& stats);
+  /// The first cell from `from` = (col, row) along (dc, dr) that is the goal or a jump point,
+  /// with the steps taken to it in `steps`; 0 (a ring cell, never free) when the ray runs into
+  /// a wall first.
+  std::uint32_t jump(std::uint32_t from, int col, int row, int dc, int dr, std::uint32_t goal,
+                     std::uint32_t& steps) const;
+  /// A straight scan 64 cells at a time (block-based jump point search, Harabor and Grastien,
+  /// ICAPS 2014) along `line` of `bits` from `pos` in direction `dir` (+1 or -1): the position of
+  /// the first cell that is the goal (`goal_pos` on `goal_line`) or has a forced neighbour, or
+  /// -1 when a blocked cell comes first.
+  int scan(const std::vector<std::uint64_t>& bits, int line, int pos, int dir, int goal_line,
+           int goal_pos) const;
+  bool free(std::uint32_t i) const { return cell_class_[i] != kBlocked; }
+  /// Jump point search's free cells as bits: by padded row (bit col + 64 of row r's words) and,
+  /// transposed, by padded column, with 64 blocked bits before and after every line.
+  std::vector<std::uint64_t> row_bits_, col_bits_;
+  std::size_t row_words_ = 0, col_words_ = 0;  ///< words per line
 };
 
 }  // namespace ofnav

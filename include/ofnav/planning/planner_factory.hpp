@@ -46,7 +46,7 @@ struct PlannerSettings {
   void validate() const;
 };
 
-/// The built-in names ("astar", "sdm-astar", "improved-astar", "theta-star"), then the
+/// The built-in names ("astar", "sdm-astar", "improved-astar", "theta-star", "jps"), then the
 /// registered ones in the order they were registered. A copy: safe while another thread
 /// registers.
 std::vector<std::string> plannerNames();
