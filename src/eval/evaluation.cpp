@@ -17,6 +17,7 @@
 #include <cmath>
 #include <compare>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -253,7 +254,7 @@ InstanceResult drawInstance(const Scenario& scenario, std::uint64_t run_seed) {
 EpisodeResult runInstance(const Scenario& scenario, const RunConfig& config,
                           std::uint64_t run_seed, EpisodeInstance& inst, GlobalPlanner& planner,
                           bool keep_trace, std::shared_ptr<const ResidualMlp> model,
-                          std::stop_token stop) {
+                          std::stop_token stop, const std::function<void()>& on_start = {}) {
   inst.config.stop = std::move(stop);
   // A sampling controller's noise gets its own stream of the run seed (so its draws never
   // repeat the scenario's), the same for every configuration of the run.
@@ -273,6 +274,7 @@ EpisodeResult runInstance(const Scenario& scenario, const RunConfig& config,
   ControllerSettings settings = scenario.spec().controller;
   settings.model = std::move(model);
   auto controller = makeController(config.controller, context, settings);
+  if (on_start) on_start();
   try {
     return runEpisode(scenario.map(), planner, *controller, inst.obstacles, inst.config,
                       keep_trace, plannerOnMap(config.planner, scenario.plannerSettings()));
@@ -344,7 +346,12 @@ EvaluationResult evaluate(const Scenario& scenario, const std::vector<RunConfig>
     EpisodeResult episode = runInstance(scenario, configs[ci], r.run_seed, drawn.instance,
                                         planners.at(static_cast<std::size_t>(slot))
                                             .get(scenario, configs[ci].planner),
-                                        traced, options.model, options.stop);
+                                        traced, options.model, options.stop, [&] {
+                                          r.setup_time_s = std::chrono::duration<double>(
+                                                               std::chrono::steady_clock::now() -
+                                                               t_run)
+                                                               .count();
+                                        });
     r.metrics = episode.metrics;
     r.run_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();

@@ -126,7 +126,7 @@ std::string runsCsv(const EvaluationResult& result) {
 std::string timingsCsv(const EvaluationResult& result) {
   std::string out =
       "run,run_seed,config,planning_time_s,controller_time_s,step_time_us_p50,"
-      "step_time_us_max,run_time_s\n";
+      "step_time_us_max,run_time_s,setup_time_s\n";
   for (const RunRecord& r : result.records) {
     const EpisodeMetrics& m = r.metrics;
     std::vector<double> us;
@@ -137,7 +137,7 @@ std::string timingsCsv(const EvaluationResult& result) {
     appendRow(out,
               {std::to_string(r.run), std::to_string(r.run_seed), result.configs.at(r.config).name,
                num(m.planning_time_s), num(m.controller_time_s), num(p50), num(mx),
-               num(r.run_time_s)});
+               num(r.run_time_s), num(r.setup_time_s)});
   }
   return out;
 }

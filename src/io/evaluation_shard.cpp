@@ -195,6 +195,7 @@ json recordJson(const eval::RunRecord& r) {
           {"goal", {number(r.goal.x()), number(r.goal.y())}},
           {"optimal_time_s", number(r.optimal_time_s)},
           {"run_time_s", number(r.run_time_s)},
+          {"setup_time_s", number(r.setup_time_s)},
           {"outcome", std::string(toString(m.outcome))},
           {"plan_status", std::string(toString(m.plan_status))},
           {"steps", m.steps},
@@ -355,6 +356,7 @@ eval::EvaluationResult readShardFiles(const fs::path& folder) {
     rec.goal = Vec2(f.doubleOf(goal[0], w + ".goal[0]"), f.doubleOf(goal[1], w + ".goal[1]"));
     rec.optimal_time_s = f.doubleAt(o, w, "optimal_time_s");
     rec.run_time_s = f.doubleAt(o, w, "run_time_s");
+    rec.setup_time_s = f.doubleAt(o, w, "setup_time_s");
     EpisodeMetrics& m = rec.metrics;
     m.outcome = f.enumAt<EpisodeOutcome>(o, w, "outcome", 5);
     m.plan_status = f.enumAt<PlanStatus>(o, w, "plan_status", 9);

@@ -437,12 +437,12 @@ std::uint32_t GridAStar::jump(std::uint32_t from, int col, int row, int dc, int 
   std::uint32_t cur = from;
   const std::int64_t across = dc, up = static_cast<std::int64_t>(dr) * W;
   while (true) {
-    if (!free(static_cast<std::uint32_t>(cur + across)) ||
-        !free(static_cast<std::uint32_t>(cur + up))) {
+    if (!isFree(static_cast<std::uint32_t>(cur + across)) ||
+        !isFree(static_cast<std::uint32_t>(cur + up))) {
       return 0;  // the diagonal would cut a corner
     }
     const auto next = static_cast<std::uint32_t>(cur + across + up);
-    if (!free(next)) return 0;
+    if (!isFree(next)) return 0;
     cur = next;
     col += dc;
     row += dr;

@@ -43,6 +43,7 @@ eval::EvaluationResult partial() {
       rec.goal = Vec2(1e-300, 5e300);
       rec.optimal_time_s = c == 0 ? std::numeric_limits<double>::quiet_NaN() : 12.000000000000002;
       rec.run_time_s = 0.1 + 1e-17 * run;  // 0.1 is not a binary fraction
+      rec.setup_time_s = 0.01 * (run + 1);
       EpisodeMetrics& m = rec.metrics;
       m.outcome = c == 0 ? EpisodeOutcome::CollisionDynamic : EpisodeOutcome::Success;
       m.plan_status = PlanStatus::Success;
@@ -100,6 +101,7 @@ TEST(EvaluationShard, ReadsBackEveryFieldExactly) {
     EXPECT_EQ(std::isnan(y.optimal_time_s), std::isnan(x.optimal_time_s));
     if (!std::isnan(x.optimal_time_s)) EXPECT_EQ(y.optimal_time_s, x.optimal_time_s);
     EXPECT_EQ(y.run_time_s, x.run_time_s);
+    EXPECT_EQ(y.setup_time_s, x.setup_time_s);
     const EpisodeMetrics& m = x.metrics;
     const EpisodeMetrics& n = y.metrics;
     EXPECT_EQ(n.outcome, m.outcome);

@@ -80,6 +80,9 @@ struct RunRecord {
   /// thread's first run, the planner), and the episode itself. What it holds beyond the
   /// metrics' planning, controller and replanning times is the harness's per-episode overhead.
   double run_time_s = 0.0;
+  /// The part of run_time_s before the episode starts: drawing the instance, building the
+  /// controller and, on a thread's first run, the planner.
+  double setup_time_s = 0.0;
 };
 
 /// Aggregates of one configuration. Steps, time to goal, speed, tracking error and controller

@@ -168,7 +168,7 @@ class GridAStar final : public GridPlanner {
   /// -1 when a blocked cell comes first.
   int scan(const std::vector<std::uint64_t>& bits, int line, int pos, int dir, int goal_line,
            int goal_pos) const;
-  bool free(std::uint32_t i) const { return cell_class_[i] != kBlocked; }
+  bool isFree(std::uint32_t i) const { return cell_class_[i] != kBlocked; }
   /// Jump point search's free cells as bits: by padded row (bit col + 64 of row r's words) and,
   /// transposed, by padded column, with 64 blocked bits before and after every line.
   std::vector<std::uint64_t> row_bits_, col_bits_;
