@@ -77,23 +77,28 @@ struct MapSpec {
 // Moving AI-style maps plan for a point robot; the scenario-like ones for the paper's robot
 // (r = 0.12 m), as the harness does.
 const std::array<MapSpec, 5> kMaps{{
-    {"random-1M", [] { return generated(MapKind::Random, 50, 0.05, 7, [](auto& o) {
-                         o.density = 0.2;
-                       }); },
+    {"random-1M",
+     [] { return generated(MapKind::Random, 50, 0.05, 7, [](auto& o) { o.density = 0.2; }); }, 0.0},
+    {"maze-4M",
+     [] {
+       return generated(MapKind::Maze, 100, 0.05, 7, [](auto& o) { o.corridor_width_m = 1.2; });
+     },
      0.0},
-    {"maze-4M", [] { return generated(MapKind::Maze, 100, 0.05, 7, [](auto& o) {
-                       o.corridor_width_m = 1.2;
-                     }); },
-     0.0},
-    {"warehouse-1.7M", [] { return generated(MapKind::Corridors, 39, 0.03, 5, [](auto& o) {
-                              o.corridor_width_m = 1.6;
-                              o.block_m = 3.0;
-                            }); },
+    {"warehouse-1.7M",
+     [] {
+       return generated(MapKind::Corridors, 39, 0.03, 5, [](auto& o) {
+         o.corridor_width_m = 1.6;
+         o.block_m = 3.0;
+       });
+     },
      0.12},
-    {"rooms-4M", [] { return generated(MapKind::Rooms, 100, 0.05, 3, [](auto& o) {
-                        o.room_min_m = 6.0;
-                        o.door_width_m = 1.2;
-                      }); },
+    {"rooms-4M",
+     [] {
+       return generated(MapKind::Rooms, 100, 0.05, 3, [](auto& o) {
+         o.room_min_m = 6.0;
+         o.door_width_m = 1.2;
+       });
+     },
      0.12},
     {"office-x10-1.5M", officeAtTwoCentimetres, 0.12},
 }};

@@ -39,19 +39,19 @@ using ofnav::MapKind;
 using ofnav::PlanningMap;
 using ofnav::bench::BglAStar;
 using ofnav::bench::BglGraph;
-using ofnav::bench::Vertex;
 using ofnav::bench::buildBglGraph;
 using ofnav::bench::EarlyExitVisitor;
+using ofnav::bench::EdgeWeight;
 using ofnav::bench::FoundGoal;
 using ofnav::bench::OctileHeuristic;
-using ofnav::bench::EdgeWeight;
+using ofnav::bench::Vertex;
 
 constexpr int kMapCells = 512;               // 512 x 512 cells
 constexpr double kResolution = 0.2;          // [m/cell]
 constexpr int kQueries = 16;                 // start/goal pairs per map
 constexpr double kMinSeparationCells = 300;  // Euclidean distance between start and goal [cells]
 constexpr std::uint64_t kQuerySeed = 20240917;
-constexpr double kLengthTolerance = 1e-9;          // |BGL distance - ofnav search_cost| [m]
+constexpr double kLengthTolerance = 1e-9;  // |BGL distance - ofnav search_cost| [m]
 
 struct SetupSpec {
   const char* name;

@@ -110,9 +110,9 @@ TEST_P(PlannerConformance, AnAnswerDoesNotDependOnEarlierQueries) {
   const Vec2 start{2.05, 10.3}, goal{18.3, 1.1};
   auto used = makePlanner(GetParam(), map);
   for (const auto& [a, b] : std::vector<std::pair<Vec2, Vec2>>{{{18.0, 11.0}, {1.0, 1.0}},
-                                                                 {{2.0, 6.0}, {16.1, 9.1}},
-                                                                 {{4.1, 6.1}, {18.0, 2.0}},
-                                                                 {{12.0, 2.0}, {10.0, 11.0}}}) {
+                                                               {{2.0, 6.0}, {16.1, 9.1}},
+                                                               {{4.1, 6.1}, {18.0, 2.0}},
+                                                               {{12.0, 2.0}, {10.0, 11.0}}}) {
     used->plan({a, b, {}});
   }
   const PlanResult again = used->plan({start, goal, {}});

@@ -153,12 +153,11 @@ UnicycleCommand Ofmpc::step(const ControlInput& input) {
   // Static obstacles: the exact distance along the predicted motion.
   for (int k = 1; k <= n_long; ++k) {
     // Exact where it can lower the minimum or block the short horizon.
-    const double limit = k <= n_short ? std::max(diag_.static_clearance,
-                                                 params_.static_stop_margin_m)
-                                      : diag_.static_clearance;
-    const double c =
-        field_.obstacleDistanceBelow({robot[k].x, robot[k].y}, limit + robot_radius_) -
-        robot_radius_;
+    const double limit = k <= n_short
+                             ? std::max(diag_.static_clearance, params_.static_stop_margin_m)
+                             : diag_.static_clearance;
+    const double c = field_.obstacleDistanceBelow({robot[k].x, robot[k].y}, limit + robot_radius_) -
+                     robot_radius_;
     diag_.static_clearance = std::min(diag_.static_clearance, c);
     if (k <= n_short && c < params_.static_stop_margin_m && nom.v > 0.0) diag_.blocked = true;
   }

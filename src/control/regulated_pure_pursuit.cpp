@@ -116,9 +116,9 @@ UnicycleCommand RegulatedPurePursuit::step(const ControlInput& input) {
       }
     }
     if (params_.use_cost_regulated_linear_velocity_scaling) {
-      const double clearance = std::max(
-          0.0, field_.obstacleDistanceBelow(p, robot_radius_ + params_.cost_scaling_dist) -
-                   robot_radius_);
+      const double clearance =
+          std::max(0.0, field_.obstacleDistanceBelow(p, robot_radius_ + params_.cost_scaling_dist) -
+                            robot_radius_);
       if (clearance < params_.cost_scaling_dist) {
         cost_v = v * params_.cost_scaling_gain * clearance / params_.cost_scaling_dist;
       }

@@ -94,7 +94,8 @@ GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::stri
     for (int r = 0; r < ph; ++r) {
       for (int c = 0; c < pw; ++c) {
         if (cell_class_[static_cast<std::size_t>(r) * pw + c] == kBlocked) continue;
-        const std::size_t rb = static_cast<std::size_t>(c) + 64, cb = static_cast<std::size_t>(r) + 64;
+        const std::size_t rb = static_cast<std::size_t>(c) + 64,
+                          cb = static_cast<std::size_t>(r) + 64;
         row_bits_[r * row_words_ + rb / 64] |= std::uint64_t{1} << (rb % 64);
         col_bits_[c * col_words_ + cb / 64] |= std::uint64_t{1} << (cb % 64);
       }
@@ -243,8 +244,7 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
   }
 
   if (options_.jump_points) {
-    const PlanStatus status =
-        jumpPointSearch(start_idx, goal_idx, limits, deadline, result.stats);
+    const PlanStatus status = jumpPointSearch(start_idx, goal_idx, limits, deadline, result.stats);
     if (status != PlanStatus::Success) return status;
     return finishPath(request, start_idx, goal_idx, result);
   }
@@ -379,8 +379,8 @@ int GridAStar::scan(const std::vector<std::uint64_t>& bits, int line, int pos, i
     for (int s = pos + 1;; s += 64) {  // the window [s, s + 64)
       const std::size_t b = static_cast<std::size_t>(s) + 64;
       const std::uint64_t blocked = ~bits64(here, b);
-      const std::uint64_t forced = (bits64(above, b) & ~bits64(above, b - 1)) |
-                                   (bits64(below, b) & ~bits64(below, b - 1));
+      const std::uint64_t forced =
+          (bits64(above, b) & ~bits64(above, b - 1)) | (bits64(below, b) & ~bits64(below, b - 1));
       std::uint64_t events = blocked | forced;
       if (goal_line == line && goal_pos >= s && goal_pos < s + 64) {
         events |= std::uint64_t{1} << (goal_pos - s);
@@ -395,8 +395,8 @@ int GridAStar::scan(const std::vector<std::uint64_t>& bits, int line, int pos, i
     const int s = e - 63;
     const std::size_t b = static_cast<std::size_t>(s + 64);
     const std::uint64_t blocked = ~bits64(here, b);
-    const std::uint64_t forced = (bits64(above, b) & ~bits64(above, b + 1)) |
-                                 (bits64(below, b) & ~bits64(below, b + 1));
+    const std::uint64_t forced =
+        (bits64(above, b) & ~bits64(above, b + 1)) | (bits64(below, b) & ~bits64(below, b + 1));
     std::uint64_t events = blocked | forced;
     if (goal_line == line && goal_pos >= s && goal_pos <= e) {
       events |= std::uint64_t{1} << (goal_pos - s);
@@ -497,7 +497,8 @@ PlanStatus GridAStar::jumpPointSearch(std::uint32_t start_idx, std::uint32_t goa
         }
       }
     } else {
-      const int pc = static_cast<int>(current.parent % W), pr = static_cast<int>(current.parent / W);
+      const int pc = static_cast<int>(current.parent % W),
+                pr = static_cast<int>(current.parent / W);
       const int dc = (col > pc) - (col < pc), dr = (row > pr) - (row < pr);
       if (dc != 0 && dr != 0) {
         add(dc, 0);

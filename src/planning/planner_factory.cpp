@@ -33,7 +33,8 @@ NamedRegistry<PlannerBuilder>& registry() {
       {{"astar", gridAStar("astar", false, false)},
        {"sdm-astar", gridAStar("sdm-astar", true, false)},
        {"improved-astar", gridAStar("improved-astar", true, true)},
-       {"theta-star", [](const PlanningMap& map, const PlannerSettings& settings) {
+       {"theta-star",
+        [](const PlanningMap& map, const PlannerSettings& settings) {
           ThetaStarOptions t;
           t.dense_spacing_m = settings.dense_spacing_m;
           return std::unique_ptr<GlobalPlanner>(std::make_unique<ThetaStar>(map, t));

@@ -138,21 +138,21 @@ class GridAStar final : public GridPlanner {
     T* data() const { return p.get(); }
     T& operator[](std::size_t i) const { return p[i]; }
   };
-  std::size_t cells_ = 0;           ///< padded cells
-  CellArray<NodeState> nodes_;      ///< zeroed (calloc): state 0 is "never seen"
+  std::size_t cells_ = 0;       ///< padded cells
+  CellArray<NodeState> nodes_;  ///< zeroed (calloc): state 0 is "never seen"
   /// The indexed 4-ary min-heap, 64-byte aligned so that with kHeapPad leading unused entries
   /// the four 16-byte children of every heap node fill exactly one cache line. With
   /// decrease-key a node is in it at most once, so it never grows.
   static constexpr std::size_t kHeapPad = 3;
   CellArray<HeapEntry> open_;
-  std::size_t heap_size_ = 0;        ///< entries in open_ past kHeapPad
-  CellArray<std::uint32_t> pos_;     ///< heap position of each open node (read only when open)
+  std::size_t heap_size_ = 0;     ///< entries in open_ past kHeapPad
+  CellArray<std::uint32_t> pos_;  ///< heap position of each open node (read only when open)
 
   void heapSiftUp(std::size_t i, const HeapEntry& e);
   HeapEntry heapPop();
   /// The cell path from the parent chain, its cost, the waypoints and the dense path.
-  PlanStatus finishPath(const PlanRequest& request, std::uint32_t start_idx,
-                        std::uint32_t goal_idx, PlanResult& result) const;
+  PlanStatus finishPath(const PlanRequest& request, std::uint32_t start_idx, std::uint32_t goal_idx,
+                        PlanResult& result) const;
   /// Jump point search's main loop: fills the parent chain of jump points from start to goal.
   PlanStatus jumpPointSearch(std::uint32_t start_idx, std::uint32_t goal_idx,
                              const PlanLimits& limits, const PlanDeadline& deadline,
