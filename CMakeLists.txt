@@ -80,6 +80,7 @@ add_library(ofnav_core
   src/map/distance_field.cpp
   src/map/map_generators.cpp
   src/planning/planning_map.cpp
+  src/planning/landmarks.cpp
   src/planning/safety_distance_matrix.cpp
   src/planning/grid_astar.cpp
   src/planning/key_turning_nodes.cpp

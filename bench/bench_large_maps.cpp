@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,6 +25,7 @@
 #include "bgl_grid.hpp"
 #include "ofnav/io/map_loader.hpp"
 #include "ofnav/map/map_generators.hpp"
+#include "ofnav/planning/landmarks.hpp"
 #include "ofnav/planning/path_utils.hpp"
 #include "ofnav/planning/planner_factory.hpp"
 #include "ofnav/planning/planning_map.hpp"
@@ -182,10 +184,23 @@ void counters(benchmark::State& state, const Setup& s, double expansions, double
   state.counters["t/query"] = benchmark::Counter(kQueries, kPer);
 }
 
+/// improved-astar with the ALT heuristic (SdmOptions::landmarks).
+const int kLandmarks =
+    std::getenv("OFNAV_BENCH_LANDMARKS") ? std::atoi(std::getenv("OFNAV_BENCH_LANDMARKS")) : 8;
+const std::string kImprovedAlt = "improved-astar-landmarks" + std::to_string(kLandmarks);
+
+/// A benchmark row's planner: a factory name, or kImprovedAlt.
+std::unique_ptr<ofnav::GlobalPlanner> plannerFor(const std::string& row, const PlanningMap& map) {
+  if (row != kImprovedAlt) return ofnav::makePlanner(row, map);
+  ofnav::PlannerSettings settings;
+  settings.sdm.landmarks = kLandmarks;
+  return ofnav::makePlanner("improved-astar", map, settings);
+}
+
 void BM_Query(benchmark::State& state, std::size_t m, const std::string& planner_name) {
   const Setup& s = setupOf(m);
   if (!s.error.empty()) return state.SkipWithError(s.error.c_str());
-  auto planner = ofnav::makePlanner(planner_name, *s.map);
+  auto planner = plannerFor(planner_name, *s.map);
   // Untimed: warms the buffers and gives the counters. A planner that fails a query (rrt-star
   // within its default budget) is timed all the same, and `solved` says how many it answered.
   double expansions = 0.0, length = 0.0, solved = 0.0;
@@ -256,8 +271,18 @@ void BM_SetupPlanner(benchmark::State& state, std::size_t m, const std::string& 
   state.counters["cells"] = static_cast<double>(s.grid.cellCount());
 }
 
+/// The landmark table, built once per map and shared by its planners (PlanningMap::landmarks).
+void BM_SetupLandmarks(benchmark::State& state, std::size_t m) {
+  const Setup& s = setupOf(m);
+  for (auto _ : state) {
+    ofnav::LandmarkTable table(*s.map, kLandmarks);
+    benchmark::DoNotOptimize(table);
+  }
+  state.counters["cells"] = static_cast<double>(s.grid.cellCount());
+}
+
 const bool kRegistered = [] {
-  std::vector<std::string> planners{"jps", "astar", "improved-astar", "theta-star"};
+  std::vector<std::string> planners{"jps", "astar", "improved-astar", kImprovedAlt, "theta-star"};
 #ifdef OFNAV_BENCH_HAS_OMPL
   ofnav::ompl::registerPlanners();
   planners.push_back("rrt-star");
@@ -270,6 +295,10 @@ const bool kRegistered = [] {
       benchmark::RegisterBenchmark(("setup/" + p + "/" + map).c_str(), BM_SetupPlanner, m, p)
           ->Unit(benchmark::kMillisecond);
     }
+    benchmark::RegisterBenchmark(
+        ("setup/landmarks" + std::to_string(kLandmarks) + "/" + map).c_str(), BM_SetupLandmarks, m)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
     for (const std::string& p : planners) {
       auto* b = benchmark::RegisterBenchmark(("query/" + p + "/" + map).c_str(), BM_Query, m, p)
                     ->Unit(benchmark::kMillisecond);

@@ -7,13 +7,16 @@
     bench/large_maps_table.py large.json
 
 Prints, from the medians of the repetitions: the one-off set-up per map, the time and
-expansions per query of every planner per map, and jps's speed-up over astar and BGL's A*.
+expansions per query of every planner per map, jps's speed-up over astar and BGL's A*, and
+what the ALT landmarks change for improved-astar.
 """
 import json
 import sys
 
 MAPS = ["random-1M", "maze-4M", "warehouse-1.7M", "rooms-4M", "office-x10-1.5M"]
-PLANNERS = ["jps", "astar", "improved-astar", "theta-star", "rrt-star", "bgl-astar", "bgl-dijkstra"]
+ALT = "improved-astar-landmarks8"  # improved-astar with planner.sdm.landmarks: 8
+PLANNERS = ["jps", "astar", "improved-astar", ALT, "theta-star", "rrt-star", "bgl-astar",
+            "bgl-dijkstra"]
 
 
 def medians(path):
@@ -40,14 +43,16 @@ def count(x):
 
 def main():
     m = medians(sys.argv[1])
-    print("| map | cells | PlanningMap | astar planner | improved-astar planner (SDM) |")
-    print("|---|---:|---:|---:|---:|")
+    print("| map | cells | PlanningMap | astar planner | improved-astar planner (SDM) "
+          "| 8 landmarks |")
+    print("|---|---:|---:|---:|---:|---:|")
     for mp in MAPS:
         pm = m[f"setup/planning-map/{mp}"]
         a = m[f"setup/astar/{mp}"]
         i = m[f"setup/improved-astar/{mp}"]
+        lm = m[f"setup/landmarks8/{mp}"]
         print(f"| `{mp}` | {count(pm['cells'])} | {pm['real_time']:.1f} ms | {a['real_time']:.2f} ms "
-              f"| {i['real_time']:.2f} ms |")
+              f"| {i['real_time']:.2f} ms | {ms(lm['real_time'] / 1e3)} |")
     print()
     print("Time per query (expansions per query; solved of 8 when not all):")
     print()
@@ -72,6 +77,15 @@ def main():
         t = {p: m[f"query/{p}/{mp}"]["t/query"] for p in ["jps", "astar", "bgl-astar", "bgl-dijkstra"]}
         print(f"| `{mp}` | {t['astar'] / t['jps']:.1f}× | {t['bgl-astar'] / t['jps']:.1f}× "
               f"| {t['bgl-astar'] / t['astar']:.1f}× | {t['bgl-dijkstra'] / t['astar']:.1f}× |")
+    print()
+    print("improved-astar with 8 landmarks against without:")
+    print()
+    print("| map | time without / with | expansions without / with | path length with |")
+    print("|---|---:|---:|---:|")
+    for mp in MAPS:
+        a, b = m[f"query/improved-astar/{mp}"], m[f"query/{ALT}/{mp}"]
+        print(f"| `{mp}` | {a['t/query'] / b['t/query']:.2f}× | {a['exp/query'] / b['exp/query']:.2f}× "
+              f"| {100 * (b['len_m/query'] / a['len_m/query'] - 1):+.2f} % |")
 
 
 if __name__ == "__main__":

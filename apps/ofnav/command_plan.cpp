@@ -192,6 +192,8 @@ int runSingle(const PlanArgs& a) {
     nlohmann::ordered_json j;
     j["planner"] = o.name;
     j["status"] = std::string(toString(r.status));
+    // The cost the search minimised: the path length, plus the SDM penalties in accumulated mode.
+    j["search_cost"] = r.stats.search_cost;
     j["metrics"] = metricsJson(m);
     nlohmann::ordered_json wp = nlohmann::ordered_json::array();
     for (const Vec2& p : r.path.waypoints) wp.push_back({p.x(), p.y()});
@@ -332,17 +334,14 @@ int runBatch(PlanArgs a) {
   }
   const double mean = times.empty() ? 0.0 : total_time / static_cast<double>(times.size());
   const double eps = total_time > 0.0 ? static_cast<double>(total_expansions) / total_time : 0.0;
-  out["summary"] = {{"count", queries.size()},
-                    {"matched", matched},
-                    {"skipped", skipped},
-                    {"mean_time_s", mean},
-                    {"median_time_s", median},
-                    {"expansions_per_s", eps}};
+  out["summary"] = {{"count", queries.size()}, {"matched", matched},
+                    {"skipped", skipped},      {"mean_time_s", mean},
+                    {"median_time_s", median}, {"expansions_per_s", eps}};
   if (a.json) {
     fmt::print("{}\n", out.dump(2));
   } else {
-    fmt::print("{}: {} of {} queries matched the optimal length (planner {}){}\n", a.scen,
-               matched, queries.size(), a.planner,
+    fmt::print("{}: {} of {} queries matched the optimal length (planner {}){}\n", a.scen, matched,
+               queries.size(), a.planner,
                skipped ? fmt::format("; {} lines skipped: their start or goal does not fit the map",
                                      skipped)
                        : std::string());
@@ -406,6 +405,11 @@ void registerPlanCommand(CLI::App& app, Action& action) {
           "--sdm-heuristic-weight", a->settings.sdm.heuristic_weight,
           "w in F = G + w*H for sdm-astar/improved-astar (1 = optimal for the penalised cost)")
       ->check(CLI::Range(1.0, 10.0))
+      ->capture_default_str();
+  plan->add_option("--sdm-landmarks", a->settings.sdm.landmarks,
+                   "Landmarks of the ALT heuristic for sdm-astar/improved-astar (0 = octile only; "
+                   "8 for maps of millions of cells)")
+      ->check(CLI::Range(0, 32))
       ->capture_default_str();
   plan->add_option("--sdm-mode", a->sdm_mode,
                    "accumulated (a*S added to G) | priority (literal eq. 1: a*S only in F')")

@@ -67,6 +67,8 @@ GridAStar::GridAStar(const PlanningMap& map, GridAStarOptions options, std::stri
   }
   if (options_.sdm)
     sdm_ = SafetyDistanceMatrix(map_.distanceField(), options_.sdm->safety_distance_m);
+  if (options_.sdm && options_.sdm->landmarks > 0)
+    landmarks_ = map_.landmarks(options_.sdm->landmarks);
   const OccupancyGrid& grid = map_.grid();
   padded_width_ = grid.width() + 2;
   const std::size_t n = static_cast<std::size_t>(padded_width_) * (grid.height() + 2);
@@ -215,12 +217,26 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
 
   // Octile distance for 8-connectivity, Manhattan for 4: both exact on an empty grid, hence
   // admissible and consistent.
+  // With landmarks, the larger of that and the landmarks' lower bound (SdmOptions::landmarks).
+  const LandmarkTable* alt = landmarks_.get();
+  const float* goal_landmarks = alt ? alt->distances(grid.index(goal_cell)) : nullptr;
+  const int grid_width = grid.width();
   auto heuristic = [&](int col, int row) {
     const int dx = std::abs(col - goal_col);
     const int dy = std::abs(row - goal_row);
-    if (!eight) return res * (dx + dy);
-    const int lo = std::min(dx, dy), hi = std::max(dx, dy);
-    return res * (hi + (kSqrt2 - 1.0) * lo);
+    double h;
+    if (!eight) {
+      h = res * (dx + dy);
+    } else {
+      const int lo = std::min(dx, dy), hi = std::max(dx, dy);
+      h = res * (hi + (kSqrt2 - 1.0) * lo);
+    }
+    if (alt) {
+      const auto i =
+          static_cast<std::size_t>(row - 1) * grid_width + static_cast<std::size_t>(col - 1);
+      h = std::max(h, alt->lowerBound(alt->distances(i), goal_landmarks));
+    }
+    return h;
   };
 
   if (stamp_ >= 0x7fffffffu) {  // 2*stamp+1 would overflow: reset the states once
@@ -279,6 +295,17 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
     const int col = top.col;
     const int row = top.row;
     const double g_cur = current.g;
+    if (alt) {
+      // The neighbours' landmark distances span three rows of the table, a cache miss or two
+      // each: ask for all of them before the first is needed.
+      const float* here = alt->distances(static_cast<std::size_t>(row - 1) * grid_width +
+                                         static_cast<std::size_t>(col - 1));
+      const std::size_t row_stride = alt->stride() * static_cast<std::size_t>(grid_width);
+      for (const float* p : {here - row_stride, here, here + row_stride}) {
+        __builtin_prefetch(p - alt->stride());
+        __builtin_prefetch(p + alt->stride());
+      }
+    }
     for (int k = 0; k < neighbours; ++k) {
       const std::uint32_t nidx = cur + offset[k];
       const std::uint8_t c = cls[nidx];

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+
+#include "ofnav/planning/landmarks.hpp"
 
 namespace ofnav {
 
@@ -15,8 +19,15 @@ void PlanningMapOptions::validate() const {
   }
 }
 
+struct PlanningMap::LandmarkCache {
+  std::mutex mutex;
+  std::map<int, std::shared_ptr<const LandmarkTable>> tables;
+};
+
 PlanningMap::PlanningMap(OccupancyGrid grid, PlanningMapOptions options)
-    : grid_(std::move(grid)), options_(options) {
+    : grid_(std::move(grid)),
+      options_(options),
+      landmark_cache_(std::make_shared<LandmarkCache>()) {
   options_.validate();
   field_ =
       DistanceField(grid_, DistanceFieldOptions{options_.unknown, options_.border_is_obstacle});
@@ -28,6 +39,15 @@ PlanningMap::PlanningMap(OccupancyGrid grid, PlanningMapOptions options)
                             field_.clearance(grid_.cellAt(i)) >= options_.inflation_radius_m);
     traversable_[i] = ok ? 1 : 0;
   }
+}
+
+std::shared_ptr<const LandmarkTable> PlanningMap::landmarks(int count) const {
+  // Built under the lock: a second thread asking for the same table waits for the first one's
+  // instead of building its own.
+  const std::lock_guard<std::mutex> lock(landmark_cache_->mutex);
+  auto& table = landmark_cache_->tables[count];
+  if (!table) table = std::make_shared<const LandmarkTable>(*this, count);
+  return table;
 }
 
 bool PlanningMap::segmentFree(const Vec2& a, const Vec2& b, double radius, double step) const {

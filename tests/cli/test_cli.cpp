@@ -253,6 +253,30 @@ TEST_F(CliTest, PlanAllPlannersOnBundledMapWithFigure) {
   EXPECT_GT(fs::file_size(png), 10000u);
 }
 
+TEST_F(CliTest, PlanWithLandmarksFindsAPathWithinTheWeightBound) {
+  // --sdm-landmarks 8 on the bundled office map: a valid improved-astar path from the same
+  // request, whose penalised cost is within w = 1.5 of the unweighted optimum (w = 1, exact for
+  // both heuristics, so both runs print the same optimum); out of range it is bad input.
+  const std::string plan = "plan --map " + source("maps/office.yaml") +
+                           " --start 1.5,1.5 --goal 28.5,18.5 --planner improved-astar --json ";
+  const auto cost = [&](const std::string& extra) {
+    const auto r = run(plan + extra);
+    EXPECT_EQ(r.code, 0) << extra << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["planners"][0]["status"], "Success") << extra;
+    return j["planners"][0]["search_cost"].get<double>();
+  };
+  const double optimum = cost("--sdm-heuristic-weight 1");
+  EXPECT_NEAR(cost("--sdm-heuristic-weight 1 --sdm-landmarks 8"), optimum, 1e-6 * optimum);
+  const double weighted = cost("--sdm-landmarks 8");
+  EXPECT_GE(weighted, optimum - 1e-9);
+  EXPECT_LE(weighted, 1.5 * optimum + 1e-9);
+  const auto bad = run(plan + "--sdm-landmarks 33");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--sdm-landmarks"));
+  EXPECT_EQ(fileCount(), 0u);
+}
+
 TEST_F(CliTest, PlanWithCellsAndText) {
   const auto r = run("plan --map " + source("maps/cluttered.yaml") +
                      " --start-cell 5,5 --goal-cell 140,90 --planner astar");

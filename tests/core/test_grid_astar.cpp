@@ -10,6 +10,7 @@
 #include <queue>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "ofnav/map/map_generators.hpp"
 #include "ofnav/map/occupancy_grid.hpp"
 #include "ofnav/planning/grid_astar.hpp"
+#include "ofnav/planning/landmarks.hpp"
 #include "ofnav/planning/path_metrics.hpp"
 #include "ofnav/planning/path_utils.hpp"
 #include "ofnav/planning/planner_factory.hpp"
@@ -824,4 +826,175 @@ TEST(JumpPointSearch, RefusesFourConnectivityAndNonUniformCosts) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("connectivity: jps"), std::string::npos) << e.what();
   }
+}
+
+// --- ALT landmarks (SdmOptions::landmarks) --------------------------------------------------
+
+using ofnav::LandmarkTable;
+
+TEST(Landmarks, HandWorkedOnACorridor) {
+  // A 6 x 1 corridor at 0.2 m, no border. Its first cell is (0, 0); the cell farthest from it,
+  // (5, 0) at 1.0 m, is the first landmark; the farthest from that, (0, 0), the second; the third
+  // is the cell farthest from both: min(d((5,0), .), d((0,0), .)) = 0.2 * (0, 1, 2, 2, 1, 0)
+  // peaks at (2, 0) and (3, 0), and the tie goes to the smaller index, (2, 0).
+  const PlanningMap map(OccupancyGrid(6, 1, 0.2), noBorder());
+  const LandmarkTable t(map, 3);
+  EXPECT_EQ(t.landmarks(), (std::vector<Cell>{{5, 0}, {0, 0}, {2, 0}}));
+  EXPECT_EQ(t.stride(), 4u);  // 3 rounded up to a lane of 4
+  // Cell (1, 0) is 0.8, 0.2 and 0.2 m from them, rounded down to float; the padding lane is 0.
+  const float* d1 = t.distances(1);
+  EXPECT_NEAR(d1[0], 0.8, 1e-6);
+  EXPECT_LE(static_cast<double>(d1[0]), 0.2 + 0.2 + 0.2 + 0.2);
+  EXPECT_NEAR(d1[1], 0.2, 1e-7);
+  EXPECT_NEAR(d1[2], 0.2, 1e-7);
+  EXPECT_EQ(d1[3], 0.0f);
+  // (1, 0) to (4, 0): |0.8 - 0.2| = |0.2 - 0.8| = 0.6 m, the true distance, and |0.2 - 0.4|
+  // = 0.2 for the third; the bound is the largest, 0.6.
+  EXPECT_NEAR(t.lowerBound(t.distances(1), t.distances(4)), 0.6, 1e-6);
+}
+
+TEST(Landmarks, TheBoundNeverExceedsTheDistanceAndIsExactFromALandmark) {
+  // Random maps with walls, several components and 1-5 landmarks each: for every cell t that a
+  // Dijkstra from s reaches, the bound is at most d(s, t) (up to float rounding), and it is
+  // d(s, t) itself when s is a landmark.
+  int pairs = 0, exact = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Rng r(seed * 7919);
+    const OccupancyGrid g =
+        randomGrid(r, static_cast<int>(r.uniformInt(2, 40)), static_cast<int>(r.uniformInt(2, 40)),
+                   0.2, r.uniform(0.0, 0.45));
+    const PlanningMap map(g, seed % 2 ? PlanningMapOptions{} : noBorder());
+    const int count = static_cast<int>(r.uniformInt(1, 5));
+    const LandmarkTable t(map, count);
+    const auto components = ofnav::traversableComponents(map);
+    const auto n_components =
+        components.empty() ? 0 : *std::max_element(components.begin(), components.end()) + 1;
+    ASSERT_EQ(t.landmarks().size(), static_cast<std::size_t>(count) * n_components);
+    for (std::size_t k = 0; k < t.landmarks().size(); ++k) {
+      // Each component's landmarks lie in it, in the order of the components' first cells.
+      const auto label = components[g.index(t.landmarks()[k])];
+      EXPECT_EQ(label, static_cast<std::int32_t>(k / count)) << "seed " << seed;
+    }
+    std::vector<Cell> sources;
+    for (int q = 0; q < 3; ++q) {
+      if (const auto s = randomTraversable(r, map)) sources.push_back(*s);
+    }
+    if (!t.landmarks().empty())
+      sources.push_back(t.landmarks()[r.uniformInt(0, t.landmarks().size() - 1)]);
+    for (const Cell& s : sources) {
+      const bool from_landmark =
+          std::find(t.landmarks().begin(), t.landmarks().end(), s) != t.landmarks().end();
+      const auto dist = dijkstra(map, s, Connectivity::Eight);
+      for (std::size_t i = 0; i < dist.size(); ++i) {
+        if (dist[i] == kInf) continue;
+        const double bound = t.lowerBound(t.distances(g.index(s)), t.distances(i));
+        ASSERT_LE(bound, dist[i] * (1 + 1e-6) + 1e-6) << "seed " << seed;
+        ASSERT_GE(bound, 0.0);
+        if (from_landmark) {
+          EXPECT_NEAR(bound, dist[i], 1e-6 * (1 + dist[i])) << "seed " << seed;
+          ++exact;
+        }
+        ++pairs;
+      }
+    }
+  }
+  EXPECT_GT(pairs, 10000);
+  EXPECT_GT(exact, 1000);
+}
+
+TEST(Landmarks, RefusesCountsOutsideOneToThirtyTwo) {
+  const PlanningMap map(OccupancyGrid(4, 4, 0.2), noBorder());
+  EXPECT_THROW(LandmarkTable(map, 0), std::invalid_argument);
+  EXPECT_THROW(LandmarkTable(map, LandmarkTable::kMaxLandmarks + 1), std::invalid_argument);
+  EXPECT_NO_THROW(LandmarkTable(map, LandmarkTable::kMaxLandmarks));
+}
+
+TEST(Landmarks, OneTablePerMapSharedByItsPlannersAndThreads) {
+  const PlanningMap map(OccupancyGrid(30, 20, 0.2));
+  std::shared_ptr<const LandmarkTable> a, b;
+  std::thread other([&] { a = map.landmarks(4); });
+  b = map.landmarks(4);
+  other.join();
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a->count(), 4);
+  EXPECT_NE(map.landmarks(2), a);  // another count, another table
+}
+
+TEST(Landmarks, WithAnUnweightedSearchTheCostIsStillOptimalAndFewerNodesAreExpanded) {
+  // The bound is admissible for the SDM's penalised cost too (penalties only add to a path's
+  // length), so with w = 1 accumulated-mode A* with landmarks finds Dijkstra's cost. On small
+  // room maps it expands at least a quarter fewer nodes than with the octile distance alone
+  // (0.58x here; deterministic counts).
+  std::size_t with = 0, without = 0;
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    ofnav::MapGeneratorOptions o;
+    o.kind = ofnav::MapKind::Rooms;
+    o.width_m = 12;
+    o.height_m = 10;
+    o.resolution = 0.1;
+    o.seed = seed;
+    const PlanningMap map(ofnav::generateMap(o), PlanningMapOptions{});
+    GridAStarOptions plain = sdmOptions(SdmMode::Accumulated, 0.2, 0.5);
+    GridAStarOptions alt = plain;
+    alt.sdm->landmarks = 6;
+    GridAStar a(map, plain), b(map, alt);
+    std::vector<double> penalty(map.grid().cellCount());
+    for (std::size_t i = 0; i < penalty.size(); ++i)
+      penalty[i] = 0.5 * a.safetyDistanceMatrix().at(i);
+    Rng r(seed);
+    for (int q = 0; q < 6; ++q) {
+      const auto s = randomTraversable(r, map);
+      const auto t = randomTraversable(r, map);
+      if (!s || !t) continue;
+      const PlanRequest req = request(map.grid(), *s, *t);
+      const PlanResult ra = a.plan(req), rb = b.plan(req);
+      ASSERT_EQ(ra.status, rb.status) << "seed " << seed;
+      if (!rb.ok()) continue;
+      expectValidPath(map, req, rb, Connectivity::Eight);
+      const double expected = dijkstra(map, *s, Connectivity::Eight, penalty)[map.grid().index(*t)];
+      EXPECT_NEAR(rb.stats.search_cost, expected, 1e-6 * (1 + expected)) << "seed " << seed;
+      with += rb.stats.expansions;
+      without += ra.stats.expansions;
+      ++checked;
+    }
+  }
+  ASSERT_GE(checked, 50);
+  EXPECT_LT(4 * with, 3 * without) << with << " vs " << without << " expansions";
+}
+
+TEST(Landmarks, TheWeightedSearchStaysWithinItsBound) {
+  // improved-astar's default w = 1.5 with landmarks: a path within 1.5x the penalised optimum,
+  // 4-connected too (the 8-connected distances bound 4-connected paths from below).
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Rng r(seed * 31337);
+    const OccupancyGrid g =
+        randomGrid(r, static_cast<int>(r.uniformInt(3, 30)), static_cast<int>(r.uniformInt(3, 30)),
+                   0.2, r.uniform(0.0, 0.3));
+    const PlanningMap map(g, PlanningMapOptions{});
+    const Connectivity conn = seed % 2 ? Connectivity::Eight : Connectivity::Four;
+    GridAStarOptions o = sdmOptions(SdmMode::Accumulated, 0.4, 1.0, conn, 1.5);
+    o.sdm->landmarks = 3;
+    GridAStar planner(map, o);
+    std::vector<double> penalty(g.cellCount());
+    for (std::size_t i = 0; i < penalty.size(); ++i)
+      penalty[i] = planner.safetyDistanceMatrix().at(i);
+    const auto s = randomTraversable(r, map);
+    const auto t = randomTraversable(r, map);
+    if (!s || !t) continue;
+    const PlanRequest req = request(g, *s, *t);
+    const PlanResult res = planner.plan(req);
+    const double expected = dijkstra(map, *s, conn, penalty)[g.index(*t)];
+    if (expected == kInf) {
+      EXPECT_EQ(res.status, PlanStatus::NoPath);
+      continue;
+    }
+    ASSERT_TRUE(res.ok()) << "seed " << seed;
+    expectValidPath(map, req, res, conn);
+    EXPECT_GE(res.stats.search_cost, expected - 1e-9);
+    EXPECT_LE(res.stats.search_cost, 1.5 * expected + 1e-6) << "seed " << seed;
+    ++checked;
+  }
+  EXPECT_GE(checked, 25);
 }

@@ -150,7 +150,7 @@ TEST(ParameterTables, EveryTableDrivesItsValidate) {
   EXPECT_EQ(checkEveryField(EvasionParams{}), 4 + 2);  // 4 numbers, speed and turn levels
   EXPECT_EQ(checkEveryField(TurnParams{}), 2);
   EXPECT_EQ(checkEveryField(TrainerOptions{}), 5);
-  EXPECT_EQ(checkEveryField(PlannerSettings{}), 1 + 3 + 2 + 5);  // dense_spacing_m, sdm, ktn, rrt
+  EXPECT_EQ(checkEveryField(PlannerSettings{}), 1 + 4 + 2 + 5);  // dense_spacing_m, sdm, ktn, rrt
   EXPECT_GT(checkEveryField(LearningConfig{}), 2 + 10 + 5);      // episodes, max_steps, groups
 
   // An obstacle group's table follows its model: count, speed_mps, radius_m, then

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
+#include "ofnav/planning/grid_astar.hpp"
+#include "ofnav/planning/planner_factory.hpp"
 #include "planner_conformance.hpp"
 
 namespace ofnav::conformance {
@@ -23,6 +26,24 @@ TEST(ThetaStar, IsAnyAngle) {
   ASSERT_TRUE(g.ok());
   EXPECT_NEAR(g.stats.search_cost, 0.2 * (47 * std::sqrt(2.0) + 38), 1e-9);
 }
+
+// improved-astar with the ALT heuristic (SdmOptions::landmarks), which has no factory name of
+// its own, under a test-only one, so that the suite covers it too.
+const bool kLandmarksRegistered = [] {
+  registerPlanner("improved-astar-landmarks",
+                  [](const PlanningMap& map, const PlannerSettings& settings) {
+                    PlannerSettings s = settings;
+                    s.sdm.landmarks = 4;
+                    GridAStarOptions o;
+                    o.connectivity = s.connectivity;
+                    o.dense_spacing_m = s.dense_spacing_m;
+                    o.sdm = s.sdm;
+                    o.key_turning_nodes = s.key_turning_nodes;
+                    return std::unique_ptr<GlobalPlanner>(
+                        std::make_unique<GridAStar>(map, o, "improved-astar-landmarks"));
+                  });
+  return true;
+}();
 
 INSTANTIATE_TEST_SUITE_P(EveryPlanner, PlannerConformance, ::testing::ValuesIn(plannerNames()),
                          plannerConformanceName);

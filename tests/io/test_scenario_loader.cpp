@@ -125,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "max_expansions)"}},
         BadSpecCase{"UnknownPlannerSdmKey", kHead + "planner:\n  sdm:\n    wieght: 1\n",
                     {"line 5: unknown key 'wieght' in 'planner.sdm' (known: safety_distance_m, "
-                     "weight, mode, heuristic_weight)"}},
+                     "weight, mode, heuristic_weight, landmarks)"}},
         BadSpecCase{"UnknownKeyTurningNodesKey",
                     kHead + "planner:\n  key_turning_nodes:\n    margin: 0.1\n",
                     {"line 5: unknown key 'margin' in 'planner.key_turning_nodes' (known: "
@@ -699,8 +699,10 @@ TEST(ScenarioLoaderShipped, EveryShippedScenarioLoadsAndInstantiates) {
 
 TEST(ScenarioLoaderShipped, TheLargeSiteScenariosLoadAndInstantiateAtTheirSizes) {
   // (file, cells): 1300 x 1300 at 0.03 m and 2000 x 2000 at 0.05 m.
-  const std::pair<const char*, std::size_t> large[] = {{"site_warehouse.yaml", 1300u * 1300u},
-                                                       {"rooms_100m.yaml", 2000u * 2000u}};
+  const std::pair<const char*, std::size_t> large[] = {
+      {"site_warehouse.yaml", 1300u * 1300u},
+      {"rooms_100m.yaml", 2000u * 2000u},
+      {"rooms_100m_landmarks.yaml", 2000u * 2000u}};
   for (const auto& [file, cells] : large) {
     SCOPED_TRACE(file);
     const Scenario scenario = loadScenario(fs::path(OFNAV_SOURCE_DIR) / "scenarios/large" / file);
@@ -714,6 +716,14 @@ TEST(ScenarioLoaderShipped, TheLargeSiteScenariosLoadAndInstantiateAtTheirSizes)
                 scenario.spec().start_goal.sampling.min_distance_m);
     }
   }
+  // The landmarks variant is rooms_100m with only planner.sdm.landmarks set.
+  const Scenario alt =
+      loadScenario(fs::path(OFNAV_SOURCE_DIR) / "scenarios/large/rooms_100m_landmarks.yaml");
+  EXPECT_EQ(alt.spec().planner.sdm.landmarks, 8);
+  EXPECT_EQ(loadScenario(fs::path(OFNAV_SOURCE_DIR) / "scenarios/large/rooms_100m.yaml")
+                .spec()
+                .planner.sdm.landmarks,
+            0);
 }
 
 TEST(ScenarioLoaderShipped, TheBarnSetIsFiftyWorldsAtTwoRadii) {

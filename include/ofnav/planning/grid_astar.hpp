@@ -18,6 +18,7 @@
 
 #include "ofnav/common/parameters.hpp"
 #include "ofnav/planning/key_turning_nodes.hpp"
+#include "ofnav/planning/landmarks.hpp"
 #include "ofnav/planning/planner.hpp"
 #include "ofnav/planning/planning_map.hpp"
 #include "ofnav/planning/safety_distance_matrix.hpp"
@@ -55,6 +56,12 @@ struct SdmOptions {
   /// length within 0.7 %, while expanding fewer nodes than plain A* (timings in
   /// docs/experiments/benchmarks.md).
   double heuristic_weight = 1.5;
+  /// Landmarks of the ALT heuristic (planning/landmarks.hpp); 0 keeps the octile distance alone.
+  /// H becomes the larger of the octile distance and the landmarks' bound, which sees walls: on
+  /// maps of millions of cells with rooms or corridors it cuts the nodes expanded many times over,
+  /// for a one-off table of 4 bytes a cell per landmark, shared by every planner on the map
+  /// (measured in docs/experiments/benchmarks.md, "Large maps"). Paths change with it, since w > 1.
+  int landmarks = 0;
 
   static constexpr ParamChoice<SdmMode> kModes[] = {{"accumulated", SdmMode::Accumulated},
                                                     {"priority", SdmMode::Priority}};
@@ -69,6 +76,8 @@ struct SdmOptions {
              std::span<const ParamChoice<SdmMode>>(kModes));
     v.number({"heuristic_weight", "", 1.0, 10.0, "w in F = G + w*H (accumulated mode)"},
              heuristic_weight);
+    v.integer({"landmarks", "", 0, 32, "landmarks of the ALT heuristic (0: octile only)"},
+              landmarks);
   }
   void validate() const;
 };
@@ -125,6 +134,7 @@ class GridAStar final : public GridPlanner {
   GridAStarOptions options_;
   std::string name_;
   SafetyDistanceMatrix sdm_;
+  std::shared_ptr<const LandmarkTable> landmarks_;  ///< when options().sdm->landmarks > 0
   int padded_width_ = 0;
   std::vector<std::uint8_t> cell_class_;  ///< CellClass per padded cell
   std::uint32_t stamp_ = 0;

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "ofnav/map/distance_field.hpp"
@@ -13,6 +14,8 @@
 #include "ofnav/planning/planner.hpp"
 
 namespace ofnav {
+
+class LandmarkTable;
 
 struct PlanningMapOptions {
   UnknownCells unknown = UnknownCells::Occupied;
@@ -45,11 +48,17 @@ class PlanningMap {
   /// steps by the certified free distance (sphere tracing). step <= 0 uses resolution / 4.
   bool segmentFree(const Vec2& a, const Vec2& b, double radius, double step = 0.0) const;
 
+  /// The ALT landmark table with `count` landmarks (planning/landmarks.hpp), built on first use
+  /// and then shared by every planner on this map, from any thread.
+  std::shared_ptr<const LandmarkTable> landmarks(int count) const;
+
  private:
   OccupancyGrid grid_;
   PlanningMapOptions options_;
   DistanceField field_;
   std::vector<std::uint8_t> traversable_;
+  struct LandmarkCache;
+  std::shared_ptr<LandmarkCache> landmark_cache_;
 };
 
 /// The cells of a request's endpoints, or why a grid planner must refuse it. Every grid planner
