@@ -205,6 +205,7 @@ if(OFNAV_BUILD_APPS)
       add_library(ofnav_train
         src/train/torch_trainer.cpp
         src/train/learning_loop.cpp
+        src/train/kernels.cpp
       )
       add_library(ofnav::train ALIAS ofnav_train)
       target_link_libraries(ofnav_train PUBLIC ofnav_core PRIVATE ${TORCH_LIBRARIES})

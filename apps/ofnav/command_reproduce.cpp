@@ -20,6 +20,7 @@
 #include "ofnav/plot/path_figure.hpp"
 #include "ofnav/replay/replay.hpp"
 #ifdef OFNAV_HAVE_TORCH
+#include "ofnav/train/kernels.hpp"
 #include "ofnav/train/learning_loop.hpp"
 #include "ofnav/train/trainer.hpp"
 #endif
@@ -125,8 +126,9 @@ EpisodeResult episodeFigure(const Scenario& scenario, const eval::RunConfig& con
 }
 
 /// The replay page (docs/replay.md) of one figure's episode under its configurations.
-std::string figureReplay(const Scenario& scenario, std::uint64_t seed, const std::string& title,
-                         const std::vector<std::pair<eval::RunConfig, const EpisodeResult*>>& runs) {
+std::string figureReplay(
+    const Scenario& scenario, std::uint64_t seed, const std::string& title,
+    const std::vector<std::pair<eval::RunConfig, const EpisodeResult*>>& runs) {
   const EpisodeConfig ec = scenario.instantiate(seed).instance.config;
   const replay::ReplayScene scene = replay::ReplayScene::of(ec, title);
   std::vector<replay::ReplayRun> list;
@@ -198,12 +200,14 @@ std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in, io::Output
         ptrs, in.training.config,
         [](const train::LearningEpisode&) { throwIfStopRequested(interruptToken()); });
     lr.model.commit = gitCommit();
+    lr.model.training_kernels = train::kernelReport();
     outputs.write("neural_ofmpc.ofnn", io::serializeResidualModel(lr.model));
     outputs.write("learning_curve.csv", learningCurveCsv(lr));
     renderLearningCurvesFor(lr, outputs.add("fig3_learning_curves.png"));
     in.fig3 = true;
     in.model = std::make_shared<const ResidualMlp>(lr.model);
-    return fmt::format("retrained from scratch with configs/train.yaml, seed {}", a.seed);
+    return fmt::format("retrained from scratch with configs/train.yaml, seed {}, on {}", a.seed,
+                       lr.model.training_kernels);
 #endif
   }
   const fs::path curve = fs::path(a.model).parent_path() / "learning_curve.png";
@@ -212,9 +216,10 @@ std::string prepareModel(const ReproduceArgs& a, ReproduceInputs& in, io::Output
                   fs::copy_options::overwrite_existing);
     in.fig3 = true;
   }
-  return fmt::format("the shipped model {} (trained at commit {}, seed {})", a.model,
-                     in.model->commit.empty() ? "unknown" : in.model->commit,
-                     in.model->training_seed);
+  return fmt::format(
+      "the shipped model {} (trained at commit {}, seed {}, on {})", a.model,
+      in.model->commit.empty() ? "unknown" : in.model->commit, in.model->training_seed,
+      in.model->training_kernels.empty() ? "unrecorded kernels" : in.model->training_kernels);
 }
 
 /// Table I (S1) and Table II (S2, S3), then each again on the reacting scenarios; every table's
@@ -309,18 +314,29 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
     const eval::RunConfig* configs[2];
     const char* pngs[2];
   };
-  const Pair pairs[] = {
-      {&in.s1, "fig2", "Fig. 2 — S1, run 0", {&t.t1[0], &t.t1[1]},
-       {"fig2a_astar_ofmpc.png", "fig2b_improved_astar_ofmpc.png"}},
-      {&in.s2, "fig4", "Fig. 4 — S2, run 0", {&t.t2[0], &t.t2[1]},
-       {"fig4a_s2_ofmpc.png", "fig4b_s2_neural_ofmpc.png"}},
-      {&in.s3, "fig5", "Fig. 5 — S3, run 0", {&t.t2[0], &t.t2[1]},
-       {"fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png"}}};
+  const Pair pairs[] = {{&in.s1,
+                         "fig2",
+                         "Fig. 2 — S1, run 0",
+                         {&t.t1[0], &t.t1[1]},
+                         {"fig2a_astar_ofmpc.png", "fig2b_improved_astar_ofmpc.png"}},
+                        {&in.s2,
+                         "fig4",
+                         "Fig. 4 — S2, run 0",
+                         {&t.t2[0], &t.t2[1]},
+                         {"fig4a_s2_ofmpc.png", "fig4b_s2_neural_ofmpc.png"}},
+                        {&in.s3,
+                         "fig5",
+                         "Fig. 5 — S3, run 0",
+                         {&t.t2[0], &t.t2[1]},
+                         {"fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png"}}};
   for (const Pair& p : pairs) {
-    const EpisodeResult a = episodeFigure(*p.scenario, *p.configs[0], run0, model, outputs.add(p.pngs[0]));
-    const EpisodeResult b = episodeFigure(*p.scenario, *p.configs[1], run0, model, outputs.add(p.pngs[1]));
-    outputs.write(fmt::format("replay_{}.html", p.name),
-                  figureReplay(*p.scenario, run0, p.title, {{*p.configs[0], &a}, {*p.configs[1], &b}}));
+    const EpisodeResult a =
+        episodeFigure(*p.scenario, *p.configs[0], run0, model, outputs.add(p.pngs[0]));
+    const EpisodeResult b =
+        episodeFigure(*p.scenario, *p.configs[1], run0, model, outputs.add(p.pngs[1]));
+    outputs.write(
+        fmt::format("replay_{}.html", p.name),
+        figureReplay(*p.scenario, run0, p.title, {{*p.configs[0], &a}, {*p.configs[1], &b}}));
   }
   // Figs. 6-7: the first run of S2 / S3 in which Neural-OFMPC was hit and ofnav-mpc reached the
   // goal, under both.
@@ -332,10 +348,12 @@ void renderFigures(const ReproduceArgs& a, const ReproduceInputs& in, const Repr
     if (!run) continue;
     const std::uint64_t seed = tables[i].second->records.at(*run).run_seed;
     const std::string s = i == 0 ? "s2" : "s3";
-    const EpisodeResult a = episodeFigure(*scenarios[i], t.t2[1], seed, model,
-                  outputs.add(fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s)));
-    const EpisodeResult b = episodeFigure(*scenarios[i], t.ours[0], seed, model,
-                  outputs.add(fmt::format("fig{}b_{}_ofnav_mpc.png", 6 + i, s)));
+    const EpisodeResult a =
+        episodeFigure(*scenarios[i], t.t2[1], seed, model,
+                      outputs.add(fmt::format("fig{}a_{}_neural_ofmpc_hit.png", 6 + i, s)));
+    const EpisodeResult b =
+        episodeFigure(*scenarios[i], t.ours[0], seed, model,
+                      outputs.add(fmt::format("fig{}b_{}_ofnav_mpc.png", 6 + i, s)));
     outputs.write(fmt::format("replay_fig{}.html", 6 + i),
                   figureReplay(*scenarios[i], seed,
                                fmt::format("Fig. {} — {}, run seed {}: hit, and the evasion", 6 + i,

@@ -14,6 +14,7 @@
 #include "ofnav/io/training_config.hpp"
 #include "ofnav/plot/line_chart.hpp"
 #ifdef OFNAV_HAVE_TORCH
+#include "ofnav/train/kernels.hpp"
 #include "ofnav/train/learning_loop.hpp"
 #endif
 
@@ -145,6 +146,7 @@ int trainCommand(const TrainArgs& a) {
       });
   // Without --commit, the commit this binary was configured at.
   result.model.commit = a.commit.empty() ? gitCommit() : a.commit;
+  result.model.training_kernels = train::kernelReport();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Serialised before the folder is made: a model the format refuses leaves nothing behind.
@@ -165,6 +167,7 @@ int trainCommand(const TrainArgs& a) {
       "{:.2f}, final train/validation loss {:.4f}/{:.4f}\n",
       result.episodes.size(), seconds, last.cumulative_success_rate, last.cumulative_collision_rate,
       last.train_loss, last.validation_loss);
+  fmt::print("trained on {}\n", result.model.training_kernels);
   fmt::print("wrote {} (.ofnn, .pt) and {} (.csv, .png)\n", (dir / "neural_ofmpc").string(),
              (dir / "learning_curve").string());
   return kExitOk;

@@ -14,9 +14,36 @@
 #ifdef OFNAV_HAVE_OMPL
 #include "ofnav/ompl/rrt_star.hpp"
 #endif
+#ifdef OFNAV_HAVE_TORCH
+#include "ofnav/train/kernels.hpp"
+#endif
+
+namespace {
+
+/// `ofnav train ...` and `ofnav reproduce ... --train`.
+bool trainsAModel(int argc, char** argv) {
+  if (argc < 2) return false;
+  if (std::strcmp(argv[1], "train") == 0) return true;
+  if (std::strcmp(argv[1], "reproduce") != 0) return false;
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--train") == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace ofnav::cli;
+#ifdef OFNAV_HAVE_TORCH
+  // Training runs on pinned kernels, so that a seed gives the same model on any machine
+  // (train/kernels.hpp): they are set before libtorch and OpenBLAS do any work, by re-executing.
+  if (trainsAModel(argc, argv)) {
+    std::string why;
+    ofnav::train::pinKernelsAndReexec(argv, why);
+    if (!why.empty()) fmt::print(stderr, "ofnav: warning: {}\n", why);
+  }
+#endif
   installInterruptHandling();
   CLI::App app{
       "ofnav: safe, fast navigation among moving obstacles.\n"

@@ -100,6 +100,9 @@ std::string serializeResidualModel(const ResidualMlp& m) {
   if (m.commit.size() > kMaxCommitLength) {
     throw std::invalid_argument("model commit string longer than 256 bytes");
   }
+  if (m.training_kernels.size() > kMaxCommitLength) {
+    throw std::invalid_argument("model training_kernels string longer than 256 bytes");
+  }
   Writer w;
   w.out.append(kMagic, sizeof kMagic);
   w.put<std::uint32_t>(kModelFormatVersion);
@@ -117,6 +120,8 @@ std::string serializeResidualModel(const ResidualMlp& m) {
   w.put<std::uint64_t>(m.training_seed);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(m.commit.size()));
   w.out.append(m.commit);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(m.training_kernels.size()));
+  w.out.append(m.training_kernels);
   w.matrix(m.w1);
   w.matrix(m.b1);
   w.matrix(m.w2);
@@ -140,9 +145,9 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
   r.setEnd(bytes.size() - 8);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) r.get<char>("magic");
   const auto version = r.get<std::uint32_t>("version");
-  if (version != kModelFormatVersion && version != 2) {
+  if (version < 2 || version > kModelFormatVersion) {
     r.fail("version", "format version " + std::to_string(version) +
-                          ", this build reads versions 2 and " +
+                          ", this build reads versions 2 to " +
                           std::to_string(kModelFormatVersion));
   }
   // The fields are checked in order below, so a damaged file would otherwise report the first
@@ -195,6 +200,15 @@ ResidualMlp parseResidualModel(const std::string& bytes, const std::filesystem::
     r.fail("commit", "length " + std::to_string(commit_length) + " exceeds 256");
   }
   for (std::uint32_t i = 0; i < commit_length; ++i) m.commit.push_back(r.get<char>("commit"));
+  if (version >= 4) {
+    const auto kernels_length = r.get<std::uint32_t>("training_kernels");
+    if (kernels_length > kMaxCommitLength) {
+      r.fail("training_kernels", "length " + std::to_string(kernels_length) + " exceeds 256");
+    }
+    for (std::uint32_t i = 0; i < kernels_length; ++i) {
+      m.training_kernels.push_back(r.get<char>("training_kernels"));
+    }
+  }
   r.matrix(m.w1, "layer[0].weights");
   r.matrix(m.b1, "layer[0].bias");
   r.matrix(m.w2, "layer[1].weights");

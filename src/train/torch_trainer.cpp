@@ -1,13 +1,19 @@
 // The one translation unit that includes libtorch.
+#include <dlfcn.h>
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <fstream>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "ofnav/common/validation.hpp"
 #include "ofnav/random/rng.hpp"
+#include "ofnav/train/kernels.hpp"
 #include "ofnav/train/trainer.hpp"
 
 namespace ofnav::train {
@@ -222,6 +228,47 @@ std::vector<char> torchStateDict(const ResidualMlp& m) {
   dict.insert("feature_mean", toTensor(m.feature_mean).squeeze(1));
   dict.insert("feature_std", toTensor(m.feature_std).squeeze(1));
   return torch::pickle_save(c10::IValue(dict));
+}
+
+std::string kernelReport() {
+  // ATen says which kernels it dispatches to in its build summary.
+  std::string aten = "unknown";
+  const std::string config = at::show_config();
+  const std::string key = "CPU capability usage: ";
+  if (const auto p = config.find(key); p != std::string::npos) {
+    aten = config.substr(p + key.size(), config.find('\n', p) - p - key.size());
+  }
+  // OpenBLAS is libtorch's dependency, not ours: asked through the dynamic linker.
+  std::string blas = "not loaded";
+  using Text = char* (*)();
+  if (const auto corename = reinterpret_cast<Text>(dlsym(RTLD_DEFAULT, "openblas_get_corename"))) {
+    blas = corename();
+    if (const auto cfg = reinterpret_cast<Text>(dlsym(RTLD_DEFAULT, "openblas_get_config"))) {
+      std::istringstream words(cfg());
+      std::string w;
+      while (words >> w) {
+        if (w != "OpenBLAS" && !w.empty() && std::isdigit(static_cast<unsigned char>(w[0]))) {
+          blas += " (" + w + ")";
+          break;
+        }
+      }
+    }
+  }
+  std::string cpu = "unknown", flags;
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);) {
+    if (cpu == "unknown" && line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+    } else if (flags.empty() && line.rfind("flags", 0) == 0) {
+      std::istringstream words(line.substr(line.find(':') + 1));
+      for (std::string w; words >> w;) {
+        if (w == "avx2" || w == "fma" || w == "avx512f") flags += (flags.empty() ? "" : " ") + w;
+      }
+      if (flags.empty()) flags = "no avx2, fma or avx512f";
+    }
+  }
+  return "ATen " + aten + ", OpenBLAS " + blas + ", libtorch " + TORCH_VERSION + "; CPU: " + cpu +
+         " (" + flags + ")";
 }
 
 }  // namespace ofnav::train

@@ -35,19 +35,27 @@ ResidualMlp randomModel(std::uint64_t seed) {
   m.delta_omega_max = 0.3;
   m.training_seed = 1234567890123ULL;
   m.commit = "0123abcd";
+  m.training_kernels = "ATen AVX2, OpenBLAS Haswell";  // 27 bytes
   m.feature_set = FeatureSet::Table;  // not the default, so the round trip proves it is stored
   return m;
 }
 
 // Header layout: magic 8, version 4, layer count 4, shapes 32, feature count 4, feature set 4,
 // residual base 4 -> 60 bytes, then 2 x 15 floats (120), delta_omega_max 8, seed 8, commit
-// length 4 + 8 bytes.
+// length 4 + 8 bytes, kernels length 4 + 27 bytes.
 constexpr std::size_t kVersionOffset = 8;
 constexpr std::size_t kShapeOffset = 16;
 constexpr std::size_t kFeatureSetOffset = 52;
 constexpr std::size_t kBaseOffset = 56;
 constexpr std::size_t kMeanOffset = 60;
-constexpr std::size_t kWeightsOffset = kMeanOffset + 120 + 8 + 8 + 4 + 8;
+constexpr std::size_t kKernelsOffset = kMeanOffset + 120 + 8 + 8 + 4 + 8;
+constexpr std::size_t kWeightsOffset = kKernelsOffset + 4 + 27;
+
+/// A version-3 image of `bytes` (version 4): the training-kernels field removed.
+void toVersionThree(std::string& bytes) {
+  bytes[kVersionOffset] = 3;
+  bytes.erase(kKernelsOffset, 4 + 27);
+}
 
 /// Rewrites the trailing checksum so a deliberate edit reaches the field checks behind it.
 void reseal(std::string& bytes) {
@@ -105,16 +113,16 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"BadMagic", [](std::string& b) { b[0] = 'X'; }, "not an ofnav model file"},
         Corruption{"FutureVersion",
                    [](std::string& b) {
-                     b[kVersionOffset] = 4;
+                     b[kVersionOffset] = 5;
                      reseal(b);
                    },
-                   "field 'version': format version 4, this build reads versions 2 and 3"},
+                   "field 'version': format version 5, this build reads versions 2 to 4"},
         Corruption{"VersionOneHasNoFeatureSet",
                    [](std::string& b) {
                      b[kVersionOffset] = 1;
                      reseal(b);
                    },
-                   "field 'version': format version 1, this build reads versions 2 and 3"},
+                   "field 'version': format version 1, this build reads versions 2 to 4"},
         Corruption{"UnknownResidualBase",
                    [](std::string& b) {
                      b[kBaseOffset] = 5;
@@ -164,8 +172,10 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"TruncatedInTheHeader", [](std::string& b) { b.resize(30); }, "truncated"},
         Corruption{"TruncatedInTheResidualBase",
                    [](std::string& b) { b.resize(kBaseOffset + 2 + 8); }, "truncated"},
-        Corruption{"TrailingBytes", [](std::string& b) { b += "junk"; },
-                   "4 unexpected bytes after the checksum (expected 29536 bytes in all)"},
+        Corruption{
+            "TrailingBytes", [](std::string& b) { b += "junk"; },
+            "4 unexpected bytes after the checksum (expected 29567 bytes in all)"},  // 29536 + 4 +
+                                                                                     // 27
         // A damaged header field, not resealed: the field that fails names the damage too.
         Corruption{"FlippedShapeByte", [](std::string& b) { b[kShapeOffset] ^= 0x01; },
                    "field 'layer_shape[0]': expected 64 x 15, got 65 x 15 (and the checksum does "
@@ -237,12 +247,39 @@ TEST(ModelFile, TheShippedModelRecordsWhatItWasTrainedOn) {
 TEST(ModelFile, VersionTwoStillLoadsWithoutTheBaseField) {
   // A version-2 image: the version-3 bytes without the residual base field, resealed.
   std::string bytes = serializeResidualModel(randomModel(3));
+  toVersionThree(bytes);
   bytes[kVersionOffset] = 2;
   bytes.erase(kBaseOffset, 4);
   reseal(bytes);
   const ResidualMlp m = parseResidualModel(bytes, "old.ofnn");
   EXPECT_EQ(m.feature_set, FeatureSet::Table);
   EXPECT_EQ(m.w4, randomModel(3).w4);
+}
+
+TEST(ModelFile, VersionThreeStillLoadsWithoutTheTrainingKernels) {
+  std::string bytes = serializeResidualModel(randomModel(4));
+  toVersionThree(bytes);
+  reseal(bytes);
+  const ResidualMlp m = parseResidualModel(bytes, "v3.ofnn");
+  EXPECT_EQ(m.training_kernels, "");
+  EXPECT_EQ(m.commit, "0123abcd");
+  EXPECT_EQ(m.w4, randomModel(4).w4);
+}
+
+TEST(ModelFile, TrainingKernelsRoundTripAndAreBounded) {
+  const ResidualMlp m = randomModel(5);
+  EXPECT_EQ(parseResidualModel(serializeResidualModel(m), "m.ofnn").training_kernels,
+            "ATen AVX2, OpenBLAS Haswell");
+  ResidualMlp long_kernels = m;
+  long_kernels.training_kernels = std::string(257, 'k');
+  EXPECT_THROW(serializeResidualModel(long_kernels), std::invalid_argument);
+  // A length over 256 in a file is refused, naming the field.
+  std::string bytes = serializeResidualModel(m);
+  const std::uint32_t huge = 1000;
+  std::memcpy(bytes.data() + kKernelsOffset, &huge, 4);
+  reseal(bytes);
+  EXPECT_THAT(formatErrorOf([&] { parseResidualModel(bytes, "m.ofnn"); }),
+              HasSubstr("field 'training_kernels': length 1000 exceeds 256"));
 }
 
 }  // namespace

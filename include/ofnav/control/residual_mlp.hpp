@@ -37,6 +37,9 @@ struct ResidualMlp {
   // Provenance, kept in the model file.
   std::uint64_t training_seed = 0;
   std::string commit;  ///< the project commit the model was trained at
+  /// The kernels and CPU it was trained on (train/kernels.hpp, kernelReport()); empty in files
+  /// older than version 4.
+  std::string training_kernels;
 
   /// The raw outputs o = tanh(...) in (-1, 1)^2 for a feature vector.
   Eigen::Matrix<float, kOutputs, 1> forward(const FeatureVector& features) const;
