@@ -123,8 +123,8 @@ class PythonBackedController final : public Controller {
 const DistanceField& fieldOf(const py::handle& map) {
   if (py::isinstance<PlanningMap>(map)) return py::cast<const PlanningMap&>(map).distanceField();
   if (py::isinstance<DistanceField>(map)) return py::cast<const DistanceField&>(map);
-  throw std::invalid_argument("make_controller: map must be a PlanningMap or a DistanceField, got " +
-                              shown(map));
+  throw std::invalid_argument(
+      "make_controller: map must be a PlanningMap or a DistanceField, got " + shown(map));
 }
 
 /// The table of controller `name` inside ControllerSettings (its `controller.<name>` block).
@@ -176,9 +176,7 @@ void bindControl(py::module_& m) {
       .def_property_readonly("resolution", &DistanceField::resolution)
       .def(
           "obstacle_distance",
-          [](const DistanceField& f, double x, double y) {
-            return f.obstacleDistance(Vec2(x, y));
-          },
+          [](const DistanceField& f, double x, double y) { return f.obstacleDistance(Vec2(x, y)); },
           py::arg("x"), py::arg("y"),
           "Exact distance [m] from a world point to the nearest blocked cell (0 inside one).")
       .def(
@@ -210,9 +208,9 @@ void bindControl(py::module_& m) {
            py::arg("v"), py::arg("omega"), py::arg("status") = ControlStatus::Ok)
       .def_property_readonly("v", [](const ControlResult& r) { return r.command.v; })
       .def_property_readonly("omega", [](const ControlResult& r) { return r.command.omega; })
-      .def_property_readonly("command", [](const ControlResult& r) {
-        return py::make_tuple(r.command.v, r.command.omega);
-      })
+      .def_property_readonly(
+          "command",
+          [](const ControlResult& r) { return py::make_tuple(r.command.v, r.command.omega); })
       .def_property_readonly("status", [](const ControlResult& r) { return r.status; })
       .def_property_readonly(
           "diagnostics",
@@ -231,7 +229,8 @@ void bindControl(py::module_& m) {
   py::class_<ReferencePath>(m, "ReferencePath", "The polyline a controller tracks.")
       .def(py::init([](const py::object& points) { return toReferencePath(points); }),
            py::arg("points"))
-      .def_property_readonly("points", [](const ReferencePath& p) { return pointsToArray(p.points()); })
+      .def_property_readonly("points",
+                             [](const ReferencePath& p) { return pointsToArray(p.points()); })
       .def_property_readonly("length", &ReferencePath::length)
       .def(
           "project",
@@ -250,6 +249,8 @@ void bindControl(py::module_& m) {
       m, "ResidualModel", "A Neural-OFMPC residual network (load_model).")
       .def_property_readonly("training_seed", [](const ResidualMlp& r) { return r.training_seed; })
       .def_property_readonly("commit", [](const ResidualMlp& r) { return r.commit; })
+      .def_property_readonly("training_kernels",
+                             [](const ResidualMlp& r) { return r.training_kernels; })
       .def_property_readonly("delta_omega_max",
                              [](const ResidualMlp& r) { return r.delta_omega_max; })
       .def("__repr__", [](const ResidualMlp& r) {
@@ -259,7 +260,8 @@ void bindControl(py::module_& m) {
   m.def(
       "load_model",
       [](const py::object& path) {
-        const std::string file = py::cast<std::string>(py::str(py::module_::import("os").attr("fspath")(path)));
+        const std::string file =
+            py::cast<std::string>(py::str(py::module_::import("os").attr("fspath")(path)));
         return std::make_shared<ResidualMlp>(io::loadResidualModel(file));
       },
       py::arg("path"), "Reads a Neural-OFMPC model file (.ofnn).");
@@ -321,9 +323,8 @@ void bindControl(py::module_& m) {
             return d;
           },
           "Steps by status and the controller's own counters since reset().")
-      .def("__repr__", [](const Controller& c) {
-        return "Controller('" + std::string(c.name()) + "')";
-      });
+      .def("__repr__",
+           [](const Controller& c) { return "Controller('" + std::string(c.name()) + "')"; });
 
   m.def("controller_names", &controllerNames, "Every registered controller, built-in first.");
   m.def(
@@ -331,8 +332,7 @@ void bindControl(py::module_& m) {
       [](const std::string& name, const py::object& map, const py::object& limits,
          double robot_radius_m, double dt, std::uint64_t seed, double goal_tolerance_m,
          std::shared_ptr<ResidualMlp> model, const py::object& settings, py::kwargs params) {
-        ControllerContext context{fieldOf(map), {}, robot_radius_m, dt, seed, goal_tolerance_m,
-                                  {}};
+        ControllerContext context{fieldOf(map), {}, robot_radius_m, dt, seed, goal_tolerance_m, {}};
         readParams(limits, context.limits, "limits");
         context.limits.validate();
         requireInRange(robot_radius_m, 1e-3, 100.0, "make_controller", "robot_radius_m");
@@ -354,8 +354,8 @@ void bindControl(py::module_& m) {
       py::arg("name"), py::arg("map"), py::kw_only(), py::arg("limits") = py::none(),
       py::arg("robot_radius_m") = defaultContext().robot_radius_m,
       py::arg("dt") = defaultContext().dt, py::arg("seed") = 0,
-      py::arg("goal_tolerance_m") = defaultContext().goal_tolerance_m,
-      py::arg("model") = nullptr, py::arg("settings") = py::none(), py::keep_alive<0, 2>(),
+      py::arg("goal_tolerance_m") = defaultContext().goal_tolerance_m, py::arg("model") = nullptr,
+      py::arg("settings") = py::none(), py::keep_alive<0, 2>(),
       "Builds a controller by name for a robot on `map` (a PlanningMap or DistanceField). "
       "limits: a dict of the robot block's keys; settings: a dict of a scenario's controller "
       "block (one table per controller); the keyword parameters are the named controller's own "
@@ -381,21 +381,22 @@ void bindControl(py::module_& m) {
         // The registry lives until the process exits, after the interpreter: it holds a
         // reference it never gives back, so no Python object is released without the GIL.
         PyObject* factory_ptr = factory_function.inc_ref().ptr();
-        registerController(name, [name, factory_ptr](
-                                     const ControllerContext& context, const ControllerSettings&)
-                                     -> std::unique_ptr<Controller> {
-          py::gil_scoped_acquire gil;
-          py::object object = py::reinterpret_borrow<py::object>(factory_ptr)(contextDict(context));
-          if (!py::isinstance<Controller>(object)) {
-            throw std::invalid_argument("controller '" + name +
-                                        "': the factory must return an ofnav.Controller, got " +
-                                        shown(object));
-          }
-          auto target = py::cast<std::shared_ptr<Controller>>(object);
-          return std::make_unique<PythonBackedController>(name, std::move(object),
-                                                          std::move(target), context.limits,
-                                                          context.dt);
-        });
+        registerController(
+            name,
+            [name, factory_ptr](const ControllerContext& context,
+                                const ControllerSettings&) -> std::unique_ptr<Controller> {
+              py::gil_scoped_acquire gil;
+              py::object object =
+                  py::reinterpret_borrow<py::object>(factory_ptr)(contextDict(context));
+              if (!py::isinstance<Controller>(object)) {
+                throw std::invalid_argument("controller '" + name +
+                                            "': the factory must return an ofnav.Controller, got " +
+                                            shown(object));
+              }
+              auto target = py::cast<std::shared_ptr<Controller>>(object);
+              return std::make_unique<PythonBackedController>(
+                  name, std::move(object), std::move(target), context.limits, context.dt);
+            });
       },
       py::arg("name"), py::arg("factory"),
       "Adds a controller to the factory: factory(context) returns a new Controller for one "

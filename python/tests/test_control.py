@@ -183,3 +183,11 @@ def test_a_controller_that_returns_nan_is_refused(source_dir):
     scenario = ofnav.load_scenario(source_dir / "scenarios" / "s1.yaml")
     with pytest.raises(ValueError, match="v: expected a finite number"):
         ofnav.run_episode(scenario, 1, config="improved-astar+py-nan")
+
+
+def test_the_shipped_model_says_what_it_was_trained_on(source_dir):
+    # models/neural_ofmpc.ofnn, re-made on the pinned kernels (docs/neural_ofmpc.md).
+    model = ofnav.load_model(source_dir / "models" / "neural_ofmpc.ofnn")
+    assert model.training_seed == 1
+    assert model.commit == "6e70a81"
+    assert model.training_kernels.startswith("ATen AVX2, OpenBLAS Haswell")

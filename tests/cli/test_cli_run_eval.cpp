@@ -1,8 +1,12 @@
 // `ofnav run` and `ofnav eval` end to end: outputs, schemas, exit codes, thread-count
 // determinism of runs.csv, and bad input (exit 2, a message naming the culprit, no output).
+#include <fmt/core.h>
+
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
+#include "ofnav/common/hash.hpp"
 #include "ofnav/io/model_file.hpp"
 
 namespace {
@@ -250,7 +254,7 @@ TEST_F(CliTest, EvalAndRunRejectBadInputWithExitTwoAndNoOutput) {
   // --png, --trace and --html into a folder that does not exist: refused before the episode
   // runs.
   for (const char* flag : {"--png", "--trace", "--html"}) {
-    const std::string name = std::string(flag) == "--png"     ? "f.png"
+    const std::string name = std::string(flag) == "--png"    ? "f.png"
                              : std::string(flag) == "--html" ? "r.html"
                                                              : "t.json";
     r = run("run --scenario " + small + " --seed 1 --config improved-astar+ofmpc " + flag + " " +
@@ -298,6 +302,54 @@ TEST_F(CliTest, EvalDrawsAProgressBarOnlyOnATerminal) {
       run("eval --scenario " + (dir_ / "small.yaml").string() + " --runs 2 --configs astar+ofmpc");
   EXPECT_THAT(quiet.err, ::testing::Not(HasSubstr("episodes]")));
   EXPECT_THAT(quiet.err, ::testing::Not(HasSubstr("1/2")));
+}
+
+// The CI guard of reproducible training (docs/neural_ofmpc.md, "Reproducible training"): three
+// learning episodes of the shipped configuration on the pinned kernels give this state dict and
+// learning curve, bit for bit, whatever kernels the machine would pick itself (asked for here
+// through the variables ofnav train pins, set to other values: it must override them). A
+// difference means another libtorch, OpenBLAS or compiler: then the shipped model cannot be
+// reproduced here either. The expected values are the FNV-1a 64 of the files, written by this
+// test's own command at 6e70a81; the curve's three rows are also the shipped curve's first three.
+TEST_F(CliTest, TrainingOnThePinnedKernelsGivesTheCommittedStateDict) {
+#ifndef OFNAV_HAVE_TORCH
+  GTEST_SKIP() << "built without libtorch";
+#else
+#if defined(__x86_64__)
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) {
+    GTEST_SKIP() << "this CPU cannot run the pinned kernels (AVX2 and FMA)";
+  }
+#else
+  GTEST_SKIP() << "the pinned kernels are x86-64's";
+#endif
+  setenv("OPENBLAS_CORETYPE", "Prescott", 1);
+  setenv("ATEN_CPU_CAPABILITY", "default", 1);
+  const fs::path out = dir_ / "m";
+  const auto r = run("train --config " + source("configs/train.yaml") +
+                     " --episodes 3 --seed 1 --quiet --out " + out.string());
+  unsetenv("OPENBLAS_CORETYPE");
+  unsetenv("ATEN_CPU_CAPABILITY");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("training pins OPENBLAS_CORETYPE=Haswell (it was Prescott)"));
+  EXPECT_THAT(r.out, HasSubstr("trained on ATen AVX2, OpenBLAS Haswell"));
+  const auto hex = [](const std::string& bytes) {
+    return fmt::format("{:016x}", ofnav::fnv1a64(bytes));
+  };
+  EXPECT_EQ(hex(readFile(out / "neural_ofmpc.pt")), "bcf48fa5cf7063d9") << r.out;
+  const std::string curve = readFile(out / "learning_curve.csv");
+  EXPECT_EQ(hex(curve), "495fc5c6a21a5775") << r.out;
+  const std::string shipped = readFile(source("models/learning_curve.csv"));
+  const auto lines = [](const std::string& text, int n) {
+    std::size_t end = 0;
+    for (int i = 0; i < n && end != std::string::npos; ++i) end = text.find('\n', end + 1);
+    return text.substr(0, end);
+  };
+  EXPECT_EQ(lines(curve, 4), lines(shipped, 4));  // the header and episodes 1-3
+  EXPECT_EQ(ofnav::io::loadResidualModel(out / "neural_ofmpc.ofnn")
+                .training_kernels.rfind("ATen AVX2, OpenBLAS Haswell", 0),
+            0u);
+#endif
 }
 
 TEST_F(CliTest, TrainWritesTheModelStateDictAndLearningCurves) {
@@ -369,8 +421,8 @@ TEST_F(CliTest, ReproduceWritesTheReportTablesAndFigures) {
   for (const char* f :
        {"fig1_paths.png", "fig2a_astar_ofmpc.png", "fig2b_improved_astar_ofmpc.png",
         "fig3_learning_curves.png", "fig4a_s2_ofmpc.png", "fig4b_s2_neural_ofmpc.png",
-        "fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png", "table1_s1_runs.csv",
-        "replay_fig2.html", "replay_fig4.html", "replay_fig5.html"}) {
+        "fig5a_s3_ofmpc.png", "fig5b_s3_neural_ofmpc.png", "table1_s1_runs.csv", "replay_fig2.html",
+        "replay_fig4.html", "replay_fig5.html"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_THAT(readFile(out / "REPORT.md"), HasSubstr("[replay_fig4.html](replay_fig4.html)"));

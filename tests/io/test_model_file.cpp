@@ -230,18 +230,20 @@ TEST(ModelFile, RefusesToWriteAnInvalidModel) {
 }
 
 TEST(ModelFile, TheShippedModelRecordsWhatItWasTrainedOn) {
-  // models/neural_ofmpc.ofnn: `ofnav train --config configs/train.yaml --seed 1` at a2c8c55,
-  // re-serialised as version 3 with its base (ofmpc) recorded
-  // (docs/experiments/neural_ofmpc_study.md). Written back, it is the same bytes.
+  // models/neural_ofmpc.ofnn: `ofnav train --config configs/train.yaml --seed 1` at 6e70a81 on
+  // the pinned kernels (train/kernels.hpp); its weights are bit for bit those trained at a2c8c55
+  // (docs/experiments/training_reproducibility.md). Written back, it is the same bytes.
   const std::string file = std::string(OFNAV_SOURCE_DIR) + "/models/neural_ofmpc.ofnn";
   const ResidualMlp m = loadResidualModel(file);
   std::ifstream in(file, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(serializeResidualModel(m), bytes);
+  EXPECT_EQ(bytes.substr(kVersionOffset, 4), std::string("\x04\0\0\0", 4));
   EXPECT_EQ(bytes.substr(kBaseOffset, 4), std::string(4, '\0'));  // residual base 0: ofmpc
   EXPECT_EQ(m.feature_set, FeatureSet::Lookahead);
   EXPECT_EQ(m.training_seed, 1u);
-  EXPECT_EQ(m.commit, "a2c8c55");
+  EXPECT_EQ(m.commit, "6e70a81");
+  EXPECT_THAT(m.training_kernels, ::testing::StartsWith("ATen AVX2, OpenBLAS Haswell"));
 }
 
 TEST(ModelFile, VersionTwoStillLoadsWithoutTheBaseField) {
