@@ -220,7 +220,7 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
   // With landmarks, the larger of that and the landmarks' lower bound (SdmOptions::landmarks).
   const LandmarkTable* alt = landmarks_.get();
   const float* goal_landmarks = alt ? alt->distances(grid.index(goal_cell)) : nullptr;
-  const int grid_width = grid.width();
+  const int grid_width = grid.width(), grid_height = grid.height();
   auto heuristic = [&](int col, int row) {
     const int dx = std::abs(col - goal_col);
     const int dy = std::abs(row - goal_row);
@@ -297,13 +297,12 @@ PlanStatus GridAStar::search(const PlanRequest& request, const Cell& start_cell,
     const double g_cur = current.g;
     if (alt) {
       // The neighbours' landmark distances span three rows of the table, a cache miss or two
-      // each: ask for all of them before the first is needed.
-      const float* here = alt->distances(static_cast<std::size_t>(row - 1) * grid_width +
-                                         static_cast<std::size_t>(col - 1));
-      const std::size_t row_stride = alt->stride() * static_cast<std::size_t>(grid_width);
-      for (const float* p : {here - row_stride, here, here + row_stride}) {
-        __builtin_prefetch(p - alt->stride());
-        __builtin_prefetch(p + alt->stride());
+      // each: ask for all of them before the first is needed (the rows inside the grid only).
+      const int first_col = std::max(col - 2, 0), last_col = std::min(col, grid_width - 1);
+      for (int r = std::max(row - 2, 0); r <= std::min(row, grid_height - 1); ++r) {
+        const std::size_t line = static_cast<std::size_t>(r) * grid_width;
+        __builtin_prefetch(alt->distances(line + static_cast<std::size_t>(first_col)));
+        __builtin_prefetch(alt->distances(line + static_cast<std::size_t>(last_col)));
       }
     }
     for (int k = 0; k < neighbours; ++k) {
