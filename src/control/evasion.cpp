@@ -111,7 +111,7 @@ void TurnRateEstimator::update(std::span<const ObstacleState> obstacles, double 
     next_[i] = (next_[i] + 1) % window_;
     filled_[i] = std::min(filled_[i] + 1, window_);
     if (filled_[i] == window_ && window_ >= 2) {
-      // Mean turn per step, shrunk towards 0 by two standard errors: a turn is predicted to go
+      // Mean turn per step, shrunk towards 0 by one standard error: a turn is predicted to go
       // on only when the window shows it above the noise of the perceived headings.
       double sum = 0.0;
       for (std::size_t k = 0; k < w; ++k) sum += ring[k];
@@ -250,7 +250,7 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
       bound = c.field.distanceLowerBound(now, static_radius + kTraceReach);
       if (bound < static_radius) {
         out.static_clear = false;
-        out.contact_s = t1;
+        out.contact_s = std::min(out.contact_s, t1);
         break;
       }
     }
@@ -265,17 +265,25 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
       const double reach = c.robot_radius_m + prediction.radius(i);
       const double gap = (d0 + f * e).norm() - reach;
       out.min_gap_m = std::min(out.min_gap_m, gap);
-      const double margin = p.margin_m;
-      if (gap < margin) {
-        // The first time within the margin: |d0 + e g| = reach + margin, g in [0, f].
-        const double r = reach + margin;
+      // The first time within `extra` of touching on this step: |d0 + e g| = reach + extra,
+      // g in [0, f].
+      const auto firstWithin = [&](double extra) {
+        const double r = reach + extra;
         const double b = d0.dot(e), cc = d0.squaredNorm() - r * r;
         const double g =
             cc <= 0.0 || ee <= 1e-18 ? 0.0 : (-b - std::sqrt(std::max(0.0, b * b - ee * cc))) / ee;
-        out.contact_s = std::min(out.contact_s, t0 + std::clamp(g, 0.0, f) * c.dt);
+        return t0 + std::clamp(g, 0.0, f) * c.dt;
+      };
+      if (gap < p.margin_m) out.contact_s = std::min(out.contact_s, firstWithin(p.margin_m));
+      if (gap < 0.0) {
+        const double t_hit = firstWithin(0.0);
+        if (t_hit < out.hit_s) {
+          out.hit_s = t_hit;
+          out.hit_moving = std::abs(u.v) > kAtRestSpeedMps;
+        }
       }
     }
-    if (out.contact_s < std::numeric_limits<double>::infinity()) break;
+    if (out.hit_s < std::numeric_limits<double>::infinity()) break;
     before = now;
   }
   if (unprojected_m > 0.0 && out.clear()) {  // progress only ranks clear maneuvers
@@ -292,6 +300,15 @@ bool betterOutcome(const ManeuverOutcome& a, const ManeuverOutcome& b) {
     return a.min_gap_m > b.min_gap_m;
   }
   if (a.static_clear != b.static_clear) return a.static_clear;
+  const bool a_hit = a.hit_s < std::numeric_limits<double>::infinity();
+  const bool b_hit = b.hit_s < std::numeric_limits<double>::infinity();
+  if (a_hit != b_hit) return !a_hit;
+  if (a_hit) {
+    // Where no maneuver is clear, standing when the obstacle arrives is the one that keeps the
+    // robot passively safe (it does not drive into anything); then as late as possible.
+    if (a.hit_moving != b.hit_moving) return !a.hit_moving;
+    if (a.hit_s != b.hit_s) return a.hit_s > b.hit_s;
+  }
   if (a.contact_s != b.contact_s) return a.contact_s > b.contact_s;
   return a.min_gap_m > b.min_gap_m;
 }

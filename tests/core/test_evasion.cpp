@@ -55,6 +55,35 @@ TEST(Evasion, AStandingRobotIsHitWhenTheObstacleArrives) {
   EXPECT_EQ(wait.progress_m, 0.0);
 }
 
+TEST(Evasion, ARolloutWithinTheMarginGoesOnToTheHit) {
+  // The standing robot of the test above, the obstacle at 0.5 m/s from 1.5 m: within the
+  // margin at t = 2.16 s (gap 0.05 m), touching (gap 0) when 1.5 - 0.5 t = 0.37: t = 2.26 s,
+  // with the robot at rest.
+  Plane p;
+  const ObstacleState o{{6.5, 2.0}, {-0.5, 0.0}, 0.25, true};
+  const ManeuverOutcome stand = rollOut({Maneuver::Kind::Hold, 0.0, 0.0}, {5.0, 2.0, 0.0}, 4.0,
+                                        {0.0, 0.0}, p.predict(o), p.context());
+  EXPECT_NEAR(stand.contact_s, 2.16, 1e-9);
+  EXPECT_NEAR(stand.hit_s, 2.26, 1e-9);
+  EXPECT_FALSE(stand.hit_moving);
+  EXPECT_LT(stand.min_gap_m, 0.0);  // the gap is followed to the hit
+  // Driving at it at 0.5 m/s, held 2 s: the closing speed is 1 m/s, so the gap of 1.13 m is
+  // gone at t = 1.13 s, with the robot still at 0.5 m/s: hit moving.
+  EvasionContext hold2 = p.context();
+  hold2.params.hold_s = 2.0;
+  const ManeuverOutcome drive = rollOut({Maneuver::Kind::Hold, 0.5, 0.0}, {5.0, 2.0, 0.0}, 4.0,
+                                        {0.5, 0.0}, p.predict(o), hold2);
+  EXPECT_NEAR(drive.hit_s, 1.13, 1e-9);
+  EXPECT_TRUE(drive.hit_moving);
+  // Passing 0.4 m beside the robot's centre (gap 0.03 m) comes within the margin, never touches.
+  const ObstacleState beside{{6.5, 2.4}, {-0.5, 0.0}, 0.25, true};
+  const ManeuverOutcome graze = rollOut({Maneuver::Kind::Hold, 0.0, 0.0}, {5.0, 2.0, 0.0}, 4.0,
+                                        {0.0, 0.0}, p.predict(beside), p.context());
+  EXPECT_LT(graze.contact_s, kInf);
+  EXPECT_EQ(graze.hit_s, kInf);
+  EXPECT_NEAR(graze.min_gap_m, 0.4 - 0.37, 1e-9);
+}
+
 TEST(Evasion, TheClosestApproachBetweenStepsIsExact) {
   // An obstacle crossing the standing robot's disc within one step: at 20 m/s from (4.7, 2.6)
   // going (+x) it passes y = 2.6, 0.6 m beside the robot centre, never touching (gap 0.23 m):
@@ -174,6 +203,22 @@ TEST(Evasion, OutcomesAreOrderedClearThenProgressThenLaterContact) {
   EXPECT_TRUE(betterOutcome(hit_late, hit_early));
   EXPECT_TRUE(betterOutcome(hit_early, wall));  // a wall is worse than a later obstacle
   EXPECT_FALSE(betterOutcome(clear_slow, clear_slow));
+}
+
+TEST(Evasion, AmongManeuversNoneOfWhichIsClearTheHitOnesComeLastAndTheMovingHitLastOfAll) {
+  ManeuverOutcome graze, rest_early, rest_late, moving_late;
+  graze.contact_s = 0.0;  // already within the margin, never touching
+  rest_early.contact_s = 0.3;
+  rest_early.hit_s = 0.5;
+  rest_late.contact_s = 0.3;
+  rest_late.hit_s = 1.5;
+  moving_late.contact_s = 1.0;
+  moving_late.hit_s = 3.0;
+  moving_late.hit_moving = true;
+  EXPECT_TRUE(betterOutcome(graze, rest_late));        // not hit before hit, whatever the margin
+  EXPECT_TRUE(betterOutcome(rest_late, rest_early));   // then the later hit
+  EXPECT_TRUE(betterOutcome(rest_early, moving_late));  // at rest before moving, even if sooner
+  EXPECT_FALSE(betterOutcome(moving_late, rest_early));
 }
 
 TEST(Evasion, TheEscapeSetCoversThePathAndTheLattice) {

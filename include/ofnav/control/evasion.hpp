@@ -77,12 +77,21 @@ struct Maneuver {
   double omega = 0.0;  ///< target turn rate [rad/s] (Hold)
 };
 
-/// How a maneuver ends up against the predictions.
+/// Below this speed [m/s] the robot counts as at rest when it is hit (eval::kMovingSpeedMps).
+inline constexpr double kAtRestSpeedMps = 0.05;
+
+/// How a maneuver ends up against the predictions. A rollout that comes within the margin goes
+/// on until an obstacle disc touches the robot's (or the horizon ends), so that maneuvers none
+/// of which is clear are still told apart by whether, when and how they are hit.
 struct ManeuverOutcome {
   bool static_clear = true;  ///< the disc stays static_margin_m off the static obstacles
   /// First time an obstacle disc is predicted within margin_m [s]; +inf: none in the horizon.
   double contact_s = std::numeric_limits<double>::infinity();
-  /// Smallest predicted gap (distance - r_r - r_o) up to the contact [m]; +inf without obstacles.
+  /// First time an obstacle disc is predicted to touch the robot's (gap < 0) [s]; +inf: none.
+  double hit_s = std::numeric_limits<double>::infinity();
+  bool hit_moving = false;  ///< the robot moves faster than kAtRestSpeedMps at hit_s
+  /// Smallest predicted gap (distance - r_r - r_o) up to the hit, the static contact or the
+  /// horizon [m]; +inf without obstacles.
   double min_gap_m = std::numeric_limits<double>::infinity();
   double progress_m = 0.0;  ///< arc length gained along the path at the end [m]
   UnicycleCommand first{};  ///< the command of its first step
@@ -183,8 +192,9 @@ int bestManeuver(std::span<const Maneuver> maneuvers, const Pose2& pose, double 
 int horizonSteps(const EvasionParams& params, double dt);
 
 /// True when `a` is the better outcome: clear beats not clear; among clear ones, more progress
-/// (then the larger gap); among the others, static clearance, then the later contact, then the
-/// larger gap.
+/// (then the larger gap). Among the others: static clearance; then not hit (only within the
+/// margin) before hit; among hit ones, hit at rest before hit while moving, then the later hit;
+/// then the later contact, then the larger gap.
 bool betterOutcome(const ManeuverOutcome& a, const ManeuverOutcome& b);
 
 /// The escape set: FollowPath at each target speed above 0, then Hold at every (speed, turn)

@@ -11,8 +11,9 @@
 //      (v, omega) targets, each followed by a stop; on a finer speed lattice when no obstacle is
 //      within reach, so that tight static gaps can be crept through) are rolled out the same
 //      way, and the best is sent (evasion.hpp's betterOutcome: the clear one that gets furthest
-//      along the path, else the one hit last). u's own rollout competes too, so an escape is taken
-//      only when it is better.
+//      along the path; else one that only comes within the margin; else one that is hit with
+//      the robot at rest, as late as possible). u's own rollout competes too, so an escape is
+//      taken only when it is better.
 // The paper's Neural-OFMPC answers danger by stopping; a stop that an obstacle then walks into
 // is the failure this controller exists to avoid (docs/experiments/evasion.md has the
 // measurements that chose RPP over OFMPC as the tracker).
