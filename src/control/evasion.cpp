@@ -66,6 +66,10 @@ int horizonSteps(const EvasionParams& params, double dt) {
   return wholeSteps(params.horizon_s, dt);
 }
 
+int holdSteps(const EvasionParams& params, double dt) {
+  return wholeSteps(params.hold_s, dt);
+}
+
 void TurnRateEstimator::reset() {
   count_ = 0;
   std::fill(filled_.begin(), filled_.end(), -1);
@@ -213,7 +217,8 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
                         const EvasionContext& c) {
   const EvasionParams& p = c.params;
   const int steps = std::min(horizonSteps(p, c.dt), prediction.steps());
-  const int hold = wholeSteps(p.hold_s, c.dt);
+  const int full = holdSteps(p, c.dt);
+  const int hold = maneuver.hold_steps > 0 ? maneuver.hold_steps : full;
   const double static_radius = c.robot_radius_m + p.static_margin_m;
   ManeuverOutcome out;
   Pose2 x = pose;
@@ -231,6 +236,8 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
     if (k <= hold) {
       desired = maneuver.kind == Maneuver::Kind::Hold ? UnicycleCommand{maneuver.v, maneuver.omega}
                                                       : pursue(x, s_now, maneuver.v, c);
+    } else if (maneuver.second && k <= hold + full) {
+      desired = {maneuver.v2, maneuver.omega2};
     }
     u = applyLimits(desired, u, c.limits, c.dt);
     if (k == 1) out.first = u;
@@ -311,6 +318,34 @@ bool betterOutcome(const ManeuverOutcome& a, const ManeuverOutcome& b) {
   }
   if (a.contact_s != b.contact_s) return a.contact_s > b.contact_s;
   return a.min_gap_m > b.min_gap_m;
+}
+
+Maneuver remainderOf(const Maneuver& m, int elapsed, int hold) {
+  const int first = m.hold_steps > 0 ? m.hold_steps : hold;
+  Maneuver rest = m;
+  if (elapsed < first) {
+    rest.hold_steps = first - elapsed;
+  } else if (m.second && elapsed < first + hold) {
+    rest = {Maneuver::Kind::Hold, m.v2, m.omega2, first + hold - elapsed};
+  } else {
+    rest = {Maneuver::Kind::Hold, 0.0, 0.0, 1};  // braking: a stop held for a step is the same
+  }
+  return rest;
+}
+
+std::vector<Maneuver> twoSegmentManeuvers(std::span<const Maneuver> escapes) {
+  std::vector<Maneuver> out;
+  for (const Maneuver& a : escapes) {
+    for (const Maneuver& b : escapes) {
+      if (b.kind != Maneuver::Kind::Hold || b.second) continue;
+      Maneuver m = a;
+      m.second = true;
+      m.v2 = b.v;
+      m.omega2 = b.omega;
+      out.push_back(m);
+    }
+  }
+  return out;
 }
 
 int escapeManeuvers(const EvasionContext& c, std::span<Maneuver, kMaxManeuvers> out) {

@@ -18,8 +18,10 @@ OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double rob
   // Where a maneuver can take the robot: at most |v|max for hold_s, then its braking distance
   // (over-estimated as |v|max^2 / a_max), plus a step either side.
   const double v_top = std::max(limits_.v_max, -limits_.v_min);
-  reach_m_ = v_top * (params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) + robot_radius_ +
-             params_.evasion.margin_m;
+  // A two-segment escape holds its targets for twice hold_s.
+  reach_m_ = v_top * (2.0 * params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) +
+             robot_radius_ + params_.evasion.margin_m;
+  hold_steps_ = holdSteps(params_.evasion, dt_);
 }
 
 void OfnavMpc::doReset(const ReferencePath& path) {
@@ -32,6 +34,10 @@ void OfnavMpc::doReset(const ReferencePath& path) {
   EvasionContext open = context_;
   open.params.speed_levels = params_.static_speed_levels;
   static_count_ = escapeManeuvers(open, static_maneuvers_);
+  two_segment_ = twoSegmentManeuvers(
+      std::span<const Maneuver>(maneuvers_.data(), static_cast<std::size_t>(maneuver_count_)));
+  plan_.reset();
+  plan_steps_ = 0;
   turns_.reset();
 }
 
@@ -42,6 +48,7 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
   progress_.update(path_, Vec2(input.pose.x, input.pose.y));
   const double s = progress_.s();
   ControlResult out = inner;
+  bool keep_plan = false;  // a step that does not drive the two-segment plan drops it
   const EvasionParams& ep = params_.evasion;
   const TurnParams& tp = params_.turns;
   if (tp.turn_fade_s > 0.0) {
@@ -67,20 +74,55 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
                                            static_cast<std::size_t>(static_count_))
                : std::span<const Maneuver>(maneuvers_.data(),
                                            static_cast<std::size_t>(maneuver_count_));
-      const int chosen =
+      int chosen =
           bestManeuver(escapes, input.pose, s, input.previous, prediction_, context_, best);
+      std::optional<Maneuver> sent;
+      if (chosen >= 0) sent = escapes[static_cast<std::size_t>(chosen)];
+      if (!best.clear() && !open) {
+        // No single escape is clear: drive on with the two-segment escape being driven while it
+        // stays clear, else search the two-segment set (only here: it costs 15x the escapes).
+        bool driven = false;
+        if (plan_) {
+          const Maneuver rest = remainderOf(*plan_, plan_steps_, hold_steps_);
+          const ManeuverOutcome o =
+              rollOut(rest, input.pose, s, input.previous, prediction_, context_);
+          if (o.clear()) {
+            best = o;
+            sent = rest;
+            driven = true;
+          }
+        }
+        if (!driven) {
+          plan_.reset();
+          chosen = bestManeuver(two_segment_, input.pose, s, input.previous, prediction_,
+                                context_, best);
+          if (chosen >= 0) {
+            sent = two_segment_[static_cast<std::size_t>(chosen)];
+            if (best.clear()) {
+              plan_ = sent;
+              plan_steps_ = 0;
+            }
+          }
+        }
+        if (plan_ && best.clear()) {
+          ++plan_steps_;
+          ++counts_.two_segment;
+          keep_plan = true;
+        }
+      }
       if (!best.clear()) ++counts_.unescaped;
-      if (chosen >= 0) {
+      if (sent) {
         ++counts_.escapes;
         last_.escaped = true;
         last_.outcome = best;
-        last_.maneuver = escapes[static_cast<std::size_t>(chosen)];
+        last_.maneuver = *sent;
         out.command = best.first;
         out.status =
             best.first.v < input.previous.v - 1e-12 ? ControlStatus::Braking : ControlStatus::Ok;
       }
     }
   }
+  if (!keep_plan) plan_.reset();
   values_ = {Diagnostic{"threat", last_.threat ? 1.0 : 0.0},
              Diagnostic{"escaped", last_.escaped ? 1.0 : 0.0},
              Diagnostic{"contact_s", last_.outcome.contact_s}};
@@ -91,7 +133,8 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
 std::vector<ControllerCounter> OfnavMpc::counters() const {
   return {{"evasion_threats", counts_.threats},
           {"evasion_escapes", counts_.escapes},
-          {"evasion_unescaped", counts_.unescaped}};
+          {"evasion_unescaped", counts_.unescaped},
+          {"evasion_two_segment", counts_.two_segment}};
 }
 
 }  // namespace ofnav

@@ -221,6 +221,56 @@ TEST(Evasion, AmongManeuversNoneOfWhichIsClearTheHitOnesComeLastAndTheMovingHitL
   EXPECT_FALSE(betterOutcome(moving_late, rest_early));
 }
 
+TEST(Evasion, TheRemainderOfAManeuverIsWhatIsLeftToDrive) {
+  // Hold (0.5, 0.1) for the 20 steps of hold_s, then (1.0, -0.2) for 20 more, then brake.
+  Maneuver m{Maneuver::Kind::Hold, 0.5, 0.1, 0, true, 1.0, -0.2};
+  const Maneuver a = remainderOf(m, 5, 20);  // 15 steps of the first target left
+  EXPECT_EQ(a.hold_steps, 15);
+  EXPECT_TRUE(a.second);
+  EXPECT_DOUBLE_EQ(a.v, 0.5);
+  const Maneuver b = remainderOf(m, 25, 20);  // 40 - 25 = 15 steps of the second left
+  EXPECT_EQ(b.hold_steps, 15);
+  EXPECT_FALSE(b.second);
+  EXPECT_DOUBLE_EQ(b.v, 1.0);
+  EXPECT_DOUBLE_EQ(b.omega, -0.2);
+  const Maneuver c = remainderOf(m, 45, 20);  // both driven: only the brake is left
+  EXPECT_DOUBLE_EQ(c.v, 0.0);
+  EXPECT_DOUBLE_EQ(c.omega, 0.0);
+  EXPECT_FALSE(c.second);
+  // Driving the remainder from where 5 steps of m left the robot ends where m ends.
+  Plane p;
+  ObstaclePrediction none;
+  none.predict({}, p.field, kDt, horizonSteps(EvasionParams{}, kDt));
+  Pose2 x{5.0, 2.0, 0.0};
+  UnicycleCommand u{0.5, 0.1};
+  for (int k = 0; k < 5; ++k) x = integrateArc(x, u, kDt);
+  const ManeuverOutcome whole = rollOut(m, {5.0, 2.0, 0.0}, 4.0, u, none, p.context());
+  const ManeuverOutcome rest = rollOut(a, x, 4.0, u, none, p.context());
+  EXPECT_EQ(rest.first.v, 0.5);
+  EXPECT_EQ(whole.first.v, 0.5);
+  EXPECT_TRUE(whole.clear());
+  EXPECT_TRUE(rest.clear());
+  // Both stand at the same place at the end (progress from the same s = 4): 0.5 m at 0.5 m/s,
+  // 0.375 m accelerating to 1 m/s, 0.5 m at 1 m/s, 0.5 m braking = 1.875 m of arc, a little
+  // less along the path for the turns.
+  EXPECT_NEAR(whole.progress_m, 1.875, 0.03);
+  EXPECT_NEAR(rest.progress_m, whole.progress_m, 1e-9);
+}
+
+TEST(Evasion, TheTwoSegmentSetIsEveryEscapeThenEveryHeldOne) {
+  Plane p;
+  std::array<Maneuver, kMaxManeuvers> m{};
+  const int n = escapeManeuvers(p.context(), m);  // 2 pursuits + 15 held targets
+  const std::vector<Maneuver> two = twoSegmentManeuvers(std::span<const Maneuver>(m.data(), n));
+  ASSERT_EQ(two.size(), 17u * 15u);
+  EXPECT_EQ(two[0].kind, Maneuver::Kind::FollowPath);
+  EXPECT_TRUE(two[0].second);
+  EXPECT_DOUBLE_EQ(two[0].v2, 0.0);
+  EXPECT_DOUBLE_EQ(two[0].omega2, -UnicycleLimits{}.omega_max);
+  EXPECT_DOUBLE_EQ(two.back().v2, 1.0);
+  EXPECT_DOUBLE_EQ(two.back().omega2, UnicycleLimits{}.omega_max);
+}
+
 TEST(Evasion, TheEscapeSetCoversThePathAndTheLattice) {
   Plane p;
   std::array<Maneuver, kMaxManeuvers> m{};
@@ -263,6 +313,42 @@ TEST(OfnavMpc, AStandingRobotOnACollisionCourseMoves) {
   EXPECT_GT(r.command.v, 0.0);
   EXPECT_TRUE(ctl.lastStep().outcome.clear());
   EXPECT_EQ(ctl.stats().counter("evasion_escapes"), 1u);
+}
+
+TEST(OfnavMpc, AnObstacleFasterThanTheRobotIsOutrunWithTwoSegments) {
+  // The robot stands at (5, 2) facing along the path (+x); an obstacle (r = 0.25) comes up
+  // behind it from (3, 2) at 0.8 m/s. One segment cannot outrun it: accelerating at 1 m/s^2
+  // for the 1 s hold (0.5 m), then braking (0.5 m) leaves the robot at x = 6 from t = 2 s,
+  // and the obstacle is at 3 + 0.8 t = 6 - 0.42 (the 0.42 m of radii and margin) at
+  // t = 3.225 s < 4 s: hit. Turning cannot help (20 deg/s moves it sideways by centimetres,
+  // 0.42 m are needed). Two segments at 1 m/s, 1 s each: the robot covers 0.5 + 1 + 0.5 = 2 m
+  // and stands at x = 7 from t = 3 s; the obstacle is at 3 + 3.2 = 6.2 at t = 4 s, 0.8 m
+  // behind (gap 0.43 m): clear.
+  Plane p;
+  OfnavMpc ctl(p.field, UnicycleLimits{}, kRobotRadius, kDt);
+  ctl.reset(p.path);
+  ObstacleState o{{3.0, 2.0}, {0.8, 0.0}, 0.25, true};
+  ControlInput in;
+  in.pose = {5.0, 2.0, 0.0};
+  in.obstacles = std::span(&o, 1);
+  const ControlResult r = ctl.compute(in);
+  EXPECT_TRUE(ctl.lastStep().threat);
+  EXPECT_TRUE(ctl.lastStep().escaped);
+  EXPECT_TRUE(ctl.lastStep().maneuver.second) << "a single segment is never clear here";
+  EXPECT_TRUE(ctl.lastStep().outcome.clear());
+  EXPECT_NEAR(r.command.v, 0.05, 1e-12);  // full acceleration, 1 m/s^2 for 0.05 s
+  EXPECT_EQ(ctl.stats().counter("evasion_two_segment"), 1u);
+  // The next steps drive the rest of the same plan while it stays clear.
+  for (int k = 1; k <= 10; ++k) {
+    in.previous = r.command;
+    in.pose = integrateArc(in.pose, in.previous, kDt);
+    o.position.x() += 0.8 * kDt;
+    in.step = k;
+    const ControlResult next = ctl.compute(in);
+    in.previous = next.command;
+    EXPECT_TRUE(ctl.lastStep().outcome.clear()) << "step " << k;
+  }
+  EXPECT_GE(ctl.stats().counter("evasion_two_segment"), 2u);
 }
 
 TEST(OfnavMpc, WithNoThreatItIsRpp) {

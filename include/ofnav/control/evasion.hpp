@@ -69,13 +69,24 @@ struct TurnParams {
   void validate() const;
 };
 
-/// What the robot does over the horizon.
+/// What the robot does over the horizon: a target held for `hold_steps` control steps (0:
+/// evasion.hold_s), optionally a second held target (v2, omega2) for evasion.hold_s more, then
+/// a brake to rest and a wait until the horizon.
 struct Maneuver {
   enum class Kind : unsigned char { Hold, FollowPath };
   Kind kind = Kind::Hold;
   double v = 0.0;      ///< target speed [m/s]
   double omega = 0.0;  ///< target turn rate [rad/s] (Hold)
+  int hold_steps = 0;  ///< how long the first target is held [steps]; 0: evasion.hold_s
+  bool second = false;  ///< a second target follows the first
+  double v2 = 0.0;      ///< its speed [m/s]
+  double omega2 = 0.0;  ///< its turn rate [rad/s]
 };
+
+/// What is left of `m` after `elapsed` of its steps have been driven (`hold` = evasion.hold_s
+/// in steps): the rest of its first hold, else of its second, else the brake. Executing the
+/// result from the robot's state then is executing the rest of `m`.
+Maneuver remainderOf(const Maneuver& m, int elapsed, int hold);
 
 /// Below this speed [m/s] the robot counts as at rest when it is hit (eval::kMovingSpeedMps).
 inline constexpr double kAtRestSpeedMps = 0.05;
@@ -188,14 +199,19 @@ int bestManeuver(std::span<const Maneuver> maneuvers, const Pose2& pose, double 
                  const UnicycleCommand& previous, const ObstaclePrediction& prediction,
                  const EvasionContext& context, ManeuverOutcome& best);
 
-/// The control steps of the horizon.
+/// The control steps of the horizon, and of hold_s.
 int horizonSteps(const EvasionParams& params, double dt);
+int holdSteps(const EvasionParams& params, double dt);
 
 /// True when `a` is the better outcome: clear beats not clear; among clear ones, more progress
 /// (then the larger gap). Among the others: static clearance; then not hit (only within the
 /// margin) before hit; among hit ones, hit at rest before hit while moving, then the later hit;
 /// then the later contact, then the larger gap.
 bool betterOutcome(const ManeuverOutcome& a, const ManeuverOutcome& b);
+
+/// Every escape of `escapes` followed by every held (Hold) one: the two-segment set, for when
+/// no single escape is clear (a step aside, then on; a stop, then a turn away).
+std::vector<Maneuver> twoSegmentManeuvers(std::span<const Maneuver> escapes);
 
 /// The escape set: FollowPath at each target speed above 0, then Hold at every (speed, turn)
 /// of the lattice (speeds evenly across [0, v_max], and v_min if the robot can reverse; turns

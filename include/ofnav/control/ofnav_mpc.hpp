@@ -14,12 +14,16 @@
 //      along the path; else one that only comes within the margin; else one that is hit with
 //      the robot at rest, as late as possible). u's own rollout competes too, so an escape is
 //      taken only when it is better.
+//   4. When obstacles are within reach and no single escape is clear: the rest of the
+//      two-segment escape being driven, if it is still clear; else every escape followed by
+//      every held one (a step aside, then on), and a clear one is kept and driven on.
 // The paper's Neural-OFMPC answers danger by stopping; a stop that an obstacle then walks into
 // is the failure this controller exists to avoid (docs/experiments/evasion.md has the
 // measurements that chose RPP over OFMPC as the tracker).
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "ofnav/common/validation.hpp"
@@ -88,14 +92,21 @@ class OfnavMpc final : public Controller {
   TurnRateEstimator turns_;
   ObstaclePrediction prediction_;
   double reach_m_ = 0.0;  ///< how far from the robot a maneuver can take it (PredictionScope)
+  int hold_steps_ = 1;    ///< evasion.hold_s in control steps
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
   int maneuver_count_ = 0;
   std::array<Maneuver, kMaxManeuvers> static_maneuvers_{};  ///< with static_speed_levels
   int static_count_ = 0;
+  std::vector<Maneuver> two_segment_;  ///< twoSegmentManeuvers of maneuvers_
+  /// The two-segment escape being driven, and for how many steps; none when a step did not
+  /// drive it.
+  std::optional<Maneuver> plan_;
+  int plan_steps_ = 0;
   struct Counts {
     std::size_t threats = 0;    ///< steps whose RPP command was not clear
     std::size_t escapes = 0;    ///< steps that sent an escape instead
     std::size_t unescaped = 0;  ///< threats with no clear maneuver at all
+    std::size_t two_segment = 0;  ///< steps that sent a two-segment escape
   } counts_;
   StepInfo last_;
   std::array<Diagnostic, 3> values_{};
