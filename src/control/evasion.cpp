@@ -50,10 +50,12 @@ void TurnParams::validate() const {
 
 int bestManeuver(std::span<const Maneuver> maneuvers, const Pose2& pose, double s,
                  const UnicycleCommand& previous, const ObstaclePrediction& prediction,
-                 const EvasionContext& context, ManeuverOutcome& best) {
+                 const EvasionContext& context, ManeuverOutcome& best,
+                 std::span<ManeuverOutcome> outcomes) {
   int chosen = -1;
   for (std::size_t i = 0; i < maneuvers.size(); ++i) {
     const ManeuverOutcome o = rollOut(maneuvers[i], pose, s, previous, prediction, context);
+    if (i < outcomes.size()) outcomes[i] = o;
     if (betterOutcome(o, best)) {
       best = o;
       chosen = static_cast<int>(i);

@@ -17,10 +17,14 @@ OfnavMpc::OfnavMpc(const DistanceField& field, UnicycleLimits limits, double rob
   params_.validate();
   // Where a maneuver can take the robot: at most |v|max for hold_s, then its braking distance
   // (over-estimated as |v|max^2 / a_max), plus a step either side.
-  const double v_top = std::max(limits_.v_max, -limits_.v_min);
   // A two-segment escape holds its targets for twice hold_s.
-  reach_m_ = v_top * (2.0 * params_.evasion.hold_s + v_top / limits_.a_max + 2.0 * dt_) +
-             robot_radius_ + params_.evasion.margin_m;
+  const double v_top = std::max(limits_.v_max, -limits_.v_min);
+  const auto reach = [&](double held_s) {
+    return v_top * (held_s + v_top / limits_.a_max + 2.0 * dt_) + robot_radius_ +
+           params_.evasion.margin_m;
+  };
+  reach_m_ = reach(params_.evasion.hold_s);
+  two_segment_reach_m_ = reach(2.0 * params_.evasion.hold_s);
   hold_steps_ = holdSteps(params_.evasion, dt_);
 }
 
@@ -56,7 +60,8 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
                   std::max(1, static_cast<int>(std::lround(tp.turn_window_s / dt_))));
   }
   if (inner.status != ControlStatus::AtGoal) {
-    const PredictionScope scope{Vec2(input.pose.x, input.pose.y), reach_m_};
+    const Vec2 here(input.pose.x, input.pose.y);
+    const PredictionScope scope{here, reach_m_};
     const TurnPrediction turning{tp.turn_fade_s > 0.0 ? turns_.rates() : std::span<const double>{},
                                  tp.turn_fade_s};
     prediction_.predict(input.obstacles, field_, dt_, horizonSteps(ep, dt_), scope, turning);
@@ -74,18 +79,20 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
                                            static_cast<std::size_t>(static_count_))
                : std::span<const Maneuver>(maneuvers_.data(),
                                            static_cast<std::size_t>(maneuver_count_));
-      int chosen =
-          bestManeuver(escapes, input.pose, s, input.previous, prediction_, context_, best);
+      int chosen = bestManeuver(escapes, input.pose, s, input.previous, prediction_, context_,
+                                best, outcomes_);
       std::optional<Maneuver> sent;
       if (chosen >= 0) sent = escapes[static_cast<std::size_t>(chosen)];
       if (!best.clear() && !open) {
         // No single escape is clear: drive on with the two-segment escape being driven while it
-        // stays clear, else search the two-segment set (only here: it costs 15x the escapes).
+        // stays clear, else search the two-segment set (only here: it costs 15x the escapes),
+        // against the obstacles that two holds can reach.
+        wide_.predict(input.obstacles, field_, dt_, horizonSteps(ep, dt_),
+                      {here, two_segment_reach_m_}, turning);
         bool driven = false;
         if (plan_) {
           const Maneuver rest = remainderOf(*plan_, plan_steps_, hold_steps_);
-          const ManeuverOutcome o =
-              rollOut(rest, input.pose, s, input.previous, prediction_, context_);
+          const ManeuverOutcome o = rollOut(rest, input.pose, s, input.previous, wide_, context_);
           if (o.clear()) {
             best = o;
             sent = rest;
@@ -94,8 +101,17 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
         }
         if (!driven) {
           plan_.reset();
-          chosen = bestManeuver(two_segment_, input.pose, s, input.previous, prediction_,
-                                context_, best);
+          chosen = -1;
+          const std::size_t per = two_segment_.size() / static_cast<std::size_t>(maneuver_count_);
+          for (int i = 0; i < maneuver_count_; ++i) {
+            // Escape i and its two-segment ones are the same through its first hold: where it
+            // already comes within the margin (or a wall) there, no second segment is clear.
+            if (outcomes_[static_cast<std::size_t>(i)].contact_s < hold_steps_ * dt_) continue;
+            const int c = bestManeuver(
+                std::span<const Maneuver>(two_segment_).subspan(static_cast<std::size_t>(i) * per, per),
+                input.pose, s, input.previous, wide_, context_, best);
+            if (c >= 0) chosen = i * static_cast<int>(per) + c;
+          }
           if (chosen >= 0) {
             sent = two_segment_[static_cast<std::size_t>(chosen)];
             if (best.clear()) {

@@ -194,10 +194,12 @@ ManeuverOutcome rollOut(const Maneuver& maneuver, const Pose2& pose, double s,
 
 /// Rolls out each of `maneuvers` in order and keeps the first that is better (betterOutcome)
 /// than `best` and than every one before it: returns its index and leaves its outcome in `best`,
-/// or returns -1 and leaves `best` as it was. No allocation.
+/// or returns -1 and leaves `best` as it was. Each outcome is also written to `outcomes` when
+/// it is given (as long as `maneuvers`). No allocation.
 int bestManeuver(std::span<const Maneuver> maneuvers, const Pose2& pose, double s,
                  const UnicycleCommand& previous, const ObstaclePrediction& prediction,
-                 const EvasionContext& context, ManeuverOutcome& best);
+                 const EvasionContext& context, ManeuverOutcome& best,
+                 std::span<ManeuverOutcome> outcomes = {});
 
 /// The control steps of the horizon, and of hold_s.
 int horizonSteps(const EvasionParams& params, double dt);

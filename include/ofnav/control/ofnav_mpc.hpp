@@ -91,12 +91,15 @@ class OfnavMpc final : public Controller {
   EvasionContext context_;  ///< refers to field_ and path_
   TurnRateEstimator turns_;
   ObstaclePrediction prediction_;
+  ObstaclePrediction wide_;  ///< within two_segment_reach_m_, for the two-segment escapes
   double reach_m_ = 0.0;  ///< how far from the robot a maneuver can take it (PredictionScope)
-  int hold_steps_ = 1;    ///< evasion.hold_s in control steps
+  double two_segment_reach_m_ = 0.0;  ///< the same for a two-segment escape
+  int hold_steps_ = 1;                ///< evasion.hold_s in control steps
   std::array<Maneuver, kMaxManeuvers> maneuvers_{};
   int maneuver_count_ = 0;
   std::array<Maneuver, kMaxManeuvers> static_maneuvers_{};  ///< with static_speed_levels
   int static_count_ = 0;
+  std::array<ManeuverOutcome, kMaxManeuvers> outcomes_{};  ///< of this step's escapes
   std::vector<Maneuver> two_segment_;  ///< twoSegmentManeuvers of maneuvers_
   /// The two-segment escape being driven, and for how many steps; none when a step did not
   /// drive it.
