@@ -4,7 +4,8 @@ import importlib.util
 
 
 def load_moving_hits(source_dir):
-    spec = importlib.util.spec_from_file_location("moving_hits", source_dir / "scripts" / "moving-hits.py")
+    path = source_dir / "scripts" / "moving-hits.py"
+    spec = importlib.util.spec_from_file_location("moving_hits", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

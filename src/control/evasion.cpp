@@ -131,6 +131,11 @@ void TurnRateEstimator::update(std::span<const ObstacleState> obstacles, double 
   }
 }
 
+void ObstaclePrediction::reserve(std::size_t obstacles, int steps) {
+  positions_.reserve(static_cast<std::size_t>(steps + 1) * obstacles);
+  radius_.reserve(obstacles);
+}
+
 void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
                                  const DistanceField& field, double dt, int steps,
                                  const PredictionScope& scope, const TurnPrediction& turns) {
@@ -145,9 +150,7 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
   steps_ = steps;
   // Room for every perceived obstacle, so that allocation happens only when more are perceived
   // than ever before, not whenever one more comes within reach.
-  const std::size_t most = obstacles.size();
-  positions_.reserve(static_cast<std::size_t>(steps + 1) * most);
-  radius_.reserve(most);
+  reserve(obstacles.size(), steps);
   positions_.resize(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(count_));
   radius_.resize(static_cast<std::size_t>(count_));
   const double fade = turns.fade_s > 0.0 ? std::exp(-dt / turns.fade_s) : 0.0;

@@ -65,6 +65,9 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
     const TurnPrediction turning{tp.turn_fade_s > 0.0 ? turns_.rates() : std::span<const double>{},
                                  tp.turn_fade_s};
     prediction_.predict(input.obstacles, field_, dt_, horizonSteps(ep, dt_), scope, turning);
+    // The wider prediction is needed on few steps: its room is made now, so that the step that
+    // first needs it does not allocate.
+    wide_.reserve(input.obstacles.size(), horizonSteps(ep, dt_));
     const Maneuver keep{Maneuver::Kind::Hold, inner.command.v, inner.command.omega};
     ManeuverOutcome best = rollOut(keep, input.pose, s, input.previous, prediction_, context_);
     last_.outcome = best;
@@ -107,9 +110,9 @@ ControlResult OfnavMpc::doCompute(const ControlInput& input) {
             // Escape i and its two-segment ones are the same through its first hold: where it
             // already comes within the margin (or a wall) there, no second segment is clear.
             if (outcomes_[static_cast<std::size_t>(i)].contact_s < hold_steps_ * dt_) continue;
-            const int c = bestManeuver(
-                std::span<const Maneuver>(two_segment_).subspan(static_cast<std::size_t>(i) * per, per),
-                input.pose, s, input.previous, wide_, context_, best);
+            const std::span<const Maneuver> after_i(two_segment_.data() + i * per, per);
+            const int c =
+                bestManeuver(after_i, input.pose, s, input.previous, wide_, context_, best);
             if (c >= 0) chosen = i * static_cast<int>(per) + c;
           }
           if (chosen >= 0) {

@@ -170,6 +170,8 @@ class ObstaclePrediction {
   /// steps than ever before.
   void predict(std::span<const ObstacleState> obstacles, const DistanceField& field, double dt,
                int steps, const PredictionScope& scope = {}, const TurnPrediction& turns = {});
+  /// Room for `obstacles` obstacles over `steps` steps, so that predict() then allocates nothing.
+  void reserve(std::size_t obstacles, int steps);
   int count() const { return count_; }
   int steps() const { return steps_; }
   /// Position of obstacle i at step k (k = 0: now), 0 <= k <= steps().
