@@ -131,9 +131,81 @@ void TurnRateEstimator::update(std::span<const ObstacleState> obstacles, double 
   }
 }
 
+namespace {
+
+/// One predicted track's state between steps: p(k) = origin + v (k - k0) dt until the next turn
+/// or wall.
+struct TrackState {
+  Vec2 p, origin, v;
+  int k0 = 0;
+  double delta = 0.0;   ///< heading change of the next step [rad]
+  double budget = 0.0;  ///< how far the disc can go before the walls must be checked [m]
+};
+
+/// Where a track first meets a wall: the step, and the state it meets it in.
+struct WallMeeting {
+  int k = -1;
+  Vec2 p, v;
+  double delta = 0.0;
+};
+
+/// Writes positions k..steps of a track (out[k]) from `t`, the state at step k. The first wall
+/// met is written to `meeting` when it is given.
+void propagate(TrackState t, int k, int steps, double dt, double fade, double radius,
+               const DistanceField& field, Vec2* out, WallMeeting* meeting) {
+  const double speed = t.v.norm();
+  for (;; ++k) {
+    out[k] = t.p;
+    if (k == steps) break;
+    if (std::abs(t.delta) > 1e-6) {
+      // A perceived turn rotates v by delta each step, delta fading by `fade` per step (the
+      // closed form's increments: w fade_s (1 - fade) fade^k), small enough for sin and cos
+      // to fourth order.
+      const double d2 = t.delta * t.delta;
+      const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0), sn = t.delta * (1.0 - d2 / 6.0);
+      t.v = Vec2(c * t.v.x() - sn * t.v.y(), sn * t.v.x() + c * t.v.y());
+      t.delta *= fade;
+      t.origin = t.p;
+      t.k0 = k;
+    }
+    Vec2 next = t.origin + t.v * ((k + 1 - t.k0) * dt);
+    t.budget -= speed * dt;
+    if (t.budget < 0.0) {
+      if (!field.isClear(next, radius)) {
+        if (meeting && meeting->k < 0) *meeting = {k, t.p, t.v, t.delta};
+        // The outward normal from the field's slope (central differences, half a cell).
+        const double h = 0.5 * field.resolution();
+        const Vec2& q = t.p;
+        const Vec2 n(field.obstacleDistance(q + Vec2(h, 0)) - field.obstacleDistance(q - Vec2(h, 0)),
+                     field.obstacleDistance(q + Vec2(0, h)) - field.obstacleDistance(q - Vec2(0, h)));
+        const double nn = n.norm();
+        const Vec2 normal = nn > 1e-12 ? Vec2(n / nn) : Vec2(0.0, 0.0);
+        if (nn > 1e-12 && t.v.dot(normal) < 0.0) {
+          t.v -= 2.0 * t.v.dot(normal) * normal;
+        } else {
+          t.v = -t.v;
+        }
+        next = t.p + t.v * dt;
+        if (!field.isClear(next, radius)) {  // wedged: it stands
+          t.v = Vec2(0.0, 0.0);
+          next = t.p;
+        }
+        t.origin = next;
+        t.k0 = k + 1;
+      }
+      t.budget = field.distanceLowerBound(next, 0.0) - radius;
+    }
+    t.p = next;
+  }
+}
+
+}  // namespace
+
 void ObstaclePrediction::reserve(std::size_t obstacles, int steps) {
-  positions_.reserve(static_cast<std::size_t>(steps + 1) * obstacles);
-  radius_.reserve(obstacles);
+  const std::size_t tracks = obstacles * static_cast<std::size_t>(1 + kMaxWallBranches);
+  positions_.reserve(static_cast<std::size_t>(steps + 1) * tracks);
+  scratch_.reserve(static_cast<std::size_t>(steps + 1) * tracks);
+  radius_.reserve(tracks);
 }
 
 void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
@@ -144,76 +216,58 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
     return o.present && (o.position - scope.center).norm() - o.radius - scope.reach_m <=
                             o.velocity.norm() * horizon;
   };
-  // Which obstacles can come within reach: the rest are left out.
-  count_ = 0;
-  for (const ObstacleState& o : obstacles) count_ += inScope(o) ? 1 : 0;
   steps_ = steps;
-  // Room for every perceived obstacle, so that allocation happens only when more are perceived
-  // than ever before, not whenever one more comes within reach.
+  // Room for every perceived obstacle and its branches, so that allocation happens only when
+  // more are perceived than ever before, not whenever one more comes within reach.
   reserve(obstacles.size(), steps);
-  positions_.resize(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(count_));
-  radius_.resize(static_cast<std::size_t>(count_));
+  const std::size_t per = static_cast<std::size_t>(steps + 1);
+  // Tracks are written track-major to scratch_, then laid out step-major.
+  scratch_.resize(per * obstacles.size() * static_cast<std::size_t>(1 + kMaxWallBranches));
+  radius_.clear();
   const double fade = turns.fade_s > 0.0 ? std::exp(-dt / turns.fade_s) : 0.0;
-  int i = 0;
+  std::size_t tracks = 0;
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
     const ObstacleState& o = obstacles[j];
     if (!inScope(o)) continue;
-    radius_[static_cast<std::size_t>(i)] = o.radius;
-    // p(k) = origin + v (k - k0) dt between turns off walls, as eq. 3 writes it. A perceived
-    // turn rotates v by delta each step, delta fading by `fade` per step (the closed form's
-    // increments: w fade_s (1 - fade) fade^k), small enough for sin and cos to fourth order.
-    Vec2 origin = o.position, v = o.velocity, p = origin;
-    int k0 = 0;
-    double delta = 0.0;
+    TrackState t{o.position, o.position, o.velocity, 0, 0.0, 0.0};
     if (j < turns.rates.size() && turns.fade_s > 0.0) {
-      delta = turns.rates[j] * turns.fade_s * (1.0 - fade);
+      t.delta = turns.rates[j] * turns.fade_s * (1.0 - fade);
     }
-    const double speed = v.norm();
     // Free flight is certain while the disc is further from the walls than it can travel:
     // checks are needed only once that budget runs out (sphere tracing on the field's O(1)
     // lower bound; the exact distance costs more the further the walls are).
-    double budget = field.distanceLowerBound(p, 0.0) - o.radius;
-    for (int k = 0; k <= steps; ++k) {
-      positions_[static_cast<std::size_t>(k) * static_cast<std::size_t>(count_) +
-                 static_cast<std::size_t>(i)] = p;
-      if (k == steps) break;
-      if (std::abs(delta) > 1e-6) {
-        const double d2 = delta * delta;
-        const double c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0), sn = delta * (1.0 - d2 / 6.0);
-        v = Vec2(c * v.x() - sn * v.y(), sn * v.x() + c * v.y());
-        delta *= fade;
-        origin = p;
-        k0 = k;
-      }
-      Vec2 next = origin + v * ((k + 1 - k0) * dt);
-      budget -= speed * dt;
-      if (budget < 0.0) {
-        if (!field.isClear(next, o.radius)) {
-          // The outward normal from the field's slope (central differences, half a cell).
-          const double h = 0.5 * field.resolution();
-          const Vec2 n(
-              field.obstacleDistance(p + Vec2(h, 0)) - field.obstacleDistance(p - Vec2(h, 0)),
-              field.obstacleDistance(p + Vec2(0, h)) - field.obstacleDistance(p - Vec2(0, h)));
-          const double nn = n.norm();
-          const Vec2 normal = nn > 1e-12 ? Vec2(n / nn) : Vec2(0.0, 0.0);
-          if (nn > 1e-12 && v.dot(normal) < 0.0) {
-            v -= 2.0 * v.dot(normal) * normal;
-          } else {
-            v = -v;
-          }
-          next = p + v * dt;
-          if (!field.isClear(next, o.radius)) {  // wedged: it stands
-            v = Vec2(0.0, 0.0);
-            next = p;
-          }
-          origin = next;
-          k0 = k + 1;
-        }
-        budget = field.distanceLowerBound(next, 0.0) - o.radius;
-      }
-      p = next;
+    t.budget = field.distanceLowerBound(o.position, 0.0) - o.radius;
+    Vec2* primary = scratch_.data() + tracks * per;
+    WallMeeting meeting;
+    propagate(t, 0, steps, dt, fade, o.radius, field, primary, &meeting);
+    radius_.push_back(o.radius);
+    ++tracks;
+    if (meeting.k < 0) continue;
+    // Which way a disc leaves the first wall it meets is uncertain: the field's normal is a
+    // smoothed one, and at a corner or a cell's edge either face may turn it. Each way off
+    // that is clear and not the mirror's own (x or y mirrored, the faces of the grid's cells,
+    // or straight back) is one more track, the same as the first up to the wall.
+    const Vec2 w = meeting.v;
+    const Vec2 ways[3] = {Vec2(-w.x(), w.y()), Vec2(w.x(), -w.y()), -w};
+    const Vec2 mirrored = primary[static_cast<std::size_t>(meeting.k) + 1] - meeting.p;
+    for (const Vec2& way : ways) {
+      const Vec2 next = meeting.p + way * dt;
+      if (!field.isClear(next, o.radius)) continue;
+      // The same way as the mirror (within ~10 degrees) adds nothing.
+      if ((way * dt - mirrored).norm() <= 0.17 * way.norm() * dt) continue;
+      Vec2* alt = scratch_.data() + tracks * per;
+      std::copy(primary, primary + meeting.k + 1, alt);
+      TrackState b{next, next, way, meeting.k + 1, meeting.delta,
+                   field.distanceLowerBound(next, 0.0) - o.radius};
+      propagate(b, meeting.k + 1, steps, dt, fade, o.radius, field, alt, nullptr);
+      radius_.push_back(o.radius);
+      ++tracks;
     }
-    ++i;
+  }
+  count_ = static_cast<int>(tracks);
+  positions_.resize(per * tracks);
+  for (std::size_t i = 0; i < tracks; ++i) {
+    for (std::size_t k = 0; k < per; ++k) positions_[k * tracks + i] = scratch_[i * per + k];
   }
 }
 

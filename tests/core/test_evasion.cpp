@@ -100,23 +100,60 @@ TEST(Evasion, APredictionTurnsOffAWallInsteadOfWalkingThroughIt) {
   // A 20 m x 4 m room with walls (the border counts as blocked, 0.2 m cells): a disc
   // (r = 0.25) at (5, 3.5) moving (+0.4, +0.4) m/s, 0.02 m a step. Constant velocity would take
   // it into the wall: the step that would end at y = 3.76 (0.24 m from the wall) is mirrored
-  // at y = 3.74 (t = 0.6 s) about the wall's normal (0, -1), so vy = -0.4 from there and
-  // y(3 s) = 3.74 - 0.4 * 2.4 = 2.78, while x = 5 + 0.4 * 3 = 6.2 is untouched.
+  // at y = 3.74 (step 12, t = 0.6 s, x = 5.24) about the wall's normal (0, -1), so vy = -0.4
+  // from there and y(3 s) = 3.74 - 0.4 * 2.4 = 2.78, while x = 5 + 0.4 * 3 = 6.2 is untouched.
   OccupancyGrid grid(100, 20, 0.2);
   DistanceField walled(grid, {UnknownCells::Occupied, true});
   const ObstacleState o{{5.0, 3.5}, {0.4, 0.4}, 0.25, true};
   ObstaclePrediction prediction;
   prediction.predict(std::span(&o, 1), walled, kDt, 60);
-  ASSERT_EQ(prediction.count(), 1);
+  // The wall splits the track. Its other ways off: x mirrored, (-0.4, +0.4), still walks into
+  // the wall (not clear); y mirrored is the normal's own mirror; straight back, (-0.4, -0.4),
+  // is a second track: at 3 s, (5.24 - 0.4 * 2.4, 3.74 - 0.4 * 2.4) = (4.28, 2.78).
+  ASSERT_EQ(prediction.count(), 2);
   const Vec2 end = prediction.at(0, 60);
   EXPECT_NEAR(end.x(), 6.2, 1e-9);
   EXPECT_NEAR(end.y(), 2.78, 1e-9);
-  for (int k = 0; k <= 60; ++k) EXPECT_TRUE(walled.isClear(prediction.at(0, k), 0.25)) << k;
-  // Without walls the same disc flies straight: (5 + 1.2, 3.5 + 1.2).
+  EXPECT_NEAR(prediction.at(1, 60).x(), 4.28, 1e-9);
+  EXPECT_NEAR(prediction.at(1, 60).y(), 2.78, 1e-9);
+  for (int k = 0; k <= 12; ++k) EXPECT_EQ(prediction.at(1, k), prediction.at(0, k)) << k;
+  EXPECT_DOUBLE_EQ(prediction.radius(1), 0.25);
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k <= 60; ++k) EXPECT_TRUE(walled.isClear(prediction.at(i, k), 0.25)) << k;
+  }
+  // Without walls the same disc flies straight, on one track: (5 + 1.2, 3.5 + 1.2).
   Plane p;
   const ObstaclePrediction open = p.predict(o);
+  ASSERT_EQ(open.count(), 1);
   EXPECT_NEAR(open.at(0, 60).x(), 6.2, 1e-9);
   EXPECT_NEAR(open.at(0, 60).y(), 4.7, 1e-9);
+}
+
+TEST(Evasion, ADiscThatMeetsACornerMayLeaveItByEitherFace) {
+  // A 2 x 2-cell block (0.2 m cells) covering [1.0, 1.4] x [1.0, 1.4] in an open 4 m x 4 m
+  // plane. A disc (r = 0.25) at (0.55, 0.55) heads for its corner (1, 1) at (+0.4, +0.4) m/s,
+  // 0.02 m a step. Its distance to the corner is sqrt(2) (1 - x) once both x < 1 and y < 1,
+  // so it would touch it (distance < 0.25) when 1 - x < 0.1768: the step to x = 0.83
+  // (1 - x = 0.17, step 14) is the first that is not clear, met at x = y = 0.81 (step 13).
+  // The corner's normal is the diagonal (-1, -1) / sqrt(2): its mirror is straight back,
+  // (-0.4, -0.4). The faces give two more tracks: x mirrored, (-0.4, +0.4), and y mirrored,
+  // (+0.4, -0.4), each clear of the block (it moves away from the face it mirrors off). Three
+  // tracks; at step 13 + 20 (1 s on), (0.81 -+ 0.4, 0.81 +- 0.4).
+  OccupancyGrid grid(20, 20, 0.2);
+  for (int r = 5; r <= 6; ++r) {
+    for (int c = 5; c <= 6; ++c) grid.set(Cell{c, r}, CellState::Occupied);
+  }
+  DistanceField field(grid, {UnknownCells::Occupied, false});
+  const ObstacleState o{{0.55, 0.55}, {0.4, 0.4}, 0.25, true};
+  ObstaclePrediction prediction;
+  prediction.predict(std::span(&o, 1), field, kDt, 40);
+  ASSERT_EQ(prediction.count(), 3);
+  EXPECT_NEAR(prediction.at(0, 33).x(), 0.41, 1e-9);  // straight back
+  EXPECT_NEAR(prediction.at(0, 33).y(), 0.41, 1e-9);
+  EXPECT_NEAR(prediction.at(1, 33).x(), 0.41, 1e-9);  // x mirrored
+  EXPECT_NEAR(prediction.at(1, 33).y(), 1.21, 1e-9);
+  EXPECT_NEAR(prediction.at(2, 33).x(), 1.21, 1e-9);  // y mirrored
+  EXPECT_NEAR(prediction.at(2, 33).y(), 0.41, 1e-9);
 }
 
 /// One obstacle at 0.5 m/s whose heading is `heading`.

@@ -10,8 +10,8 @@
 // episode executes it. The target is a fixed (v, omega), or pure pursuit along the reference
 // path at speed v (go on past a crossing). A maneuver is clear when its disc stays
 // `static_margin_m` off the static obstacles and `margin_m` off every obstacle's predicted track
-// (ObstaclePrediction: constant velocity, eq. 3, turned off walls), the closest approach taken
-// exactly between steps.
+// (ObstaclePrediction: constant velocity, eq. 3, turned off walls every way they may turn), the
+// closest approach taken exactly between steps.
 #pragma once
 
 #include <limits>
@@ -158,33 +158,40 @@ class TurnRateEstimator {
   std::vector<double> rates_;
 };
 
-/// Where each perceived obstacle is predicted to be at every control step of the horizon:
-/// constant velocity (eq. 3's model), turning on as it is perceived to turn (TurnPrediction),
-/// except that a disc whose path would enter a
-/// static obstacle is turned off it like a ball (its velocity mirrored about the distance
-/// field's normal there), and stands if the mirrored step is blocked too. Obstacles do not walk
-/// through racks; in aisles, a crosser heading for the shelf comes back.
+/// Where each perceived obstacle may be at every control step of the horizon: constant velocity
+/// (eq. 3's model), turning on as it is perceived to turn (TurnPrediction), except that a disc
+/// whose path would enter a static obstacle is turned off it like a ball (its velocity mirrored
+/// about the distance field's normal there), and stands if the mirrored step is blocked too.
+/// Obstacles do not walk through racks; in aisles, a crosser heading for the shelf comes back.
+/// Which way it comes back is uncertain, so the first wall an obstacle meets splits its track:
+/// each other clear way off it (x mirrored, y mirrored, straight back; the faces of the grid's
+/// cells) is a track of its own, the same as the first up to the wall. count() counts tracks:
+/// a maneuver is clear when it is clear of every one.
 class ObstaclePrediction {
  public:
   /// Predicts `steps` steps of `dt` ahead. Allocates only when there are more obstacles or
   /// steps than ever before.
   void predict(std::span<const ObstacleState> obstacles, const DistanceField& field, double dt,
                int steps, const PredictionScope& scope = {}, const TurnPrediction& turns = {});
-  /// Room for `obstacles` obstacles over `steps` steps, so that predict() then allocates nothing.
+  /// Room for `obstacles` obstacles (and their tracks) over `steps` steps, so that predict() then
+  /// allocates nothing.
   void reserve(std::size_t obstacles, int steps);
-  int count() const { return count_; }
+  int count() const { return count_; }  ///< predicted tracks
   int steps() const { return steps_; }
-  /// Position of obstacle i at step k (k = 0: now), 0 <= k <= steps().
+  /// Position on track i at step k (k = 0: now), 0 <= k <= steps().
   const Vec2& at(int i, int k) const {
     return positions_[static_cast<std::size_t>(k) * static_cast<std::size_t>(count_) +
                       static_cast<std::size_t>(i)];
   }
   double radius(int i) const { return radius_[static_cast<std::size_t>(i)]; }
+  /// The most tracks an obstacle's first wall adds besides its own (predict()).
+  static constexpr int kMaxWallBranches = 3;
 
  private:
   int count_ = 0;
   int steps_ = 0;
   std::vector<Vec2> positions_;  ///< step-major: (steps + 1) x count
+  std::vector<Vec2> scratch_;    ///< track-major
   std::vector<double> radius_;
 };
 
