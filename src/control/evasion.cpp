@@ -175,9 +175,9 @@ void propagate(TrackState t, int k, int steps, double dt, double fade, double ra
         if (meeting && meeting->k < 0) *meeting = {k, t.p, t.v, t.delta};
         // The outward normal from the field's slope (central differences, half a cell).
         const double h = 0.5 * field.resolution();
-        const Vec2& q = t.p;
-        const Vec2 n(field.obstacleDistance(q + Vec2(h, 0)) - field.obstacleDistance(q - Vec2(h, 0)),
-                     field.obstacleDistance(q + Vec2(0, h)) - field.obstacleDistance(q - Vec2(0, h)));
+        const Vec2 n(
+            field.obstacleDistance(t.p + Vec2(h, 0)) - field.obstacleDistance(t.p - Vec2(h, 0)),
+            field.obstacleDistance(t.p + Vec2(0, h)) - field.obstacleDistance(t.p - Vec2(0, h)));
         const double nn = n.norm();
         const Vec2 normal = nn > 1e-12 ? Vec2(n / nn) : Vec2(0.0, 0.0);
         if (nn > 1e-12 && t.v.dot(normal) < 0.0) {
@@ -257,9 +257,13 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
       if ((way * dt - mirrored).norm() <= 0.17 * way.norm() * dt) continue;
       Vec2* alt = scratch_.data() + tracks * per;
       std::copy(primary, primary + meeting.k + 1, alt);
-      TrackState b{next, next, way, meeting.k + 1, meeting.delta,
-                   field.distanceLowerBound(next, 0.0) - o.radius};
-      propagate(b, meeting.k + 1, steps, dt, fade, o.radius, field, alt, nullptr);
+      const TrackState off{.p = next,
+                           .origin = next,
+                           .v = way,
+                           .k0 = meeting.k + 1,
+                           .delta = meeting.delta,
+                           .budget = field.distanceLowerBound(next, 0.0) - o.radius};
+      propagate(off, meeting.k + 1, steps, dt, fade, o.radius, field, alt, nullptr);
       radius_.push_back(o.radius);
       ++tracks;
     }

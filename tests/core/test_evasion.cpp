@@ -252,8 +252,8 @@ TEST(Evasion, AmongManeuversNoneOfWhichIsClearTheHitOnesComeLastAndTheMovingHitL
   moving_late.contact_s = 1.0;
   moving_late.hit_s = 3.0;
   moving_late.hit_moving = true;
-  EXPECT_TRUE(betterOutcome(graze, rest_late));        // not hit before hit, whatever the margin
-  EXPECT_TRUE(betterOutcome(rest_late, rest_early));   // then the later hit
+  EXPECT_TRUE(betterOutcome(graze, rest_late));         // not hit before hit, whatever the margin
+  EXPECT_TRUE(betterOutcome(rest_late, rest_early));    // then the later hit
   EXPECT_TRUE(betterOutcome(rest_early, moving_late));  // at rest before moving, even if sooner
   EXPECT_FALSE(betterOutcome(moving_late, rest_early));
 }

@@ -75,9 +75,9 @@ struct TurnParams {
 struct Maneuver {
   enum class Kind : unsigned char { Hold, FollowPath };
   Kind kind = Kind::Hold;
-  double v = 0.0;      ///< target speed [m/s]
-  double omega = 0.0;  ///< target turn rate [rad/s] (Hold)
-  int hold_steps = 0;  ///< how long the first target is held [steps]; 0: evasion.hold_s
+  double v = 0.0;       ///< target speed [m/s]
+  double omega = 0.0;   ///< target turn rate [rad/s] (Hold)
+  int hold_steps = 0;   ///< how long the first target is held [steps]; 0: evasion.hold_s
   bool second = false;  ///< a second target follows the first
   double v2 = 0.0;      ///< its speed [m/s]
   double omega2 = 0.0;  ///< its turn rate [rad/s]
