@@ -248,7 +248,7 @@ void ObstaclePrediction::predict(std::span<const ObstacleState> obstacles,
     // that is clear and not the mirror's own (x or y mirrored, the faces of the grid's cells,
     // or straight back) is one more track, the same as the first up to the wall.
     const Vec2 w = meeting.v;
-    const Vec2 ways[3] = {Vec2(-w.x(), w.y()), Vec2(w.x(), -w.y()), -w};
+    const Vec2 ways[kMaxWallBranches] = {Vec2(-w.x(), w.y()), Vec2(w.x(), -w.y()), -w};
     const Vec2 mirrored = primary[static_cast<std::size_t>(meeting.k) + 1] - meeting.p;
     for (const Vec2& way : ways) {
       const Vec2 next = meeting.p + way * dt;
